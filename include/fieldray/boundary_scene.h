@@ -1,0 +1,96 @@
+// The Embree scene of every closed surface that bounds the integration set S (DESIGN §1):
+// the image extent (a box, mesh 0) and, later, bounding meshes. One traversal per ray
+// collects every crossing through an intersection-context filter that records and rejects
+// each hit; the crossings are refined in double precision against their triangle's plane,
+// sorted, de-duplicated (Embree reports a ray through a shared edge or vertex once per
+// triangle), classified entry/exit by the sign of d·n, and swept with a depth count per mesh,
+// so a ray that starts inside a mesh is right.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "fieldray/camera.h"
+
+namespace fieldray {
+
+/// A closed, outward-oriented triangle mesh in the fitted world.
+struct TriangleMesh {
+  std::vector<Vec3d> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+/// The 12-triangle, outward-facing surface of an axis-aligned box.
+TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi);
+
+/// An interval [t0, t1] of a ray.
+struct RayInterval {
+  double t0, t1;
+};
+
+/// One crossing of a ray with a mesh surface.
+struct SurfaceCrossing {
+  double t;
+  std::uint32_t mesh;
+  bool entering;
+};
+
+/// Per-thread storage reused across rays by BoundaryScene::intervals.
+struct BoundaryScratch {
+  struct RawHit {
+    unsigned geomID, primID;
+  };
+  std::vector<RawHit> raw;
+  std::vector<SurfaceCrossing> crossings;
+  std::vector<int> depth;
+};
+
+/// Owns an Embree device (RAII, not copyable).
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+  RTCDevice get() const { return device_; }
+
+ private:
+  RTCDevice device_;
+};
+
+class BoundaryScene {
+ public:
+  enum class Side { Inside, Outside };
+
+  BoundaryScene();
+  ~BoundaryScene();
+  BoundaryScene(const BoundaryScene&) = delete;
+  BoundaryScene& operator=(const BoundaryScene&) = delete;
+
+  /// Adds a closed mesh; S keeps the part of each ray on `side` of it. Call before commit().
+  void addMesh(const TriangleMesh& mesh, Side side);
+  void commit();
+
+  /// Replaces `out` by the intervals of `ray` (t >= 0) inside S, front to back.
+  void intervals(const WorldRay& ray, BoundaryScratch& scratch,
+                 std::vector<RayInterval>& out) const;
+
+ private:
+  struct Plane {
+    Vec3d normal;  // outward, unnormalised
+    double offset;  // normal · v0
+  };
+  struct Mesh {
+    Side side;
+    std::vector<Plane> planes;
+  };
+
+  EmbreeDevice device_;
+  RTCScene scene_;
+  std::vector<Mesh> meshes_;
+};
+
+}  // namespace fieldray

@@ -1,0 +1,29 @@
+// Loaders that turn a FieldDesc into a renderable field, in the data's own world coordinates
+// (the scene builder applies the fit afterwards). They open data files; errors name the file
+// and the JSON path of the block that asked for it. Value ranges default to the data's
+// finite min and max.
+#pragma once
+
+#include "fieldray/charges_field.h"
+#include "fieldray/grid_field.h"
+
+namespace fieldray {
+
+/// The most lattice samples a grid field may hold (4 bytes each).
+constexpr double kMaxGridSamples = 1.5e9;
+
+/// Dense samples from a raw file (DESIGN §5 `raw`). Non-finite samples: NaN and −Inf read as
+/// the data's finite minimum, +Inf as its finite maximum.
+GridField loadRawField(const FieldDesc& desc);
+
+/// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes.
+GridField loadVdbField(const FieldDesc& desc);
+
+/// The analytic point-charge potential in its box. Default range: the finite min and max of
+/// the potential on a 65³ lattice over the box.
+ChargesField makeChargesField(const FieldDesc& desc);
+
+/// The data's finite min and max over `values` (count values); false if none is finite.
+bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi);
+
+}  // namespace fieldray

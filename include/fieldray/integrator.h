@@ -1,0 +1,142 @@
+// The ray-property integrator of DESIGN §1: pure math, no Embree or OpenVDB.
+//
+// Traversal hands it the density ρ at a sequence of ray parameters t, front to back, grouped
+// in runs (one run per interval of S). Between consecutive samples of a run ρ is taken to be
+// linear, and every property is integrated over that segment in closed form, so the result
+// is exact whenever ρ really is linear along the segment (a linear tetrahedron, a grid whose
+// samples are a linear function of position) independently of the step, and converges as the
+// step shrinks otherwise.
+//
+//   M  max ρ over S                     D  first t where ρ = M (a linear segment peaks at an end)
+//   Λ  ∫ ρ^γ dt                         A  1 − e^(−τΛ)
+//   I  ∫ e^(−τΛ(t)) ρ^γ j dt            C  ∫ t ρ dt / ∫ ρ dt
+//
+// With j ≡ 1 the intensity is I = A/τ exactly (DESIGN §1), so no transmittance is tracked.
+// With a phase function, j is averaged over each segment: ∫_seg e^(−τΛ) ρ^γ j ≈ j̄ (T0 − T1)/τ.
+#pragma once
+
+#include <cmath>
+
+namespace fieldray {
+
+/// The properties of one ray. Λ is kept for the x-ray model; all are 0 for a miss.
+struct PropertySet {
+  double M = 0, D = 0, Lambda = 0, A = 0, I = 0, C = 0;
+};
+
+/// ρ^p with a fast path for the small integer exponents users pick (γ = 1, 5, 10 → p = γ+1).
+class PowerFunction {
+ public:
+  explicit PowerFunction(double exponent)
+      : exponent_(exponent),
+        integer_(exponent == std::floor(exponent) && exponent >= 1 && exponent <= 64
+                     ? int(exponent)
+                     : 0) {}
+  double operator()(double x) const {
+    if (integer_ == 0) return std::pow(x, exponent_);
+    double result = 1, base = x;
+    for (int n = integer_; n; n >>= 1, base *= base)
+      if (n & 1) result *= base;
+    return result;
+  }
+
+ private:
+  double exponent_;
+  int integer_;
+};
+
+/// Accumulates PropertySet over linear segments. One instance per thread; reset per ray.
+class PropertyIntegrator {
+ public:
+  PropertyIntegrator(double tau, double gamma, bool withPhase)
+      : tau_(tau), gamma_(gamma), powG1_(gamma + 1), withPhase_(withPhase) {}
+
+  void reset() {
+    p_ = PropertySet{};
+    rhoIntegral_ = 0;
+    tRhoIntegral_ = 0;
+    transmittance_ = 1;
+    open_ = false;
+  }
+
+  /// Starts a run (a new interval of S) at t with density rho (and phase value j).
+  void begin(double t, double rho, double j = 1) {
+    t_ = t;
+    rho_ = rho;
+    rhoG1_ = powG1_(rho);
+    j_ = j;
+    open_ = true;
+    notePeak(t, rho);
+  }
+
+  /// Extends the current run with a linear segment to (t, rho). t must not decrease.
+  void extend(double t, double rho, double j = 1) {
+    const double h = t - t_;
+    const double rhoG1 = powG1_(rho);
+    if (h > 0) {
+      const double a = rho_, b = rho;
+      // ∫ ρ^γ over the segment: h (b^(γ+1) − a^(γ+1)) / ((γ+1)(b − a)); near b = a the
+      // difference quotient cancels, and the trapezoid of ρ^γ is exact to O((b−a)²).
+      double lambda;
+      const double diff = b - a, scale = a > b ? a : b;
+      if (std::abs(diff) > 1e-6 * scale) {
+        lambda = h * (rhoG1 - rhoG1_) / ((gamma_ + 1) * diff);
+      } else {
+        const double aG = a > 0 ? rhoG1_ / a : 0, bG = b > 0 ? rhoG1 / b : 0;
+        lambda = 0.5 * h * (aG + bG);
+      }
+      if (withPhase_) {
+        const double t1 = transmittance_ * std::exp(-tau_ * lambda);
+        p_.I += 0.5 * (j_ + j) * (transmittance_ - t1) / tau_;
+        transmittance_ = t1;
+      }
+      p_.Lambda += lambda;
+      rhoIntegral_ += 0.5 * h * (a + b);
+      // ∫ t ρ dt with t = t0 + s, ρ linear in s: t0 h (a+b)/2 + h² (a + 2b)/6
+      tRhoIntegral_ += h * (t_ * 0.5 * (a + b) + h * (a + 2 * b) / 6);
+    }
+    t_ = t;
+    rho_ = rho;
+    rhoG1_ = rhoG1;
+    j_ = j;
+    notePeak(t, rho);
+  }
+
+  /// Closes the current run; the next begin() starts a disjoint interval of S.
+  void endRun() { open_ = false; }
+  bool inRun() const { return open_; }
+  double lastT() const { return t_; }
+
+  PropertySet finish() const {
+    PropertySet out = p_;
+    out.A = -std::expm1(-tau_ * out.Lambda);
+    if (!withPhase_) out.I = out.A / tau_;
+    out.C = rhoIntegral_ > 0 ? tRhoIntegral_ / rhoIntegral_ : 0;
+    if (out.M == 0) out.D = 0;
+    return out;
+  }
+
+ private:
+  void notePeak(double t, double rho) {
+    if (rho > p_.M) {
+      p_.M = rho;
+      p_.D = t;
+    }
+  }
+
+  double tau_, gamma_;
+  PowerFunction powG1_;
+  bool withPhase_;
+  PropertySet p_;
+  double rhoIntegral_ = 0, tRhoIntegral_ = 0, transmittance_ = 1;
+  double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1;
+  bool open_ = false;
+};
+
+/// DESIGN §1 normalisation ρ = clamp((v − lo)/(hi − lo), 0, 1); NaN reads as 0, +Inf as 1.
+inline double normalizeDensity(double v, double lo, double invSpan) {
+  const double r = (v - lo) * invSpan;
+  return r > 0 ? (r < 1 ? r : 1) : 0;  // NaN fails "r > 0" and becomes 0
+}
+
+}  // namespace fieldray

@@ -1,0 +1,32 @@
+// Scene: what the renderer needs, built from a SceneDesc (opens the data files). The field is
+// a closed set of concrete types held in a variant, so the render loop dispatches once per
+// tile and runs code specialised for that field (no virtual call per sample).
+#pragma once
+
+#include <memory>
+#include <variant>
+
+#include "fieldray/boundary_scene.h"
+#include "fieldray/charges_field.h"
+#include "fieldray/grid_field.h"
+#include "fieldray/phase_function.h"
+#include "fieldray/scene_desc.h"
+
+namespace fieldray {
+
+using Field = std::variant<GridField, ChargesField>;
+
+struct Scene {
+  SceneDesc desc;
+  Field field;
+  std::unique_ptr<BoundaryScene> boundary;  ///< the extent (and later, bounding meshes)
+  CameraDesc camera;                        ///< as given, or framing the extent
+  PhaseFunction phase{PhaseMode::None, {}, 0};
+  double rangeLo = 0, rangeHi = 1;  ///< the field's normalisation range
+  double fitScale = 1;              ///< fitted = fitScale · (world − fitCentre)
+  Vec3d fitCentre{0, 0, 0};
+};
+
+std::unique_ptr<Scene> buildScene(const SceneDesc& desc);
+
+}  // namespace fieldray

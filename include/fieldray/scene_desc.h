@@ -1,0 +1,112 @@
+// SceneDesc: the plain-data description of a scene, as parsed from JSON (DESIGN §5).
+// Nothing here opens a data file; `build` (scene.h) turns it into a renderable Scene.
+// Every user-facing value keeps the JSON path it came from, so build-time errors can name it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <openvdb/math/Vec3.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fieldray {
+
+using Vec3d = openvdb::math::Vec3d;
+
+/// A numeric interval [lo, hi] given in the scene.
+struct ValueRange {
+  double lo = 0, hi = 1;
+};
+
+enum class SampleType { UInt8, Int16, UInt16, Int32, Float32, Float64 };
+
+struct PointCharge {
+  Vec3d position;
+  double charge = 1;
+};
+
+struct FieldDesc {
+  enum class Type { Vdb, Raw, Charges };
+  Type type = Type::Charges;
+  std::string path = "field";  ///< JSON path of the block, for errors
+  std::string file;            ///< resolved against the scene's folder (vdb, raw)
+  std::string grid;            ///< vdb: grid name; empty = first float grid
+  std::optional<ValueRange> range;
+  // raw
+  std::array<long long, 3> dims{0, 0, 0};
+  SampleType sampleType = SampleType::Float32;
+  bool bigEndian = false;
+  Vec3d spacing{1, 1, 1}, origin{0, 0, 0};
+  // charges
+  std::vector<PointCharge> charges;
+  Vec3d boxMin{-1, -1, -1}, boxMax{1, 1, 1};
+};
+
+enum class Fit { Unit, None };
+enum class Projection { Perspective, Orthographic };
+
+struct CameraDesc {
+  bool given = false;  ///< false: frame the extent (build chooses eye and target)
+  Projection projection = Projection::Perspective;
+  Vec3d eye{0, 0, 2}, target{0, 0, 0}, up{0, 1, 0};
+  double fovDegrees = 40;  ///< perspective: vertical field of view
+  double height = 1;       ///< orthographic: world height of the view
+};
+
+struct ImageDesc {
+  int width = 512, height = 512;
+};
+
+enum class PhaseMode { None, Paper, Shaded };
+
+struct LightDesc {
+  Vec3d direction{0, 0, 1};  ///< unit, from the field towards the light
+  double weight = 1;
+};
+
+struct ModelDesc {
+  double tau = 1, gamma = 1;
+  double step = 0.5;  ///< fraction of the smallest voxel spacing (analytic: longest side / 256)
+  PhaseMode phase = PhaseMode::None;
+  double ambient = 0.1;  ///< "shaded" only
+};
+
+/// The ray properties of DESIGN §1 that a colour channel can be driven by.
+enum class Property { M, D, I, C, A };
+const char* propertyName(Property p);
+
+struct ChannelDesc {
+  enum class Source { Property, Constant };
+  enum class RangeMode { Image, Fixed, Percentile };
+  Source source = Source::Property;
+  Property property = Property::M;
+  double constant = 0;  ///< hue in degrees, saturation and value in [0, 1]
+  RangeMode rangeMode = RangeMode::Image;
+  ValueRange range;    ///< Fixed: property values; Percentile: percentiles in [0, 100]
+  bool invert = false;
+};
+
+struct ColorDesc {
+  ChannelDesc hue, saturation, value;
+  double hueLow = 240, hueHigh = 0;  ///< degrees for normalised 0 and 1
+  Vec3d background{0, 0, 0};
+  ColorDesc();
+};
+
+struct SceneDesc {
+  std::string file;        ///< the scene file, for error messages
+  std::string folder;      ///< relative paths resolve against it
+  nlohmann::json source;   ///< the scene after --set overrides (written as image metadata)
+  FieldDesc field;
+  Fit fit = Fit::Unit;
+  CameraDesc camera;
+  ImageDesc image;
+  ModelDesc model;
+  std::vector<LightDesc> lights;
+  ColorDesc color;
+  std::string output;  ///< resolved; may be empty
+};
+
+}  // namespace fieldray

@@ -1,0 +1,59 @@
+// `fieldray info FILE`: what a data file holds. VDB: every grid with its type, class, voxel
+// size, index bbox, active voxels, value range and memory.
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Count.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "fieldray/error.h"
+
+namespace fieldray::cli {
+namespace {
+
+void printVdb(const std::string& path) {
+  openvdb::initialize();
+  try {
+    openvdb::io::File file(path);
+    file.open(false);
+    std::cout << path << ": OpenVDB file, version " << file.version() << "\n";
+    for (auto it = file.beginName(); it != file.endName(); ++it) {
+      openvdb::GridBase::Ptr grid = file.readGrid(*it);
+      const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
+      const openvdb::Vec3d voxel = grid->voxelSize();
+      std::cout << "grid \"" << grid->getName() << "\"\n"
+                << "  type          " << grid->valueType() << "\n"
+                << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass()) << "\n"
+                << "  voxel size    " << voxel.x() << " " << voxel.y() << " " << voxel.z() << "\n"
+                << "  index bbox    " << bbox.min() << " - " << bbox.max() << "\n"
+                << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x " << bbox.dim().z() << "\n"
+                << "  active voxels " << grid->activeVoxelCount() << "\n"
+                << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB\n";
+      if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
+        if (floats->activeVoxelCount() > 0) {
+          const auto mm = openvdb::tools::minMax(floats->tree());
+          std::cout << "  value range   " << mm.min() << " " << mm.max() << "\n"
+                    << "  background    " << floats->background() << "\n";
+        }
+      }
+    }
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw InputError(path, "", std::string("cannot read VDB: ") + e.what());
+  }
+}
+
+}  // namespace
+
+int runInfo(const std::string& file) {
+  if (!std::filesystem::is_regular_file(file)) throw InputError(file, "", "no such file");
+  const std::string ext = std::filesystem::path(file).extension().string();
+  if (ext == ".vdb") {
+    printVdb(file);
+    return 0;
+  }
+  throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb)");
+}
+
+}  // namespace fieldray::cli

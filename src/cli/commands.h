@@ -1,0 +1,27 @@
+// The fieldray sub-commands (DESIGN §4). Each returns the exit status; errors are thrown
+// (InputError → 2) and mapped once, in main().
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fieldray::cli {
+
+struct RenderOptions {
+  std::string scene;
+  std::vector<std::string> outputs;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+struct ColorOptions {
+  std::string input;
+  std::vector<std::string> outputs;
+  std::vector<std::string> overrides;
+};
+
+int runRender(const RenderOptions& options);
+int runColor(const ColorOptions& options);
+int runInfo(const std::string& file);
+
+}  // namespace fieldray::cli

@@ -1,0 +1,60 @@
+// fieldray: command-line entry point. The one place that catches: InputError → exit 2,
+// any other failure → exit 1, each as one line "fieldray: error: …" on stderr.
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "fieldray/error.h"
+
+int main(int argc, char** argv) {
+  using namespace fieldray;
+  CLI::App app{"fieldray: a ray tracer for 3D scalar fields (Sabella 1988)", "fieldray"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all");
+  int threads = 0;
+
+  cli::RenderOptions render;
+  auto* renderCmd = app.add_subcommand("render", "render a scene file");
+  renderCmd->add_option("scene", render.scene, "scene JSON file")->required();
+  renderCmd->add_option("-o,--output", render.outputs, "output image (.exr, .png, .tif, .jpg); repeatable")
+      ->allow_extra_args(false);
+  renderCmd->add_option("--set", render.overrides, "override a scene value: KEY=VALUE (dotted KEY, JSON VALUE)")
+      ->allow_extra_args(false);
+  renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  renderCmd->add_flag("-q,--quiet", render.quiet, "no progress on stderr");
+
+  cli::ColorOptions color;
+  auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");
+  colorCmd->add_option("input", color.input, "property image written by render")->required();
+  colorCmd->add_option("-o,--output", color.outputs, "output image; repeatable")->required()->allow_extra_args(false);
+  colorCmd->add_option("--set", color.overrides, "override a colour value: color.KEY=VALUE")->allow_extra_args(false);
+
+  std::string infoFile;
+  auto* infoCmd = app.add_subcommand("info", "describe a data file");
+  infoCmd->add_option("file", infoFile, "data file")->required();
+
+  try {
+    app.parse(argc, argv);
+    std::unique_ptr<tbb::global_control> parallelism;
+    if (threads > 0)
+      parallelism = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    if (*renderCmd) return cli::runRender(render);
+    if (*colorCmd) return cli::runColor(color);
+    if (*infoCmd) return cli::runInfo(infoFile);
+    return 0;
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "fieldray: error: " << e.what() << " (see fieldray --help)\n";
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "fieldray: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fieldray: error: internal: " << e.what() << "\n";
+    return 1;
+  }
+}

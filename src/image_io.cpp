@@ -1,0 +1,119 @@
+#include "fieldray/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "fieldray/error.h"
+
+namespace fieldray {
+namespace fs = std::filesystem;
+namespace {
+
+std::string extensionOf(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
+
+}  // namespace
+
+bool isPropertyFormat(const std::string& path) { return extensionOf(path) == ".exr"; }
+
+void checkOutputPath(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
+    throw InputError(path, "", "unsupported output format \"" + ext + "\" (use .exr, .png, .tif or .jpg)");
+  const fs::path folder = fs::path(path).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder))
+    throw InputError(path, "", "output folder \"" + folder.string() + "\" does not exist");
+  if (fs::is_directory(path)) throw InputError(path, "", "output is a folder");
+}
+
+void writeImage(const std::string& path, const PropertyImage& properties, const std::vector<float>& rgb,
+                const ImageMetadata& metadata) {
+  checkOutputPath(path);
+  const bool exr = isPropertyFormat(path);
+  const int w = properties.width, h = properties.height;
+  const std::size_t n = properties.pixelCount();
+
+  OIIO::ImageSpec spec(w, h, exr ? 8 : 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  std::vector<float> floats;
+  std::vector<unsigned char> bytes;
+  if (exr) {
+    spec.channelnames = {"R", "G", "B", "M", "D", "I", "C", "A"};
+    spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
+    spec.attribute("compression", "zip");
+    floats.resize(n * 8);
+    for (std::size_t i = 0; i < n; ++i) {
+      float* px = &floats[8 * i];
+      px[0] = rgb[3 * i];
+      px[1] = rgb[3 * i + 1];
+      px[2] = rgb[3 * i + 2];
+      px[3] = properties.M[i];
+      px[4] = properties.D[i];
+      px[5] = properties.I[i];
+      px[6] = properties.C[i];
+      px[7] = properties.A[i];
+    }
+  } else {
+    bytes.resize(n * 3);
+    for (std::size_t i = 0; i < n * 3; ++i)
+      bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
+  }
+  for (const auto& [key, value] : metadata) spec.attribute(key, value);
+
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw InputError(path, "", "cannot write this format: " + OIIO::geterror());
+  const fs::path target(path);
+  const fs::path temp = target.parent_path() /
+                        ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const bool ok = out->open(temp.string(), spec) &&
+                  out->write_image(exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8,
+                                   exr ? static_cast<const void*>(floats.data()) : bytes.data()) &&
+                  out->close();
+  if (!ok) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(temp, ec);
+    throw InputError(path, "", "cannot write image: " + why);
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw InputError(path, "", "cannot move the finished image into place: " + ec.message());
+  }
+}
+
+PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  int index[5];
+  for (int c = 0; c < 5; ++c) {
+    index[c] = spec.channelindex(kPropertyChannels[c]);
+    if (index[c] < 0)
+      throw InputError(path, "", std::string("not a property image: no channel ") + kPropertyChannels[c]);
+  }
+  if (spec.width <= 0 || spec.height <= 0 || double(spec.width) * spec.height > 64.0 * 1024 * 1024)
+    throw InputError(path, "", "image size out of range");
+  std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path, "", "cannot read pixels: " + in->geterror());
+  PropertyImage image(spec.width, spec.height);
+  std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
+  for (std::size_t i = 0; i < image.pixelCount(); ++i)
+    for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];
+  metadata.clear();
+  for (const auto& attr : spec.extra_attribs)
+    if (attr.type() == OIIO::TypeDesc::STRING) metadata.emplace_back(attr.name().string(), attr.get_string());
+  return image;
+}
+
+}  // namespace fieldray

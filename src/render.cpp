@@ -1,0 +1,83 @@
+#include "fieldray/render.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+
+namespace fieldray {
+namespace {
+
+/// Per-thread state of one tile: Embree scratch, field traversal state, the integrator.
+template <class FieldT>
+struct Tracer {
+  const Scene& scene;
+  const FieldT& field;
+  typename FieldT::ThreadState fieldState;
+  BoundaryScratch boundaryScratch;
+  std::vector<RayInterval> intervals;
+  PropertyIntegrator integrator;
+
+  Tracer(const Scene& s, const FieldT& f)
+      : scene(s),
+        field(f),
+        fieldState(f.threadState()),
+        integrator(s.desc.model.tau, s.desc.model.gamma, s.phase.enabled()) {}
+
+  PropertySet trace(const WorldRay& ray) {
+    integrator.reset();
+    scene.boundary->intervals(ray, boundaryScratch, intervals);
+    if (scene.phase.enabled()) {
+      field.template integrate<true>(ray, intervals, fieldState, scene.phase, integrator);
+    } else {
+      field.template integrate<false>(ray, intervals, fieldState, scene.phase, integrator);
+    }
+    return intervals.empty() ? PropertySet{} : integrator.finish();
+  }
+};
+
+template <class FieldT>
+void renderTile(const Scene& scene, const FieldT& field, const Camera& camera,
+                const tbb::blocked_range2d<int>& tile, PropertyImage& image) {
+  Tracer<FieldT> tracer(scene, field);
+  for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
+    for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+      const PropertySet p = tracer.trace(camera.pixelRay(x, y));
+      const std::size_t i = std::size_t(y) * image.width + x;
+      image.M[i] = float(p.M);
+      image.D[i] = float(p.D);
+      image.I[i] = float(p.I);
+      image.C[i] = float(p.C);
+      image.A[i] = float(p.A);
+    }
+  }
+}
+
+}  // namespace
+
+PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress) {
+  const int width = scene.desc.image.width, height = scene.desc.image.height;
+  PropertyImage image(width, height);
+  const Camera camera(scene.camera, width, height);
+  std::atomic<std::size_t> done{0};
+  const double total = double(width) * height;
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
+                    [&](const tbb::blocked_range2d<int>& tile) {
+                      std::visit([&](const auto& field) { renderTile(scene, field, camera, tile, image); },
+                                 scene.field);
+                      const std::size_t n = done += tile.rows().size() * tile.cols().size();
+                      if (progress) progress(n / total);
+                    });
+  return image;
+}
+
+PropertySet traceRay(const Scene& scene, const WorldRay& ray) {
+  return std::visit(
+      [&](const auto& field) {
+        Tracer<std::decay_t<decltype(field)>> tracer(scene, field);
+        return tracer.trace(ray);
+      },
+      scene.field);
+}
+
+}  // namespace fieldray

@@ -1,0 +1,79 @@
+#include <algorithm>
+
+#include "fieldray/field_loaders.h"
+#include "fieldray/scene.h"
+
+namespace fieldray {
+namespace {
+
+void boundsOf(const TriangleMesh& mesh, Vec3d& lo, Vec3d& hi) {
+  lo = Vec3d(1e300, 1e300, 1e300);
+  hi = -lo;
+  for (const Vec3d& v : mesh.vertices)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], v[a]);
+      hi[a] = std::max(hi[a], v[a]);
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
+  auto scene = std::make_unique<Scene>();
+  scene->desc = desc;
+  const double step = desc.model.step;
+
+  // Load in the data's own world, then fit (DESIGN §2).
+  switch (desc.field.type) {
+    case FieldDesc::Type::Raw: scene->field = loadRawField(desc.field); break;
+    case FieldDesc::Type::Vdb: scene->field = loadVdbField(desc.field); break;
+    case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;
+  }
+  Vec3d lo, hi;
+  std::visit([&](const auto& f) { boundsOf(f.extentMesh(), lo, hi); }, scene->field);
+  if (desc.fit == Fit::Unit) {
+    const Vec3d size = hi - lo;
+    const double longest = std::max({size.x(), size.y(), size.z()});
+    scene->fitScale = longest > 0 ? 1 / longest : 1;
+    scene->fitCentre = 0.5 * (lo + hi);
+  }
+  const double s = scene->fitScale;
+  const Vec3d c = scene->fitCentre;
+  const Affine fittedFromWorld = Affine::scaleTranslate(Vec3d(s, s, s), -c * s);
+
+  if (auto* grid = std::get_if<GridField>(&scene->field)) {
+    grid->worldFromIndex = fittedFromWorld.after(grid->worldFromIndex);
+    grid->finalize(step);
+    scene->rangeLo = grid->lo;
+    scene->rangeHi = grid->lo + (grid->invSpan > 0 ? 1 / grid->invSpan : 0);
+  } else if (auto* charges = std::get_if<ChargesField>(&scene->field)) {
+    for (auto& q : charges->charges) {
+      q.position = fittedFromWorld.apply(q.position);
+      q.charge /= s;  // |x − p| shrinks by s, v must not change
+    }
+    charges->boxMin = fittedFromWorld.apply(charges->boxMin);
+    charges->boxMax = fittedFromWorld.apply(charges->boxMax);
+    const Vec3d size = charges->boxMax - charges->boxMin;
+    charges->step = step * std::max({size.x(), size.y(), size.z()}) / 256;
+    scene->rangeLo = charges->lo;
+    scene->rangeHi = charges->lo + (charges->invSpan > 0 ? 1 / charges->invSpan : 0);
+  }
+
+  scene->boundary = std::make_unique<BoundaryScene>();
+  TriangleMesh extent;
+  std::visit([&](const auto& f) { extent = f.extentMesh(); }, scene->field);
+  scene->boundary->addMesh(extent, BoundaryScene::Side::Inside);
+  scene->boundary->commit();
+
+  if (desc.camera.given) {
+    scene->camera = desc.camera;
+  } else {
+    Vec3d flo, fhi;
+    boundsOf(extent, flo, fhi);
+    scene->camera = framingCamera(flo, fhi);
+  }
+  scene->phase = PhaseFunction(desc.model.phase, desc.lights, desc.model.ambient);
+  return scene;
+}
+
+}  // namespace fieldray

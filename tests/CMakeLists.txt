@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(fieldray_tests
+  test_integrator.cpp
+)
+target_link_libraries(fieldray_tests PRIVATE fieldray_core GTest::gtest_main)
+target_compile_definitions(fieldray_tests PRIVATE
+  FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
+  FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fieldray_target_options(fieldray_tests)
+add_dependencies(fieldray_tests fieldray)
+gtest_discover_tests(fieldray_tests DISCOVERY_TIMEOUT 60)

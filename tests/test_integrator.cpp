@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "fieldray/integrator.h"
+TEST(Integrator, Placeholder) {}
