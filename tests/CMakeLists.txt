@@ -1,9 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
+  test_boundary.cpp
+  test_cli.cpp
   test_integrator.cpp
+  test_render.cpp
+  test_scene_parse.cpp
 )
-target_link_libraries(fieldray_tests PRIVATE fieldray_core GTest::gtest_main)
+target_link_libraries(fieldray_tests PRIVATE fieldray_core OpenImageIO::OpenImageIO GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
   FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

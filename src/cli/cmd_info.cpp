@@ -26,6 +26,8 @@ void printVdb(const std::string& path) {
                 << "  type          " << grid->valueType() << "\n"
                 << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass()) << "\n"
                 << "  voxel size    " << voxel.x() << " " << voxel.y() << " " << voxel.z() << "\n"
+                << "  map           " << grid->transform().mapType() << ", index (0,0,0) at world "
+                << grid->transform().indexToWorld(openvdb::Vec3d(0, 0, 0)) << "\n"
                 << "  index bbox    " << bbox.min() << " - " << bbox.max() << "\n"
                 << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x " << bbox.dim().z() << "\n"
                 << "  active voxels " << grid->activeVoxelCount() << "\n"
