@@ -36,9 +36,10 @@ struct Tracer {
   }
 };
 
+/// Renders one tile; returns the samples taken.
 template <class FieldT>
-void renderTile(const Scene& scene, const FieldT& field, const Camera& camera,
-                const tbb::blocked_range2d<int>& tile, PropertyImage& image) {
+unsigned long long renderTile(const Scene& scene, const FieldT& field, const Camera& camera,
+                              const tbb::blocked_range2d<int>& tile, PropertyImage& image) {
   Tracer<FieldT> tracer(scene, field);
   for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
     for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
@@ -51,23 +52,27 @@ void renderTile(const Scene& scene, const FieldT& field, const Camera& camera,
       image.A[i] = float(p.A);
     }
   }
+  return tracer.integrator.samples();
 }
 
 }  // namespace
 
-PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress) {
+PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, RenderStats* stats) {
   const int width = scene.desc.image.width, height = scene.desc.image.height;
   PropertyImage image(width, height);
   const Camera camera(scene.camera, width, height);
   std::atomic<std::size_t> done{0};
+  std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
                     [&](const tbb::blocked_range2d<int>& tile) {
-                      std::visit([&](const auto& field) { renderTile(scene, field, camera, tile, image); },
-                                 scene.field);
+                      samples += std::visit(
+                          [&](const auto& field) { return renderTile(scene, field, camera, tile, image); },
+                          scene.field);
                       const std::size_t n = done += tile.rows().size() * tile.cols().size();
                       if (progress) progress(n / total);
                     });
+  if (stats) *stats = {std::size_t(width) * height, samples.load()};
   return image;
 }
 

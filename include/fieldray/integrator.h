@@ -61,6 +61,7 @@ class PropertyIntegrator {
 
   /// Starts a run (a new interval of S) at t with density rho (and phase value j).
   void begin(double t, double rho, double j = 1) {
+    ++samples_;
     t_ = t;
     rho_ = rho;
     rhoG1_ = powG1_(rho);
@@ -71,6 +72,7 @@ class PropertyIntegrator {
 
   /// Extends the current run with a linear segment to (t, rho). t must not decrease.
   void extend(double t, double rho, double j = 1) {
+    ++samples_;
     const double h = t - t_;
     const double rhoG1 = powG1_(rho);
     if (h > 0) {
@@ -105,6 +107,8 @@ class PropertyIntegrator {
   /// Closes the current run; the next begin() starts a disjoint interval of S.
   void endRun() { open_ = false; }
   bool inRun() const { return open_; }
+  /// Samples taken since construction (all rays), for throughput figures.
+  unsigned long long samples() const { return samples_; }
   double lastT() const { return t_; }
 
   PropertySet finish() const {
@@ -131,6 +135,7 @@ class PropertyIntegrator {
   double rhoIntegral_ = 0, tRhoIntegral_ = 0, transmittance_ = 1;
   double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1;
   bool open_ = false;
+  unsigned long long samples_ = 0;
 };
 
 /// DESIGN §1 normalisation ρ = clamp((v − lo)/(hi − lo), 0, 1); NaN reads as 0, +Inf as 1.

@@ -13,7 +13,13 @@ namespace fieldray {
 /// Called with the fraction of pixels done, from any thread (the callee synchronises).
 using ProgressFn = std::function<void(double)>;
 
-PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress = {});
+/// Work done by a render.
+struct RenderStats {
+  unsigned long long rays = 0, samples = 0;
+};
+
+PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress = {},
+                               RenderStats* stats = nullptr);
 
 /// The properties of one camera ray (the loop body of renderProperties, for tests).
 PropertySet traceRay(const Scene& scene, const WorldRay& ray);

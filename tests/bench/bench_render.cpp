@@ -1,0 +1,157 @@
+// fieldray_bench: render throughput beside its limit, in one process (issue #2 Performance).
+//   (a) smoke.vdb, 512², step 1 voxel: fieldray's render (Embree extent + HDDA + integrator)
+//   (b) the limit: a bare dense trilinear loop over the same rays and steps (slab clip, no
+//       Embree, no HDDA, no output), with the same integrator math
+//   (c) the paper's workload: a 64×64×400 layered noise field at 512², all properties
+//   (d) 1 vs all threads; time against pixel count
+// The whole-process comparison with vdb_render is tests/bench/run.sh.
+// Usage: fieldray_bench [SMOKE.vdb]   (default ../shared/data/vdb/smoke.vdb beside the checkout)
+#include <tbb/blocked_range2d.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "fieldray/render.h"
+#include "fieldray/scene_parse.h"
+
+using namespace fieldray;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+template <class F>
+double bestSeconds(int repeats, F&& f) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return best;
+}
+
+/// The bare loop: same camera rays, same lattice, same trilinear sampler and integrator.
+unsigned long long bareDenseLoop(const Scene& scene, const GridField& grid, std::vector<float>& sink) {
+  const int w = scene.desc.image.width, h = scene.desc.image.height;
+  const Camera camera(scene.camera, w, h);
+  sink.assign(std::size_t(w) * h, 0);
+  std::atomic<unsigned long long> samples{0};
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& tile) {
+    PropertyIntegrator integrator(scene.desc.model.tau, scene.desc.model.gamma, false);
+    for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
+      for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+        const WorldRay ray = camera.pixelRay(x, y);
+        const Vec3d o = grid.indexFromWorld.apply(ray.eye()), d = grid.indexFromWorld.applyLinear(ray.dir());
+        double t0 = 0, t1 = 1e300;
+        for (int a = 0; a < 3; ++a) {
+          const double ta = (0 - o[a]) / d[a], tb = (grid.extentMax[a] - o[a]) / d[a];
+          t0 = std::max(t0, std::min(ta, tb));
+          t1 = std::min(t1, std::max(ta, tb));
+        }
+        integrator.reset();
+        if (t1 > t0) {
+          auto rho = [&](double t) { return normalizeDensity(grid.samples.sample(o + d * t), grid.lo, grid.invSpan); };
+          integrator.begin(t0, rho(t0));
+          for (double k = 1;; k += 1) {
+            const double t = t0 + k * grid.step;
+            if (t >= t1) break;
+            integrator.extend(t, rho(t));
+          }
+          integrator.extend(t1, rho(t1));
+        }
+        sink[std::size_t(y) * w + x] = float(integrator.finish().A);
+      }
+    samples += integrator.samples();
+  });
+  return samples;
+}
+
+void report(const char* name, double seconds, const RenderStats& stats) {
+  std::printf("%-44s %8.3f s  %7.2f Mrays/s  %8.1f Msamples/s\n", name, seconds, stats.rays / seconds / 1e6,
+              stats.samples / seconds / 1e6);
+}
+
+std::unique_ptr<Scene> sceneFrom(const nlohmann::json& js, const std::string& file) {
+  return buildScene(parseScene(js, file));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  const std::string smoke = argc > 1 ? argv[1] : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();
+  const int repeats = 5;
+  std::printf("fieldray_bench: best of %d, %u hardware threads\n\n", repeats, std::thread::hardware_concurrency());
+
+  if (fs::exists(smoke)) {
+    nlohmann::json js = nlohmann::json::parse(R"({
+      "field": {"type": "vdb", "file": "", "grid": "density", "range": [0, 5.7]},
+      "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+      "image": {"width": 512, "height": 512},
+      "model": {"tau": 2, "gamma": 5, "step": 1}})");
+    js["field"]["file"] = fs::absolute(smoke).string();
+    const auto scene = sceneFrom(js, "bench.json");
+    RenderStats stats;
+    const double render = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
+    report("(a) smoke 512^2 step 1: fieldray render", render, stats);
+
+    std::vector<float> sink;
+    RenderStats bare{stats.rays, 0};
+    const double limit = bestSeconds(repeats, [&] { bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->field), sink); });
+    report("(b) same rays: bare dense trilinear loop", limit, bare);
+    std::printf("    fieldray / bare loop = %.2f (target <= 1.25); HDDA skipped %.0f%% of the samples\n\n",
+                render / limit, 100.0 * (1 - double(stats.samples) / bare.samples));
+
+    for (int threads : {1, 2}) {
+      tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+      const double t = bestSeconds(3, [&] { renderProperties(*scene, {}, &stats); });
+      std::printf("(d) smoke 512^2, %d thread(s): %.3f s\n", threads, t);
+      static double one = 0;
+      if (threads == 1) one = t; else std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", one / t);
+    }
+    for (int size : {256, 512, 1024}) {
+      nlohmann::json sized = js;
+      sized["image"] = {{"width", size}, {"height", size}};
+      const auto s = sceneFrom(sized, "bench.json");
+      const double t = bestSeconds(3, [&] { renderProperties(*s, {}, &stats); });
+      std::printf("(d) smoke %4d^2: %.3f s, %.1f ns/pixel\n", size, t, t / (double(size) * size) * 1e9);
+    }
+    std::printf("\n");
+  } else {
+    std::printf("(a, b, d) skipped: %s not found\n\n", smoke.c_str());
+  }
+
+  // (c) The paper's workload: 64×64×400 float samples of a layered, seismic-like field.
+  const fs::path raw = fs::temp_directory_path() / "fieldray-bench-layers.raw";
+  {
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0, 0.15f);
+    std::ofstream out(raw, std::ios::binary);
+    for (int k = 0; k < 400; ++k)
+      for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 64; ++i) {
+          const double depth = k + 6 * std::sin(i * 0.09) + 4 * std::cos(j * 0.07);  // folded layers
+          const float v = float(std::sin(depth * 0.25) * std::exp(-0.002 * k) + noise(rng));
+          out.write(reinterpret_cast<const char*>(&v), sizeof v);
+        }
+  }
+  nlohmann::json layers = nlohmann::json::parse(R"({
+    "field": {"type": "raw", "dims": [64, 64, 400], "dtype": "float32"},
+    "camera": {"projection": "perspective", "eye": [1.2, 0.8, 1.6], "target": [0, 0, 0], "up": [0, 0, 1], "fov": 35},
+    "image": {"width": 512, "height": 512},
+    "model": {"tau": 2, "gamma": 2, "step": 1}})");
+  layers["field"]["file"] = raw.string();
+  const auto scene = sceneFrom(layers, "bench.json");
+  RenderStats stats;
+  const double t = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
+  report("(c) 64x64x400 layers 512^2: all properties", t, stats);
+  std::printf("    the paper (1988, on a VAX 11/780-class machine): 2550 s; ratio %.0fx\n", 2550 / t);
+  fs::remove(raw);
+  return 0;
+}
