@@ -71,7 +71,7 @@ class PropertyIntegrator {
   }
 
   /// Extends the current run with a linear segment to (t, rho). t must not decrease.
-  void extend(double t, double rho, double j = 1) {
+  [[gnu::always_inline]] void extend(double t, double rho, double j = 1) {
     ++samples_;
     const double h = t - t_;
     const double rhoG1 = powG1_(rho);

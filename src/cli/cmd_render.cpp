@@ -62,18 +62,31 @@ int runRender(const RenderOptions& options) {
   if (outputs.empty()) throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
   for (const std::string& out : outputs) checkOutputPath(out);
 
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   const auto scene = buildScene(desc);
+  const auto t1 = Clock::now();
   PropertyImage properties;
+  RenderStats stats;
   {
     ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
-    properties = renderProperties(*scene, [&](double f) { reporter(f); });
+    properties = renderProperties(*scene, [&](double f) { reporter(f); }, &stats);
   }
+  const auto t2 = Clock::now();
   ImageMetadata metadata = {
       {"fieldray:field_range", rangeText(scene->rangeLo, scene->rangeHi)},
       {"fieldray:model", "emitter tau=" + std::to_string(desc.model.tau) + " gamma=" + std::to_string(desc.model.gamma) +
                              " step=" + std::to_string(desc.model.step)},
   };
   writeColored(outputs, properties, desc.color, desc.source, metadata);
+  if (options.stats) {
+    const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    const double render = seconds(t2 - t1);
+    std::fprintf(stderr,
+                 "fieldray: build %.3f s, render %.3f s (%.2f Mrays/s, %.1f Msamples/s), colour and write %.3f s\n",
+                 seconds(t1 - t0), render, stats.rays / render / 1e6, stats.samples / render / 1e6,
+                 seconds(Clock::now() - t2));
+  }
   return 0;
 }
 

@@ -12,6 +12,7 @@ struct RenderOptions {
   std::vector<std::string> outputs;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool stats = false;  ///< print phase timings and throughput on stderr
 };
 
 struct ColorOptions {

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fieldray: a ray tracer for 3D scalar fields (Sabella 1988)", "fieldray"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all");
+  app.set_version_flag("--version", "fieldray 0.1.0");
   int threads = 0;
 
   cli::RenderOptions render;
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   renderCmd->add_flag("-q,--quiet", render.quiet, "no progress on stderr");
+  renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Performance figures of the README, in one run on this machine:
+#  1. whole-process time of `fieldray render` and of OpenVDB's `vdb_render` on smoke.vdb,
+#     512x512, step 1 voxel, the same perspective camera (Debian libopenvdb-tools);
+#  2. build/tests/fieldray_bench: in-process render time beside a bare dense loop, thread
+#     scaling, time against pixel count, and the paper's 64x64x400 workload.
+# Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+data=$root/../shared/data/vdb/smoke.vdb
+[[ -f $data ]] || { echo "run.sh: $data not found" >&2; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+best() {  # best wall time of 5 runs of "$@", in seconds
+  local best=999
+  for _ in 1 2 3 4 5; do
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$@" >/dev/null 2>&1
+    t1=$(date +%s.%N)
+    best=$(echo "$t1 - $t0" | bc -l | awk -v b="$best" '{print ($1 < b) ? $1 : b}')
+  done
+  echo "$best"
+}
+
+# The fitted camera of the benchmark scene, eye (0, 0, 2.2) looking at the extent's centre,
+# in smoke.vdb's world units: centre (-7.381, 40.476, 0.476), longest side 105.24.
+cat > "$tmp/smoke.json" <<JSON
+{"field": {"type": "vdb", "file": "$data", "grid": "density", "range": [0, 5.7]},
+ "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+ "image": {"width": 512, "height": 512}, "model": {"tau": 2, "gamma": 5, "step": 1}}
+JSON
+fr=$(best "$root/build/fieldray" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
+vr=$(best vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
+  -lookat -7.381,40.476,0.476 -fov 40 -step 1)
+load=$(best "$root/build/fieldray" --version)
+printf 'whole process, smoke 512^2 step 1 (best of 5):\n'
+printf '  vdb_render            %6.3f s\n' "$vr"
+printf '  fieldray render       %6.3f s   (vdb_render / fieldray = %.1f)\n' "$fr" "$(echo "$vr / $fr" | bc -l)"
+printf '  fieldray --version    %6.3f s   (process start: loading libOpenImageIO and its libraries)\n' "$load"
+printf '  render minus start    %6.3f s   (vdb_render / that = %.1f)\n\n' "$(echo "$fr - $load" | bc -l)" \
+  "$(echo "$vr / ($fr - $load)" | bc -l)"
+"$root/build/tests/fieldray_bench" "$data"
