@@ -19,6 +19,7 @@ add_library(fieldray_core STATIC
   src/color_map.cpp
   src/dense_samples.cpp
   src/error.cpp
+  src/field_values.cpp
   src/grid_field.cpp
   src/image_io.cpp
   src/json_reader.cpp

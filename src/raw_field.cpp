@@ -46,19 +46,6 @@ float decodeSample(SampleType t, const unsigned char* p, bool swap) {
 
 }  // namespace
 
-bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi) {
-  float mn = INFINITY, mx = -INFINITY;
-  for (std::size_t i = 0; i < count; ++i) {
-    const float v = values[i];
-    if (!std::isfinite(v)) continue;
-    mn = std::min(mn, v);
-    mx = std::max(mx, v);
-  }
-  lo = mn;
-  hi = mx;
-  return mn <= mx;
-}
-
 GridField loadRawField(const FieldDesc& desc) {
   const std::string filePath = desc.path + ".file";
   const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
@@ -89,10 +76,7 @@ GridField loadRawField(const FieldDesc& desc) {
   double lo, hi;
   if (!finiteMinMax(field.samples.data(), field.samples.size(), lo, hi))
     throw InputError(desc.file, filePath, "no finite sample in the data");
-  for (std::size_t i = 0; i < field.samples.size(); ++i) {
-    float& v = field.samples.data()[i];
-    if (!std::isfinite(v)) v = v > 0 ? float(hi) : float(lo);
-  }
+  replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
   if (desc.range) {
     lo = desc.range->lo;
     hi = desc.range->hi;

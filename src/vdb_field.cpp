@@ -1,9 +1,10 @@
 // VDB grids as GridField: the grid is copied to a dense lattice over its extent (the box of
 // its active voxel centres, plus one voxel of padding so every lattice cell is complete), and
 // its dilated active topology drives HDDA empty-space skipping (active_spans.cpp).
-#include <openvdb/tools/Count.h>
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/LevelSetUtil.h>
+
+#include <cmath>
 
 #include "active_spans_vdb.h"
 #include "fieldray/error.h"
@@ -75,8 +76,15 @@ GridField loadVdbField(const FieldDesc& desc) {
   openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(padded, field.samples.data());
   openvdb::tools::copyToDense(*grid, dense);
 
-  const auto minMax = openvdb::tools::minMax(grid->tree());
-  double lo = minMax.min(), hi = minMax.max();
+  double lo = INFINITY, hi = -INFINITY;
+  for (auto it = grid->tree().cbeginValueOn(); it; ++it) {
+    const float v = *it;
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, double(v));
+    hi = std::max(hi, double(v));
+  }
+  if (!(lo <= hi)) throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
+  replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
   if (desc.range) {
     lo = desc.range->lo;
     hi = desc.range->hi;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <OpenImageIO/imageio.h>
+#include <openvdb/openvdb.h>
 
 #include "fieldray/color_map.h"
 #include "fieldray/image_io.h"
@@ -134,6 +135,34 @@ TEST_F(CliTest, BadDataFiles) {
   expectRejected("render " + dir.file("s.json"), {"junk.vdb", "field.file"});
 }
 
+TEST_F(CliTest, BadVdbGrids) {
+  openvdb::initialize();
+  auto vectors = openvdb::Vec3SGrid::create();
+  vectors->setName("velocity");
+  vectors->tree().setValue(openvdb::Coord(1, 2, 3), openvdb::Vec3s(1, 0, 0));
+  auto empty = openvdb::FloatGrid::create();
+  empty->setName("empty");
+  openvdb::io::File(dir.file("g.vdb")).write({vectors, empty});
+  json s = constantScene();
+  s["field"] = {{"type", "vdb"}, {"file", "g.vdb"}, {"grid", "nope"}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "no grid named \"nope\"", "velocity"});
+  s["field"]["grid"] = "velocity";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "not float"});
+  s["field"]["grid"] = "empty";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "no active voxels"});
+}
+
+TEST_F(CliTest, InfoDescribesScenesAndVdbFiles) {
+  std::string err;
+  EXPECT_EQ(runFieldray("info " + dir.file("s.json"), &err), 0) << err;
+  EXPECT_EQ(runFieldray("info " + dir.file("c.raw"), &err), 2);
+  EXPECT_NE(err.find("unsupported format"), std::string::npos) << err;
+  EXPECT_EQ(runFieldray("info " + dir.file("nothing.vdb"), &err), 2);
+}
+
 TEST_F(CliTest, BadOutputsLeaveNothingBehind) {
   expectRejected("render " + dir.file("s.json") + " -o " + dir.file("x.bmpx"), {"x.bmpx", "unsupported"});
   expectRejected("render " + dir.file("s.json") + " -o " + dir.file("nodir/x.png"), {"nodir"});
@@ -180,6 +209,24 @@ TEST(RealData, SmokeVdbRendersAndInfoDescribesIt) {
   EXPECT_GT(maxM, 0.5f);  // the smoke's dense core (values up to 5.71 of range [1e-5, 5.71])
   std::string err;
   EXPECT_EQ(runFieldray("info " + smoke, &err), 0) << err;
+}
+
+TEST(RealData, LevelSetSphereBecomesAFogVolume) {
+  const std::string sphere = test::sharedData("vdb/sphere.vdb");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  json s = {{"field", {{"type", "vdb"}, {"file", sphere}}},
+            {"camera", {{"projection", "orthographic"}, {"eye", {0, 0, 3}}, {"height", 1.2}}},
+            {"image", {{"width", 33}, {"height", 33}}},
+            {"model", {{"tau", 2}, {"gamma", 1}, {"step", 1}}}};
+  test::writeText(dir.file("s.json"), s.dump());
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("p.exr"), meta);
+  // The fog volume is 1 inside the sphere: the centre ray sees the peak, the corners nothing.
+  EXPECT_FLOAT_EQ(img.M[16 * 33 + 16], 1.0f);
+  EXPECT_EQ(img.M[0], 0.0f);
+  EXPECT_GT(img.A[16 * 33 + 16], img.A[16 * 33 + 4]);
 }
 
 }  // namespace

@@ -188,6 +188,27 @@ TEST_F(LinearFieldTest, PhaseFunctionOfAConstantGradient) {
   }
 }
 
+TEST(Render, NonFiniteSamplesNeverReachTheImage) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("n.raw"), 6, 6, 6, [](int i, int j, int k) {
+    if (i == 2 && j == 2) return k % 2 ? double(NAN) : double(INFINITY);
+    if (i == 3 && j == 3) return -double(INFINITY);
+    return 0.1 * (i + j + k);
+  });
+  json s = rawScene("n.raw", 6, 6, 6, 1.0);
+  s["lights"] = {{{"direction", {0, 0, 1}}}};
+  const auto scene = build(s, dir);
+  const PropertyImage img = renderProperties(*scene);
+  int covered = 0;
+  for (std::size_t i = 0; i < img.pixelCount(); ++i) {
+    for (float v : {img.M[i], img.D[i], img.I[i], img.C[i], img.A[i]}) ASSERT_TRUE(std::isfinite(v));
+    covered += img.A[i] > 0;
+  }
+  EXPECT_GT(covered, 10);
+  EXPECT_DOUBLE_EQ(scene->rangeLo, 0.0);   // the finite extremes of the data
+  EXPECT_NEAR(scene->rangeHi, 1.5, 1e-6);
+}
+
 TEST(Render, UnitFitScalesTheLongestSideToOne) {
   TempDir dir;
   test::writeRawFloat(dir.file("c.raw"), 9, 5, 3, [](int, int, int) { return 0.5; });

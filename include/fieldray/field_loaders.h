@@ -16,7 +16,8 @@ constexpr double kMaxGridSamples = 1.5e9;
 /// the data's finite minimum, +Inf as its finite maximum.
 GridField loadRawField(const FieldDesc& desc);
 
-/// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes.
+/// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
+/// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);
 
 /// The analytic point-charge potential in its box. Default range: the finite min and max of
@@ -25,5 +26,8 @@ ChargesField makeChargesField(const FieldDesc& desc);
 
 /// The data's finite min and max over `values` (count values); false if none is finite.
 bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi);
+
+/// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
+void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
 
 }  // namespace fieldray

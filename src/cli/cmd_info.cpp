@@ -8,6 +8,8 @@
 
 #include "commands.h"
 #include "fieldray/error.h"
+#include "fieldray/scene.h"
+#include "fieldray/scene_parse.h"
 
 namespace fieldray::cli {
 namespace {
@@ -46,6 +48,26 @@ void printVdb(const std::string& path) {
   }
 }
 
+/// A scene file: what its field became after loading (works for every field type).
+void printScene(const std::string& path) {
+  const auto scene = buildScene(parseScene(readJsonFile(path), path));
+  std::cout << path << ": scene\n";
+  if (const auto* grid = std::get_if<GridField>(&scene->field)) {
+    const Vec3d n = grid->extentMax + Vec3d(1, 1, 1);
+    std::cout << "  field         grid (" << scene->desc.field.file << ")\n"
+              << "  samples       " << n.x() << " x " << n.y() << " x " << n.z() << " in the extent, "
+              << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB dense\n"
+              << "  empty space   " << (grid->activeSpans ? "skipped by HDDA" : "marched") << "\n"
+              << "  step          " << grid->step << " (fitted world units)\n";
+  } else if (const auto* charges = std::get_if<ChargesField>(&scene->field)) {
+    std::cout << "  field         " << charges->charges.size() << " point charges, analytic\n"
+              << "  step          " << charges->step << " (fitted world units)\n";
+  }
+  std::cout << "  range         " << scene->rangeLo << " " << scene->rangeHi << "\n"
+            << "  fit           scale " << scene->fitScale << " about " << scene->fitCentre << "\n"
+            << "  camera eye    " << scene->camera.eye << " target " << scene->camera.target << "\n";
+}
+
 }  // namespace
 
 int runInfo(const std::string& file) {
@@ -55,7 +77,11 @@ int runInfo(const std::string& file) {
     printVdb(file);
     return 0;
   }
-  throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb)");
+  if (ext == ".json") {
+    printScene(file);
+    return 0;
+  }
+  throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb and scene .json)");
 }
 
 }  // namespace fieldray::cli
