@@ -23,6 +23,7 @@ add_library(fieldray_core STATIC
   src/grid_field.cpp
   src/image_io.cpp
   src/json_reader.cpp
+  src/mesh_io.cpp
   src/raw_field.cpp
   src/render.cpp
   src/scene_build.cpp
@@ -32,7 +33,7 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO)
+  PRIVATE OpenImageIO::OpenImageIO assimp::assimp)
 fieldray_target_options(fieldray_core)
 
 add_executable(fieldray

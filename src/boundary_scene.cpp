@@ -35,7 +35,7 @@ BoundaryScene::BoundaryScene() : scene_(rtcNewScene(device_.get())) {
 
 BoundaryScene::~BoundaryScene() { rtcReleaseScene(scene_); }
 
-void BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
+std::uint32_t BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
   RTCGeometry geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
@@ -56,9 +56,24 @@ void BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
   rtcReleaseGeometry(geometry);  // the scene holds its own reference
   if (id != meshes_.size()) throw std::logic_error("unexpected Embree geometry id");
   meshes_.push_back(std::move(record));
+  return id;
 }
 
+void BoundaryScene::addClipPlane(const Vec3d& point, const Vec3d& normal) { clips_.push_back({point, normal}); }
+
 void BoundaryScene::commit() { rtcCommitScene(scene_); }
+
+bool BoundaryScene::unclipped(const Vec3d& point) const {
+  for (const ClipPlane& c : clips_)
+    if ((point - c.point).dot(c.normal) > 0) return false;
+  return true;
+}
+
+Vec3d BoundaryScene::unitNormal(std::uint32_t mesh, std::uint32_t prim) const {
+  const Vec3d& n = meshes_[mesh].planes[prim].normal;
+  const double length = n.length();
+  return length > 0 ? n / length : Vec3d(0, 0, 0);
+}
 
 namespace {
 
@@ -117,7 +132,7 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
     const double nd = p.normal.dot(d);
     if (nd == 0) continue;
     const double t = (p.offset - p.normal.dot(o)) / nd;
-    crossings.push_back({t < 0 ? 0 : t, h.geomID, nd < 0});
+    crossings.push_back({t < 0 ? 0 : t, h.geomID, h.primID, nd < 0});
   }
   std::sort(crossings.begin(), crossings.end(), [](const SurfaceCrossing& a, const SurfaceCrossing& b) {
     if (a.t != b.t) return a.t < b.t;
@@ -158,6 +173,23 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
     if (now && !inside) start = c.t;
     if (!now && inside && c.t > start) out.push_back({start, c.t});
     inside = now;
+  }
+
+  // Clip planes keep {t : s0 + t·ds <= 0} of every interval.
+  for (const ClipPlane& c : clips_) {
+    const double s0 = (o - c.point).dot(c.normal), ds = d.dot(c.normal);
+    std::size_t n = 0;
+    for (RayInterval iv : out) {
+      if (ds == 0) {
+        if (s0 > 0) continue;
+      } else if (ds > 0) {
+        iv.t1 = std::min(iv.t1, -s0 / ds);
+      } else {
+        iv.t0 = std::max(iv.t0, -s0 / ds);
+      }
+      if (iv.t1 > iv.t0) out[n++] = iv;
+    }
+    out.resize(n);
   }
 }
 

@@ -88,6 +88,12 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
                          : channelValue(color.value, ranges.value, i);
     hsvToRgb(h, s, v, out);
   }
+  if (image.hasSurfaces()) {
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+      const float keep = image.A[i] > 0 ? image.surfaceW[i] : image.surfaceT[i];
+      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgb[3 * i + c] * keep + image.surfaceRGB[3 * i + c];
+    }
+  }
   return rgb;
 }
 

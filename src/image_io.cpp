@@ -20,6 +20,7 @@ std::string extensionOf(const std::string& path) {
 }
 
 const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
+const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G", "surface.B"};
 
 }  // namespace
 
@@ -42,16 +43,25 @@ void writeImage(const std::string& path, const PropertyImage& properties, const 
   const int w = properties.width, h = properties.height;
   const std::size_t n = properties.pixelCount();
 
-  OIIO::ImageSpec spec(w, h, exr ? 8 : 3, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  const bool surfaces = exr && properties.hasSurfaces();
+  const int channels = exr ? (surfaces ? 13 : 8) : 3;
+  OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   std::vector<float> floats;
   std::vector<unsigned char> bytes;
   if (exr) {
     spec.channelnames = {"R", "G", "B", "M", "D", "I", "C", "A"};
+    if (surfaces)
+      for (const char* name : kSurfaceChannels) spec.channelnames.push_back(name);
     spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
     spec.attribute("compression", "zip");
-    floats.resize(n * 8);
+    floats.resize(n * channels);
     for (std::size_t i = 0; i < n; ++i) {
-      float* px = &floats[8 * i];
+      float* px = &floats[channels * i];
+      if (surfaces) {
+        px[8] = properties.surfaceW[i];
+        px[9] = properties.surfaceT[i];
+        for (int c = 0; c < 3; ++c) px[10 + c] = properties.surfaceRGB[3 * i + c];
+      }
       px[0] = rgb[3 * i];
       px[1] = rgb[3 * i + 1];
       px[2] = rgb[3 * i + 2];
@@ -110,6 +120,18 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
     for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];
+  int surface[5];
+  bool haveSurfaces = true;
+  for (int c = 0; c < 5; ++c) haveSurfaces &= (surface[c] = spec.channelindex(kSurfaceChannels[c])) >= 0;
+  if (haveSurfaces) {
+    image.addSurfaceChannels();
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+      const float* px = &pixels[i * spec.nchannels];
+      image.surfaceW[i] = px[surface[0]];
+      image.surfaceT[i] = px[surface[1]];
+      for (int c = 0; c < 3; ++c) image.surfaceRGB[3 * i + c] = px[surface[2 + c]];
+    }
+  }
   metadata.clear();
   for (const auto& attr : spec.extra_attribs)
     if (attr.type() == OIIO::TypeDesc::STRING) metadata.emplace_back(attr.name().string(), attr.get_string());

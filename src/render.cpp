@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
+#include <cmath>
 
 namespace fieldray {
 namespace {
@@ -22,7 +23,9 @@ struct Tracer {
       : scene(s),
         field(f),
         fieldState(f.threadState()),
-        integrator(s.desc.model.tau, s.desc.model.gamma, s.phase.enabled()) {}
+        integrator(s.desc.model.tau, s.desc.model.gamma, s.phase.enabled()) {
+    integrator.recordRunEnds(s.drawsSurfaces);
+  }
 
   PropertySet trace(const WorldRay& ray) {
     integrator.reset();
@@ -33,6 +36,32 @@ struct Tracer {
       field.template integrate<false>(ray, intervals, fieldState, scene.phase, integrator);
     }
     return intervals.empty() ? PropertySet{} : integrator.finish();
+  }
+
+  /// Front-to-back composite of the drawn surfaces the last ray crossed with the field's
+  /// light, which is spread along the ray as its intensity accumulates. Surfaces bound the
+  /// runs of S, so the intensity in front of a surface is the total at the last run end.
+  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, float& weight, float& transmittance,
+                         float* rgb) const {
+    const auto& ends = integrator.runEnds();
+    std::size_t e = 0;
+    double T = 1, w = 0, before = 0, reached = 0;
+    Vec3d color(0, 0, 0);
+    for (const SurfaceCrossing& c : boundaryScratch.crossings) {
+      const SurfaceStyle& style = scene.surfaces[c.mesh];
+      if (!style.draw || !scene.boundary->unclipped(ray(c.t))) continue;
+      while (e < ends.size() && ends[e].t <= c.t + 1e-9 * (1 + c.t)) reached = ends[e++].intensity;
+      if (p.I > 0) w += (reached - before) / p.I * T;
+      before = reached;
+      // A thin shaded layer: headlight shading shows the solid's shape from any side.
+      const double shade = 0.35 + 0.65 * std::abs(scene.boundary->unitNormal(c.mesh, c.prim).dot(ray.dir()));
+      color += style.color * (T * style.opacity * shade);
+      T *= 1 - style.opacity;
+    }
+    w = p.I > 0 ? w + (p.I - before) / p.I * T : T;
+    weight = float(w);
+    transmittance = float(T);
+    for (int k = 0; k < 3; ++k) rgb[k] = float(color[k]);
   }
 };
 
@@ -50,6 +79,8 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
       image.I[i] = float(p.I);
       image.C[i] = float(p.C);
       image.A[i] = float(p.A);
+      if (scene.drawsSurfaces)
+        tracer.compositeSurfaces(camera.pixelRay(x, y), p, image.surfaceW[i], image.surfaceT[i], &image.surfaceRGB[3 * i]);
     }
   }
   return tracer.integrator.samples();
@@ -60,6 +91,7 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
 PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, RenderStats* stats) {
   const int width = scene.desc.image.width, height = scene.desc.image.height;
   PropertyImage image(width, height);
+  if (scene.drawsSurfaces) image.addSurfaceChannels();
   const Camera camera(scene.camera, width, height);
   std::atomic<std::size_t> done{0};
   std::atomic<unsigned long long> samples{0};

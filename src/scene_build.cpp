@@ -1,6 +1,8 @@
 #include <algorithm>
 
+#include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
+#include "fieldray/mesh_io.h"
 #include "fieldray/scene.h"
 
 namespace fieldray {
@@ -63,6 +65,29 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
   TriangleMesh extent;
   std::visit([&](const auto& f) { extent = f.extentMesh(); }, scene->field);
   scene->boundary->addMesh(extent, BoundaryScene::Side::Inside);
+  scene->surfaces.push_back({});
+  for (const BoundDesc& b : desc.bounds) {
+    TriangleMesh mesh = loadTriangleMesh(b.file, b.path + ".mesh");
+    Affine worldFromMesh;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) worldFromMesh.linear(r, c) = b.linear[3 * r + c];
+    worldFromMesh.offset = b.offset;
+    const Affine fittedFromMesh = fittedFromWorld.after(worldFromMesh);
+    for (Vec3d& v : mesh.vertices) v = fittedFromMesh.apply(v);
+    const MeshReport report = checkClosedMesh(mesh, b.file, b.path + ".mesh");
+    if (report.flipped)
+      scene->warnings.push_back(b.file + ": " + b.path + ".mesh: the mesh faces inward; flipped it outward");
+    if (report.droppedDegenerate)
+      scene->warnings.push_back(b.file + ": " + b.path + ".mesh: dropped " + std::to_string(report.droppedDegenerate) +
+                                " degenerate triangles");
+    scene->boundary->addMesh(mesh, b.inside ? BoundaryScene::Side::Inside : BoundaryScene::Side::Outside);
+    scene->surfaces.push_back({b.drawSurface, b.surfaceOpacity, b.surfaceColor});
+    scene->drawsSurfaces |= b.drawSurface;
+  }
+  for (const ClipDesc& c : desc.clips) {
+    // Planes are given in the field's world; the fit is a uniform scale plus a shift.
+    scene->boundary->addClipPlane(fittedFromWorld.apply(c.point), c.normal);
+  }
   scene->boundary->commit();
 
   if (desc.camera.given) {

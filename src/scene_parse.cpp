@@ -282,6 +282,110 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue) {
   obj.finish();
 }
 
+/// `transform`: {"scale": s | [sx, sy, sz], "rotate": [rx, ry, rz] (degrees, about x then y
+/// then z), "translate": [x, y, z]} applied in that order, or {"matrix": 4×4 rows}.
+void parseTransform(const JsonNode& node, BoundDesc& b) {
+  ObjectReader obj(node);
+  using M3 = std::array<double, 9>;
+  auto mul = [](const M3& a, const M3& c) {
+    M3 r{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) r[3 * i + j] += a[3 * i + k] * c[3 * k + j];
+    return r;
+  };
+  if (auto m = obj.get("matrix")) {
+    if (obj.has("scale") || obj.has("rotate") || obj.has("translate"))
+      m->fail("give either \"matrix\" or scale/rotate/translate");
+    const auto rows = m->items();
+    if (rows.size() != 4) m->fail("expected 4 rows of 4 numbers");
+    std::vector<std::vector<double>> r;
+    for (const auto& row : rows) r.push_back(row.numbers(4));
+    if (r[3][0] != 0 || r[3][1] != 0 || r[3][2] != 0 || r[3][3] != 1)
+      m->fail("the last row must be [0, 0, 0, 1] (affine transforms only)");
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) b.linear[3 * i + j] = r[i][j];
+    b.offset = Vec3d(r[0][3], r[1][3], r[2][3]);
+  } else {
+    M3 linear{1, 0, 0, 0, 1, 0, 0, 0, 1};
+    if (auto sc = obj.get("scale")) {
+      Vec3d f;
+      if (sc->isNumber()) {
+        const double v = sc->number();
+        f = Vec3d(v, v, v);
+      } else {
+        f = sc->vec3();
+      }
+      for (int a = 0; a < 3; ++a)
+        if (f[a] == 0) sc->fail("scale factors must not be zero");
+      linear = M3{f[0], 0, 0, 0, f[1], 0, 0, 0, f[2]};
+    }
+    if (auto rot = obj.get("rotate")) {
+      const Vec3d deg = rot->vec3();
+      for (int a = 0; a < 3; ++a) {
+        const double r = deg[a] * M_PI / 180, c = std::cos(r), s = std::sin(r);
+        M3 R = a == 0 ? M3{1, 0, 0, 0, c, -s, 0, s, c}
+             : a == 1 ? M3{c, 0, s, 0, 1, 0, -s, 0, c}
+                      : M3{c, -s, 0, s, c, 0, 0, 0, 1};
+        linear = mul(R, linear);
+      }
+    }
+    if (auto t = obj.get("translate")) b.offset = t->vec3();
+    b.linear = linear;
+  }
+  const auto& l = b.linear;
+  const double det = l[0] * (l[4] * l[8] - l[5] * l[7]) - l[1] * (l[3] * l[8] - l[5] * l[6]) +
+                     l[2] * (l[3] * l[7] - l[4] * l[6]);
+  if (std::abs(det) < 1e-12) node.fail("transform is singular");
+  obj.finish();
+}
+
+std::vector<BoundDesc> parseBounds(const JsonNode& node, const std::string& folder) {
+  std::vector<BoundDesc> bounds;
+  for (const JsonNode& item : node.items()) {
+    ObjectReader obj(item);
+    BoundDesc b;
+    b.path = item.path();
+    b.file = resolvePath(folder, obj.require("mesh").string());
+    if (auto side = obj.get("side")) b.inside = side->choice({"inside", "outside"}) == "inside";
+    if (auto t = obj.get("transform")) parseTransform(*t, b);
+    if (auto surface = obj.get("surface")) {
+      if (surface->json().is_boolean()) {
+        b.drawSurface = surface->boolean();
+      } else {
+        ObjectReader so(*surface);
+        b.drawSurface = true;
+        if (auto o = so.get("opacity")) b.surfaceOpacity = o->number(0, 1);
+        if (auto c = so.get("color")) {
+          b.surfaceColor = c->vec3();
+          for (int i = 0; i < 3; ++i)
+            if (b.surfaceColor[i] < 0 || b.surfaceColor[i] > 1) c->fail("colour components must lie in [0, 1]");
+        }
+        so.finish();
+      }
+    }
+    obj.finish();
+    bounds.push_back(b);
+  }
+  return bounds;
+}
+
+std::vector<ClipDesc> parseClips(const JsonNode& node) {
+  std::vector<ClipDesc> clips;
+  for (const JsonNode& item : node.items()) {
+    ObjectReader obj(item);
+    ClipDesc c;
+    c.point = obj.require("point").vec3();
+    const JsonNode n = obj.require("normal");
+    c.normal = n.vec3();
+    if (c.normal.length() == 0) n.fail("normal must not be zero");
+    c.normal.normalize();
+    obj.finish();
+    clips.push_back(c);
+  }
+  return clips;
+}
+
 }  // namespace
 
 ColorDesc parseColor(const JsonNode& node) {
@@ -318,7 +422,9 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
     const std::string mode = m->choice({"emitter", "threshold", "slice", "xray"});
     if (mode != "emitter") m->fail("mode \"" + mode + "\" is not implemented in this version");
   }
-  for (const char* later : {"bounds", "clip", "threshold", "slices", "animation"})
+  if (auto b = obj.get("bounds")) d.bounds = parseBounds(*b, d.folder);
+  if (auto c = obj.get("clip")) d.clips = parseClips(*c);
+  for (const char* later : {"threshold", "slices", "animation"})
     if (auto n = obj.get(later)) n->fail("is not implemented in this version");
   d.field = parseField(obj.require("field"), d.folder);
   if (auto f = obj.get("fit")) d.fit = f->choice({"unit", "none"}) == "unit" ? Fit::Unit : Fit::None;

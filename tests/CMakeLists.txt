@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
   test_boundary.cpp
+  test_bounds.cpp
   test_cli.cpp
   test_integrator.cpp
   test_render.cpp

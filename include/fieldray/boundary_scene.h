@@ -34,7 +34,7 @@ struct RayInterval {
 /// One crossing of a ray with a mesh surface.
 struct SurfaceCrossing {
   double t;
-  std::uint32_t mesh;
+  std::uint32_t mesh, prim;
   bool entering;
 };
 
@@ -70,13 +70,23 @@ class BoundaryScene {
   BoundaryScene(const BoundaryScene&) = delete;
   BoundaryScene& operator=(const BoundaryScene&) = delete;
 
-  /// Adds a closed mesh; S keeps the part of each ray on `side` of it. Call before commit().
-  void addMesh(const TriangleMesh& mesh, Side side);
+  /// Adds a closed mesh; S keeps the part of each ray on `side` of it. Returns its index.
+  /// Call before commit().
+  std::uint32_t addMesh(const TriangleMesh& mesh, Side side);
+  /// Adds a cut-away plane: S loses the half-space {x : (x − point)·normal > 0}.
+  void addClipPlane(const Vec3d& point, const Vec3d& normal);
   void commit();
 
-  /// Replaces `out` by the intervals of `ray` (t >= 0) inside S, front to back.
+  /// Replaces `out` by the intervals of `ray` (t >= 0) inside S, front to back. Afterwards
+  /// scratch.crossings holds every surface crossing of the ray (t >= 0), sorted.
   void intervals(const WorldRay& ray, BoundaryScratch& scratch,
                  std::vector<RayInterval>& out) const;
+
+  /// True when the point survives every clip plane.
+  bool unclipped(const Vec3d& point) const;
+  /// The outward unit normal of a mesh triangle (zero for a degenerate one).
+  Vec3d unitNormal(std::uint32_t mesh, std::uint32_t prim) const;
+  std::size_t meshCount() const { return meshes_.size(); }
 
  private:
   struct Plane {
@@ -88,9 +98,14 @@ class BoundaryScene {
     std::vector<Plane> planes;
   };
 
+  struct ClipPlane {
+    Vec3d point, normal;
+  };
+
   EmbreeDevice device_;
   RTCScene scene_;
   std::vector<Mesh> meshes_;
+  std::vector<ClipPlane> clips_;
 };
 
 }  // namespace fieldray

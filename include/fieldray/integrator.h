@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace fieldray {
 
@@ -51,7 +52,16 @@ class PropertyIntegrator {
   PropertyIntegrator(double tau, double gamma, bool withPhase)
       : tau_(tau), gamma_(gamma), powG1_(gamma + 1), withPhase_(withPhase) {}
 
+  /// Where a run ended and the totals then (kept when recordRunEnds(true); for compositing
+  /// surfaces, which sit at run ends).
+  struct RunEnd {
+    double t, intensity;
+  };
+  void recordRunEnds(bool on) { record_ = on; }
+  const std::vector<RunEnd>& runEnds() const { return runEnds_; }
+
   void reset() {
+    runEnds_.clear();
     p_ = PropertySet{};
     rhoIntegral_ = 0;
     tRhoIntegral_ = 0;
@@ -105,7 +115,10 @@ class PropertyIntegrator {
   }
 
   /// Closes the current run; the next begin() starts a disjoint interval of S.
-  void endRun() { open_ = false; }
+  void endRun() {
+    if (record_ && open_) runEnds_.push_back({t_, withPhase_ ? p_.I : -std::expm1(-tau_ * p_.Lambda) / tau_});
+    open_ = false;
+  }
   bool inRun() const { return open_; }
   /// Samples taken since construction (all rays), for throughput figures.
   unsigned long long samples() const { return samples_; }
@@ -136,6 +149,8 @@ class PropertyIntegrator {
   double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1;
   bool open_ = false;
   unsigned long long samples_ = 0;
+  bool record_ = false;
+  std::vector<RunEnd> runEnds_;
 };
 
 /// DESIGN §1 normalisation ρ = clamp((v − lo)/(hi − lo), 0, 1); NaN reads as 0, +Inf as 1.

@@ -10,12 +10,23 @@ namespace fieldray {
 struct PropertyImage {
   int width = 0, height = 0;
   std::vector<float> M, D, I, C, A;
+  /// Surfaces drawn over the field (empty when none): the composite colour of a pixel is
+  /// (A > 0 ? field colour · surfaceW : background · surfaceT) + surfaceRGB, where surfaceW
+  /// is the weight the surfaces leave the field's light, surfaceT their total transmittance
+  /// and surfaceRGB their own premultiplied colour (interleaved).
+  std::vector<float> surfaceW, surfaceT, surfaceRGB;
 
   PropertyImage() = default;
   PropertyImage(int w, int h)
       : width(w), height(h), M(std::size_t(w) * h), D(M.size()), I(M.size()), C(M.size()), A(M.size()) {}
 
   std::size_t pixelCount() const { return M.size(); }
+  bool hasSurfaces() const { return !surfaceW.empty(); }
+  void addSurfaceChannels() {
+    surfaceW.assign(M.size(), 1);
+    surfaceT.assign(M.size(), 1);
+    surfaceRGB.assign(3 * M.size(), 0);
+  }
   const std::vector<float>& channel(Property p) const {
     switch (p) {
       case Property::M: return M;

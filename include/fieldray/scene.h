@@ -16,10 +16,20 @@ namespace fieldray {
 
 using Field = std::variant<GridField, ChargesField>;
 
+/// How a bounding mesh's surface is drawn (issue #3); indexed by BoundaryScene mesh id.
+struct SurfaceStyle {
+  bool draw = false;
+  double opacity = 0;
+  Vec3d color{0, 0, 0};
+};
+
 struct Scene {
   SceneDesc desc;
   Field field;
-  std::unique_ptr<BoundaryScene> boundary;  ///< the extent (and later, bounding meshes)
+  std::unique_ptr<BoundaryScene> boundary;  ///< mesh 0: the extent; then the bounding meshes
+  std::vector<SurfaceStyle> surfaces;       ///< per boundary mesh
+  bool drawsSurfaces = false;
+  std::vector<std::string> warnings;        ///< for the user (main prints them)
   CameraDesc camera;                        ///< as given, or framing the extent
   PhaseFunction phase{PhaseMode::None, {}, 0};
   double rangeLo = 0, rangeHi = 1;  ///< the field's normalisation range

@@ -95,6 +95,24 @@ struct ColorDesc {
   ColorDesc();
 };
 
+/// A closed triangle mesh bounding S (issue #3), in the field's own world coordinates.
+struct BoundDesc {
+  std::string path;  ///< JSON path of the entry, for errors
+  std::string file;  ///< resolved
+  bool inside = true;  ///< S keeps the inside (true) or the outside (false)
+  /// world ← mesh file coordinates: p' = linear · p + offset (scale, then rotate, then translate)
+  std::array<double, 9> linear{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  Vec3d offset{0, 0, 0};
+  bool drawSurface = false;
+  double surfaceOpacity = 0.15;
+  Vec3d surfaceColor{0.8, 0.8, 0.8};
+};
+
+/// A cut-away plane: removes the half-space the normal points into.
+struct ClipDesc {
+  Vec3d point{0, 0, 0}, normal{0, 0, 1};
+};
+
 struct SceneDesc {
   std::string file;        ///< the scene file, for error messages
   std::string folder;      ///< relative paths resolve against it
@@ -105,6 +123,8 @@ struct SceneDesc {
   ImageDesc image;
   ModelDesc model;
   std::vector<LightDesc> lights;
+  std::vector<BoundDesc> bounds;
+  std::vector<ClipDesc> clips;
   ColorDesc color;
   std::string output;  ///< resolved; may be empty
 };

@@ -65,6 +65,7 @@ int runRender(const RenderOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const auto scene = buildScene(desc);
+  for (const std::string& w : scene->warnings) std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   const auto t1 = Clock::now();
   PropertyImage properties;
   RenderStats stats;
