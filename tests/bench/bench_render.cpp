@@ -17,6 +17,7 @@
 #include <fstream>
 #include <random>
 
+#include "../mesh_util.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
 
@@ -115,6 +116,18 @@ int main(int argc, char** argv) {
       static double one = 0;
       if (threads == 1) one = t; else std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", one / t);
     }
+    // (e) issue #3: the same view bounded by an 81,920-triangle sphere (smoke.vdb world units)
+    const fs::path sphere = fs::temp_directory_path() / "fieldray-bench-sphere.obj";
+    test::writeObj(sphere.string(), test::icosphere(Vec3d(-7.381, 40.476, 0.476), 40, 6));
+    nlohmann::json bounded = js;
+    bounded["bounds"] = {{{"mesh", sphere.string()}}};
+    const auto boundedScene = sceneFrom(bounded, "bench.json");
+    RenderStats boundedStats;
+    const double withMesh = bestSeconds(repeats, [&] { renderProperties(*boundedScene, {}, &boundedStats); });
+    report("(e) same, bounded by an 81,920-triangle mesh", withMesh, boundedStats);
+    std::printf("    bounded / unbounded = %.2f (target <= 1.3)\n\n", withMesh / render);
+    fs::remove(sphere);
+
     for (int size : {256, 512, 1024}) {
       nlohmann::json sized = js;
       sized["image"] = {{"width", size}, {"height", size}};
