@@ -6,8 +6,8 @@ namespace fieldray {
 
 void GridField::finalize(double stepFraction) {
   indexFromWorld = worldFromIndex.inverse();
-  // ∇_world v = (∂idx/∂world)^T ∇_idx v, and ρ = (v − lo)·invSpan.
-  gradientFromIndex = indexFromWorld.linear.transpose() * invSpan;
+  // ∇_world v = (∂idx/∂world)^T ∇_idx v
+  worldGradientFromIndex = indexFromWorld.linear.transpose();
   double spacing = 1e300;
   for (int a = 0; a < 3; ++a) {
     const Vec3d column(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a), worldFromIndex.linear(2, a));

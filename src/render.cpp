@@ -31,9 +31,9 @@ struct Tracer {
     integrator.reset();
     scene.boundary->intervals(ray, boundaryScratch, intervals);
     if (scene.phase.enabled()) {
-      field.template integrate<true>(ray, intervals, fieldState, scene.phase, integrator);
+      integrateEmitter<true>(field, ray, intervals, fieldState, scene.phase, integrator);
     } else {
-      field.template integrate<false>(ray, intervals, fieldState, scene.phase, integrator);
+      integrateEmitter<false>(field, ray, intervals, fieldState, scene.phase, integrator);
     }
     return intervals.empty() ? PropertySet{} : integrator.finish();
   }

@@ -1,13 +1,13 @@
 // The paper's Figure 6 field: the electrostatic potential v(x) = Σ q_i / |x − p_i| of point
 // charges, evaluated analytically at every sample (no grid), inside a box. Positions are kept
-// in the fitted world, with charges rescaled so v keeps the units of the scene.
+// in the fitted world, with charges rescaled so v keeps the units of the scene. The same
+// traversal interface as GridField (RaySampler, forEachSpan), without empty-space skipping.
 #pragma once
 
 #include <vector>
 
-#include "fieldray/phase_function.h"
-#include "fieldray/ray_march.h"
 #include "fieldray/boundary_scene.h"
+#include "fieldray/ray_march.h"
 
 namespace fieldray {
 
@@ -44,24 +44,22 @@ class ChargesField {
   struct ThreadState {};
   ThreadState threadState() const { return {}; }
 
-  template <bool kPhase>
-  void integrate(const WorldRay& ray, const std::vector<RayInterval>& intervals, ThreadState&,
-                 const PhaseFunction& phase, PropertyIntegrator& integrator) const {
-    auto density = [&](double t, double& j) {
-      const Vec3d x = ray(t);
-      if constexpr (kPhase) {
-        Vec3d g;
-        const double v = potential(x, g);
-        j = phase(g * invSpan);
-        return normalizeDensity(v, lo, invSpan);
-      } else {
-        return normalizeDensity(potential(x), lo, invSpan);
-      }
-    };
-    for (const RayInterval& iv : intervals) {
-      marchSpan(iv.t0, step, iv.t0, iv.t1, density, integrator);
-      integrator.endRun();
-    }
+  /// Reads the potential along one ray (see GridField::RaySampler).
+  class RaySampler {
+   public:
+    RaySampler(const ChargesField& f, const WorldRay& ray) : field_(&f), ray_(ray) {}
+    double value(double t) const { return field_->potential(ray_(t)); }
+    double value(double t, Vec3d& worldGradient) const { return field_->potential(ray_(t), worldGradient); }
+
+   private:
+    const ChargesField* field_;
+    WorldRay ray_;
+  };
+  RaySampler raySampler(const WorldRay& ray) const { return RaySampler(*this, ray); }
+
+  template <class MarchFn>
+  void forEachSpan(const RaySampler&, const RayInterval& iv, ThreadState&, MarchFn&& march) const {
+    march(iv.t0, iv.t1);
   }
 };
 

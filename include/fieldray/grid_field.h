@@ -12,7 +12,6 @@
 #include "fieldray/active_spans.h"
 #include "fieldray/affine.h"
 #include "fieldray/dense_samples.h"
-#include "fieldray/phase_function.h"
 #include "fieldray/ray_march.h"
 
 namespace fieldray {
@@ -24,10 +23,10 @@ class GridField {
   Vec3d extentMax{1, 1, 1};  ///< extent in local index space is [0, extentMax]
   double lo = 0, invSpan = 1;  ///< normalisation (DESIGN §1)
   double step = 1;             ///< sampling step in world units
-  Mat3d gradientFromIndex;     ///< ∇ρ(world) = gradientFromIndex · ∇v(local index)
+  Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
   std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
 
-  /// Sets indexFromWorld, gradientFromIndex and step from worldFromIndex and `stepFraction`
+  /// Sets indexFromWorld, worldGradientFromIndex and step from worldFromIndex and `stepFraction`
   /// (a fraction of the smallest voxel spacing).
   void finalize(double stepFraction);
 
@@ -43,36 +42,40 @@ class GridField {
     return s;
   }
 
-  template <bool kPhase>
-  void integrate(const WorldRay& ray, const std::vector<RayInterval>& intervals, ThreadState& state,
-                 const PhaseFunction& phase, PropertyIntegrator& integrator) const {
-    const Vec3d o = indexFromWorld.apply(ray.eye());
-    const Vec3d d = indexFromWorld.applyLinear(ray.dir());  // unnormalised: t stays world t
-    auto density = [&](double t, double& j) {
-      const Vec3d p = o + d * t;
-      if constexpr (kPhase) {
-        Vec3d g;
-        const double v = samples.sample(p, g);
-        j = phase(gradientFromIndex * g);
-        return normalizeDensity(v, lo, invSpan);
-      } else {
-        return normalizeDensity(samples.sample(p), lo, invSpan);
-      }
-    };
-    for (const RayInterval& iv : intervals) {
-      if (state.walker) {
-        // Outside the active spans ρ is the background's, so the interval's ends and the
-        // spans' ends join them exactly with constant segments.
-        state.walker->spans(o, d, iv.t0, iv.t1, state.spans);
-        marchSpan(iv.t0, step, iv.t0, iv.t0, density, integrator);
-        for (const RayInterval& span : state.spans)
-          marchSpan(iv.t0, step, span.t0, span.t1, density, integrator);
-        marchSpan(iv.t0, step, iv.t1, iv.t1, density, integrator);
-      } else {
-        marchSpan(iv.t0, step, iv.t0, iv.t1, density, integrator);
-      }
-      integrator.endRun();
+  /// Reads the field along one ray: raw values v(t) and their world gradient.
+  class RaySampler {
+   public:
+    RaySampler(const GridField& f, const WorldRay& ray)
+        : field_(&f), o_(f.indexFromWorld.apply(ray.eye())), d_(f.indexFromWorld.applyLinear(ray.dir())) {}
+    double value(double t) const { return field_->samples.sample(o_ + d_ * t); }
+    double value(double t, Vec3d& worldGradient) const {
+      Vec3d g;
+      const double v = field_->samples.sample(o_ + d_ * t, g);
+      worldGradient = field_->worldGradientFromIndex * g;
+      return v;
     }
+    const Vec3d& indexOrigin() const { return o_; }
+    const Vec3d& indexDirection() const { return d_; }  ///< unnormalised: t stays world t
+
+   private:
+    const GridField* field_;
+    Vec3d o_, d_;
+  };
+  RaySampler raySampler(const WorldRay& ray) const { return RaySampler(*this, ray); }
+
+  /// Calls march(a, b) for the parts of interval `iv` that need sampling, front to back.
+  /// With HDDA, outside the active spans v is the background's, so the interval's ends and
+  /// the spans' ends join them exactly with constant segments.
+  template <class MarchFn>
+  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState& state, MarchFn&& march) const {
+    if (!state.walker) {
+      march(iv.t0, iv.t1);
+      return;
+    }
+    state.walker->spans(sampler.indexOrigin(), sampler.indexDirection(), iv.t0, iv.t1, state.spans);
+    march(iv.t0, iv.t0);
+    for (const RayInterval& span : state.spans) march(span.t0, span.t1);
+    march(iv.t1, iv.t1);
   }
 };
 

@@ -1,19 +1,21 @@
 // The sampling lattice shared by every sampled field: along one interval of S that starts at
 // t0, samples sit at t0 + k·h (computed, not accumulated, so the lattice is the same whether
-// or not empty space was skipped), plus the ends of every span marched.
+// or not empty space was skipped), plus the ends of every span marched. The sink is the
+// PropertyIntegrator or any type with begin/extend/inRun/lastT (threshold search, …).
 #pragma once
 
 #include <cmath>
+#include <vector>
 
+#include "fieldray/boundary_scene.h"
 #include "fieldray/integrator.h"
 
 namespace fieldray {
 
 /// Feeds `integrator` the samples of span [a, b] ⊂ interval (t0 = start of the interval,
 /// lattice step h). `density(t, j)` returns ρ at t and sets the phase value j.
-template <class DensityFn>
-inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density,
-                      PropertyIntegrator& integrator) {
+template <class DensityFn, class Sink = PropertyIntegrator>
+inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density, Sink& integrator) {
   double j = 1;
   if (!integrator.inRun()) {
     const double rho = density(a, j);
@@ -32,6 +34,28 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
   if (b > integrator.lastT()) {
     const double rho = density(b, j);
     integrator.extend(b, rho, j);
+  }
+}
+
+/// The emitter model over every interval of S: traversal by the field, integration by
+/// `integrator`. Dispatched per tile on the concrete field type (no virtual call per sample).
+template <bool kPhase, class FieldT, class PhaseT>
+void integrateEmitter(const FieldT& field, const WorldRay& ray, const std::vector<RayInterval>& intervals,
+                      typename FieldT::ThreadState& state, const PhaseT& phase, PropertyIntegrator& integrator) {
+  const auto sampler = field.raySampler(ray);
+  auto density = [&](double t, double& j) {
+    if constexpr (kPhase) {
+      Vec3d g;
+      const double v = sampler.value(t, g);
+      j = phase(g * field.invSpan);
+      return normalizeDensity(v, field.lo, field.invSpan);
+    } else {
+      return normalizeDensity(sampler.value(t), field.lo, field.invSpan);
+    }
+  };
+  for (const RayInterval& iv : intervals) {
+    field.forEachSpan(sampler, iv, state, [&](double a, double b) { marchSpan(iv.t0, field.step, a, b, density, integrator); });
+    integrator.endRun();
   }
 }
 
