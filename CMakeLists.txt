@@ -14,6 +14,7 @@ include(cmake/Warnings.cmake)
 # The library: everything but the command line, so tests link it directly.
 add_library(fieldray_core STATIC
   src/active_spans.cpp
+  src/animation.cpp
   src/boundary_scene.cpp
   src/camera.cpp
   src/color_map.cpp
@@ -28,6 +29,8 @@ add_library(fieldray_core STATIC
   src/render.cpp
   src/scene_build.cpp
   src/scene_parse.cpp
+  src/slice.cpp
+  src/threshold.cpp
   src/vdb_field.cpp
 )
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)

@@ -91,7 +91,8 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
   if (image.hasSurfaces()) {
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {
       const float keep = image.A[i] > 0 ? image.surfaceW[i] : image.surfaceT[i];
-      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgb[3 * i + c] * keep + image.surfaceRGB[3 * i + c];
+      const float surface[3] = {image.surfaceR[i], image.surfaceG[i], image.surfaceB[i]};
+      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgb[3 * i + c] * keep + surface[c];
     }
   }
   return rgb;

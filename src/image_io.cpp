@@ -36,40 +36,37 @@ void checkOutputPath(const std::string& path) {
   if (fs::is_directory(path)) throw InputError(path, "", "output is a folder");
 }
 
-void writeImage(const std::string& path, const PropertyImage& properties, const std::vector<float>& rgb,
-                const ImageMetadata& metadata) {
+std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
+  std::vector<NamedChannel> out = {{"M", &image.M}, {"D", &image.D}, {"I", &image.I}, {"C", &image.C}, {"A", &image.A}};
+  if (image.hasSurfaces()) {
+    out.push_back({kSurfaceChannels[0], &image.surfaceW});
+    out.push_back({kSurfaceChannels[1], &image.surfaceT});
+    out.push_back({kSurfaceChannels[2], &image.surfaceR});
+    out.push_back({kSurfaceChannels[3], &image.surfaceG});
+    out.push_back({kSurfaceChannels[4], &image.surfaceB});
+  }
+  return out;
+}
+
+void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
+                const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
   checkOutputPath(path);
   const bool exr = isPropertyFormat(path);
-  const int w = properties.width, h = properties.height;
-  const std::size_t n = properties.pixelCount();
-
-  const bool surfaces = exr && properties.hasSurfaces();
-  const int channels = exr ? (surfaces ? 13 : 8) : 3;
+  const std::size_t n = std::size_t(w) * h;
+  const int channels = exr ? 3 + int(extra.size()) : 3;
   OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   std::vector<float> floats;
   std::vector<unsigned char> bytes;
   if (exr) {
-    spec.channelnames = {"R", "G", "B", "M", "D", "I", "C", "A"};
-    if (surfaces)
-      for (const char* name : kSurfaceChannels) spec.channelnames.push_back(name);
+    spec.channelnames = {"R", "G", "B"};
+    for (const NamedChannel& c : extra) spec.channelnames.push_back(c.name);
     spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
     spec.attribute("compression", "zip");
     floats.resize(n * channels);
     for (std::size_t i = 0; i < n; ++i) {
       float* px = &floats[channels * i];
-      if (surfaces) {
-        px[8] = properties.surfaceW[i];
-        px[9] = properties.surfaceT[i];
-        for (int c = 0; c < 3; ++c) px[10 + c] = properties.surfaceRGB[3 * i + c];
-      }
-      px[0] = rgb[3 * i];
-      px[1] = rgb[3 * i + 1];
-      px[2] = rgb[3 * i + 2];
-      px[3] = properties.M[i];
-      px[4] = properties.D[i];
-      px[5] = properties.I[i];
-      px[6] = properties.C[i];
-      px[7] = properties.A[i];
+      for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
+      for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
     }
   } else {
     bytes.resize(n * 3);
@@ -129,7 +126,9 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
       const float* px = &pixels[i * spec.nchannels];
       image.surfaceW[i] = px[surface[0]];
       image.surfaceT[i] = px[surface[1]];
-      for (int c = 0; c < 3; ++c) image.surfaceRGB[3 * i + c] = px[surface[2 + c]];
+      image.surfaceR[i] = px[surface[2]];
+      image.surfaceG[i] = px[surface[3]];
+      image.surfaceB[i] = px[surface[4]];
     }
   }
   metadata.clear();

@@ -41,8 +41,7 @@ struct Tracer {
   /// Front-to-back composite of the drawn surfaces the last ray crossed with the field's
   /// light, which is spread along the ray as its intensity accumulates. Surfaces bound the
   /// runs of S, so the intensity in front of a surface is the total at the last run end.
-  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, float& weight, float& transmittance,
-                         float* rgb) const {
+  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, PropertyImage& image, std::size_t i) const {
     const auto& ends = integrator.runEnds();
     std::size_t e = 0;
     double T = 1, w = 0, before = 0, reached = 0;
@@ -59,9 +58,11 @@ struct Tracer {
       T *= 1 - style.opacity;
     }
     w = p.I > 0 ? w + (p.I - before) / p.I * T : T;
-    weight = float(w);
-    transmittance = float(T);
-    for (int k = 0; k < 3; ++k) rgb[k] = float(color[k]);
+    image.surfaceW[i] = float(w);
+    image.surfaceT[i] = float(T);
+    image.surfaceR[i] = float(color[0]);
+    image.surfaceG[i] = float(color[1]);
+    image.surfaceB[i] = float(color[2]);
   }
 };
 
@@ -80,7 +81,7 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
       image.C[i] = float(p.C);
       image.A[i] = float(p.A);
       if (scene.drawsSurfaces)
-        tracer.compositeSurfaces(camera.pixelRay(x, y), p, image.surfaceW[i], image.surfaceT[i], &image.surfaceRGB[3 * i]);
+        tracer.compositeSurfaces(camera.pixelRay(x, y), p, image, i);
     }
   }
   return tracer.integrator.samples();

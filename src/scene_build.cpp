@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
@@ -88,15 +89,39 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
     // Planes are given in the field's world; the fit is a uniform scale plus a shift.
     scene->boundary->addClipPlane(fittedFromWorld.apply(c.point), c.normal);
   }
-  scene->boundary->commit();
 
-  if (desc.camera.given) {
-    scene->camera = desc.camera;
-  } else {
-    Vec3d flo, fhi;
-    boundsOf(extent, flo, fhi);
-    scene->camera = framingCamera(flo, fhi);
+  Vec3d flo, fhi;
+  boundsOf(extent, flo, fhi);
+  scene->camera = desc.camera.given ? desc.camera : framingCamera(flo, fhi);
+  if (desc.orbitDegrees != 0) {
+    // Rodrigues' rotation about the animation axis through the target.
+    const Vec3d k = desc.animation.axis;
+    const double a = desc.orbitDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+    auto rotate = [&](const Vec3d& v) { return v * c + k.cross(v) * s + k * (k.dot(v) * (1 - c)); };
+    scene->camera.eye = scene->camera.target + rotate(scene->camera.eye - scene->camera.target);
+    scene->camera.up = rotate(scene->camera.up);
   }
+
+  if (desc.mode == Mode::Slice) {
+    for (const SlicePlane& p : desc.slices.planes) {
+      FittedPlane plane;
+      if (p.axis >= 0) {
+        plane.point = 0.5 * (flo + fhi);
+        plane.point[p.axis] = flo[p.axis] + p.at * (fhi[p.axis] - flo[p.axis]);
+        plane.normal = Vec3d(0, 0, 0);
+        plane.normal[p.axis] = 1;
+      } else {
+        plane = {fittedFromWorld.apply(p.point), p.normal};
+      }
+      scene->slicePlanes.push_back(plane);
+      // With the emitter, S loses the eye's side of every plane: the field shows behind them.
+      if (desc.slices.emitter) {
+        const double side = (scene->camera.eye - plane.point).dot(plane.normal);
+        scene->boundary->addClipPlane(plane.point, side >= 0 ? plane.normal : -plane.normal);
+      }
+    }
+  }
+  scene->boundary->commit();
   scene->phase = PhaseFunction(desc.model.phase, desc.lights, desc.model.ambient);
   return scene;
 }

@@ -1,5 +1,6 @@
 #include "fieldray/scene_parse.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -386,6 +387,127 @@ std::vector<ClipDesc> parseClips(const JsonNode& node) {
   return clips;
 }
 
+ThresholdDesc parseThreshold(const JsonNode& node) {
+  ObjectReader obj(node);
+  ThresholdDesc t;
+  auto value = obj.get("value");
+  auto window = obj.get("window");
+  if (value && window) window->fail("give either \"value\" or \"window\", not both");
+  if (!value && !window) node.fail("needs \"value\" or \"window\"");
+  if (value) t.value = value->number();
+  if (window) {
+    const auto w = window->numbers(2);
+    if (!(w[1] > w[0])) window->fail("window must be [lo, hi] with hi > lo");
+    t.window = true;
+    t.lo = w[0];
+    t.hi = w[1];
+  }
+  if (auto c = obj.get("color")) {
+    if (c->isString()) {
+      if (c->choice({"value"}) == "value") t.colorByValue = true;
+    } else {
+      t.color = c->vec3();
+      for (int i = 0; i < 3; ++i)
+        if (t.color[i] < 0 || t.color[i] > 1) c->fail("colour components must lie in [0, 1]");
+    }
+  }
+  if (auto a = obj.get("ambient")) t.ambient = a->number(0, 1);
+  obj.finish();
+  return t;
+}
+
+SlicePlane parseSlicePlane(const JsonNode& node) {
+  ObjectReader obj(node);
+  SlicePlane p;
+  p.path = node.path();
+  if (auto axis = obj.get("axis")) {
+    const std::string a = axis->choice({"x", "y", "z"});
+    p.axis = a == "x" ? 0 : a == "y" ? 1 : 2;
+    if (auto at = obj.get("at")) p.at = at->number(0, 1);
+  } else {
+    p.point = obj.require("point").vec3();
+    const JsonNode n = obj.require("normal");
+    p.normal = n.vec3();
+    if (p.normal.length() == 0) n.fail("normal must not be zero");
+    p.normal.normalize();
+  }
+  obj.finish();
+  return p;
+}
+
+SliceDesc parseSlices(const JsonNode& node) {
+  SliceDesc s;
+  if (node.isArray()) {
+    for (const JsonNode& item : node.items()) s.planes.push_back(parseSlicePlane(item));
+  } else {
+    ObjectReader obj(node);
+    for (const JsonNode& item : obj.require("planes").items()) s.planes.push_back(parseSlicePlane(item));
+    if (auto c = obj.get("color")) s.hue = c->choice({"grey", "hue"}) == "hue";
+    if (auto r = obj.get("range")) {
+      const auto v = r->numbers(2);
+      if (!(v[1] > v[0])) r->fail("range must be [lo, hi] with hi > lo");
+      s.range = ValueRange{v[0], v[1]};
+    }
+    if (auto e = obj.get("emitter")) s.emitter = e->boolean();
+    if (auto o = obj.get("opacity")) s.opacity = o->number(0, 1);
+    obj.finish();
+  }
+  if (s.planes.empty()) node.fail("needs at least one plane");
+  return s;
+}
+
+XrayDesc parseXray(const JsonNode& node) {
+  ObjectReader obj(node);
+  XrayDesc x;
+  if (auto i = obj.get("invert")) x.invert = i->boolean();
+  obj.finish();
+  return x;
+}
+
+AnimationDesc parseAnimation(const JsonNode& node) {
+  ObjectReader obj(node);
+  AnimationDesc a;
+  a.frames = int(obj.require("frames").integer(1, 1000000));
+  if (auto orbit = obj.get("orbit")) {
+    ObjectReader o(*orbit);
+    if (auto axis = o.get("axis")) {
+      a.axis = axis->vec3();
+      if (a.axis.length() == 0) axis->fail("axis must not be zero");
+      a.axis.normalize();
+    }
+    a.degrees = o.require("degrees").number(-1e6, 1e6);
+    o.finish();
+  }
+  if (auto keys = obj.get("keys")) {
+    ObjectReader k(*keys);
+    for (auto it = keys->json().begin(); it != keys->json().end(); ++it) {
+      const JsonNode list = *k.get(it.key());
+      AnimationDesc::Key key;
+      key.path = it.key();
+      double last = -1e300;
+      for (const JsonNode& point : list.items()) {
+        const auto pair = point.items();
+        if (pair.size() != 2) point.fail("expected [frame, value]");
+        const double frame = pair[0].number();
+        if (!(frame > last)) pair[0].fail("key frames must increase");
+        last = frame;
+        const bool numeric = pair[1].isNumber() ||
+                             (pair[1].isArray() && !pair[1].json().empty() &&
+                              std::all_of(pair[1].json().begin(), pair[1].json().end(),
+                                          [](const nlohmann::json& v) { return v.is_number(); }));
+        if (!numeric) pair[1].fail("key values must be numbers or arrays of numbers");
+        if (!key.points.empty() && pair[1].json().is_array() != key.points.front().second.is_array())
+          pair[1].fail("all values of a key must have the same shape");
+        key.points.emplace_back(frame, pair[1].json());
+      }
+      if (key.points.empty()) list.fail("needs at least one [frame, value]");
+      a.keys.push_back(std::move(key));
+    }
+  }
+  obj.finish();
+  return a;
+}
+
 }  // namespace
 
 ColorDesc parseColor(const JsonNode& node) {
@@ -401,6 +523,7 @@ ColorDesc parseColor(const JsonNode& node) {
     c.hueLow = v[0];
     c.hueHigh = v[1];
   }
+  if (auto l = obj.get("legend")) c.legend = l->boolean();
   if (auto b = obj.get("background")) {
     c.background = b->vec3();
     for (int i = 0; i < 3; ++i)
@@ -420,12 +543,18 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
   obj.get("description");  // free text, ignored
   if (auto m = obj.get("mode")) {
     const std::string mode = m->choice({"emitter", "threshold", "slice", "xray"});
-    if (mode != "emitter") m->fail("mode \"" + mode + "\" is not implemented in this version");
+    d.mode = mode == "emitter" ? Mode::Emitter : mode == "threshold" ? Mode::Threshold
+           : mode == "slice"   ? Mode::Slice   : Mode::Xray;
   }
+  // The blocks of every mode are read (one scene can switch modes with --set mode=…).
+  if (auto t = obj.get("threshold")) d.threshold = parseThreshold(*t);
+  else if (d.mode == Mode::Threshold) root.fail("mode \"threshold\" needs a \"threshold\" block");
+  if (auto s = obj.get("slices")) d.slices = parseSlices(*s);
+  else if (d.mode == Mode::Slice) root.fail("mode \"slice\" needs a \"slices\" block");
+  if (auto x = obj.get("xray")) d.xray = parseXray(*x);
+  if (auto a = obj.get("animation")) d.animation = parseAnimation(*a);
   if (auto b = obj.get("bounds")) d.bounds = parseBounds(*b, d.folder);
   if (auto c = obj.get("clip")) d.clips = parseClips(*c);
-  for (const char* later : {"threshold", "slices", "animation"})
-    if (auto n = obj.get(later)) n->fail("is not implemented in this version");
   d.field = parseField(obj.require("field"), d.folder);
   if (auto f = obj.get("fit")) d.fit = f->choice({"unit", "none"}) == "unit" ? Fit::Unit : Fit::None;
   if (auto c = obj.get("camera")) d.camera = parseCamera(*c);

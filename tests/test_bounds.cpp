@@ -214,11 +214,11 @@ TEST(Bounds, SurfacesCompositeFrontToBack) {
   const std::size_t in = 3 * 8 + 3, out = 0;
   // Two faces hit head-on (shade 1): S = 0.5 c + 0.5·0.5 c, T = 0.25. The field's light all
   // lies between them, so it is seen through the front face only: W = 0.5.
-  EXPECT_NEAR(img.surfaceRGB[3 * in], 0.75, 1e-6);
-  EXPECT_NEAR(img.surfaceRGB[3 * in + 1], 0.375, 1e-6);
+  EXPECT_NEAR(img.surfaceR[in], 0.75, 1e-6);
+  EXPECT_NEAR(img.surfaceG[in], 0.375, 1e-6);
   EXPECT_NEAR(img.surfaceT[in], 0.25, 1e-6);
   EXPECT_NEAR(img.surfaceW[in], 0.5, 1e-6);
-  EXPECT_EQ(img.surfaceRGB[3 * out], 0);
+  EXPECT_EQ(img.surfaceR[out], 0);
   EXPECT_EQ(img.surfaceT[out], 1);
 }
 

@@ -21,8 +21,18 @@ void checkOutputPath(const std::string& path);
 /// True for `.exr` (the property image); false for 8-bit colour formats.
 bool isPropertyFormat(const std::string& path);
 
-void writeImage(const std::string& path, const PropertyImage& properties, const std::vector<float>& rgb,
-                const ImageMetadata& metadata);
+/// One float channel of an `.exr`, width × height values.
+struct NamedChannel {
+  std::string name;
+  const std::vector<float>* values;
+};
+
+/// The channels of a property image: M, D, I, C, A, and surface.W/T/R/G/B when drawn.
+std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
+
+/// Writes `rgb` (interleaved, [0, 1]) and, for `.exr`, the named float channels after R,G,B.
+void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgb,
+                const std::vector<NamedChannel>& channels, const ImageMetadata& metadata);
 
 /// Reads the M,D,I,C,A channels and the metadata of an `.exr` written by writeImage.
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata);

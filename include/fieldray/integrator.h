@@ -120,6 +120,8 @@ class PropertyIntegrator {
     open_ = false;
   }
   bool inRun() const { return open_; }
+  /// Sinks of marchSpan may stop a ray early; the integrator needs the whole ray.
+  static constexpr bool done() { return false; }
   /// Samples taken since construction (all rays), for throughput figures.
   unsigned long long samples() const { return samples_; }
   double lastT() const { return t_; }

@@ -11,10 +11,10 @@ struct PropertyImage {
   int width = 0, height = 0;
   std::vector<float> M, D, I, C, A;
   /// Surfaces drawn over the field (empty when none): the composite colour of a pixel is
-  /// (A > 0 ? field colour · surfaceW : background · surfaceT) + surfaceRGB, where surfaceW
+  /// (A > 0 ? field colour · surfaceW : background · surfaceT) + surface RGB, where surfaceW
   /// is the weight the surfaces leave the field's light, surfaceT their total transmittance
-  /// and surfaceRGB their own premultiplied colour (interleaved).
-  std::vector<float> surfaceW, surfaceT, surfaceRGB;
+  /// and surfaceR/G/B their own premultiplied colour.
+  std::vector<float> surfaceW, surfaceT, surfaceR, surfaceG, surfaceB;
 
   PropertyImage() = default;
   PropertyImage(int w, int h)
@@ -25,7 +25,9 @@ struct PropertyImage {
   void addSurfaceChannels() {
     surfaceW.assign(M.size(), 1);
     surfaceT.assign(M.size(), 1);
-    surfaceRGB.assign(3 * M.size(), 0);
+    surfaceR.assign(M.size(), 0);
+    surfaceG.assign(M.size(), 0);
+    surfaceB.assign(M.size(), 0);
   }
   const std::vector<float>& channel(Property p) const {
     switch (p) {

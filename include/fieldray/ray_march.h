@@ -26,7 +26,7 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
   }
   for (double k = std::floor((a - t0) / h) + 1;; k += 1) {
     const double t = t0 + k * h;
-    if (t >= b) break;
+    if (t >= b || integrator.done()) break;
     if (t <= integrator.lastT()) continue;
     const double rho = density(t, j);
     integrator.extend(t, rho, j);

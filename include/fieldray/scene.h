@@ -23,6 +23,11 @@ struct SurfaceStyle {
   Vec3d color{0, 0, 0};
 };
 
+/// A cross-section plane in the fitted world (unit normal).
+struct FittedPlane {
+  Vec3d point, normal;
+};
+
 struct Scene {
   SceneDesc desc;
   Field field;
@@ -32,6 +37,7 @@ struct Scene {
   std::vector<std::string> warnings;        ///< for the user (main prints them)
   CameraDesc camera;                        ///< as given, or framing the extent
   PhaseFunction phase{PhaseMode::None, {}, 0};
+  std::vector<FittedPlane> slicePlanes;  ///< mode slice
   double rangeLo = 0, rangeHi = 1;  ///< the field's normalisation range
   double fitScale = 1;              ///< fitted = fitScale · (world − fitCentre)
   Vec3d fitCentre{0, 0, 0};

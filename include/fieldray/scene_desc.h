@@ -92,6 +92,7 @@ struct ColorDesc {
   ChannelDesc hue, saturation, value;
   double hueLow = 240, hueHigh = 0;  ///< degrees for normalised 0 and 1
   Vec3d background{0, 0, 0};
+  bool legend = false;  ///< draw a hue scale with the hue property's range on the image
   ColorDesc();
 };
 
@@ -113,6 +114,53 @@ struct ClipDesc {
   Vec3d point{0, 0, 0}, normal{0, 0, 1};
 };
 
+enum class Mode { Emitter, Threshold, Slice, Xray };
+
+/// Threshold rendering (Figure 8): the surface where v crosses `value`, or either bound of
+/// a window [lo, hi] (Figure 3a). Values in the field's raw units.
+struct ThresholdDesc {
+  bool window = false;
+  double value = 0, lo = 0, hi = 0;
+  Vec3d color{0.85, 0.85, 0.85};
+  bool colorByValue = false;  ///< hue of ρ at the hit instead of `color`
+  double ambient = 0.15;
+};
+
+/// A cross-section plane: point and unit normal, or an axis shorthand resolved at build
+/// (`at` is the fraction of the extent along the axis, in the fitted world).
+struct SlicePlane {
+  std::string path;
+  Vec3d point{0, 0, 0}, normal{0, 0, 1};
+  int axis = -1;  ///< 0, 1, 2 for x, y, z shorthands
+  double at = 0.5;
+};
+
+/// Cross-section rendering (Figure 7).
+struct SliceDesc {
+  std::vector<SlicePlane> planes;
+  bool hue = false;  ///< colour by hue (240° → 0°) instead of grey
+  std::optional<ValueRange> range;  ///< raw values mapped to 0 and 1; default the field's range
+  bool emitter = false;  ///< also show the emitter in the half-space behind the planes
+  double opacity = 1;    ///< of the planes over the emitter
+};
+
+struct XrayDesc {
+  bool invert = false;  ///< R,G,B = A (light on dark) instead of e^(−τΛ)
+};
+
+/// Animation: frames, an orbit of the camera about an axis through its target, and linear
+/// keyframes for numeric scene values.
+struct AnimationDesc {
+  int frames = 0;  ///< 0: no animation
+  Vec3d axis{0, 1, 0};
+  double degrees = 0;
+  struct Key {
+    std::string path;  ///< dotted scene path, as --set
+    std::vector<std::pair<double, nlohmann::json>> points;  ///< (frame, value), frames ascending
+  };
+  std::vector<Key> keys;
+};
+
 struct SceneDesc {
   std::string file;        ///< the scene file, for error messages
   std::string folder;      ///< relative paths resolve against it
@@ -125,6 +173,12 @@ struct SceneDesc {
   std::vector<LightDesc> lights;
   std::vector<BoundDesc> bounds;
   std::vector<ClipDesc> clips;
+  Mode mode = Mode::Emitter;
+  ThresholdDesc threshold;
+  SliceDesc slices;
+  XrayDesc xray;
+  AnimationDesc animation;
+  double orbitDegrees = 0;  ///< this frame's rotation of the camera about animation.axis
   ColorDesc color;
   std::string output;  ///< resolved; may be empty
 };

@@ -28,11 +28,12 @@ int runColor(const ColorOptions& options) {
       throw InputError("", "", "--set: fieldray color only changes color.* keys, got \"" + assignment + "\"");
     applyOverride(scene, assignment);
   }
-  const ColorDesc color = parseColor(JsonNode(scene["color"], "color", options.input));
+  // The stored scene names the mode and the mapping; parsing opens no data file.
+  const SceneDesc desc = parseScene(scene, options.input);
   ImageMetadata kept;
   for (const auto& [key, value] : metadata)
     if (key == "fieldray:field_range" || key == "fieldray:model") kept.emplace_back(key, value);
-  writeColored(options.outputs, properties, color, scene, kept);
+  writeColored(options.outputs, properties, desc, kept);
   return 0;
 }
 

@@ -1,3 +1,4 @@
+// `fieldray render`: one scene, or every frame of its animation, in the scene's mode.
 #include <unistd.h>
 
 #include <chrono>
@@ -7,17 +8,21 @@
 
 #include "color_output.h"
 #include "commands.h"
+#include "fieldray/animation.h"
 #include "fieldray/error.h"
+#include "fieldray/modes.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
 
 namespace fieldray::cli {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 /// Percent done on stderr, only on a terminal and only once a render takes longer than 0.5 s.
 class ProgressReporter {
  public:
-  explicit ProgressReporter(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+  explicit ProgressReporter(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
   ~ProgressReporter() {
     if (shown_) std::fprintf(stderr, "\rfieldray: rendering 100%%\n");
   }
@@ -25,7 +30,7 @@ class ProgressReporter {
     if (!enabled_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const int percent = int(fraction * 100);
-    if (percent == lastPercent_ || std::chrono::steady_clock::now() - start_ < std::chrono::milliseconds(500)) return;
+    if (percent == lastPercent_ || Clock::now() - start_ < std::chrono::milliseconds(500)) return;
     lastPercent_ = percent;
     shown_ = true;
     std::fprintf(stderr, "\rfieldray: rendering %3d%%", percent);
@@ -34,7 +39,7 @@ class ProgressReporter {
  private:
   bool enabled_, shown_ = false;
   int lastPercent_ = -1;
-  std::chrono::steady_clock::time_point start_;
+  Clock::time_point start_;
   std::mutex mutex_;
 };
 
@@ -43,6 +48,62 @@ std::string rangeText(double lo, double hi) {
   s.precision(9);
   s << lo << " " << hi;
   return s.str();
+}
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// Builds, renders and writes one image of `desc` in its mode.
+void renderOne(const SceneDesc& desc, const std::vector<std::string>& outputs, const RenderOptions& options) {
+  const auto t0 = Clock::now();
+  const auto scene = buildScene(desc);
+  for (const std::string& w : scene->warnings) std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
+  const auto t1 = Clock::now();
+  ImageMetadata metadata = {
+      {"fieldray:field_range", rangeText(scene->rangeLo, scene->rangeHi)},
+      {"fieldray:model", "tau=" + std::to_string(desc.model.tau) + " gamma=" + std::to_string(desc.model.gamma) +
+                             " step=" + std::to_string(desc.model.step)},
+  };
+  RenderStats stats;
+  auto emitter = [&] {
+    ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
+    return renderProperties(*scene, [&](double f) { reporter(f); }, &stats);
+  };
+  const int w = desc.image.width, h = desc.image.height;
+  Clock::time_point t2;
+  if (desc.mode == Mode::Emitter || desc.mode == Mode::Xray) {
+    const PropertyImage properties = emitter();
+    t2 = Clock::now();
+    writeColored(outputs, properties, desc, metadata);
+  } else if (desc.mode == Mode::Threshold) {
+    const ThresholdImage img = renderThreshold(*scene);
+    t2 = Clock::now();
+    metadata.emplace_back("fieldray:scene", desc.source.dump());
+    const std::vector<NamedChannel> channels = {
+        {"Z", &img.Z}, {"A", &img.A}, {"N.x", &img.Nx}, {"N.y", &img.Ny}, {"N.z", &img.Nz}};
+    for (const std::string& out : outputs) writeImage(out, w, h, img.rgb, channels, metadata);
+  } else {
+    SliceImage img = renderSlices(*scene);
+    if (desc.slices.emitter) {
+      // The planes over the emitter of the half-space behind them.
+      const PropertyImage properties = emitter();
+      ColorRanges ranges;
+      const std::vector<float> behind = colorize(desc, properties, ranges);
+      const double a = desc.slices.opacity;
+      for (std::size_t i = 0; i < properties.pixelCount(); ++i)
+        for (int c = 0; c < 3; ++c)
+          img.rgb[3 * i + c] = img.A[i] > 0 ? float(a * img.rgb[3 * i + c] + (1 - a) * behind[3 * i + c]) : behind[3 * i + c];
+    }
+    t2 = Clock::now();
+    metadata.emplace_back("fieldray:scene", desc.source.dump());
+    const std::vector<NamedChannel> channels = {{"V", &img.V}, {"Z", &img.Z}, {"A", &img.A}};
+    for (const std::string& out : outputs) writeImage(out, w, h, img.rgb, channels, metadata);
+  }
+  if (options.stats) {
+    const double render = seconds(t2 - t1);
+    std::fprintf(stderr, "fieldray: build %.3f s, render %.3f s", seconds(t1 - t0), render);
+    if (stats.rays) std::fprintf(stderr, " (%.2f Mrays/s, %.1f Msamples/s)", stats.rays / render / 1e6, stats.samples / render / 1e6);
+    std::fprintf(stderr, ", colour and write %.3f s\n", seconds(Clock::now() - t2));
+  }
 }
 
 }  // namespace
@@ -62,31 +123,19 @@ int runRender(const RenderOptions& options) {
   if (outputs.empty()) throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
   for (const std::string& out : outputs) checkOutputPath(out);
 
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  const auto scene = buildScene(desc);
-  for (const std::string& w : scene->warnings) std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
-  const auto t1 = Clock::now();
-  PropertyImage properties;
-  RenderStats stats;
-  {
-    ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
-    properties = renderProperties(*scene, [&](double f) { reporter(f); }, &stats);
+  if (desc.animation.frames == 0) {
+    if (!options.frames.empty()) throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
+    renderOne(desc, outputs, options);
+    return 0;
   }
-  const auto t2 = Clock::now();
-  ImageMetadata metadata = {
-      {"fieldray:field_range", rangeText(scene->rangeLo, scene->rangeHi)},
-      {"fieldray:model", "emitter tau=" + std::to_string(desc.model.tau) + " gamma=" + std::to_string(desc.model.gamma) +
-                             " step=" + std::to_string(desc.model.step)},
-  };
-  writeColored(outputs, properties, desc.color, desc.source, metadata);
-  if (options.stats) {
-    const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
-    const double render = seconds(t2 - t1);
-    std::fprintf(stderr,
-                 "fieldray: build %.3f s, render %.3f s (%.2f Mrays/s, %.1f Msamples/s), colour and write %.3f s\n",
-                 seconds(t1 - t0), render, stats.rays / render / 1e6, stats.samples / render / 1e6,
-                 seconds(Clock::now() - t2));
+  const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
+  for (int k = range.first; k <= range.last; ++k) {
+    const SceneDesc frame = frameScene(json, desc, k);
+    std::vector<std::string> named;
+    for (const std::string& out : outputs) named.push_back(frameFileName(out, k, desc.animation.frames));
+    renderOne(frame, named, options);
+    if (!options.quiet && ::isatty(STDERR_FILENO))
+      std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames, named.front().c_str());
   }
   return 0;
 }

@@ -1,5 +1,6 @@
-// The colour phase shared by `render` and `color`: resolve ranges, map, write every output
-// with the same metadata, so both commands produce identical pixels for the same mapping.
+// The colour phase shared by `render` and `color`: resolve ranges, map (emitter HSV or x-ray
+// grey), draw the optional legend, and write every output with the same metadata, so both
+// commands produce identical pixels for the same mapping.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -7,12 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "fieldray/color_map.h"
 #include "fieldray/image_io.h"
 #include "fieldray/scene_desc.h"
 
 namespace fieldray::cli {
 
+/// The colour image of a property image under the scene's mode and colour block.
+std::vector<float> colorize(const SceneDesc& desc, const PropertyImage& properties, ColorRanges& ranges);
+
 void writeColored(const std::vector<std::string>& outputs, const PropertyImage& properties,
-                  const ColorDesc& color, const nlohmann::json& scene, ImageMetadata metadata);
+                  const SceneDesc& desc, ImageMetadata metadata);
+
+/// Draws a hue scale with the hue property's range (labels when a font is found) into the
+/// bottom of an interleaved RGB image.
+void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color, const ColorRanges& ranges);
 
 }  // namespace fieldray::cli

@@ -13,6 +13,7 @@ struct RenderOptions {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool stats = false;  ///< print phase timings and throughput on stderr
+  std::string frames;  ///< animation sub-range "A:B" or "A" (inclusive); empty: all
 };
 
 struct ColorOptions {

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   renderCmd->add_flag("-q,--quiet", render.quiet, "no progress on stderr");
   renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
+  renderCmd->add_option("--frames", render.frames, "animation frames to render: A:B (inclusive) or A");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");
