@@ -548,9 +548,9 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
   }
   // The blocks of every mode are read (one scene can switch modes with --set mode=…).
   if (auto t = obj.get("threshold")) d.threshold = parseThreshold(*t);
-  else if (d.mode == Mode::Threshold) root.fail("mode \"threshold\" needs a \"threshold\" block");
+  else if (d.mode == Mode::Threshold) throw InputError(file, "threshold", "mode \"threshold\" needs this block");
   if (auto s = obj.get("slices")) d.slices = parseSlices(*s);
-  else if (d.mode == Mode::Slice) root.fail("mode \"slice\" needs a \"slices\" block");
+  else if (d.mode == Mode::Slice) throw InputError(file, "slices", "mode \"slice\" needs this block");
   if (auto x = obj.get("xray")) d.xray = parseXray(*x);
   if (auto a = obj.get("animation")) d.animation = parseAnimation(*a);
   if (auto b = obj.get("bounds")) d.bounds = parseBounds(*b, d.folder);

@@ -5,6 +5,7 @@ add_executable(fieldray_tests
   test_bounds.cpp
   test_cli.cpp
   test_integrator.cpp
+  test_modes.cpp
   test_render.cpp
   test_scene_parse.cpp
 )

@@ -114,7 +114,16 @@ TEST(SceneParse, ErrorsNameTheJsonPath) {
   expectError(s, "model.phase");
   s = minimal();
   s["mode"] = "threshold";
-  expectError(s, "mode");
+  expectError(s, "threshold");
+  s["threshold"] = {{"value", 1}, {"window", {0, 1}}};
+  expectError(s, "threshold.window");
+  s = minimal();
+  s["mode"] = "slice";
+  s["slices"] = {{{"axis", "w"}}};
+  expectError(s, "slices[0].axis");
+  s = minimal();
+  s["animation"] = {{"frames", 4}, {"keys", {{"model.tau", {{0, 1}, {0, 2}}}}}};
+  expectError(s, "animation.keys.model.tau[1][0]");
   expectError(json::parse(R"({"camera": {"eye": [0, 0, 1]}})"), "");
   expectError(json::parse("[1, 2]"), "");
 }
