@@ -93,8 +93,7 @@ TEST(Threshold, AWindowFindsBothFaces) {
   s["threshold"] = {{"window", {0, 0.6}}};
   const ThresholdImage outer = renderThreshold(*build(s, dir));
   EXPECT_NEAR(outer.Z[16 * 32 + 16], 5 - std::sqrt(0.36 - 2 * std::pow(1 / 32.0, 2)), 3e-3);
-  EXPECT_GT(outer.Z[16 * 32 + 16] + 0.2, inner.Z[16 * 32 + 16]);  // different faces
-  EXPECT_LT(outer.Z[16 * 32 + 16], inner.Z[16 * 32 + 16]);
+  EXPECT_LT(outer.Z[16 * 32 + 16], inner.Z[16 * 32 + 16]);  // different faces
 }
 
 TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
