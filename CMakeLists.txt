@@ -44,9 +44,10 @@ add_executable(fieldray
   src/cli/cmd_render.cpp
   src/cli/cmd_color.cpp
   src/cli/cmd_info.cpp
+  src/cli/cmd_sweep.cpp
   src/cli/color_output.cpp
 )
-target_link_libraries(fieldray PRIVATE fieldray_core CLI11::CLI11)
+target_link_libraries(fieldray PRIVATE fieldray_core CLI11::CLI11 OpenImageIO::OpenImageIO)
 set_target_properties(fieldray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray)
 

@@ -198,3 +198,42 @@ TEST(Animation, FrameAloneEqualsFrameInARun) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+TEST(Sweep, SheetSizeAndOrder) {
+  TempDir dir;
+  json s = json::parse(R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}], "range": [0, 20]},
+    "mode": "xray", "image": {"width": 10, "height": 8}, "model": {"gamma": 1}})");
+  test::writeText(dir.file("s.json"), s.dump());
+  ASSERT_EQ(test::runFieldray("sweep " + dir.file("s.json") + " --set-grid model.tau=1,8 --set-grid xray.invert=false,true -o " +
+                              dir.file("sheet.exr")),
+            0);
+  auto in = OIIO::ImageInput::open(dir.file("sheet.exr"));
+  ASSERT_TRUE(in);
+  const auto& spec = in->spec();
+  EXPECT_EQ(spec.width, 2 * (10 + 4) + 4);  // columns: xray.invert
+  EXPECT_EQ(spec.height, 2 * (8 + 4) + 4);  // rows: model.tau
+  std::vector<float> px(spec.image_pixels() * spec.nchannels);
+  in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data());
+  auto red = [&](int row, int col, int x, int y) {
+    return px[(std::size_t(4 + row * 12 + y) * spec.width + 4 + col * 14 + x) * spec.nchannels];
+  };
+  EXPECT_LT(red(0, 1, 5, 4), red(0, 0, 5, 4));  // invert: light on dark
+  EXPECT_LT(red(1, 0, 5, 4), red(0, 0, 5, 4));  // τ = 8 transmits less than τ = 1
+  EXPECT_GT(red(1, 1, 5, 4), red(0, 1, 5, 4));
+}
+
+TEST(Threshold, ExrCarriesTheSurfaceChannels) {
+  TempDir dir;
+  json s = json::parse(R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+    "mode": "threshold", "threshold": {"value": 3}, "image": {"width": 8, "height": 8}})");
+  test::writeText(dir.file("s.json"), s.dump());
+  ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -o " + dir.file("t.exr")), 0);
+  auto in = OIIO::ImageInput::open(dir.file("t.exr"));
+  for (const char* c : {"R", "G", "B", "Z", "A", "N.x", "N.y", "N.z"}) EXPECT_GE(in->spec().channelindex(c), 0) << c;
+}
+
+}  // namespace
+}  // namespace fieldray

@@ -8,6 +8,7 @@
 
 #include "color_output.h"
 #include "commands.h"
+#include "render_image.h"
 #include "fieldray/animation.h"
 #include "fieldray/error.h"
 #include "fieldray/modes.h"
@@ -52,13 +53,17 @@ std::string rangeText(double lo, double hi) {
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-/// Builds, renders and writes one image of `desc` in its mode.
-void renderOne(const SceneDesc& desc, const std::vector<std::string>& outputs, const RenderOptions& options) {
+}  // namespace
+
+RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options) {
   const auto t0 = Clock::now();
   const auto scene = buildScene(desc);
   for (const std::string& w : scene->warnings) std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   const auto t1 = Clock::now();
-  ImageMetadata metadata = {
+  RenderedImage out;
+  out.width = desc.image.width;
+  out.height = desc.image.height;
+  out.metadata = {
       {"fieldray:field_range", rangeText(scene->rangeLo, scene->rangeHi)},
       {"fieldray:model", "tau=" + std::to_string(desc.model.tau) + " gamma=" + std::to_string(desc.model.gamma) +
                              " step=" + std::to_string(desc.model.step)},
@@ -68,19 +73,18 @@ void renderOne(const SceneDesc& desc, const std::vector<std::string>& outputs, c
     ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
     return renderProperties(*scene, [&](double f) { reporter(f); }, &stats);
   };
-  const int w = desc.image.width, h = desc.image.height;
-  Clock::time_point t2;
   if (desc.mode == Mode::Emitter || desc.mode == Mode::Xray) {
     const PropertyImage properties = emitter();
-    t2 = Clock::now();
-    writeColored(outputs, properties, desc, metadata);
+    ColorRanges ranges;
+    out.rgb = colorize(desc, properties, ranges);
+    addColorMetadata(out.metadata, desc, ranges);
+    for (const NamedChannel& c : propertyChannels(properties)) out.channels.emplace_back(c.name, *c.values);
   } else if (desc.mode == Mode::Threshold) {
-    const ThresholdImage img = renderThreshold(*scene);
-    t2 = Clock::now();
-    metadata.emplace_back("fieldray:scene", desc.source.dump());
-    const std::vector<NamedChannel> channels = {
-        {"Z", &img.Z}, {"A", &img.A}, {"N.x", &img.Nx}, {"N.y", &img.Ny}, {"N.z", &img.Nz}};
-    for (const std::string& out : outputs) writeImage(out, w, h, img.rgb, channels, metadata);
+    ThresholdImage img = renderThreshold(*scene);
+    out.rgb = std::move(img.rgb);
+    out.metadata.emplace_back("fieldray:scene", desc.source.dump());
+    out.channels = {{"Z", std::move(img.Z)}, {"A", std::move(img.A)}, {"N.x", std::move(img.Nx)},
+                    {"N.y", std::move(img.Ny)}, {"N.z", std::move(img.Nz)}};
   } else {
     SliceImage img = renderSlices(*scene);
     if (desc.slices.emitter) {
@@ -93,30 +97,40 @@ void renderOne(const SceneDesc& desc, const std::vector<std::string>& outputs, c
         for (int c = 0; c < 3; ++c)
           img.rgb[3 * i + c] = img.A[i] > 0 ? float(a * img.rgb[3 * i + c] + (1 - a) * behind[3 * i + c]) : behind[3 * i + c];
     }
-    t2 = Clock::now();
-    metadata.emplace_back("fieldray:scene", desc.source.dump());
-    const std::vector<NamedChannel> channels = {{"V", &img.V}, {"Z", &img.Z}, {"A", &img.A}};
-    for (const std::string& out : outputs) writeImage(out, w, h, img.rgb, channels, metadata);
+    out.rgb = std::move(img.rgb);
+    out.metadata.emplace_back("fieldray:scene", desc.source.dump());
+    out.channels = {{"V", std::move(img.V)}, {"Z", std::move(img.Z)}, {"A", std::move(img.A)}};
   }
+  const auto t2 = Clock::now();
   if (options.stats) {
     const double render = seconds(t2 - t1);
-    std::fprintf(stderr, "fieldray: build %.3f s, render %.3f s", seconds(t1 - t0), render);
+    std::fprintf(stderr, "fieldray: build %.3f s, render and colour %.3f s", seconds(t1 - t0), render);
     if (stats.rays) std::fprintf(stderr, " (%.2f Mrays/s, %.1f Msamples/s)", stats.rays / render / 1e6, stats.samples / render / 1e6);
-    std::fprintf(stderr, ", colour and write %.3f s\n", seconds(Clock::now() - t2));
+    std::fprintf(stderr, "\n");
   }
+  return out;
 }
 
-}  // namespace
+void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs) {
+  std::vector<NamedChannel> channels;
+  for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
+  for (const std::string& out : outputs) writeImage(out, image.width, image.height, image.rgb, channels, image.metadata);
+}
 
-int runRender(const RenderOptions& options) {
-  nlohmann::json json = readJsonFile(options.scene);
-  for (const std::string& assignment : options.overrides) {
+nlohmann::json readSceneWithOverrides(const std::string& file, const std::vector<std::string>& overrides) {
+  nlohmann::json json = readJsonFile(file);
+  for (const std::string& assignment : overrides) {
     try {
       applyOverride(json, assignment);
     } catch (const InputError& e) {
-      throw InputError(options.scene, e.jsonPath(), e.message());
+      throw InputError(file, e.jsonPath(), e.message());
     }
   }
+  return json;
+}
+
+int runRender(const RenderOptions& options) {
+  const nlohmann::json json = readSceneWithOverrides(options.scene, options.overrides);
   const SceneDesc desc = parseScene(json, options.scene);
   std::vector<std::string> outputs = options.outputs;
   if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
@@ -125,7 +139,7 @@ int runRender(const RenderOptions& options) {
 
   if (desc.animation.frames == 0) {
     if (!options.frames.empty()) throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
-    renderOne(desc, outputs, options);
+    writeRendered(renderImage(desc, options), outputs);
     return 0;
   }
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
@@ -133,7 +147,7 @@ int runRender(const RenderOptions& options) {
     const SceneDesc frame = frameScene(json, desc, k);
     std::vector<std::string> named;
     for (const std::string& out : outputs) named.push_back(frameFileName(out, k, desc.animation.frames));
-    renderOne(frame, named, options);
+    writeRendered(renderImage(frame, options), named);
     if (!options.quiet && ::isatty(STDERR_FILENO))
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames, named.front().c_str());
   }

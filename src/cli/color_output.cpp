@@ -66,15 +66,19 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
                                   OIIO::ImageBufAlgo::TextAlignX::Right);
 }
 
-void writeColored(const std::vector<std::string>& outputs, const PropertyImage& properties,
-                  const SceneDesc& desc, ImageMetadata metadata) {
-  ColorRanges ranges;
-  const std::vector<float> rgb = colorize(desc, properties, ranges);
+void addColorMetadata(ImageMetadata& metadata, const SceneDesc& desc, const ColorRanges& ranges) {
   metadata.emplace_back("fieldray:scene", desc.source.dump());
   metadata.emplace_back("fieldray:range:hue", rangeText(ranges.hue));
   metadata.emplace_back("fieldray:range:saturation", rangeText(ranges.saturation));
   metadata.emplace_back("fieldray:range:value", rangeText(ranges.value));
   metadata.emplace_back("Software", "fieldray");
+}
+
+void writeColored(const std::vector<std::string>& outputs, const PropertyImage& properties,
+                  const SceneDesc& desc, ImageMetadata metadata) {
+  ColorRanges ranges;
+  const std::vector<float> rgb = colorize(desc, properties, ranges);
+  addColorMetadata(metadata, desc, ranges);
   for (const std::string& out : outputs)
     writeImage(out, properties.width, properties.height, rgb, propertyChannels(properties), metadata);
 }

@@ -17,6 +17,9 @@ namespace fieldray::cli {
 /// The colour image of a property image under the scene's mode and colour block.
 std::vector<float> colorize(const SceneDesc& desc, const PropertyImage& properties, ColorRanges& ranges);
 
+/// The scene and the colour ranges used, as image metadata.
+void addColorMetadata(ImageMetadata& metadata, const SceneDesc& desc, const ColorRanges& ranges);
+
 void writeColored(const std::vector<std::string>& outputs, const PropertyImage& properties,
                   const SceneDesc& desc, ImageMetadata metadata);
 

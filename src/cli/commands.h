@@ -22,7 +22,15 @@ struct ColorOptions {
   std::vector<std::string> overrides;
 };
 
+struct SweepOptions {
+  std::string scene;
+  std::vector<std::string> outputs;
+  std::vector<std::string> overrides;
+  std::vector<std::string> grid;  ///< KEY=V1,V2,... each
+};
+
 int runRender(const RenderOptions& options);
+int runSweep(const SweepOptions& options);
 int runColor(const ColorOptions& options);
 int runInfo(const std::string& file);
 

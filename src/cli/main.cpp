@@ -35,6 +35,17 @@ int main(int argc, char** argv) {
   colorCmd->add_option("-o,--output", color.outputs, "output image; repeatable")->required()->allow_extra_args(false);
   colorCmd->add_option("--set", color.overrides, "override a colour value: color.KEY=VALUE")->allow_extra_args(false);
 
+  cli::SweepOptions sweep;
+  auto* sweepCmd = app.add_subcommand("sweep", "render every combination of values as one labelled sheet");
+  sweepCmd->add_option("scene", sweep.scene, "scene JSON file")->required();
+  sweepCmd->add_option("--set-grid", sweep.grid, "KEY=V1,V2,...: one axis of the sweep; repeatable")
+      ->required()->allow_extra_args(false);
+  sweepCmd->add_option("--set", sweep.overrides, "override a scene value for every image: KEY=VALUE")
+      ->allow_extra_args(false);
+  sweepCmd->add_option("-o,--output", sweep.outputs, "the contact sheet (.png, .exr, ...); repeatable")
+      ->required()->allow_extra_args(false);
+  sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+
   std::string infoFile;
   auto* infoCmd = app.add_subcommand("info", "describe a data file");
   infoCmd->add_option("file", infoFile, "data file")->required();
@@ -46,6 +57,7 @@ int main(int argc, char** argv) {
       parallelism = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
     if (*renderCmd) return cli::runRender(render);
     if (*colorCmd) return cli::runColor(color);
+    if (*sweepCmd) return cli::runSweep(sweep);
     if (*infoCmd) return cli::runInfo(infoFile);
     return 0;
   } catch (const CLI::Success& e) {

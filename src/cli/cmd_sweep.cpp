@@ -1,0 +1,107 @@
+// `fieldray sweep`: every combination of --set-grid values rendered and laid out as one
+// labelled contact sheet (the paper's Figure 5), with OpenImageIO's image algorithms.
+// Columns: the values of the last --set-grid key; rows: the combinations of the others.
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <filesystem>
+
+#include "commands.h"
+#include "fieldray/error.h"
+#include "fieldray/scene_parse.h"
+#include "render_image.h"
+
+namespace fieldray::cli {
+namespace {
+
+struct GridAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+GridAxis parseGridAxis(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    throw InputError("", "", "--set-grid expects KEY=V1,V2,..., got \"" + spec + "\"");
+  GridAxis axis{spec.substr(0, eq), {}};
+  std::string rest = spec.substr(eq + 1);
+  for (std::size_t pos = 0; pos <= rest.size();) {
+    const auto comma = rest.find(',', pos);
+    const std::string v = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (v.empty()) throw InputError("", "", "--set-grid " + axis.key + ": empty value in \"" + rest + "\"");
+    axis.values.push_back(v);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return axis;
+}
+
+std::string shortKey(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+}  // namespace
+
+int runSweep(const SweepOptions& options) {
+  if (options.grid.empty()) throw InputError("", "", "sweep needs at least one --set-grid KEY=V1,V2,...");
+  std::vector<GridAxis> axes;
+  for (const std::string& g : options.grid) axes.push_back(parseGridAxis(g));
+  std::size_t count = 1;
+  for (const GridAxis& a : axes) count *= a.values.size();
+  if (count > 400) throw InputError("", "", "sweep of " + std::to_string(count) + " images exceeds the limit of 400");
+  for (const std::string& out : options.outputs) checkOutputPath(out);
+
+  const nlohmann::json base = readSceneWithOverrides(options.scene, options.overrides);
+  const std::size_t columns = axes.back().values.size(), rows = count / columns;
+  const int pad = 4;
+  OIIO::ImageBuf sheet;
+  int tileW = 0, tileH = 0;
+  const std::string font = std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
+                               ? "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
+                               : "";
+  RenderOptions quiet;
+  quiet.quiet = true;
+  for (std::size_t index = 0; index < count; ++index) {
+    // Mixed-radix digits of `index`, last axis fastest.
+    nlohmann::json scene = base;
+    std::string label;
+    std::size_t rest = index;
+    std::vector<std::size_t> digit(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      digit[a] = rest % axes[a].values.size();
+      rest /= axes[a].values.size();
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      applyOverride(scene, axes[a].key + "=" + axes[a].values[digit[a]]);
+      label += (label.empty() ? "" : "  ") + shortKey(axes[a].key) + "=" + axes[a].values[digit[a]];
+    }
+    scene.erase("animation");
+    const RenderedImage tile = renderImage(parseScene(scene, options.scene), quiet);
+    if (index == 0) {
+      tileW = tile.width;
+      tileH = tile.height;
+      sheet.reset(OIIO::ImageSpec(int(columns) * (tileW + pad) + pad, int(rows) * (tileH + pad) + pad, 3,
+                                  OIIO::TypeDesc::FLOAT));
+      OIIO::ImageBufAlgo::zero(sheet);
+    }
+    OIIO::ImageBuf image(OIIO::ImageSpec(tile.width, tile.height, 3, OIIO::TypeDesc::FLOAT),
+                         const_cast<float*>(tile.rgb.data()));
+    const int x = pad + int(index % columns) * (tileW + pad), y = pad + int(index / columns) * (tileH + pad);
+    OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, image);
+    const float white[3] = {1, 1, 1};
+    const int size = std::max(10, tileH / 14);
+    OIIO::ImageBufAlgo::render_text(sheet, x + 6, y + size + 2, label, size, font, white);  // no font: no label
+  }
+  std::vector<float> rgb(std::size_t(sheet.spec().width) * sheet.spec().height * 3);
+  sheet.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
+  ImageMetadata metadata = {{"fieldray:scene", base.dump()}, {"Software", "fieldray sweep"}};
+  std::string grid;
+  for (const std::string& g : options.grid) grid += (grid.empty() ? "" : " ") + g;
+  metadata.emplace_back("fieldray:sweep", grid);
+  for (const std::string& out : options.outputs)
+    writeImage(out, sheet.spec().width, sheet.spec().height, rgb, {}, metadata);
+  return 0;
+}
+
+}  // namespace fieldray::cli
