@@ -25,6 +25,7 @@ add_library(fieldray_core STATIC
   src/image_io.cpp
   src/json_reader.cpp
   src/mesh_io.cpp
+  src/nrrd_field.cpp
   src/raw_field.cpp
   src/render.cpp
   src/scene_build.cpp
@@ -36,13 +37,14 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO assimp::assimp)
+  PRIVATE OpenImageIO::OpenImageIO assimp::assimp ${TEEM_LIBRARY})
 fieldray_target_options(fieldray_core)
 
 add_executable(fieldray
   src/cli/main.cpp
   src/cli/cmd_render.cpp
   src/cli/cmd_color.cpp
+  src/cli/cmd_convert.cpp
   src/cli/cmd_info.cpp
   src/cli/cmd_sweep.cpp
   src/cli/color_output.cpp

@@ -1,10 +1,9 @@
 #include "fieldray/render.h"
 
-#include <tbb/blocked_range2d.h>
-#include <tbb/parallel_for.h>
-
 #include <atomic>
 #include <cmath>
+
+#include "tiles.h"
 
 namespace fieldray {
 namespace {
@@ -97,14 +96,11 @@ PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, R
   std::atomic<std::size_t> done{0};
   std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
-                    [&](const tbb::blocked_range2d<int>& tile) {
-                      samples += std::visit(
-                          [&](const auto& field) { return renderTile(scene, field, camera, tile, image); },
-                          scene.field);
-                      const std::size_t n = done += tile.rows().size() * tile.cols().size();
-                      if (progress) progress(n / total);
-                    });
+  parallelTiles(width, height, [&](const tbb::blocked_range2d<int>& tile) {
+    samples += std::visit([&](const auto& field) { return renderTile(scene, field, camera, tile, image); }, scene.field);
+    const std::size_t n = done += tile.rows().size() * tile.cols().size();
+    if (progress) progress(n / total);
+  });
   if (stats) *stats = {std::size_t(width) * height, samples.load()};
   return image;
 }

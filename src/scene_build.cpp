@@ -30,6 +30,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
   switch (desc.field.type) {
     case FieldDesc::Type::Raw: scene->field = loadRawField(desc.field); break;
     case FieldDesc::Type::Vdb: scene->field = loadVdbField(desc.field); break;
+    case FieldDesc::Type::Nrrd: scene->field = loadNrrdField(desc.field); break;
     case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;
   }
   Vec3d lo, hi;

@@ -116,8 +116,20 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  const std::string type = obj.require("type").choice({"vdb", "raw", "charges"});
-  if (type == "vdb") {
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "auto"});
+  if (type == "auto") {
+    // By the file's extension.
+    const JsonNode file = obj.require("file");
+    std::string ext = fs::path(file.string()).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".vdb") type = "vdb";
+    else if (ext == ".nrrd" || ext == ".nhdr") type = "nrrd";
+    else file.fail("cannot tell the format of \"" + file.string() + "\" from its extension; give field.type");
+  }
+  if (type == "nrrd") {
+    f.type = FieldDesc::Type::Nrrd;
+    f.file = resolvePath(folder, obj.require("file").string());
+  } else if (type == "vdb") {
     f.type = FieldDesc::Type::Vdb;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto g = obj.get("grid")) f.grid = g->string();

@@ -63,7 +63,14 @@ GridField loadVdbField(const FieldDesc& desc) {
   const float background = grid->background();
   for (auto it = grid->tree().beginValueOff(); it; ++it) it.setValue(background);
 
-  const openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
+  // A grid written by `fieldray convert` records its source's extent; else the active voxels'.
+  openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
+  const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
+  const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
+  if (extentMin && extentMax) {
+    extent = openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
+    if (extent.empty()) throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
+  }
   const openvdb::Coord size = extent.dim();  // voxel centres per axis
   const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
   if (count > kMaxGridSamples)

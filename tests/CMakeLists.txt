@@ -4,12 +4,14 @@ add_executable(fieldray_tests
   test_boundary.cpp
   test_bounds.cpp
   test_cli.cpp
+  test_formats.cpp
   test_integrator.cpp
   test_modes.cpp
   test_render.cpp
   test_scene_parse.cpp
 )
-target_link_libraries(fieldray_tests PRIVATE fieldray_core OpenImageIO::OpenImageIO GTest::gtest_main)
+find_package(ZLIB REQUIRED)
+target_link_libraries(fieldray_tests PRIVATE fieldray_core OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
   FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

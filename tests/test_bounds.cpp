@@ -104,7 +104,9 @@ TEST(Bounds, HollowShellInsideOneOutsideTheOther) {
       const double chord = m < 0.9 ? 3 - 1.8 : (m < 1.5 ? 3 : 0);
       EXPECT_NEAR(img.A[y * 8 + x], opacityOf(chord), 1e-6) << x << "," << y;
       // Two disjoint intervals [3.5, 4.1] and [5.9, 6.5]: the centroid is still their middle.
-      if (chord > 0) EXPECT_NEAR(img.C[y * 8 + x], 5, 1e-5);
+      if (chord > 0) {
+        EXPECT_NEAR(img.C[y * 8 + x], 5, 1e-5);
+      }
     }
 }
 

@@ -16,6 +16,10 @@ constexpr double kMaxGridSamples = 1.5e9;
 /// the data's finite minimum, +Inf as its finite maximum.
 GridField loadRawField(const FieldDesc& desc);
 
+/// A scalar volume from NRRD (`.nrrd`, `.nhdr` with detached or multi-file data, raw or gzip,
+/// every scalar type and endianness): spacings, or space directions and origin.
+GridField loadNrrdField(const FieldDesc& desc);
+
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);

@@ -28,7 +28,7 @@ struct PointCharge {
 };
 
 struct FieldDesc {
-  enum class Type { Vdb, Raw, Charges };
+  enum class Type { Vdb, Raw, Charges, Nrrd };
   Type type = Type::Charges;
   std::string path = "field";  ///< JSON path of the block, for errors
   std::string file;            ///< resolved against the scene's folder (vdb, raw)

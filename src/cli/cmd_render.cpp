@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
-#include <sstream>
 
 #include "color_output.h"
 #include "commands.h"
@@ -43,13 +42,6 @@ class ProgressReporter {
   Clock::time_point start_;
   std::mutex mutex_;
 };
-
-std::string rangeText(double lo, double hi) {
-  std::ostringstream s;
-  s.precision(9);
-  s << lo << " " << hi;
-  return s.str();
-}
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 

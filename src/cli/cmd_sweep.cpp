@@ -4,8 +4,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include <filesystem>
-
+#include "color_output.h"
 #include "commands.h"
 #include "fieldray/error.h"
 #include "fieldray/scene_parse.h"
@@ -57,9 +56,7 @@ int runSweep(const SweepOptions& options) {
   const int pad = 4;
   OIIO::ImageBuf sheet;
   int tileW = 0, tileH = 0;
-  const std::string font = std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
-                               ? "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-                               : "";
+  const std::string font = labelFont();
   RenderOptions quiet;
   quiet.quiet = true;
   for (std::size_t index = 0; index < count; ++index) {

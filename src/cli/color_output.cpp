@@ -9,13 +9,6 @@
 namespace fieldray::cli {
 namespace {
 
-std::string rangeText(const ValueRange& r) {
-  std::ostringstream s;
-  s.precision(9);
-  s << r.lo << " " << r.hi;
-  return s.str();
-}
-
 std::string shortNumber(double v) {
   std::ostringstream s;
   s.precision(3);
@@ -24,6 +17,18 @@ std::string shortNumber(double v) {
 }
 
 }  // namespace
+
+std::string labelFont() {
+  const char* dejavu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  return std::filesystem::exists(dejavu) ? dejavu : "";
+}
+
+std::string rangeText(double lo, double hi) {
+  std::ostringstream s;
+  s.precision(9);
+  s << lo << " " << hi;
+  return s.str();
+}
 
 std::vector<float> colorize(const SceneDesc& desc, const PropertyImage& properties, ColorRanges& ranges) {
   ranges = resolveColorRanges(desc.color, properties);
@@ -54,9 +59,7 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
   if (color.hue.source != ChannelDesc::Source::Property) return;
   // Labels: OpenImageIO's text rendering, with DejaVu Sans when installed (else its default).
   OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb.data());
-  const std::string font = std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
-                               ? "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-                               : "";
+  const std::string font = labelFont();
   const int size = std::max(10, height / 32);
   const float white[3] = {1, 1, 1};
   const std::string name = propertyName(color.hue.property);
@@ -68,9 +71,9 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
 
 void addColorMetadata(ImageMetadata& metadata, const SceneDesc& desc, const ColorRanges& ranges) {
   metadata.emplace_back("fieldray:scene", desc.source.dump());
-  metadata.emplace_back("fieldray:range:hue", rangeText(ranges.hue));
-  metadata.emplace_back("fieldray:range:saturation", rangeText(ranges.saturation));
-  metadata.emplace_back("fieldray:range:value", rangeText(ranges.value));
+  metadata.emplace_back("fieldray:range:hue", rangeText(ranges.hue.lo, ranges.hue.hi));
+  metadata.emplace_back("fieldray:range:saturation", rangeText(ranges.saturation.lo, ranges.saturation.hi));
+  metadata.emplace_back("fieldray:range:value", rangeText(ranges.value.lo, ranges.value.hi));
   metadata.emplace_back("Software", "fieldray");
 }
 

@@ -23,6 +23,12 @@ void addColorMetadata(ImageMetadata& metadata, const SceneDesc& desc, const Colo
 void writeColored(const std::vector<std::string>& outputs, const PropertyImage& properties,
                   const SceneDesc& desc, ImageMetadata metadata);
 
+/// DejaVu Sans when installed, else "" (OpenImageIO's default font search).
+std::string labelFont();
+
+/// "lo hi" with 9 significant digits, for image metadata.
+std::string rangeText(double lo, double hi);
+
 /// Draws a hue scale with the hue property's range (labels when a font is found) into the
 /// bottom of an interleaved RGB image.
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color, const ColorRanges& ranges);

@@ -29,7 +29,15 @@ struct SweepOptions {
   std::vector<std::string> grid;  ///< KEY=V1,V2,... each
 };
 
+struct ConvertOptions {
+  std::string input, output;
+  std::string grid = "density";
+  bool half = false;
+  double tolerance = 0;
+};
+
 int runRender(const RenderOptions& options);
+int runConvert(const ConvertOptions& options);
 int runSweep(const SweepOptions& options);
 int runColor(const ColorOptions& options);
 int runInfo(const std::string& file);

@@ -46,6 +46,15 @@ int main(int argc, char** argv) {
       ->required()->allow_extra_args(false);
   sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
 
+  cli::ConvertOptions convert;
+  auto* convertCmd = app.add_subcommand("convert", "convert a volume (.vdb, .nrrd, .nhdr, scene .json) to a VDB float grid");
+  convertCmd->add_option("input", convert.input, "input volume")->required();
+  convertCmd->add_option("output", convert.output, "output .vdb")->required();
+  convertCmd->add_option("--grid", convert.grid, "grid name (default density)");
+  convertCmd->add_flag("--half", convert.half, "store values as 16-bit floats");
+  convertCmd->add_option("--tolerance", convert.tolerance, "values within T of the background 0 become inactive")
+      ->check(CLI::NonNegativeNumber);
+
   std::string infoFile;
   auto* infoCmd = app.add_subcommand("info", "describe a data file");
   infoCmd->add_option("file", infoFile, "data file")->required();
@@ -58,6 +67,7 @@ int main(int argc, char** argv) {
     if (*renderCmd) return cli::runRender(render);
     if (*colorCmd) return cli::runColor(color);
     if (*sweepCmd) return cli::runSweep(sweep);
+    if (*convertCmd) return cli::runConvert(convert);
     if (*infoCmd) return cli::runInfo(infoFile);
     return 0;
   } catch (const CLI::Success& e) {

@@ -1,0 +1,181 @@
+// Volume readers (issue #5) against the same data written as raw by the test.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+
+#include "fieldray/error.h"
+#include "fieldray/field_loaders.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::TempDir;
+
+float sampleValue(int i, int j, int k) { return float(100 * std::sin(0.3 * i) + 7 * j - 3 * k); }
+
+FieldDesc rawDesc(const std::string& file, int nx, int ny, int nz) {
+  FieldDesc d;
+  d.type = FieldDesc::Type::Raw;
+  d.file = file;
+  d.dims = {nx, ny, nz};
+  d.sampleType = SampleType::Float32;
+  return d;
+}
+
+FieldDesc nrrdDesc(const std::string& file) {
+  FieldDesc d;
+  d.type = FieldDesc::Type::Nrrd;
+  d.file = file;
+  return d;
+}
+
+void expectSameSamples(const GridField& a, const GridField& b) {
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_EQ(std::memcmp(a.samples.data(), b.samples.data(), a.samples.size() * sizeof(float)), 0);
+  EXPECT_EQ(a.extentMax, b.extentMax);
+  EXPECT_DOUBLE_EQ(a.lo, b.lo);
+  EXPECT_DOUBLE_EQ(a.invSpan, b.invSpan);
+}
+
+TEST(Nrrd, AttachedBigEndianInt16WithSpacings) {
+  TempDir dir;
+  const int nx = 5, ny = 4, nz = 3;
+  std::string bytes;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const auto v = std::int16_t(std::lround(sampleValue(i, j, k)));
+        bytes.push_back(char((v >> 8) & 0xff));
+        bytes.push_back(char(v & 0xff));
+      }
+  test::writeText(dir.file("a.nrrd"), "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 2 1.25\n"
+                                      "endian: big\nencoding: raw\n\n" + bytes);
+  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz, [](int i, int j, int k) { return std::lround(sampleValue(i, j, k)); });
+  const GridField nrrd = loadNrrdField(nrrdDesc(dir.file("a.nrrd")));
+  expectSameSamples(nrrd, loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz)));
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(1, 1), 2);
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(2, 2), 1.25);
+}
+
+TEST(Nrrd, DetachedMultiFileAndGzipWithSpaceDirections) {
+  TempDir dir;
+  const int nx = 6, ny = 5, nz = 4;
+  for (int k = 0; k < nz; ++k)
+    test::writeRawFloat(dir.file("slice." + std::to_string(k + 1)), nx, ny, 1, [&](int i, int j, int) { return sampleValue(i, j, k); });
+  test::writeText(dir.file("m.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: raw\n"
+                                      "space: right-anterior-superior\nspace directions: (0,0.5,0) (1,0,0) (0,0,2)\n"
+                                      "space origin: (10,20,30)\ndata file: slice.%d 1 4 1\n");
+  test::writeRawFloat(dir.file("m.raw"), nx, ny, nz, sampleValue);
+  const GridField multi = loadNrrdField(nrrdDesc(dir.file("m.nhdr")));
+  expectSameSamples(multi, loadRawField(rawDesc(dir.file("m.raw"), nx, ny, nz)));
+  const Vec3d p = multi.worldFromIndex.apply(Vec3d(1, 2, 3));
+  EXPECT_EQ(p, Vec3d(10 + 2, 20 + 0.5, 30 + 6));
+
+  // The same data gzip-compressed in one detached file.
+  std::ifstream in(dir.file("m.raw"), std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), {});
+  gzFile gz = gzopen(dir.file("g.raw.gz").c_str(), "wb");
+  gzwrite(gz, raw.data(), unsigned(raw.size()));
+  gzclose(gz);
+  test::writeText(dir.file("g.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: gzip\n"
+                                      "data file: g.raw.gz\n");
+  expectSameSamples(loadNrrdField(nrrdDesc(dir.file("g.nhdr"))), multi);
+}
+
+TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
+  TempDir dir;
+  auto expectError = [&](const std::string& name, const std::string& text, const std::string& mention) {
+    test::writeText(dir.file(name), text);
+    try {
+      loadNrrdField(nrrdDesc(dir.file(name)));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(mention), std::string::npos) << e.what();
+    }
+  };
+  expectError("huge.nrrd", "NRRD0004\ntype: double\ndimension: 3\nsizes: 100000 100000 100000\nendian: little\nencoding: raw\n\n", "exceeds the limit");
+  expectError("short.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\nendian: little\nencoding: raw\n\n1234", "claims 4000 bytes");
+  expectError("junk.nrrd", "this is no nrrd", "cannot read NRRD");
+  expectError("twod.nrrd", "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: raw\n\n0123456789abcdef", "2 axes");
+  expectError("missing.nhdr", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\ndata file: nothere.raw\n", "nothere");
+}
+
+TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {
+  const std::string head = test::sharedData("dense/headsq/quarter.nhdr");
+  if (head.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const GridField f = loadNrrdField(nrrdDesc(head));
+  EXPECT_EQ(f.samples.nx(), 64);
+  EXPECT_EQ(f.samples.ny(), 64);
+  EXPECT_EQ(f.samples.nz(), 93);
+  EXPECT_DOUBLE_EQ(f.lo, 0);
+  EXPECT_NEAR(1 / f.invSpan, 3700, 300);  // SOURCES.md: values 0..3700
+  EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(0, 0), 3.2);
+  EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(2, 2), 1.5);
+}
+
+}  // namespace
+}  // namespace fieldray
+
+#include <openvdb/openvdb.h>
+
+#include "fieldray/image_io.h"
+
+namespace fieldray {
+namespace {
+
+TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
+  TempDir dir;
+  const int nx = 12, ny = 9, nz = 7;
+  // Zero (inactive after conversion) around a blob, so the active box is smaller than the extent.
+  auto f = [](int i, int j, int k) { return (i > 2 && i < 9 && j > 1 && k > 1) ? 1.0 + 0.1 * i - 0.05 * j * k : 0.0; };
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, f);
+  const nlohmann::json base = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {nx, ny, nz}}, {"dtype", "float32"}, {"spacing", {0.5, 0.5, 1}}}},
+                               {"image", {{"width", 24}, {"height", 20}}},
+                               {"camera", {{"eye", {0.8, 0.6, 1.7}}, {"fov", 40}}},
+                               {"model", {{"tau", 3}, {"gamma", 1.5}, {"step", 0.3}}}};
+  test::writeText(dir.file("raw.json"), base.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.vdb"), &err), 0) << err;
+
+  openvdb::initialize();
+  openvdb::io::File file(dir.file("v.vdb"));
+  file.open();
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+  ASSERT_TRUE(grid);
+  auto acc = grid->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) ASSERT_EQ(acc.getValue(openvdb::Coord(i, j, k)), float(f(i, j, k))) << i << j << k;
+  EXPECT_LT(grid->activeVoxelCount(), openvdb::Index64(nx * ny * nz));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.5, 0.5, 1));
+
+  nlohmann::json vdb = base;
+  // The same normalisation for both, for a like-for-like comparison.
+  vdb["field"] = {{"type", "vdb"}, {"file", "v.vdb"}, {"range", {0.0, 1.8}}};
+  nlohmann::json raw = base;
+  raw["field"]["range"] = {0.0, 1.8};
+  test::writeText(dir.file("vdb.json"), vdb.dump());
+  test::writeText(dir.file("raw.json"), raw.dump());
+  ASSERT_EQ(test::runFieldray("render " + dir.file("raw.json") + " -q -o " + dir.file("a.exr")), 0);
+  ASSERT_EQ(test::runFieldray("render " + dir.file("vdb.json") + " -q -o " + dir.file("b.exr")), 0);
+  ImageMetadata m;
+  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m), b = readPropertyImage(dir.file("b.exr"), m);
+  int covered = 0;
+  for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+    covered += a.A[i] > 0;
+    EXPECT_NEAR(a.A[i], b.A[i], 1e-6) << i;
+    EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
+    EXPECT_NEAR(a.D[i], b.D[i], 1e-5) << i;
+    EXPECT_NEAR(a.C[i], b.C[i], 1e-5) << i;
+  }
+  EXPECT_GT(covered, 50);
+  // Never over the input; a bad output name leaves nothing.
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("v.vdb") + " " + dir.file("v.vdb"), &err), 2);
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err), 2);
+}
+
+}  // namespace
+}  // namespace fieldray
