@@ -33,6 +33,7 @@ add_library(fieldray_core STATIC
   src/slice.cpp
   src/threshold.cpp
   src/vdb_field.cpp
+  src/vtk_field.cpp
 )
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core

@@ -116,7 +116,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "auto"});
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -124,11 +124,14 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".vdb") type = "vdb";
     else if (ext == ".nrrd" || ext == ".nhdr") type = "nrrd";
+    else if (ext == ".vtk") type = "vtk";
     else file.fail("cannot tell the format of \"" + file.string() + "\" from its extension; give field.type");
   }
-  if (type == "nrrd") {
-    f.type = FieldDesc::Type::Nrrd;
+  if (type == "nrrd" || type == "vtk") {
+    f.type = type == "nrrd" ? FieldDesc::Type::Nrrd : FieldDesc::Type::Vtk;
     f.file = resolvePath(folder, obj.require("file").string());
+    if (type == "vtk")
+      if (auto a = obj.get("array")) f.array = a->string();
   } else if (type == "vdb") {
     f.type = FieldDesc::Type::Vdb;
     f.file = resolvePath(folder, obj.require("file").string());

@@ -179,3 +179,70 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+std::string vtkHeader(const char* encoding, int nx, int ny, int nz, const std::string& arrays) {
+  return std::string("# vtk DataFile Version 3.0\ntest\n") + encoding + "\nDATASET STRUCTURED_POINTS\nDIMENSIONS " +
+         std::to_string(nx) + " " + std::to_string(ny) + " " + std::to_string(nz) +
+         "\nSPACING 0.5 1 2\nORIGIN 1 2 3\nPOINT_DATA " + std::to_string(nx * ny * nz) + "\n" + arrays;
+}
+
+TEST(Vtk, AsciiAndBinaryMatchRawByName) {
+  TempDir dir;
+  const int nx = 4, ny = 3, nz = 5;
+  std::string ascii, binary, skipped;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const float v = sampleValue(i, j, k);
+        ascii += std::to_string(v) + "\n";
+        unsigned char b[4];
+        std::memcpy(b, &v, 4);
+        for (int c = 3; c >= 0; --c) binary.push_back(char(b[c]));  // big-endian
+        skipped += "\x01\x02";
+      }
+  test::writeText(dir.file("a.vtk"), vtkHeader("ASCII", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  test::writeText(dir.file("b.vtk"), vtkHeader("BINARY", nx, ny, nz,
+                                               "SCALARS other short\nLOOKUP_TABLE default\n" + skipped +
+                                                   "\nSCALARS density float 1\nLOOKUP_TABLE default\n" + binary));
+  test::writeText(dir.file("a.txt"), ascii);
+  test::writeRawFloat(dir.file("r.raw"), nx, ny, nz, [](int i, int j, int k) { return std::stof(std::to_string(sampleValue(i, j, k))); });
+  FieldDesc d;
+  d.file = dir.file("a.vtk");
+  const GridField a = loadVtkField(d);
+  expectSameSamples(a, loadRawField(rawDesc(dir.file("r.raw"), nx, ny, nz)));
+  EXPECT_EQ(a.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
+  d.file = dir.file("b.vtk");
+  d.array = "density";
+  test::writeRawFloat(dir.file("r2.raw"), nx, ny, nz, sampleValue);
+  expectSameSamples(loadVtkField(d), loadRawField(rawDesc(dir.file("r2.raw"), nx, ny, nz)));
+  d.array = "nope";
+  EXPECT_THROW(loadVtkField(d), InputError);
+  // Truncated binary payload, wrong counts, not VTK.
+  test::writeText(dir.file("t.vtk"), vtkHeader("BINARY", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + binary.substr(0, 20)));
+  d.file = dir.file("t.vtk");
+  d.array.clear();
+  EXPECT_THROW(loadVtkField(d), InputError);
+  test::writeText(dir.file("c.vtk"), vtkHeader("ASCII", nx, ny, 9, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  d.file = dir.file("c.vtk");
+  EXPECT_THROW(loadVtkField(d), InputError);
+  d.file = dir.file("a.txt");
+  EXPECT_THROW(loadVtkField(d), InputError);
+}
+
+TEST(RealData, IronProteinLoads) {
+  const std::string iron = test::sharedData("dense/ironProt.vtk");
+  if (iron.empty()) GTEST_SKIP() << "../shared/data is absent";
+  FieldDesc d;
+  d.file = iron;
+  const GridField f = loadVtkField(d);
+  EXPECT_EQ(f.samples.nx(), 68);
+  EXPECT_EQ(f.samples.nz(), 68);
+  EXPECT_GE(f.lo, 0);
+  EXPECT_LE(f.lo + 1 / f.invSpan, 255);
+}
+
+}  // namespace
+}  // namespace fieldray

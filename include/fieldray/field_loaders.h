@@ -20,6 +20,9 @@ GridField loadRawField(const FieldDesc& desc);
 /// every scalar type and endianness): spacings, or space directions and origin.
 GridField loadNrrdField(const FieldDesc& desc);
 
+/// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name.
+GridField loadVtkField(const FieldDesc& desc);
+
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);

@@ -28,11 +28,12 @@ struct PointCharge {
 };
 
 struct FieldDesc {
-  enum class Type { Vdb, Raw, Charges, Nrrd };
+  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk };
   Type type = Type::Charges;
   std::string path = "field";  ///< JSON path of the block, for errors
   std::string file;            ///< resolved against the scene's folder (vdb, raw)
   std::string grid;            ///< vdb: grid name; empty = first float grid
+  std::string array;           ///< vtk: array name; empty = the first
   std::optional<ValueRange> range;
   // raw
   std::array<long long, 3> dims{0, 0, 0};
