@@ -30,6 +30,7 @@ add_library(fieldray_core STATIC
   src/render.cpp
   src/scene_build.cpp
   src/scene_parse.cpp
+  src/segy_field.cpp
   src/slice.cpp
   src/threshold.cpp
   src/vdb_field.cpp
@@ -38,7 +39,7 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO assimp::assimp ${TEEM_LIBRARY})
+  PRIVATE OpenImageIO::OpenImageIO assimp::assimp ${TEEM_LIBRARY} ${SEGYIO_LIBRARY})
 fieldray_target_options(fieldray_core)
 
 add_executable(fieldray

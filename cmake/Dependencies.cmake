@@ -9,3 +9,5 @@ find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
 # teem's libnrrd (Debian libteem-dev ships a library, no usable CMake target)
 find_library(TEEM_LIBRARY teem REQUIRED)
+# libsegyio (Debian libsegyio-dev): SEG-Y
+find_library(SEGYIO_LIBRARY segyio REQUIRED)

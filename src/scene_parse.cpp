@@ -116,7 +116,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "auto"});
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "segy", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -125,9 +125,19 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     if (ext == ".vdb") type = "vdb";
     else if (ext == ".nrrd" || ext == ".nhdr") type = "nrrd";
     else if (ext == ".vtk") type = "vtk";
+    else if (ext == ".sgy" || ext == ".segy") type = "segy";
     else file.fail("cannot tell the format of \"" + file.string() + "\" from its extension; give field.type");
   }
-  if (type == "nrrd" || type == "vtk") {
+  if (type == "segy") {
+    f.type = FieldDesc::Type::Segy;
+    f.file = resolvePath(folder, obj.require("file").string());
+    if (auto v = obj.get("value")) f.segyValue = v->choice({"raw", "abs"}) == "abs" ? FieldDesc::SegyValue::Abs : FieldDesc::SegyValue::Raw;
+    if (auto s = obj.get("spacing")) {
+      f.spacing = s->vec3();
+      for (int a = 0; a < 3; ++a)
+        if (!(f.spacing[a] > 0)) s->fail("spacings must be > 0");
+    }
+  } else if (type == "nrrd" || type == "vtk") {
     f.type = type == "nrrd" ? FieldDesc::Type::Nrrd : FieldDesc::Type::Vtk;
     f.file = resolvePath(folder, obj.require("file").string());
     if (type == "vtk")

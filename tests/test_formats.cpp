@@ -246,3 +246,73 @@ TEST(RealData, IronProteinLoads) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+void putBigEndian(std::string& buf, std::size_t offset, std::uint32_t v, int bytes) {
+  for (int b = 0; b < bytes; ++b) buf[offset + b] = char((v >> (8 * (bytes - 1 - b))) & 0xff);
+}
+
+/// A small IEEE-float, inline-sorted SEG-Y cube written from scratch.
+void writeSegy(const std::string& path, int inlines, int crosslines, int samples, float (*value)(int, int, int)) {
+  std::string file = std::string(3200, ' ') + std::string(400, '\0');
+  putBigEndian(file, 3200 + 16, 4000, 2);     // sample interval (µs)
+  putBigEndian(file, 3200 + 20, samples, 2);  // samples per trace
+  putBigEndian(file, 3200 + 24, 5, 2);        // format 5: IEEE float
+  for (int il = 0; il < inlines; ++il)
+    for (int xl = 0; xl < crosslines; ++xl) {
+      std::string trace(240 + 4 * samples, '\0');
+      putBigEndian(trace, 188, 100 + il, 4);
+      putBigEndian(trace, 192, 500 + xl, 4);
+      putBigEndian(trace, 114, samples, 2);
+      for (int k = 0; k < samples; ++k) {
+        const float v = value(xl, il, k);
+        std::uint32_t bits;
+        std::memcpy(&bits, &v, 4);
+        putBigEndian(trace, 240 + 4 * k, bits, 4);
+      }
+      file += trace;
+    }
+  test::writeText(path, file);
+}
+
+TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
+  TempDir dir;
+  auto value = [](int xl, int il, int k) { return float(std::sin(0.7 * k) * (1 + xl) - 0.5 * il); };
+  writeSegy(dir.file("c.sgy"), 4, 3, 6, value);
+  test::writeRawFloat(dir.file("c.raw"), 3, 4, 6, [&](int i, int j, int k) { return value(i, j, k); });
+  FieldDesc d;
+  d.file = dir.file("c.sgy");
+  const GridField segy = loadSegyField(d);
+  expectSameSamples(segy, loadRawField(rawDesc(dir.file("c.raw"), 3, 4, 6)));
+  d.segyValue = FieldDesc::SegyValue::Abs;
+  const GridField abs = loadSegyField(d);
+  for (std::size_t i = 0; i < abs.samples.size(); ++i) ASSERT_EQ(abs.samples.data()[i], std::abs(segy.samples.data()[i]));
+  // Truncated: not a whole number of traces.
+  std::ifstream in(dir.file("c.sgy"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  test::writeText(dir.file("t.sgy"), bytes.substr(0, bytes.size() - 7));
+  d.file = dir.file("t.sgy");
+  EXPECT_THROW(loadSegyField(d), InputError);
+  test::writeText(dir.file("j.sgy"), "junk");
+  d.file = dir.file("j.sgy");
+  EXPECT_THROW(loadSegyField(d), InputError);
+}
+
+TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
+  const std::string a = test::sharedData("seismic/f3.sgy"), b = test::sharedData("seismic/f3_Format5msb_ieeefloat.sgy");
+  if (a.empty() || b.empty()) GTEST_SKIP() << "../shared/data is absent";
+  FieldDesc d;
+  d.file = a;
+  const GridField fa = loadSegyField(d);
+  d.file = b;
+  const GridField fb = loadSegyField(d);
+  EXPECT_EQ(fa.samples.nx(), 18);  // crosslines 875-892
+  EXPECT_EQ(fa.samples.ny(), 23);  // inlines 111-133
+  EXPECT_EQ(fa.samples.nz(), 75);
+  expectSameSamples(fa, fb);
+}
+
+}  // namespace
+}  // namespace fieldray

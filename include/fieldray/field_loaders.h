@@ -23,6 +23,9 @@ GridField loadNrrdField(const FieldDesc& desc);
 /// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name.
 GridField loadVtkField(const FieldDesc& desc);
 
+/// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
+GridField loadSegyField(const FieldDesc& desc);
+
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);

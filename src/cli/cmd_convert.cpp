@@ -29,6 +29,7 @@ GridField loadInput(const std::string& input) {
   if (ext == ".vdb") return loadVdbField(desc);
   if (ext == ".nrrd" || ext == ".nhdr") return loadNrrdField(desc);
   if (ext == ".vtk") return loadVtkField(desc);
+  if (ext == ".sgy" || ext == ".segy") return loadSegyField(desc);
   if (ext == ".json") {
     const SceneDesc scene = parseScene(readJsonFile(input), input);
     switch (scene.field.type) {
@@ -36,11 +37,12 @@ GridField loadInput(const std::string& input) {
       case FieldDesc::Type::Vdb: return loadVdbField(scene.field);
       case FieldDesc::Type::Nrrd: return loadNrrdField(scene.field);
       case FieldDesc::Type::Vtk: return loadVtkField(scene.field);
+      case FieldDesc::Type::Segy: return loadSegyField(scene.field);
       case FieldDesc::Type::Charges: break;
     }
     throw InputError(input, "field.type", "an analytic field has no samples to convert");
   }
-  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk or a scene .json)");
+  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .sgy or a scene .json)");
 }
 
 }  // namespace
