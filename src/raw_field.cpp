@@ -65,12 +65,18 @@ GridField loadRawField(const FieldDesc& desc) {
   GridField field;
   field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), int(desc.dims[2]));
   const bool swap = desc.bigEndian;  // x86-64 is little-endian
-  std::vector<unsigned char> chunk(bytesPer * desc.dims[0]);
   float* out = field.samples.data();
-  for (long long row = 0; row < desc.dims[1] * desc.dims[2]; ++row) {
-    if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(chunk.size())))
+  if (desc.sampleType == SampleType::Float32 && !swap) {
+    // Native floats: read straight into the lattice.
+    if (!in.read(reinterpret_cast<char*>(out), std::streamsize(need)))
       throw InputError(desc.file, filePath, "file ended early");
-    for (long long i = 0; i < desc.dims[0]; ++i) *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], swap);
+  } else {
+    std::vector<unsigned char> chunk(bytesPer * desc.dims[0]);
+    for (long long row = 0; row < desc.dims[1] * desc.dims[2]; ++row) {
+      if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(chunk.size())))
+        throw InputError(desc.file, filePath, "file ended early");
+      for (long long i = 0; i < desc.dims[0]; ++i) *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], swap);
+    }
   }
 
   double lo, hi;

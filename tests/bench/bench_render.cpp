@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
 
 #include "../mesh_util.h"
 #include "fieldray/render.h"
@@ -84,8 +85,26 @@ std::unique_ptr<Scene> sceneFrom(const nlohmann::json& js, const std::string& fi
 
 }  // namespace
 
+/// Writes an n³ float32 volume: a smooth blob filling about a third of the box, zero outside
+/// (the input of the convert benchmark in run.sh).
+int writeVolume(const std::string& path, int n) {
+  std::ofstream out(path, std::ios::binary);
+  std::vector<float> row(n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const double x = 2.0 * i / n - 1, y = 2.0 * j / n - 1, z = 2.0 * k / n - 1;
+        const double r2 = x * x + y * y + z * z;
+        row[i] = r2 < 0.7 ? float((0.7 - r2) * (1.2 + std::sin(9 * x) * std::cos(7 * y))) : 0.0f;
+      }
+      out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
+    }
+  return out ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
+  if (argc == 4 && std::string(argv[1]) == "--write-volume") return writeVolume(argv[2], std::atoi(argv[3]));
   const std::string smoke = argc > 1 ? argv[1] : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();
   const int repeats = 5;
   std::printf("fieldray_bench: best of %d, %u hardware threads\n\n", repeats, std::thread::hardware_concurrency());

@@ -42,3 +42,14 @@ printf '  fieldray --version    %6.3f s   (process start: loading libOpenImageIO
 printf '  render minus start    %6.3f s   (vdb_render / that = %.1f)\n\n' "$(echo "$fr - $load" | bc -l)" \
   "$(echo "$vr / ($fr - $load)" | bc -l)"
 "$root/build/tests/fieldray_bench" "$data"
+
+# Issue #5: converting a 512^3 float32 volume (512 MiB) to VDB: input MB/s and peak memory.
+"$root/build/tests/fieldray_bench" --write-volume "$tmp/v512.raw" 512
+cat > "$tmp/v512.json" <<JSON
+{"field": {"type": "raw", "file": "v512.raw", "dims": [512, 512, 512], "dtype": "float32"}}
+JSON
+/usr/bin/time -f '%e %M' -o "$tmp/time.txt" "$root/build/fieldray" convert "$tmp/v512.json" "$tmp/v512.vdb" > "$tmp/convert.txt"
+read -r secs kib < "$tmp/time.txt"
+printf '\nconvert 512^3 float32 (512 MiB): %.2f s, %.0f MB/s of input, peak memory %.0f MiB\n' "$secs" \
+  "$(echo "512 * 1.048576 / $secs" | bc -l)" "$(echo "$kib / 1024" | bc -l)"
+cat "$tmp/convert.txt"
