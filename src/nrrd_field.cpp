@@ -98,15 +98,7 @@ GridField loadNrrdField(const FieldDesc& desc) {
   float* out = field.samples.data();
   const std::size_t n = field.samples.size();
   for (std::size_t i = 0; i < n; ++i) out[i] = float(nrrdDLookup[nrrd->type](nrrd->data, i));
-  double lo, hi;
-  if (!finiteMinMax(out, n, lo, hi)) throw InputError(desc.file, path, "no finite sample in the data");
-  replaceNonFinite(out, n, lo, hi);
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(nx - 1, ny - 1, nz - 1);
 
   // Space directions and origin when the header has them, else per-axis spacings (or 1).

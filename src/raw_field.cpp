@@ -79,16 +79,7 @@ GridField loadRawField(const FieldDesc& desc) {
     }
   }
 
-  double lo, hi;
-  if (!finiteMinMax(field.samples.data(), field.samples.size(), lo, hi))
-    throw InputError(desc.file, filePath, "no finite sample in the data");
-  replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  normalizeGridSamples(field, desc);
   field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
   field.extentMax = Vec3d(desc.dims[0] - 1, desc.dims[1] - 1, desc.dims[2] - 1);
   return field;

@@ -89,16 +89,7 @@ GridField loadSegyField(const FieldDesc& desc) {
       field.samples.at(xl, il, k) = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
     }
   }
-  double lo, hi;
-  float* out = field.samples.data();
-  if (!finiteMinMax(out, field.samples.size(), lo, hi)) throw fail("no finite sample in the data");
-  replaceNonFinite(out, field.samples.size(), lo, hi);
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
   field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
   return field;

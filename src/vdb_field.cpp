@@ -92,12 +92,7 @@ GridField loadVdbField(const FieldDesc& desc) {
   }
   if (!(lo <= hi)) throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  setFieldRange(field, desc, lo, hi);
   field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
 
   // worldFromIndex of the grid, then shifted so local index 0 is the extent's minimum.

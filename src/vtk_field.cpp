@@ -125,15 +125,7 @@ GridField loadVtkField(const FieldDesc& desc) {
           out[i] = float(v);
         }
       }
-      double lo, hi;
-      if (!finiteMinMax(out, n, lo, hi)) throw fail("no finite sample in the data");
-      replaceNonFinite(out, n, lo, hi);
-      if (desc.range) {
-        lo = desc.range->lo;
-        hi = desc.range->hi;
-      }
-      field.lo = lo;
-      field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+      normalizeGridSamples(field, desc);
       field.extentMax = Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1);
       for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0)) throw fail("SPACING must be > 0");

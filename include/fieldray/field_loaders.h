@@ -40,4 +40,12 @@ bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi
 /// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
 void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
 
+/// The normalisation every grid loader ends with: non-finite samples replaced by the finite
+/// extremes (InputError naming desc.file when there is none), then lo/invSpan from
+/// desc.range, or else from the samples' finite min and max.
+void normalizeGridSamples(GridField& field, const FieldDesc& desc);
+
+/// Sets lo/invSpan from desc.range, or else from [lo, hi].
+void setFieldRange(GridField& field, const FieldDesc& desc, double lo, double hi);
+
 }  // namespace fieldray
