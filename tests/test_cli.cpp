@@ -158,9 +158,12 @@ TEST_F(CliTest, BadVdbGrids) {
 TEST_F(CliTest, InfoDescribesScenesAndVdbFiles) {
   std::string err;
   EXPECT_EQ(runFieldray("info " + dir.file("s.json"), &err), 0) << err;
-  EXPECT_EQ(runFieldray("info " + dir.file("c.raw"), &err), 2);
+  EXPECT_EQ(runFieldray("info " + dir.file("c.raw"), &err), 2);  // raw needs a scene for its dims
   EXPECT_NE(err.find("unsupported format"), std::string::npos) << err;
   EXPECT_EQ(runFieldray("info " + dir.file("nothing.vdb"), &err), 2);
+  test::writeText(dir.file("t.nrrd"), std::string("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n") +
+                                          std::string("\x01\x02\x03\x04\x05\x06\x07\x08"));
+  EXPECT_EQ(runFieldray("info " + dir.file("t.nrrd"), &err), 0) << err;
 }
 
 TEST_F(CliTest, BadOutputsLeaveNothingBehind) {

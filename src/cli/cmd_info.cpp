@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "fieldray/error.h"
+#include "fieldray/field_loaders.h"
 #include "fieldray/scene.h"
 #include "fieldray/scene_parse.h"
 
@@ -48,6 +49,20 @@ void printVdb(const std::string& path) {
   }
 }
 
+/// A dense data file (NRRD, legacy VTK, SEG-Y): dims, index → world map, value range.
+void printGrid(const std::string& path, const std::string& kind, const GridField& grid) {
+  const Vec3d n = grid.extentMax + Vec3d(1, 1, 1);
+  const Affine& m = grid.worldFromIndex;
+  std::cout << path << ": " << kind << "\n"
+            << "  dims          " << n.x() << " x " << n.y() << " x " << n.z() << "\n"
+            << "  spacing       " << Vec3d(m.linear(0, 0), m.linear(1, 0), m.linear(2, 0)).length() << " "
+            << Vec3d(m.linear(0, 1), m.linear(1, 1), m.linear(2, 1)).length() << " "
+            << Vec3d(m.linear(0, 2), m.linear(1, 2), m.linear(2, 2)).length() << "\n"
+            << "  origin        " << m.offset << "\n"
+            << "  value range   " << grid.lo << " " << grid.lo + (grid.invSpan > 0 ? 1 / grid.invSpan : 0) << "\n"
+            << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB as float32\n";
+}
+
 /// A scene file: what its field became after loading (works for every field type).
 void printScene(const std::string& path) {
   const auto scene = buildScene(parseScene(readJsonFile(path), path));
@@ -81,7 +96,18 @@ int runInfo(const std::string& file) {
     printScene(file);
     return 0;
   }
-  throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb and scene .json)");
+  FieldDesc desc;
+  desc.file = file;
+  if (ext == ".nrrd" || ext == ".nhdr") {
+    printGrid(file, "NRRD", loadNrrdField(desc));
+  } else if (ext == ".vtk") {
+    printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
+  } else if (ext == ".sgy" || ext == ".segy") {
+    printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
+  } else {
+    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy and scene .json)");
+  }
+  return 0;
 }
 
 }  // namespace fieldray::cli
