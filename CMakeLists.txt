@@ -25,6 +25,7 @@ add_library(fieldray_core STATIC
   src/image_io.cpp
   src/json_reader.cpp
   src/mesh_io.cpp
+  src/mhd_field.cpp
   src/nrrd_field.cpp
   src/raw_field.cpp
   src/render.cpp

@@ -56,11 +56,14 @@ GridField loadRawField(const FieldDesc& desc) {
   std::error_code ec;
   const std::uintmax_t have = std::filesystem::file_size(desc.file, ec);
   if (ec) throw InputError(desc.file, filePath, "cannot open file: " + ec.message());
-  if (have != need)
+  // A header (MetaImage .mha) may precede the samples; the samples then run to the end.
+  if (have < desc.byteOffset || have - desc.byteOffset != need)
     throw InputError(desc.file, desc.path + ".dims",
-                     "file holds " + std::to_string(have) + " bytes, but dims and dtype need " + std::to_string(need));
+                     "file holds " + std::to_string(have - std::min<std::uintmax_t>(have, desc.byteOffset)) +
+                         " bytes of samples, but dims and dtype need " + std::to_string(need));
   std::ifstream in(desc.file, std::ios::binary);
   if (!in) throw InputError(desc.file, filePath, "cannot open file");
+  in.seekg(std::streamoff(desc.byteOffset));
 
   GridField field;
   field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), int(desc.dims[2]));

@@ -33,6 +33,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
     case FieldDesc::Type::Nrrd: scene->field = loadNrrdField(desc.field); break;
     case FieldDesc::Type::Vtk: scene->field = loadVtkField(desc.field); break;
     case FieldDesc::Type::Segy: scene->field = loadSegyField(desc.field); break;
+    case FieldDesc::Type::Mhd: scene->field = loadMhdField(desc.field); break;
     case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;
   }
   Vec3d lo, hi;

@@ -316,3 +316,35 @@ TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+TEST(Mhd, DetachedAndLocalDataMatchRaw) {
+  TempDir dir;
+  const int nx = 5, ny = 3, nz = 4;
+  test::writeRawFloat(dir.file("d.raw"), nx, ny, nz, sampleValue);
+  test::writeText(dir.file("d.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementSpacing = 0.5 1 2\n"
+                                     "Offset = 1 2 3\nElementType = MET_FLOAT\nBinaryData = True\n"
+                                     "BinaryDataByteOrderMSB = False\nElementDataFile = d.raw\n");
+  FieldDesc d;
+  d.file = dir.file("d.mhd");
+  const GridField mhd = loadMhdField(d);
+  expectSameSamples(mhd, loadRawField(rawDesc(dir.file("d.raw"), nx, ny, nz)));
+  EXPECT_EQ(mhd.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
+  std::ifstream in(dir.file("d.raw"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
+  test::writeText(dir.file("l.mha"), header + bytes);
+  d.file = dir.file("l.mha");
+  expectSameSamples(loadMhdField(d), mhd);
+  test::writeText(dir.file("t.mha"), header + bytes.substr(10));
+  d.file = dir.file("t.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);  // truncated payload
+  test::writeText(dir.file("z.mha"), "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = True\nElementDataFile = LOCAL\n");
+  d.file = dir.file("z.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);
+}
+
+}  // namespace
+}  // namespace fieldray

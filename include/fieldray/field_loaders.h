@@ -26,6 +26,9 @@ GridField loadVtkField(const FieldDesc& desc);
 /// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
 GridField loadSegyField(const FieldDesc& desc);
 
+/// MetaImage `.mhd` (detached data file) or `.mha` (data after the header), uncompressed.
+GridField loadMhdField(const FieldDesc& desc);
+
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);

@@ -28,7 +28,7 @@ struct PointCharge {
 };
 
 struct FieldDesc {
-  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Segy };
+  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Segy, Mhd };
   enum class SegyValue { Raw, Abs };
   Type type = Type::Charges;
   std::string path = "field";  ///< JSON path of the block, for errors
@@ -41,6 +41,7 @@ struct FieldDesc {
   std::array<long long, 3> dims{0, 0, 0};
   SampleType sampleType = SampleType::Float32;
   bool bigEndian = false;
+  std::uintmax_t byteOffset = 0;  ///< raw: bytes before the first sample (MetaImage .mha)
   Vec3d spacing{1, 1, 1}, origin{0, 0, 0};
   // charges
   std::vector<PointCharge> charges;

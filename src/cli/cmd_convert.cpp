@@ -30,6 +30,7 @@ GridField loadInput(const std::string& input) {
   if (ext == ".nrrd" || ext == ".nhdr") return loadNrrdField(desc);
   if (ext == ".vtk") return loadVtkField(desc);
   if (ext == ".sgy" || ext == ".segy") return loadSegyField(desc);
+  if (ext == ".mhd" || ext == ".mha") return loadMhdField(desc);
   if (ext == ".json") {
     const SceneDesc scene = parseScene(readJsonFile(input), input);
     switch (scene.field.type) {
@@ -38,11 +39,12 @@ GridField loadInput(const std::string& input) {
       case FieldDesc::Type::Nrrd: return loadNrrdField(scene.field);
       case FieldDesc::Type::Vtk: return loadVtkField(scene.field);
       case FieldDesc::Type::Segy: return loadSegyField(scene.field);
+      case FieldDesc::Type::Mhd: return loadMhdField(scene.field);
       case FieldDesc::Type::Charges: break;
     }
     throw InputError(input, "field.type", "an analytic field has no samples to convert");
   }
-  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .sgy or a scene .json)");
+  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha or a scene .json)");
 }
 
 }  // namespace

@@ -102,10 +102,12 @@ int runInfo(const std::string& file) {
     printGrid(file, "NRRD", loadNrrdField(desc));
   } else if (ext == ".vtk") {
     printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
+  } else if (ext == ".mhd" || ext == ".mha") {
+    printGrid(file, "MetaImage", loadMhdField(desc));
   } else if (ext == ".sgy" || ext == ".segy") {
     printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
   } else {
-    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy and scene .json)");
+    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha and scene .json)");
   }
   return 0;
 }
