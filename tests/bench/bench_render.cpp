@@ -128,12 +128,12 @@ int main(int argc, char** argv) {
     std::printf("    fieldray / bare loop = %.2f (target <= 1.25); HDDA skipped %.0f%% of the samples\n\n",
                 render / limit, 100.0 * (1 - double(stats.samples) / bare.samples));
 
+    double oneThread = 0;
     for (int threads : {1, 2}) {
       tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
       const double t = bestSeconds(3, [&] { renderProperties(*scene, {}, &stats); });
       std::printf("(d) smoke 512^2, %d thread(s): %.3f s\n", threads, t);
-      static double one = 0;
-      if (threads == 1) one = t; else std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", one / t);
+      if (threads == 1) oneThread = t; else std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", oneThread / t);
     }
     // (e) issue #3: the same view bounded by an 81,920-triangle sphere (smoke.vdb world units)
     const fs::path sphere = fs::temp_directory_path() / "fieldray-bench-sphere.obj";
