@@ -77,6 +77,13 @@ openvdb::math::Vec3d JsonNode::vec3() const {
   return {v[0], v[1], v[2]};
 }
 
+openvdb::math::Vec3d JsonNode::unitVec3() const {
+  openvdb::math::Vec3d v = vec3();
+  if (v.length() == 0) fail("must not be the zero vector");
+  v.normalize();
+  return v;
+}
+
 std::vector<JsonNode> JsonNode::items() const {
   if (!value_->is_array()) fail("expected an array, got " + value_->dump());
   std::vector<JsonNode> out;

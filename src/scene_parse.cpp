@@ -251,10 +251,7 @@ std::vector<LightDesc> parseLights(const JsonNode& node) {
   for (const JsonNode& item : node.items()) {
     ObjectReader obj(item);
     LightDesc l;
-    const JsonNode dir = obj.require("direction");
-    l.direction = dir.vec3();
-    if (l.direction.length() == 0) dir.fail("direction must not be zero");
-    l.direction.normalize();
+    l.direction = obj.require("direction").unitVec3();
     if (auto w = obj.get("weight")) l.weight = w->number(0, 1e6);
     obj.finish();
     lights.push_back(l);
@@ -403,10 +400,7 @@ std::vector<ClipDesc> parseClips(const JsonNode& node) {
     ObjectReader obj(item);
     ClipDesc c;
     c.point = obj.require("point").vec3();
-    const JsonNode n = obj.require("normal");
-    c.normal = n.vec3();
-    if (c.normal.length() == 0) n.fail("normal must not be zero");
-    c.normal.normalize();
+    c.normal = obj.require("normal").unitVec3();
     obj.finish();
     clips.push_back(c);
   }
@@ -452,10 +446,7 @@ SlicePlane parseSlicePlane(const JsonNode& node) {
     if (auto at = obj.get("at")) p.at = at->number(0, 1);
   } else {
     p.point = obj.require("point").vec3();
-    const JsonNode n = obj.require("normal");
-    p.normal = n.vec3();
-    if (p.normal.length() == 0) n.fail("normal must not be zero");
-    p.normal.normalize();
+    p.normal = obj.require("normal").unitVec3();
   }
   obj.finish();
   return p;
@@ -496,11 +487,7 @@ AnimationDesc parseAnimation(const JsonNode& node) {
   a.frames = int(obj.require("frames").integer(1, 1000000));
   if (auto orbit = obj.get("orbit")) {
     ObjectReader o(*orbit);
-    if (auto axis = o.get("axis")) {
-      a.axis = axis->vec3();
-      if (a.axis.length() == 0) axis->fail("axis must not be zero");
-      a.axis.normalize();
-    }
+    if (auto axis = o.get("axis")) a.axis = axis->unitVec3();
     a.degrees = o.require("degrees").number(-1e6, 1e6);
     o.finish();
   }

@@ -110,6 +110,12 @@ TEST(SceneParse, ErrorsNameTheJsonPath) {
   s["color"] = {{"value", {{"property", "I"}, {"percentile", {5, 200}}}}};
   expectError(s, "color.value.percentile");
   s = minimal();
+  s["lights"] = {{{"direction", {0, 0, 0}}}};
+  expectError(s, "lights[0].direction");
+  s = minimal();
+  s["clip"] = {{{"point", {0, 0, 0}}, {"normal", {0, 0, 0}}}};
+  expectError(s, "clip[0].normal");
+  s = minimal();
   s["model"] = {{"phase", "paper"}};
   expectError(s, "model.phase");
   s = minimal();

@@ -40,6 +40,8 @@ class JsonNode {
   /// One of `choices`; the error lists them.
   std::string choice(const std::vector<std::string>& choices) const;
   openvdb::math::Vec3d vec3() const;
+  /// A non-zero [x, y, z], normalised (directions, normals, axes).
+  openvdb::math::Vec3d unitVec3() const;
   std::vector<double> numbers(std::size_t count) const;
   std::vector<JsonNode> items() const;
 
