@@ -72,7 +72,8 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
   Tracer<FieldT> tracer(scene, field);
   for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
     for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-      const PropertySet p = tracer.trace(camera.pixelRay(x, y));
+      const WorldRay ray = camera.pixelRay(x, y);
+      const PropertySet p = tracer.trace(ray);
       const std::size_t i = std::size_t(y) * image.width + x;
       image.M[i] = float(p.M);
       image.D[i] = float(p.D);
@@ -80,7 +81,7 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
       image.C[i] = float(p.C);
       image.A[i] = float(p.A);
       if (scene.drawsSurfaces)
-        tracer.compositeSurfaces(camera.pixelRay(x, y), p, image, i);
+        tracer.compositeSurfaces(ray, p, image, i);
     }
   }
   return tracer.integrator.samples();

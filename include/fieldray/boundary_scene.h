@@ -86,7 +86,6 @@ class BoundaryScene {
   bool unclipped(const Vec3d& point) const;
   /// The outward unit normal of a mesh triangle (zero for a degenerate one).
   Vec3d unitNormal(std::uint32_t mesh, std::uint32_t prim) const;
-  std::size_t meshCount() const { return meshes_.size(); }
 
  private:
   struct Plane {
