@@ -24,7 +24,10 @@ add_library(fieldray_core STATIC
   src/grid_field.cpp
   src/image_io.cpp
   src/json_reader.cpp
+  src/mesh_gmsh.cpp
   src/mesh_io.cpp
+  src/mesh_vtk_legacy.cpp
+  src/mesh_vtu.cpp
   src/mhd_field.cpp
   src/nrrd_field.cpp
   src/raw_field.cpp
@@ -33,14 +36,17 @@ add_library(fieldray_core STATIC
   src/scene_parse.cpp
   src/segy_field.cpp
   src/slice.cpp
+  src/tet_mesh.cpp
+  src/tet_mesh_field.cpp
   src/threshold.cpp
   src/vdb_field.cpp
   src/vtk_field.cpp
+  src/vtk_xml.cpp
 )
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO assimp::assimp ${TEEM_LIBRARY} ${SEGYIO_LIBRARY})
+  PRIVATE OpenImageIO::OpenImageIO assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY})
 fieldray_target_options(fieldray_core)
 
 add_executable(fieldray

@@ -31,7 +31,12 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
     case FieldDesc::Type::Raw: scene->field = loadRawField(desc.field); break;
     case FieldDesc::Type::Vdb: scene->field = loadVdbField(desc.field); break;
     case FieldDesc::Type::Nrrd: scene->field = loadNrrdField(desc.field); break;
-    case FieldDesc::Type::Vtk: scene->field = loadVtkField(desc.field); break;
+    case FieldDesc::Type::Vtk:
+      // One extension, two datasets: image data is a grid, an unstructured grid a mesh.
+      if (isVtkUnstructured(desc.field.file)) scene->field = loadMeshField(desc.field);
+      else scene->field = loadVtkField(desc.field);
+      break;
+    case FieldDesc::Type::Mesh: scene->field = loadMeshField(desc.field); break;
     case FieldDesc::Type::Segy: scene->field = loadSegyField(desc.field); break;
     case FieldDesc::Type::Mhd: scene->field = loadMhdField(desc.field); break;
     case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;
@@ -53,6 +58,10 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
     grid->finalize(step);
     scene->rangeLo = grid->lo;
     scene->rangeHi = grid->lo + (grid->invSpan > 0 ? 1 / grid->invSpan : 0);
+  } else if (auto* mesh = std::get_if<TetMeshField>(&scene->field)) {
+    mesh->finalize(fittedFromWorld);
+    scene->rangeLo = mesh->lo;
+    scene->rangeHi = mesh->lo + (mesh->invSpan > 0 ? 1 / mesh->invSpan : 0);
   } else if (auto* charges = std::get_if<ChargesField>(&scene->field)) {
     for (auto& q : charges->charges) {
       q.position = fittedFromWorld.apply(q.position);

@@ -116,7 +116,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "segy", "mhd", "auto"});
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "segy", "mhd", "mesh", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -127,6 +127,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     else if (ext == ".vtk") type = "vtk";
     else if (ext == ".mhd" || ext == ".mha") type = "mhd";
     else if (ext == ".sgy" || ext == ".segy") type = "segy";
+    else if (ext == ".vtu" || ext == ".msh") type = "mesh";
     else file.fail("cannot tell the format of \"" + file.string() + "\" from its extension; give field.type");
   }
   if (type == "segy") {
@@ -138,6 +139,10 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
       for (int a = 0; a < 3; ++a)
         if (!(f.spacing[a] > 0)) s->fail("spacings must be > 0");
     }
+  } else if (type == "mesh") {
+    f.type = FieldDesc::Type::Mesh;
+    f.file = resolvePath(folder, obj.require("file").string());
+    if (auto a = obj.get("array")) f.array = a->string();
   } else if (type == "nrrd" || type == "vtk" || type == "mhd") {
     f.type = type == "nrrd" ? FieldDesc::Type::Nrrd : type == "vtk" ? FieldDesc::Type::Vtk : FieldDesc::Type::Mhd;
     f.file = resolvePath(folder, obj.require("file").string());

@@ -10,39 +10,10 @@
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
+#include "vtk_legacy_io.h"
 
 namespace fieldray {
-namespace {
-
-std::size_t vtkTypeSize(const std::string& type) {
-  if (type == "unsigned_char" || type == "char" || type == "bit") return type == "bit" ? 0 : 1;
-  if (type == "short" || type == "unsigned_short") return 2;
-  if (type == "int" || type == "unsigned_int" || type == "float") return 4;
-  if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtkIdType") return 8;
-  return 0;
-}
-
-float decodeBigEndian(const std::string& type, const unsigned char* p) {
-  unsigned char b[8];
-  const std::size_t n = vtkTypeSize(type);
-  std::reverse_copy(p, p + n, b);
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return float(v);
-  };
-  if (type == "unsigned_char") return p[0];
-  if (type == "char") return float(static_cast<signed char>(p[0]));
-  if (type == "short") return as(std::int16_t());
-  if (type == "unsigned_short") return as(std::uint16_t());
-  if (type == "int") return as(std::int32_t());
-  if (type == "unsigned_int") return as(std::uint32_t());
-  if (type == "long" || type == "vtkIdType") return as(std::int64_t());
-  if (type == "unsigned_long") return as(std::uint64_t());
-  if (type == "float") return as(float());
-  return as(double());
-}
-
-}  // namespace
+using vtk_legacy::decodeBigEndian;
 
 GridField loadVtkField(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
@@ -94,7 +65,7 @@ GridField loadVtkField(const FieldDesc& desc) {
       const double count = double(dims[0]) * dims[1] * dims[2];
       if (count != double(points)) throw fail("POINT_DATA " + std::to_string(points) + " does not match DIMENSIONS");
       if (count > kMaxGridSamples) throw fail("grid of " + std::to_string(count) + " samples exceeds the limit");
-      const std::size_t typeBytes = vtkTypeSize(type);
+      const std::size_t typeBytes = vtk_legacy::typeSize(type);
       if (typeBytes == 0) throw fail("unsupported SCALARS type \"" + type + "\"");
       const bool wanted = desc.array.empty() || desc.array == name;
       const double bytes = count * double(typeBytes);
@@ -117,7 +88,7 @@ GridField loadVtkField(const FieldDesc& desc) {
       if (binary) {
         std::vector<unsigned char> payload(static_cast<std::size_t>(bytes));
         if (!in.read(reinterpret_cast<char*>(payload.data()), std::streamsize(payload.size()))) throw fail("file ended in the data");
-        for (std::size_t i = 0; i < n; ++i) out[i] = decodeBigEndian(type, &payload[i * typeBytes]);
+        for (std::size_t i = 0; i < n; ++i) out[i] = float(decodeBigEndian(type, &payload[i * typeBytes]));
       } else {
         for (std::size_t i = 0; i < n; ++i) {
           double v;

@@ -6,6 +6,7 @@ add_executable(fieldray_tests
   test_cli.cpp
   test_formats.cpp
   test_integrator.cpp
+  test_mesh.cpp
   test_modes.cpp
   test_render.cpp
   test_scene_parse.cpp

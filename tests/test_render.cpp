@@ -10,12 +10,16 @@
 
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
+#include "test_truth.h"
 #include "test_util.h"
 
 namespace fieldray {
 namespace {
 
 using test::TempDir;
+using test::chord;
+using test::LinearField;
+using test::linearTruth;
 using json = nlohmann::json;
 
 std::unique_ptr<Scene> build(const json& scene, const TempDir& dir) {
@@ -27,18 +31,6 @@ json rawScene(const std::string& file, int nx, int ny, int nz, const json& spaci
               {"fit", "none"},
               {"image", {{"width", 16}, {"height", 12}}},
               {"model", {{"tau", 1.5}, {"gamma", 2.0}, {"step", 0.5}}}};
-}
-
-/// Entry and exit of a ray through an axis-aligned box (slab method).
-bool chord(const Vec3d& o, const Vec3d& d, const Vec3d& lo, const Vec3d& hi, double& t0, double& t1) {
-  t0 = 0;
-  t1 = 1e300;
-  for (int a = 0; a < 3; ++a) {
-    const double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-    t0 = std::max(t0, std::min(ta, tb));
-    t1 = std::min(t1, std::max(ta, tb));
-  }
-  return t1 > t0;
 }
 
 TEST(Render, ConstantFieldOrthographicAxisRays) {
@@ -69,29 +61,6 @@ TEST(Render, ConstantFieldOrthographicAxisRays) {
       EXPECT_NEAR(img.M[i], c, 1e-6);
     }
   EXPECT_GT(covered, 50);
-}
-
-struct LinearField {
-  Vec3d g{0.3, 0.2, -0.1};
-  double v0 = 1;
-  double operator()(const Vec3d& p) const { return v0 + g.dot(p); }
-};
-
-/// Closed-form properties of a ray through a box holding a linear field, ρ = (v − lo)/(hi − lo).
-PropertySet linearTruth(const LinearField& f, double lo, double hi, const Vec3d& o, const Vec3d& d,
-                        double t0, double t1, double tau, double gamma) {
-  const double a = (f(o) - lo) / (hi - lo), b = f.g.dot(d) / (hi - lo);  // ρ(t) = a + b t
-  PropertySet p;
-  const double r0 = a + b * t0, r1 = a + b * t1;
-  p.Lambda = (std::pow(r1, gamma + 1) - std::pow(r0, gamma + 1)) / ((gamma + 1) * b);
-  p.A = 1 - std::exp(-tau * p.Lambda);
-  p.I = p.A / tau;
-  const double rhoInt = a * (t1 - t0) + b * (t1 * t1 - t0 * t0) / 2;
-  const double tRhoInt = a * (t1 * t1 - t0 * t0) / 2 + b * (t1 * t1 * t1 - t0 * t0 * t0) / 3;
-  p.C = tRhoInt / rhoInt;
-  p.M = std::max(r0, r1);
-  p.D = r0 >= r1 ? t0 : t1;
-  return p;
 }
 
 class LinearFieldTest : public ::testing::Test {

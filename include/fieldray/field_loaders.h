@@ -6,6 +6,7 @@
 
 #include "fieldray/charges_field.h"
 #include "fieldray/grid_field.h"
+#include "fieldray/tet_mesh_field.h"
 
 namespace fieldray {
 
@@ -32,6 +33,10 @@ GridField loadMhdField(const FieldDesc& desc);
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);
+
+/// A finite-element mesh (`.vtk` UNSTRUCTURED_GRID, `.vtu`, `.msh`) as linear tets with the
+/// point scalar desc.array (tet_mesh.h says how other cells and cell data are converted).
+TetMeshField loadMeshField(const FieldDesc& desc);
 
 /// The analytic point-charge potential in its box. Default range: the finite min and max of
 /// the potential on a 65³ lattice over the box.

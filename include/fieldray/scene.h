@@ -11,10 +11,11 @@
 #include "fieldray/grid_field.h"
 #include "fieldray/phase_function.h"
 #include "fieldray/scene_desc.h"
+#include "fieldray/tet_mesh_field.h"
 
 namespace fieldray {
 
-using Field = std::variant<GridField, ChargesField>;
+using Field = std::variant<GridField, ChargesField, TetMeshField>;
 
 /// How a bounding mesh's surface is drawn (issue #3); indexed by BoundaryScene mesh id.
 struct SurfaceStyle {

@@ -41,6 +41,7 @@ GridField loadInput(const std::string& input) {
       case FieldDesc::Type::Segy: return loadSegyField(scene.field);
       case FieldDesc::Type::Mhd: return loadMhdField(scene.field);
       case FieldDesc::Type::Charges: break;
+      case FieldDesc::Type::Mesh: break;
     }
     throw InputError(input, "field.type", "an analytic field has no samples to convert");
   }
