@@ -26,6 +26,7 @@ add_library(fieldray_core STATIC
   src/json_reader.cpp
   src/mesh_gmsh.cpp
   src/mesh_io.cpp
+  src/mesh_to_vdb.cpp
   src/mesh_vtk_legacy.cpp
   src/mesh_vtu.cpp
   src/mhd_field.cpp

@@ -167,11 +167,15 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
   };
   bool inside = insideS();
   double start = 0;
+  std::int32_t entry = -1;
   for (const SurfaceCrossing& c : crossings) {
     depth[c.mesh] += c.entering ? 1 : -1;
     const bool now = insideS();
-    if (now && !inside) start = c.t;
-    if (!now && inside && c.t > start) out.push_back({start, c.t});
+    if (now && !inside) {
+      start = c.t;
+      entry = c.mesh == 0 && c.entering ? std::int32_t(c.prim) : -1;
+    }
+    if (!now && inside && c.t > start) out.push_back({start, c.t, entry});
     inside = now;
   }
 
@@ -185,7 +189,10 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
       } else if (ds > 0) {
         iv.t1 = std::min(iv.t1, -s0 / ds);
       } else {
-        iv.t0 = std::max(iv.t0, -s0 / ds);
+        if (-s0 / ds > iv.t0) {
+          iv.t0 = -s0 / ds;
+          iv.entryPrim = -1;
+        }
       }
       if (iv.t1 > iv.t0) out[n++] = iv;
     }

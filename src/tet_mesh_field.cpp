@@ -53,6 +53,8 @@ TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
       const auto& tet = mesh.tets[faces[i].tet];
       const int* v = kFaces[faces[i].face];
       f.boundaryFaces.push_back({tet[v[0]], tet[v[1]], tet[v[2]]});
+      f.boundaryTet.push_back(std::int32_t(faces[i].tet));
+      f.boundaryTetFace.push_back(faces[i].face);
     }
     i = j;
   }
@@ -113,9 +115,10 @@ void TetMeshField::buildLocator() {
       hi[a] = std::max(hi[a], p[a]);
     }
   const Vec3d size = hi - lo;
-  // About one tet per cell on average over the bounding box.
+  // Cells about half a mean tet across, so a cell lists few tets (measured on the bracket:
+  // coarser cells make point location the walk's largest cost).
   const double volume = std::max(size.x(), 1e-12) * std::max(size.y(), 1e-12) * std::max(size.z(), 1e-12);
-  const double cell = std::cbrt(volume / double(std::max<std::size_t>(tets.size(), 1)));
+  const double cell = std::cbrt(volume / (8.0 * double(std::max<std::size_t>(tets.size(), 1))));
   for (int a = 0; a < 3; ++a) {
     gridRes_[a] = std::clamp(int(std::ceil(size[a] / cell)), 1, 256);
     gridCell_[a] = std::max(size[a], 1e-12) / gridRes_[a];
@@ -173,8 +176,12 @@ bool TetMeshField::locateForward(const Vec3d& o, const Vec3d& d, double t, std::
   const double eps = 1e-9 * (1 + std::abs(t));
   double best = t + eps;
   tet = -1;
-  forCandidates(o + d * t, [&](std::int32_t k) {
+  const Vec3d x = o + d * t;
+  forCandidates(x, [&](std::int32_t k) {
     const Tet& c = tets[k];
+    // Cheap rejection first: x must lie in the tet (to a tolerance) before any division.
+    for (int i = 0; i < 4; ++i)
+      if (c.offset[i] - c.normal[i].dot(x) < -1e-7 * c.normal[i].length() * (1 + std::abs(t))) return;
     double tIn = -std::numeric_limits<double>::infinity(), tOut = std::numeric_limits<double>::infinity();
     int face = -1;
     for (int i = 0; i < 4; ++i) {

@@ -2,6 +2,7 @@
 // forms, non-convex meshes, rays through vertices and edges, every reader on meshes the test
 // writes, malformed files, and the real data in ../shared/data/fem.
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 
 #include <cmath>
 
@@ -316,6 +317,50 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_FALSE(test::fs::exists(dir.file("out.png")));
   }
+}
+
+TEST(MeshConvert, VoxelsInsideTheMeshHoldTheFieldAndTheNotchStaysEmpty) {
+  TempDir dir;
+  // The L of the non-convex test, with a linear field; voxel centres at multiples of 0.25.
+  const test::LinearField f = dyadicField();
+  const FemMesh l = test::kuhnMesh({2, 2, 1}, 1, Vec3d(0, 0, 0), f, [](int i, int j, int) { return !(i == 1 && j == 1); });
+  test::writeText(dir.file("l.vtu"), test::vtu(l, test::VtuMode::Zlib));
+  std::string err;
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("l.vtu") + " " + dir.file("l.vdb"), &err), 2);
+  EXPECT_NE(err.find("--voxel-size"), std::string::npos) << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("l.vtu") + " " + dir.file("l.vdb") + " --voxel-size 0.25", &err), 0) << err;
+  openvdb::initialize();
+  openvdb::io::File file(dir.file("l.vdb"));
+  file.open();
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.25, 0.25, 0.25));
+  auto acc = grid->getConstAccessor();
+  int active = 0;
+  for (int k = -1; k <= 5; ++k)
+    for (int j = -1; j <= 9; ++j)
+      for (int i = -1; i <= 9; ++i) {
+        const Vec3d x = Vec3d(i, j, k) * 0.25;
+        const bool inL = x.x() >= 0 && x.y() >= 0 && x.z() >= 0 && x.z() <= 1 && x.x() <= 2 && x.y() <= 2 &&
+                         !(x.x() > 1 && x.y() > 1);
+        const openvdb::Coord c(i, j, k);
+        EXPECT_EQ(acc.isValueOn(c), inL) << x;
+        if (inL) {
+          EXPECT_NEAR(acc.getValue(c), f(x), 1e-6) << x;
+          ++active;
+        }
+      }
+  EXPECT_EQ(grid->activeVoxelCount(), openvdb::Index64(active));
+  // Rendering the VDB sees the same field: trilinear between exact samples of a linear field.
+  json js = {{"field", {{"type", "vdb"}, {"file", "l.vdb"}, {"range", {0.0, 2.0}}}},
+             {"fit", "none"},
+             {"model", {{"tau", 1.5}, {"gamma", 1.0}, {"step", 0.1}}}};
+  const auto vdbScene = buildScene(parseScene(js, dir.file("vdb.json")));
+  const auto meshScene = buildMeshScene(dir, "l.vtu", {{"field", {{"range", {0.0, 2.0}}}}, {"model", {{"gamma", 1.0}}}});
+  const WorldRay ray(Vec3d(0.4, 0.3, 3), Vec3d(0, 0, -1));
+  const PropertySet a = traceRay(*vdbScene, ray), b = traceRay(*meshScene, ray);
+  EXPECT_NEAR(a.Lambda, b.Lambda, 1e-6);
+  EXPECT_NEAR(a.C, b.C, 1e-6);
 }
 
 TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {

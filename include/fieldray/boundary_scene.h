@@ -29,6 +29,9 @@ TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi);
 /// An interval [t0, t1] of a ray.
 struct RayInterval {
   double t0, t1;
+  /// The triangle of mesh 0 (the extent) the interval starts on when it starts by entering
+  /// it, else −1: a tet mesh starts its walk there without a point location.
+  std::int32_t entryPrim = -1;
 };
 
 /// One crossing of a ray with a mesh surface.

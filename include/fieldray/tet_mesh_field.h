@@ -45,6 +45,8 @@ class TetMeshField {
   TetMesh mesh;             ///< nodes in the data's world until finalize(), then fitted
   std::vector<Tet> tets;
   std::vector<std::array<std::int32_t, 3>> boundaryFaces;  ///< outward node triples
+  std::vector<std::int32_t> boundaryTet;      ///< the tet of each boundary face
+  std::vector<std::int8_t> boundaryTetFace;   ///< its face index in that tet
   double lo = 0, invSpan = 1;  ///< normalisation (DESIGN §1)
   /// No sampling lattice: the generic marchSpan then samples only span ends (the tet faces).
   static constexpr double step = std::numeric_limits<double>::infinity();
@@ -84,9 +86,10 @@ class TetMeshField {
   }
 
   /// Calls segment(tet, ta, tb) for the tets along [a, b] of ray o + t·d, front to back,
-  /// contiguous (tb of one = ta of the next); returns the number of tets crossed.
+  /// contiguous (tb of one = ta of the next); returns the number of tets crossed. `entryFace`:
+  /// the boundary face the ray enters through at a (from Embree), or −1 to locate a.
   template <class SegmentFn>
-  std::size_t walk(const Vec3d& o, const Vec3d& d, double a, double b, SegmentFn&& segment) const {
+  std::size_t walk(const Vec3d& o, const Vec3d& d, double a, double b, std::int32_t entryFace, SegmentFn&& segment) const {
     const double eps = 1e-9 * (1 + std::abs(b));
     std::int32_t k;
     double exitT;
@@ -94,7 +97,13 @@ class TetMeshField {
     double t = a;
     std::size_t crossed = 0;
     int stalled = 0;
-    if (!locateForward(o, d, t, k, exitT, face)) return 0;
+    if (entryFace >= 0) {
+      k = boundaryTet[entryFace];
+      exitOf(k, boundaryTetFace[entryFace], o, d, t, exitT, face);
+    }
+    if (entryFace < 0 || face < 0) {
+      if (!locateForward(o, d, t, k, exitT, face)) return 0;
+    }
     for (std::size_t guard = 0; guard < 4 * tets.size() + 16; ++guard) {
       const double end = exitT < b - eps ? exitT : b;
       segment(k, t, end);
@@ -159,7 +168,7 @@ class TetMeshField {
   /// two ends, which is exact: the field is linear in between).
   template <class MarchFn>
   void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState&, MarchFn&& march) const {
-    walk(sampler.origin(), sampler.direction(), iv.t0, iv.t1, [&](std::int32_t k, double a, double b) {
+    walk(sampler.origin(), sampler.direction(), iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
       sampler.setSpan(k, a, b);
       march(a, b);
     });
@@ -186,7 +195,7 @@ void integrateEmitter(const TetMeshField& field, const WorldRay& ray, const std:
                       TetMeshField::ThreadState&, const PhaseT& phase, PropertyIntegrator& integrator) {
   const Vec3d o = ray.eye(), d = ray.dir();
   for (const RayInterval& iv : intervals) {
-    field.walk(o, d, iv.t0, iv.t1, [&](std::int32_t k, double a, double b) {
+    field.walk(o, d, iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
       const TetMeshField::Tet& tet = field.tets[k];
       // r(t) = α + β t, the unclamped normalised density along the segment.
       const double beta = tet.gradient.dot(d) * field.invSpan;
@@ -202,7 +211,8 @@ void integrateEmitter(const TetMeshField& field, const WorldRay& ray, const std:
       } else if constexpr (kPhase) {
         integrator.extend(a, rho(a), j);  // zero length: this tet's j from here on
       }
-      if (beta != 0) {
+      const double ra = alpha + beta * a, rb = alpha + beta * b;
+      if (!(ra >= 0 && ra <= 1 && rb >= 0 && rb <= 1) && beta != 0) {
         // Where r crosses 0 or 1 inside the segment, ρ bends: add a sample there.
         double cut[2] = {-alpha / beta, (1 - alpha) / beta};
         if (cut[0] > cut[1]) std::swap(cut[0], cut[1]);

@@ -3,6 +3,7 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Count.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -63,6 +64,25 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB as float32\n";
 }
 
+/// A finite-element mesh: what was read and how it became tets.
+void printMesh(const std::string& path, const FieldDesc& desc) {
+  const TetMeshField field = loadMeshField(desc);
+  Vec3d lo = field.mesh.nodes[0], hi = lo;
+  for (const Vec3d& p : field.mesh.nodes)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  std::cout << path << ": finite-element mesh\n"
+            << "  nodes         " << field.mesh.nodes.size() << " (used by tets)\n"
+            << "  tets          " << field.tets.size() << " linear\n"
+            << "  boundary      " << field.boundaryFaces.size() << " faces\n"
+            << "  bounds        " << lo << " - " << hi << "\n"
+            << "  array         \"" << field.mesh.arrayName << "\" (" << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data)\n"
+            << "  value range   " << field.lo << " " << field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0) << "\n";
+  for (const std::string& note : field.mesh.notes) std::cout << "  note          " << note << "\n";
+}
+
 /// A scene file: what its field became after loading (works for every field type).
 void printScene(const std::string& path) {
   const auto scene = buildScene(parseScene(readJsonFile(path), path));
@@ -74,6 +94,10 @@ void printScene(const std::string& path) {
               << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB dense\n"
               << "  empty space   " << (grid->activeSpans ? "skipped by HDDA" : "marched") << "\n"
               << "  step          " << grid->step << " (fitted world units)\n";
+  } else if (const auto* mesh = std::get_if<TetMeshField>(&scene->field)) {
+    std::cout << "  field         mesh (" << scene->desc.field.file << "), " << mesh->tets.size() << " tets, array \""
+              << mesh->mesh.arrayName << "\"\n"
+              << "  traversal     exact tet walk (no step)\n";
   } else if (const auto* charges = std::get_if<ChargesField>(&scene->field)) {
     std::cout << "  field         " << charges->charges.size() << " point charges, analytic\n"
               << "  step          " << charges->step << " (fitted world units)\n";
@@ -100,6 +124,8 @@ int runInfo(const std::string& file) {
   desc.file = file;
   if (ext == ".nrrd" || ext == ".nhdr") {
     printGrid(file, "NRRD", loadNrrdField(desc));
+  } else if (ext == ".vtu" || ext == ".msh" || (ext == ".vtk" && isVtkUnstructured(file))) {
+    printMesh(file, desc);
   } else if (ext == ".vtk") {
     printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
   } else if (ext == ".mhd" || ext == ".mha") {
@@ -107,7 +133,7 @@ int runInfo(const std::string& file) {
   } else if (ext == ".sgy" || ext == ".segy") {
     printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
   } else {
-    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha and scene .json)");
+    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha, .vtu, .msh and scene .json)");
   }
   return 0;
 }

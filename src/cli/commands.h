@@ -34,6 +34,7 @@ struct ConvertOptions {
   std::string grid = "density";
   bool half = false;
   double tolerance = 0;
+  double voxelSize = 0;  ///< meshes: the resampling voxel size (world units)
 };
 
 int runRender(const RenderOptions& options);

@@ -4,6 +4,7 @@
 //       Embree, no HDDA, no output), with the same integrator math
 //   (c) the paper's workload: a 64×64×400 layered noise field at 512², all properties
 //   (d) 1 vs all threads; time against pixel count
+//   (e) the bracket mesh (issue #4): load time, and tet crossings per second at 512²
 // The whole-process comparison with vdb_render is tests/bench/run.sh.
 // Usage: fieldray_bench [SMOKE.vdb]   (default ../shared/data/vdb/smoke.vdb beside the checkout)
 #include <tbb/blocked_range2d.h>
@@ -102,8 +103,43 @@ int writeVolume(const std::string& path, int n) {
   return out ? 0 : 1;
 }
 
+namespace fs = std::filesystem;
+
+/// (e) Load (read, tetrahedralise, adjacency, Embree) and render of the bracket mesh.
+void benchBracket(int repeats) {
+  const fs::path vtu = fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/fem/kiefer_bracket_quadtet.vtu";
+  if (!fs::exists(vtu)) {
+    std::printf("(e) skipped: %s not found\n", vtu.string().c_str());
+    return;
+  }
+  nlohmann::json js = nlohmann::json::parse(R"({
+    "field": {"type": "mesh", "range": [0, 12]},
+    "camera": {"projection": "perspective", "eye": [1.3, -1.6, 1.4], "target": [0, 0, 0], "up": [0, 0, 1], "fov": 34},
+    "image": {"width": 512, "height": 512}, "model": {"tau": 6, "gamma": 1}})");
+  js["field"]["file"] = vtu.string();
+  std::unique_ptr<Scene> scene;
+  const double load = bestSeconds(repeats, [&] { scene = sceneFrom(js, "bench.json"); });
+  RenderStats stats;
+  const double t = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
+  // The crossings of that render, counted by the same walk without integrating.
+  const auto& mesh = std::get<TetMeshField>(scene->field);
+  const Camera camera(scene->camera, 512, 512);
+  BoundaryScratch scratch;
+  std::vector<RayInterval> intervals;
+  unsigned long long crossings = 0;
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 512; ++x) {
+      const WorldRay ray = camera.pixelRay(x, y);
+      scene->boundary->intervals(ray, scratch, intervals);
+      for (const RayInterval& iv : intervals) crossings += mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim, [](std::int32_t, double, double) {});
+    }
+  std::printf("(e) bracket mesh, %zu tets: load %.3f s (target < 1)\n", mesh.tets.size(), load);
+  report("    render 512^2", t, stats);
+  std::printf("    %.1f M tet crossings in %.3f s = %.1f M crossings/s (target >= 20)\n\n", crossings / 1e6, t,
+              crossings / t / 1e6);
+}
+
 int main(int argc, char** argv) {
-  namespace fs = std::filesystem;
   if (argc == 4 && std::string(argv[1]) == "--write-volume") return writeVolume(argv[2], std::atoi(argv[3]));
   const std::string smoke = argc > 1 ? argv[1] : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();
   const int repeats = 5;
@@ -185,5 +221,6 @@ int main(int argc, char** argv) {
   report("(c) 64x64x400 layers 512^2: all properties", t, stats);
   std::printf("    the paper (1988, on a VAX 11/780-class machine): 2550 s; ratio %.0fx\n", 2550 / t);
   fs::remove(raw);
+  benchBracket(repeats);
   return 0;
 }
