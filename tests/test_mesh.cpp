@@ -8,6 +8,7 @@
 
 #include "fem_util.h"
 #include "fieldray/camera.h"
+#include "fieldray/modes.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
 #include "test_truth.h"
@@ -157,6 +158,67 @@ TEST_F(LinearMeshTest, HexahedraAndWedgesSplitIntoTheSameField) {
     expectTruth(*s, Vec3d(-1, -1, -1), Vec3d(1, 1, 1), std::string(file) + " diagonal");
     expectTruth(*s, Vec3d(0.25, 0.75, 4), Vec3d(0, 0, -1), std::string(file) + " axis");
   }
+}
+
+TEST_F(LinearMeshTest, PyramidsSplitIntoTheSameField) {
+  // The unit cube as six pyramids on its faces with the apex at an added centre node.
+  FemMesh pyr;
+  for (int i = 0; i < 8; ++i) pyr.points.push_back(Vec3d(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+  pyr.points.push_back(Vec3d(0.5, 0.5, 0.5));
+  for (const Vec3d& p : pyr.points) pyr.values.push_back(field(p));
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    pyr.cells.push_back({f[0], f[1], f[2], f[3], 8});
+    pyr.types.push_back(14);
+  }
+  test::writeText(dir.file("pyr.vtk"), test::legacyVtk(pyr, true));
+  const auto s = buildMeshScene(dir, "pyr.vtk");
+  expectTruth(*s, Vec3d(-1, -1.5, 3), Vec3d(0.8, 0.7, -1), "pyramids");
+  expectTruth(*s, Vec3d(0.5, 0.5, 3), Vec3d(0, 0, -1), "pyramids through the apex");
+}
+
+TEST_F(LinearMeshTest, ClipPlanesAndBoundsStillApply) {
+  // S = mesh ∩ {x ≤ 0.5}: the walk starts by point location where the clip plane cuts in.
+  const auto s = buildMeshScene(dir, "cube.vtk", {{"clip", {{{"point", {0.5, 0, 0}}, {"normal", {1, 0, 0}}}}}});
+  const Vec3d o(2, 0.3, 0.6), d(-1, 0, 0);
+  const PropertySet got = traceRay(*s, WorldRay(o, d));
+  expectProperties(got, test::linearTruth(field, lo, hi, o, d, 1.5, 2, 1.5, 2.0), "clipped");
+}
+
+TEST_F(LinearMeshTest, ThresholdAndSliceModesReadTheMeshExactly) {
+  // The surface v = 1.1 of the linear field: a plane the threshold hit must lie on.
+  json t = {{"mode", "threshold"}, {"threshold", {{"value", 1.1}}},
+            {"camera", {{"eye", {2.5, 1.9, 3.1}}, {"target", {0.5, 0.45, 0.5}}, {"fov", 40}}}};
+  const auto ts = buildMeshScene(dir, "cube.vtk", t);
+  const ThresholdImage timg = renderThreshold(*ts);
+  const Camera camera(ts->camera, timg.width, timg.height);
+  int hits = 0;
+  for (int y = 0; y < timg.height; ++y)
+    for (int x = 0; x < timg.width; ++x) {
+      const std::size_t i = std::size_t(y) * timg.width + x;
+      if (timg.A[i] == 0) continue;
+      ++hits;
+      EXPECT_NEAR(field(camera.pixelRay(x, y)(timg.Z[i])), 1.1, 1e-6) << x << "," << y;
+      // The normal is the gradient's direction (facing the viewer).
+      Vec3d g = field.g;
+      g.normalize();
+      EXPECT_NEAR(std::abs(timg.Nx[i] * g.x() + timg.Ny[i] * g.y() + timg.Nz[i] * g.z()), 1, 1e-5);
+    }
+  EXPECT_GT(hits, 15);
+  json sl = {{"mode", "slice"}, {"slices", {{{"axis", "y"}, {"at", 0.3}}}}, {"camera", t["camera"]}};
+  const auto ss = buildMeshScene(dir, "cube.vtk", sl);
+  const SliceImage simg = renderSlices(*ss);
+  hits = 0;
+  for (int y = 0; y < simg.height; ++y)
+    for (int x = 0; x < simg.width; ++x) {
+      const std::size_t i = std::size_t(y) * simg.width + x;
+      if (simg.A[i] == 0) continue;
+      ++hits;
+      const Vec3d p = camera.pixelRay(x, y)(simg.Z[i]);
+      EXPECT_NEAR(p.y(), 0.3, 1e-6);
+      EXPECT_NEAR(simg.V[i], field(p), 1e-6);
+    }
+  EXPECT_GT(hits, 15);
 }
 
 TEST(Mesh, NonConvexMeshIsCrossedInTwoIntervals) {
