@@ -41,6 +41,7 @@ add_library(fieldray_core STATIC
   src/tet_mesh_field.cpp
   src/threshold.cpp
   src/vdb_field.cpp
+  src/vti_field.cpp
   src/vtk_field.cpp
   src/vtk_xml.cpp
 )

@@ -37,6 +37,7 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
       else scene->field = loadVtkField(desc.field);
       break;
     case FieldDesc::Type::Mesh: scene->field = loadMeshField(desc.field); break;
+    case FieldDesc::Type::Vti: scene->field = loadVtiField(desc.field); break;
     case FieldDesc::Type::Segy: scene->field = loadSegyField(desc.field); break;
     case FieldDesc::Type::Mhd: scene->field = loadMhdField(desc.field); break;
     case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;

@@ -116,7 +116,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "segy", "mhd", "mesh", "auto"});
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "mesh", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -125,6 +125,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     if (ext == ".vdb") type = "vdb";
     else if (ext == ".nrrd" || ext == ".nhdr") type = "nrrd";
     else if (ext == ".vtk") type = "vtk";
+    else if (ext == ".vti") type = "vti";
     else if (ext == ".mhd" || ext == ".mha") type = "mhd";
     else if (ext == ".sgy" || ext == ".segy") type = "segy";
     else if (ext == ".vtu" || ext == ".msh") type = "mesh";
@@ -143,10 +144,13 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     f.type = FieldDesc::Type::Mesh;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto a = obj.get("array")) f.array = a->string();
-  } else if (type == "nrrd" || type == "vtk" || type == "mhd") {
-    f.type = type == "nrrd" ? FieldDesc::Type::Nrrd : type == "vtk" ? FieldDesc::Type::Vtk : FieldDesc::Type::Mhd;
+  } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd") {
+    f.type = type == "nrrd" ? FieldDesc::Type::Nrrd
+             : type == "vtk" ? FieldDesc::Type::Vtk
+             : type == "vti" ? FieldDesc::Type::Vti
+                             : FieldDesc::Type::Mhd;
     f.file = resolvePath(folder, obj.require("file").string());
-    if (type == "vtk")
+    if (type == "vtk" || type == "vti")
       if (auto a = obj.get("array")) f.array = a->string();
   } else if (type == "vdb") {
     f.type = FieldDesc::Type::Vdb;

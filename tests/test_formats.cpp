@@ -6,6 +6,7 @@
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
+#include "fem_util.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -114,6 +115,82 @@ TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {
   EXPECT_NEAR(1 / f.invSpan, 3700, 300);  // SOURCES.md: values 0..3700
   EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(0, 0), 3.2);
   EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(2, 2), 1.5);
+}
+
+/// A .vti of sampleValue over extent [2, 2+nx) × [0, ny) × [1, 1+nz), split in two pieces
+/// along z, Float32 point data "density" (plus a decoy array first), in the given encoding.
+std::string vti(int nx, int ny, int nz, const std::string& format, bool zlib) {
+  auto u32 = [](std::uint32_t x) { return std::string(reinterpret_cast<const char*>(&x), 4); };
+  std::string appended;
+  auto piece = [&](int z0, int z1) {
+    std::string bytes, ascii;
+    for (int k = z0; k < z1; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const float v = sampleValue(i, j, k);
+          bytes.append(reinterpret_cast<const char*>(&v), 4);
+          ascii += std::to_string(v) + " ";
+        }
+    std::string body;
+    if (format == "ascii") {
+      body = "format=\"ascii\">" + ascii + "</DataArray>";
+    } else if (format == "appended") {
+      body = "format=\"appended\" offset=\"" + std::to_string(appended.size()) + "\"/>";
+      appended += u32(std::uint32_t(bytes.size())) + bytes;
+    } else if (zlib) {
+      uLongf size = compressBound(uLong(bytes.size()));
+      std::string z(size, '\0');
+      compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+      z.resize(size);
+      body = "format=\"binary\">" + test::base64(u32(1) + u32(std::uint32_t(bytes.size())) + u32(0) + u32(std::uint32_t(size))) +
+             test::base64(z) + "</DataArray>";
+    } else {
+      body = "format=\"binary\">" + test::base64(u32(std::uint32_t(bytes.size())) + bytes) + "</DataArray>";
+    }
+    return "<Piece Extent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " " + std::to_string(1 + z0) + " " +
+           std::to_string(z1) + "\"><PointData Scalars=\"density\"><DataArray type=\"Float32\" Name=\"other\" format=\"ascii\">" +
+           std::string(std::size_t(nx * ny * (z1 - z0)), '1').replace(0, 0, "") + "</DataArray>"
+           "<DataArray type=\"Float32\" Name=\"density\" " + body + "</PointData></Piece>\n";
+  };
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\"";
+  if (zlib) out += " compressor=\"vtkZLibDataCompressor\"";
+  out += "><ImageData WholeExtent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " 1 " + std::to_string(nz) +
+         "\" Origin=\"10 20 30\" Spacing=\"0.5 2 1.25\">\n";
+  out += piece(0, nz / 2) + piece(nz / 2, nz) + "</ImageData>\n";
+  if (!appended.empty()) out += "<AppendedData encoding=\"raw\">_" + appended + "</AppendedData>\n";
+  return out + "</VTKFile>\n";
+}
+
+TEST(Vti, EveryEncodingReadsLikeRaw) {
+  TempDir dir;
+  const int nx = 6, ny = 4, nz = 5;
+  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz, sampleValue);
+  const GridField raw = loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz));
+  for (const auto& [format, zlib] : std::vector<std::pair<std::string, bool>>{{"binary", false}, {"binary", true}, {"appended", false}}) {
+    test::writeText(dir.file("a.vti"), vti(nx, ny, nz, format, zlib));
+    FieldDesc d;
+    d.type = FieldDesc::Type::Vti;
+    d.file = dir.file("a.vti");
+    const GridField f = loadVtiField(d);
+    expectSameSamples(f, raw);
+    // Index (0,0,0) is extent index (2, 0, 1): world origin + spacing ∘ (2, 0, 1).
+    EXPECT_EQ(f.worldFromIndex.offset, Vec3d(11, 20, 31.25)) << format;
+    EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(1, 1), 2);
+  }
+  // ASCII (decimal text) matches to the printed precision.
+  test::writeText(dir.file("b.vti"), vti(nx, ny, nz, "ascii", false));
+  FieldDesc d;
+  d.file = dir.file("b.vti");
+  const GridField f = loadVtiField(d);
+  for (std::size_t i = 0; i < f.samples.size(); ++i) EXPECT_NEAR(f.samples.data()[i], raw.samples.data()[i], 1e-4);
+  // Asking for a missing array, or a truncated file: InputError naming the file.
+  d.array = "missing";
+  EXPECT_THROW(loadVtiField(d), InputError);
+  const std::string whole = vti(nx, ny, nz, "binary", true);
+  test::writeText(dir.file("c.vti"), whole.substr(0, whole.size() - 200));
+  d.file = dir.file("c.vti");
+  d.array.clear();
+  EXPECT_THROW(loadVtiField(d), InputError);
 }
 
 }  // namespace

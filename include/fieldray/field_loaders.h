@@ -24,6 +24,10 @@ GridField loadNrrdField(const FieldDesc& desc);
 /// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name.
 GridField loadVtkField(const FieldDesc& desc);
 
+/// VTK XML image data (`.vti`): ascii, base64 or zlib arrays, inline or appended; point data
+/// by name (default: the PointData's Scalars, else the first); Origin, Spacing, Direction.
+GridField loadVtiField(const FieldDesc& desc);
+
 /// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
 GridField loadSegyField(const FieldDesc& desc);
 

@@ -28,13 +28,13 @@ struct PointCharge {
 };
 
 struct FieldDesc {
-  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Segy, Mhd, Mesh };
+  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Mesh };
   enum class SegyValue { Raw, Abs };
   Type type = Type::Charges;
   std::string path = "field";  ///< JSON path of the block, for errors
   std::string file;            ///< resolved against the scene's folder (vdb, raw)
   std::string grid;            ///< vdb: grid name; empty = first float grid
-  std::string array;           ///< vtk, mesh: array name; empty = the first
+  std::string array;           ///< vtk, vti, mesh: array name; empty = the first
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
   std::optional<ValueRange> range;
   // raw

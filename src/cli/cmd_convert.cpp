@@ -54,6 +54,7 @@ GridField loadInput(const std::string& input) {
   if (ext == ".vdb") return loadVdbField(desc);
   if (ext == ".nrrd" || ext == ".nhdr") return loadNrrdField(desc);
   if (ext == ".vtk") return loadVtkField(desc);
+  if (ext == ".vti") return loadVtiField(desc);
   if (ext == ".sgy" || ext == ".segy") return loadSegyField(desc);
   if (ext == ".mhd" || ext == ".mha") return loadMhdField(desc);
   if (ext == ".json") {
@@ -63,6 +64,7 @@ GridField loadInput(const std::string& input) {
       case FieldDesc::Type::Vdb: return loadVdbField(scene.field);
       case FieldDesc::Type::Nrrd: return loadNrrdField(scene.field);
       case FieldDesc::Type::Vtk: return loadVtkField(scene.field);
+      case FieldDesc::Type::Vti: return loadVtiField(scene.field);
       case FieldDesc::Type::Segy: return loadSegyField(scene.field);
       case FieldDesc::Type::Mhd: return loadMhdField(scene.field);
       case FieldDesc::Type::Charges: break;
@@ -70,7 +72,7 @@ GridField loadInput(const std::string& input) {
     }
     throw InputError(input, "field.type", "an analytic field has no samples to convert");
   }
-  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
+  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
 }
 
 /// A converted grid and what the report and metadata need.

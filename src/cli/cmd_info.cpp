@@ -128,12 +128,14 @@ int runInfo(const std::string& file) {
     printMesh(file, desc);
   } else if (ext == ".vtk") {
     printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
+  } else if (ext == ".vti") {
+    printGrid(file, "VTK XML image data", loadVtiField(desc));
   } else if (ext == ".mhd" || ext == ".mha") {
     printGrid(file, "MetaImage", loadMhdField(desc));
   } else if (ext == ".sgy" || ext == ".segy") {
     printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
   } else {
-    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha, .vtu, .msh and scene .json)");
+    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh and scene .json)");
   }
   return 0;
 }

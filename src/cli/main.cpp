@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
 
   cli::ConvertOptions convert;
-  auto* convertCmd = app.add_subcommand("convert", "convert a volume (.vdb, .nrrd, .nhdr, .vtk, .sgy, .mhd, .mha, scene .json) or a mesh (.vtu, .msh, .vtk) to a VDB float grid");
+  auto* convertCmd = app.add_subcommand("convert", "convert a volume (.vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, scene .json) or a mesh (.vtu, .msh, .vtk) to a VDB float grid");
   convertCmd->add_option("input", convert.input, "input volume")->required();
   convertCmd->add_option("output", convert.output, "output .vdb")->required();
   convertCmd->add_option("--grid", convert.grid, "grid name (default density)");
