@@ -1,9 +1,13 @@
 // MetaImage (ITK's `.mhd` with a detached data file, `.mha` with the data after the header):
-// `key = value` text lines, then the raw samples, which the raw loader reads.
+// `key = value` text lines, then the raw samples, which the raw loader reads; with
+// CompressedData = True the samples are one zlib stream (as ITK writes them), inflated into
+// memory first, never past the size the header implies.
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <zlib.h>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
@@ -38,8 +42,7 @@ GridField loadMhdField(const FieldDesc& desc) {
   if (get("NDims") != "3") throw fail("NDims " + get("NDims") + ": fieldray reads 3D scalar volumes");
   if (header.count("ElementNumberOfChannels") && header["ElementNumberOfChannels"] != "1")
     throw fail("ElementNumberOfChannels must be 1");
-  if (header.count("CompressedData") && header["CompressedData"] == "True")
-    throw fail("CompressedData = True is not supported (uncompressed data only)");
+  const bool compressed = header.count("CompressedData") && header["CompressedData"] == "True";
   if (header.count("BinaryData") && header["BinaryData"] != "True")
     throw fail("BinaryData = " + header["BinaryData"] + " is not supported (binary data only)");
   FieldDesc raw = desc;
@@ -74,7 +77,37 @@ GridField loadMhdField(const FieldDesc& desc) {
     const std::filesystem::path p(data);
     raw.file = (p.is_absolute() ? p : std::filesystem::path(desc.file).parent_path() / p).string();
   }
-  return loadRawField(raw);
+  if (!compressed) return loadRawField(raw);
+
+  // The compressed stream: the rest of the .mha, or the whole data file.
+  std::ifstream src(raw.file, std::ios::binary);
+  if (!src) throw InputError(raw.file, path, "cannot open file");
+  src.seekg(std::streamoff(raw.byteOffset));
+  const std::string packed((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  const std::size_t bytesPer = raw.sampleType == SampleType::UInt8 ? 1
+                               : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
+                               : raw.sampleType == SampleType::Float64 ? 8 : 4;
+  const double need = double(raw.dims[0]) * raw.dims[1] * raw.dims[2] * bytesPer;
+  if (need > kMaxGridSamples * 8) throw fail("DimSize " + get("DimSize") + " exceeds the grid limit");
+  // zlib cannot expand data more than about 1032 times.
+  if (need > 1032.0 * double(packed.size()) + 1024)
+    throw fail("the compressed data (" + std::to_string(packed.size()) + " bytes) cannot hold " +
+               std::to_string(std::uintmax_t(need)) + " bytes of samples");
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(need));
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw fail("zlib initialisation failed");  // zlib or gzip header
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  z.avail_in = uInt(packed.size());
+  z.next_out = bytes.data();
+  z.avail_out = uInt(bytes.size());
+  const int status = inflate(&z, Z_FINISH);
+  const std::size_t produced = bytes.size() - z.avail_out;
+  inflateEnd(&z);
+  if (status != Z_STREAM_END)
+    throw fail(produced == bytes.size() ? "the compressed data holds more than DimSize × ElementType"
+                                        : "the compressed data is truncated or corrupt (inflated " +
+                                              std::to_string(produced) + " of " + std::to_string(bytes.size()) + " bytes)");
+  return rawFieldFromBytes(raw, bytes.data(), bytes.size());
 }
 
 }  // namespace fieldray

@@ -81,11 +81,30 @@ GridField loadRawField(const FieldDesc& desc) {
       for (long long i = 0; i < desc.dims[0]; ++i) *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], swap);
     }
   }
+  finishRawField(field, desc);
+  return field;
+}
 
+GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size) {
+  const std::size_t bytesPer = sampleBytes(desc.sampleType);
+  const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
+  if (count > kMaxGridSamples)
+    throw InputError(desc.file, desc.path + ".file", "grid of " + std::to_string(count) + " samples exceeds the limit");
+  if (double(size) != count * double(bytesPer))
+    throw InputError(desc.file, desc.path + ".file", "data holds " + std::to_string(size) + " bytes, the header needs " +
+                                                         std::to_string(std::uintmax_t(count) * bytesPer));
+  GridField field;
+  field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), int(desc.dims[2]));
+  float* out = field.samples.data();
+  for (std::size_t i = 0; i < field.samples.size(); ++i) out[i] = decodeSample(desc.sampleType, bytes + i * bytesPer, desc.bigEndian);
+  finishRawField(field, desc);
+  return field;
+}
+
+void finishRawField(GridField& field, const FieldDesc& desc) {
   normalizeGridSamples(field, desc);
   field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
   field.extentMax = Vec3d(desc.dims[0] - 1, desc.dims[1] - 1, desc.dims[2] - 1);
-  return field;
 }
 
 ChargesField makeChargesField(const FieldDesc& desc) {

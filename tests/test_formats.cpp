@@ -418,8 +418,26 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   test::writeText(dir.file("t.mha"), header + bytes.substr(10));
   d.file = dir.file("t.mha");
   EXPECT_THROW(loadMhdField(d), InputError);  // truncated payload
-  test::writeText(dir.file("z.mha"), "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = True\nElementDataFile = LOCAL\n");
+  // CompressedData = True: one zlib stream, LOCAL and detached.
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+  z.resize(size);
+  const std::string zheader = "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = True\nCompressedDataSize = " +
+                              std::to_string(size) + "\n";
+  test::writeText(dir.file("z.mha"), zheader + "ElementDataFile = LOCAL\n" + z);
   d.file = dir.file("z.mha");
+  expectSameSamples(loadMhdField(d), mhd);
+  test::writeText(dir.file("z.zraw"), z);
+  test::writeText(dir.file("z.mhd"), zheader + "ElementDataFile = z.zraw\n");
+  d.file = dir.file("z.mhd");
+  expectSameSamples(loadMhdField(d), mhd);
+  // Truncated, or claiming far more samples than the stream can hold: refused.
+  test::writeText(dir.file("zt.mha"), zheader + "ElementDataFile = LOCAL\n" + z.substr(0, z.size() / 2));
+  d.file = dir.file("zt.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);
+  test::writeText(dir.file("zb.mha"), "NDims = 3\nDimSize = 5000 3000 4000\nElementType = MET_FLOAT\nCompressedData = True\nElementDataFile = LOCAL\n" + z);
+  d.file = dir.file("zb.mha");
   EXPECT_THROW(loadMhdField(d), InputError);
 }
 

@@ -17,6 +17,13 @@ constexpr double kMaxGridSamples = 1.5e9;
 /// the data's finite minimum, +Inf as its finite maximum.
 GridField loadRawField(const FieldDesc& desc);
 
+/// Dense samples of desc's dims and dtype decoded from memory (decompressed data); the
+/// byte count must match exactly.
+GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size);
+
+/// The end of every raw load: normalisation, the spacing/origin map and the extent.
+void finishRawField(GridField& field, const FieldDesc& desc);
+
 /// A scalar volume from NRRD (`.nrrd`, `.nhdr` with detached or multi-file data, raw or gzip,
 /// every scalar type and endianness): spacings, or space directions and origin.
 GridField loadNrrdField(const FieldDesc& desc);
@@ -31,7 +38,8 @@ GridField loadVtiField(const FieldDesc& desc);
 /// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
 GridField loadSegyField(const FieldDesc& desc);
 
-/// MetaImage `.mhd` (detached data file) or `.mha` (data after the header), uncompressed.
+/// MetaImage `.mhd` (detached data file) or `.mha` (data after the header), raw or zlib
+/// (CompressedData = True).
 GridField loadMhdField(const FieldDesc& desc);
 
 /// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
