@@ -48,7 +48,7 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY})
+  PRIVATE OpenImageIO::OpenImageIO assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY})
 fieldray_target_options(fieldray_core)
 
 add_executable(fieldray

@@ -13,3 +13,5 @@ find_package(ZLIB REQUIRED)
 find_library(TEEM_LIBRARY teem REQUIRED)
 # libsegyio (Debian libsegyio-dev): SEG-Y
 find_library(SEGYIO_LIBRARY segyio REQUIRED)
+# FFTW (Debian libfftw3-dev): the SEG-Y envelope (Hilbert transform per trace)
+find_library(FFTW3_LIBRARY fftw3 REQUIRED)

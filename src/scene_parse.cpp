@@ -134,7 +134,12 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   if (type == "segy") {
     f.type = FieldDesc::Type::Segy;
     f.file = resolvePath(folder, obj.require("file").string());
-    if (auto v = obj.get("value")) f.segyValue = v->choice({"raw", "abs"}) == "abs" ? FieldDesc::SegyValue::Abs : FieldDesc::SegyValue::Raw;
+    if (auto v = obj.get("value")) {
+      const std::string value = v->choice({"raw", "abs", "envelope"});
+      f.segyValue = value == "abs" ? FieldDesc::SegyValue::Abs
+                    : value == "envelope" ? FieldDesc::SegyValue::Envelope
+                                          : FieldDesc::SegyValue::Raw;
+    }
     if (auto s = obj.get("spacing")) {
       f.spacing = s->vec3();
       for (int a = 0; a < 3; ++a)

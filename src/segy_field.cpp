@@ -3,6 +3,7 @@
 // crossline, j = inline, k = sample (time or depth); spacing 1 unless the scene gives one.
 // Signed amplitudes map to density by `value`: "raw" (the amplitude), or "abs" (|amplitude|,
 // so peaks and troughs both glow).
+#include <fftw3.h>
 #include <segyio/segy.h>
 
 #include <cmath>
@@ -39,6 +40,51 @@ bool supportedFormat(int format) {
   return format == SEGY_IBM_FLOAT_4_BYTE || format == SEGY_IEEE_FLOAT_4_BYTE || format == SEGY_SIGNED_INTEGER_4_BYTE ||
          format == SEGY_SIGNED_SHORT_2_BYTE || format == SEGY_SIGNED_CHAR_1_BYTE;
 }
+
+/// The envelope of a trace: the magnitude of its analytic signal x + i·H[x] (H the Hilbert
+/// transform), by FFT: keep the DC (and Nyquist) term, double the positive frequencies, drop
+/// the negative ones, transform back. FFTW (Debian libfftw3) does the transforms; its plans
+/// and buffers are owned here, made once per file.
+class TraceEnvelope {
+ public:
+  explicit TraceEnvelope(int n)
+      : n_(n),
+        real_(fftw_alloc_real(std::size_t(n))),
+        spectrum_(fftw_alloc_complex(std::size_t(n))),
+        analytic_(fftw_alloc_complex(std::size_t(n))) {
+    forward_ = fftw_plan_dft_r2c_1d(n, real_, spectrum_, FFTW_ESTIMATE);
+    backward_ = fftw_plan_dft_1d(n, spectrum_, analytic_, FFTW_BACKWARD, FFTW_ESTIMATE);
+  }
+  ~TraceEnvelope() {
+    fftw_destroy_plan(forward_);
+    fftw_destroy_plan(backward_);
+    fftw_free(real_);
+    fftw_free(spectrum_);
+    fftw_free(analytic_);
+  }
+  TraceEnvelope(const TraceEnvelope&) = delete;
+  TraceEnvelope& operator=(const TraceEnvelope&) = delete;
+
+  /// Replaces trace[0..n) by its envelope.
+  void apply(float* trace, std::ptrdiff_t stride) {
+    for (int k = 0; k < n_; ++k) real_[k] = trace[k * stride];
+    fftw_execute(forward_);  // spectrum_[0 .. n/2]
+    for (int k = 1; k < (n_ + 1) / 2; ++k) {
+      spectrum_[k][0] *= 2;
+      spectrum_[k][1] *= 2;
+    }
+    for (int k = n_ / 2 + 1; k < n_; ++k) spectrum_[k][0] = spectrum_[k][1] = 0;
+    fftw_execute(backward_);
+    for (int k = 0; k < n_; ++k) trace[k * stride] = float(std::hypot(analytic_[k][0], analytic_[k][1]) / n_);
+  }
+
+ private:
+  int n_;
+  double* real_;
+  fftw_complex* spectrum_;
+  fftw_complex* analytic_;
+  fftw_plan forward_, backward_;
+};
 
 }  // namespace
 
@@ -88,6 +134,12 @@ GridField loadSegyField(const FieldDesc& desc) {
       const float v = sampleAt(format, raw.data(), k);
       field.samples.at(xl, il, k) = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
     }
+  }
+  if (desc.segyValue == FieldDesc::SegyValue::Envelope) {
+    TraceEnvelope envelope(samples);
+    const std::ptrdiff_t stride = std::ptrdiff_t(crosslines) * inlines;  // k is the slowest axis
+    for (int il = 0; il < inlines; ++il)
+      for (int xl = 0; xl < crosslines; ++xl) envelope.apply(&field.samples.at(xl, il, 0), stride);
   }
   normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);

@@ -377,6 +377,29 @@ TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
   EXPECT_THROW(loadSegyField(d), InputError);
 }
 
+TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
+  // A cosine with a whole number of periods per trace: its analytic signal is A·e^{iωk}, so
+  // the envelope is A at every sample, for odd and even trace lengths; a phase shift
+  // (a sine) does not change it.
+  TempDir dir;
+  for (int n : {48, 49}) {
+    static int samples;
+    samples = n;
+    auto value = [](int xl, int il, int k) {
+      const double a = 1 + xl + 2 * il, w = 2 * M_PI * 5 / samples;
+      return float(xl % 2 ? a * std::cos(w * k) : a * std::sin(w * k));
+    };
+    writeSegy(dir.file("e.sgy"), 3, 2, n, value);
+    FieldDesc d;
+    d.file = dir.file("e.sgy");
+    d.segyValue = FieldDesc::SegyValue::Envelope;
+    const GridField e = loadSegyField(d);
+    for (int il = 0; il < 3; ++il)
+      for (int xl = 0; xl < 2; ++xl)
+        for (int k = 0; k < n; ++k) ASSERT_NEAR(e.samples.at(xl, il, k), 1 + xl + 2 * il, 1e-5) << n << " " << k;
+  }
+}
+
 TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
   const std::string a = test::sharedData("seismic/f3.sgy"), b = test::sharedData("seismic/f3_Format5msb_ieeefloat.sgy");
   if (a.empty() || b.empty()) GTEST_SKIP() << "../shared/data is absent";

@@ -29,7 +29,7 @@ struct PointCharge {
 
 struct FieldDesc {
   enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Mesh };
-  enum class SegyValue { Raw, Abs };
+  enum class SegyValue { Raw, Abs, Envelope };
   Type type = Type::Charges;
   std::string path = "field";  ///< JSON path of the block, for errors
   std::string file;            ///< resolved against the scene's folder (vdb, raw)
