@@ -22,6 +22,7 @@ add_library(fieldray_core STATIC
   src/error.cpp
   src/field_values.cpp
   src/grid_field.cpp
+  src/grid_to_vdb.cpp
   src/image_io.cpp
   src/json_reader.cpp
   src/mesh_gmsh.cpp

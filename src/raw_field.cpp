@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "fieldray/error.h"
@@ -44,6 +45,23 @@ float decodeSample(SampleType t, const unsigned char* p, bool swap) {
   return 0;
 }
 
+/// The file of desc, checked to hold exactly `need` bytes of samples after desc.byteOffset
+/// (a MetaImage .mha header may precede them), positioned at the first sample.
+std::ifstream openSamples(const FieldDesc& desc, std::uintmax_t need) {
+  const std::string filePath = desc.path + ".file";
+  std::error_code ec;
+  const std::uintmax_t have = std::filesystem::file_size(desc.file, ec);
+  if (ec) throw InputError(desc.file, filePath, "cannot open file: " + ec.message());
+  if (have < desc.byteOffset || have - desc.byteOffset != need)
+    throw InputError(desc.file, desc.path + ".dims",
+                     "file holds " + std::to_string(have - std::min<std::uintmax_t>(have, desc.byteOffset)) +
+                         " bytes of samples, but dims and dtype need " + std::to_string(need));
+  std::ifstream in(desc.file, std::ios::binary);
+  if (!in) throw InputError(desc.file, filePath, "cannot open file");
+  in.seekg(std::streamoff(desc.byteOffset));
+  return in;
+}
+
 }  // namespace
 
 GridField loadRawField(const FieldDesc& desc) {
@@ -53,17 +71,7 @@ GridField loadRawField(const FieldDesc& desc) {
     throw InputError(desc.file, desc.path + ".dims", "grid of " + std::to_string(count) + " samples exceeds the limit");
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const std::uintmax_t need = std::uintmax_t(count) * bytesPer;
-  std::error_code ec;
-  const std::uintmax_t have = std::filesystem::file_size(desc.file, ec);
-  if (ec) throw InputError(desc.file, filePath, "cannot open file: " + ec.message());
-  // A header (MetaImage .mha) may precede the samples; the samples then run to the end.
-  if (have < desc.byteOffset || have - desc.byteOffset != need)
-    throw InputError(desc.file, desc.path + ".dims",
-                     "file holds " + std::to_string(have - std::min<std::uintmax_t>(have, desc.byteOffset)) +
-                         " bytes of samples, but dims and dtype need " + std::to_string(need));
-  std::ifstream in(desc.file, std::ios::binary);
-  if (!in) throw InputError(desc.file, filePath, "cannot open file");
-  in.seekg(std::streamoff(desc.byteOffset));
+  std::ifstream in = openSamples(desc, need);
 
   GridField field;
   field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), int(desc.dims[2]));
@@ -83,6 +91,32 @@ GridField loadRawField(const FieldDesc& desc) {
   }
   finishRawField(field, desc);
   return field;
+}
+
+RawSlabReader::RawSlabReader(const FieldDesc& desc, int depth) : desc_(desc), depth_(depth) {
+  bytesPer_ = sampleBytes(desc.sampleType);
+  slice_ = std::size_t(desc.dims[0]) * desc.dims[1];
+  const std::uintmax_t need = std::uintmax_t(slice_) * desc.dims[2] * bytesPer_;
+  in_ = openSamples(desc, need);
+}
+
+bool RawSlabReader::next(int& z0, int& n, std::vector<float>& values) {
+  if (z_ >= desc_.dims[2]) return false;
+  z0 = int(z_);
+  n = int(std::min<long long>(depth_, desc_.dims[2] - z_));
+  z_ += n;
+  const std::size_t count = slice_ * std::size_t(n);
+  values.resize(count);
+  if (desc_.sampleType == SampleType::Float32 && !desc_.bigEndian) {
+    if (!in_.read(reinterpret_cast<char*>(values.data()), std::streamsize(count * 4)))
+      throw InputError(desc_.file, desc_.path + ".file", "file ended early");
+  } else {
+    bytes_.resize(count * bytesPer_);
+    if (!in_.read(reinterpret_cast<char*>(bytes_.data()), std::streamsize(bytes_.size())))
+      throw InputError(desc_.file, desc_.path + ".file", "file ended early");
+    for (std::size_t i = 0; i < count; ++i) values[i] = decodeSample(desc_.sampleType, &bytes_[i * bytesPer_], desc_.bigEndian);
+  }
+  return true;
 }
 
 GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size) {

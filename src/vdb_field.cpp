@@ -92,7 +92,16 @@ GridField loadVdbField(const FieldDesc& desc) {
   }
   if (!(lo <= hi)) throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
-  setFieldRange(field, desc, lo, hi);
+  // A grid from `fieldray convert` records its source's range: the default normalisation then
+  // matches the source's (whose inactive zeros count towards its min).
+  double rangeLo = lo, rangeHi = hi;
+  if (const auto recorded = grid->getMetadata<openvdb::Vec2DMetadata>("fieldray:value_range")) {
+    if (recorded->value()[1] > recorded->value()[0]) {
+      rangeLo = recorded->value()[0];
+      rangeHi = recorded->value()[1];
+    }
+  }
+  setFieldRange(field, desc, rangeLo, rangeHi);
   field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
 
   // worldFromIndex of the grid, then shifted so local index 0 is the extent's minimum.

@@ -203,6 +203,66 @@ TEST(Vti, EveryEncodingReadsLikeRaw) {
 namespace fieldray {
 namespace {
 
+openvdb::FloatGrid::Ptr readDensity(const std::string& path) {
+  openvdb::initialize();
+  openvdb::io::File file(path);
+  file.open();
+  return openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+}
+
+TEST(Convert, RangeNormalizeAndVoxelSize) {
+  TempDir dir;
+  const int n = 9;
+  // v = 2 + x (x in voxels, spacing 0.5): normalised over --range 2,6 → (v − 2)/4.
+  test::writeRawFloat(dir.file("v.raw"), n, n, n, [](int i, int, int) { return 2.0 + i; });
+  const nlohmann::json js = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {n, n, n}}, {"dtype", "float32"}, {"spacing", 0.5}}}};
+  test::writeText(dir.file("v.json"), js.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("n.vdb") + " --range 2,6 --normalize", &err), 0) << err;
+  auto grid = readDensity(dir.file("n.vdb"));
+  auto acc = grid->getConstAccessor();
+  for (int i = 0; i < n; ++i) EXPECT_FLOAT_EQ(acc.getValue(openvdb::Coord(i, 3, 4)), std::min(1.0f, float(i) / 4)) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec2d>("fieldray:value_range"), openvdb::Vec2d(0, 1));
+  // --range alone is recorded and becomes the default normalisation of the converted grid.
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("r.vdb") + " --range 0,20", &err), 0) << err;
+  grid = readDensity(dir.file("r.vdb"));
+  EXPECT_FLOAT_EQ(grid->getConstAccessor().getValue(openvdb::Coord(5, 0, 0)), 7.0f);  // unchanged
+  FieldDesc d;
+  d.file = dir.file("r.vdb");
+  const GridField f = loadVdbField(d);
+  EXPECT_DOUBLE_EQ(f.lo, 0);
+  EXPECT_DOUBLE_EQ(f.invSpan, 1.0 / 20);
+  // --voxel-size 0.25 (half the spacing): trilinear resampling of a linear field is exact.
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("h.vdb") + " --voxel-size 0.25", &err), 0) << err;
+  grid = readDensity(dir.file("h.vdb"));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.25, 0.25, 0.25));
+  acc = grid->getConstAccessor();
+  for (int i = 0; i <= 16; ++i) EXPECT_NEAR(acc.getValue(openvdb::Coord(i, 8, 8)), 2.0 + i * 0.25 / 0.5, 1e-5) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec3i>("fieldray:extent_max"), openvdb::Vec3i(16, 16, 16));
+  // Bad ranges are refused before anything is written.
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("bad.vdb") + " --range 5,1", &err), 2);
+  EXPECT_FALSE(test::fs::exists(dir.file("bad.vdb")));
+}
+
+TEST(Convert, LevelSetsNeedFog) {
+  const std::string sphere = test::sharedData("vdb/sphere.vdb");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  std::string err;
+  EXPECT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb"), &err), 2);
+  EXPECT_NE(err.find("--fog"), std::string::npos) << err;
+  ASSERT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb") + " --fog", &err), 0) << err;
+  const auto grid = readDensity(dir.file("s.vdb"));
+  EXPECT_EQ(grid->getGridClass(), openvdb::GRID_FOG_VOLUME);
+  float lo = 1e9f, hi = -1e9f;
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    lo = std::min(lo, *it);
+    hi = std::max(hi, *it);
+  }
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_FLOAT_EQ(hi, 1.0f);
+}
+
 TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   TempDir dir;
   const int nx = 12, ny = 9, nz = 7;

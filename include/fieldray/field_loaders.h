@@ -4,6 +4,9 @@
 // finite min and max.
 #pragma once
 
+#include <fstream>
+#include <vector>
+
 #include "fieldray/charges_field.h"
 #include "fieldray/grid_field.h"
 #include "fieldray/tet_mesh_field.h"
@@ -20,6 +23,23 @@ GridField loadRawField(const FieldDesc& desc);
 /// Dense samples of desc's dims and dtype decoded from memory (decompressed data); the
 /// byte count must match exactly.
 GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size);
+
+/// Reads a raw file (desc as for loadRawField) in slabs of `depth` z-slices, front to back:
+/// next() gives z0, the slab's depth n and n·Nx·Ny floats, x fastest; false at the end.
+/// Nothing larger than one slab is held.
+class RawSlabReader {
+ public:
+  RawSlabReader(const FieldDesc& desc, int depth);
+  bool next(int& z0, int& n, std::vector<float>& values);
+
+ private:
+  FieldDesc desc_;
+  int depth_;
+  std::size_t bytesPer_ = 4, slice_ = 0;
+  long long z_ = 0;
+  std::ifstream in_;
+  std::vector<unsigned char> bytes_;
+};
 
 /// The end of every raw load: normalisation, the spacing/origin map and the extent.
 void finishRawField(GridField& field, const FieldDesc& desc);

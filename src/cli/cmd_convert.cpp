@@ -1,12 +1,11 @@
 // `fieldray convert IN OUT.vdb`: any readable grid input (a .vdb, a NRRD, or a scene .json
 // whose field is a grid, e.g. raw) to an OpenVDB float grid; a finite-element mesh (.vtu,
-// .msh, unstructured .vtk) is resampled at --voxel-size (mesh_to_vdb.h). Values are stored unchanged;
-// voxels within --tolerance of the background (0) become inactive and the tree is pruned.
+// .msh, unstructured .vtk) is resampled at --voxel-size (mesh_to_vdb.h). Values are stored
+// unchanged unless --normalize; voxels within --tolerance of the background (0) become
+// inactive and the tree is pruned (grid_to_vdb.h).
 // The source's extent is recorded in the grid's metadata, so the converted grid renders
 // exactly like its source.
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/Dense.h>
-#include <openvdb/tools/Prune.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "commands.h"
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
+#include "fieldray/grid_to_vdb.h"
 #include "fieldray/mesh_to_vdb.h"
 #include "fieldray/scene_parse.h"
 
@@ -75,37 +75,33 @@ GridField loadInput(const std::string& input) {
   throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
 }
 
-/// A converted grid and what the report and metadata need.
-struct Converted {
-  openvdb::FloatGrid::Ptr grid;
-  openvdb::Vec3i extentMin{0, 0, 0}, extentMax{0, 0, 0};  ///< index box of the source's extent
-  double lo = 0, hi = 0;                                   ///< value range
-  std::size_t denseVoxels = 0;                             ///< samples of the dense equivalent
-};
-
-Converted fromGrid(const GridField& field, const ConvertOptions& options) {
-  Converted out;
-  out.grid = openvdb::FloatGrid::create(0.0f);
-  // OpenVDB's Mat4 acts on row vectors: world = index · M.
-  openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(c, r) = field.worldFromIndex.linear(r, c);
-    m(3, r) = field.worldFromIndex.offset[r];
-  }
-  out.grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
-  const DenseSamples& s = field.samples;
-  const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(s.nx() - 1, s.ny() - 1, s.nz() - 1));
-  openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(box, s.data());
-  openvdb::tools::copyFromDense(dense, *out.grid, float(options.tolerance));
-  openvdb::tools::prune(out.grid->tree(), float(options.tolerance));
-  out.extentMax = openvdb::Vec3i(int(field.extentMax.x()), int(field.extentMax.y()), int(field.extentMax.z()));
-  out.lo = field.lo;
-  out.hi = field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
-  out.denseVoxels = s.size();
-  return out;
+/// The raw description when `input` is a scene whose field is raw (streamed, no dense copy).
+std::optional<FieldDesc> rawInput(const std::string& input) {
+  if (lowerExtension(input) != ".json") return std::nullopt;
+  const SceneDesc scene = parseScene(readJsonFile(input), input);
+  if (scene.field.type == FieldDesc::Type::Raw) return scene.field;
+  return std::nullopt;
 }
 
-Converted fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
+/// A level set is converted only when asked (--fog): the values change meaning.
+void checkLevelSet(const std::string& input, bool fog) {
+  if (lowerExtension(input) != ".vdb") return;
+  try {
+    openvdb::io::File file(input);
+    file.open(false);
+    for (auto it = file.beginName(); it != file.endName(); ++it) {
+      const auto meta = file.readGridMetadata(*it);
+      if (meta->getGridClass() == openvdb::GRID_LEVEL_SET && !fog)
+        throw InputError(input, "", "grid \"" + *it + "\" is a level set; --fog converts it to a fog volume " +
+                                        "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
+      break;  // the first float grid is the one read; the loader checks its type
+    }
+  } catch (const openvdb::Exception& e) {
+    throw InputError(input, "", std::string("cannot read VDB: ") + e.what());
+  }
+}
+
+ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
   if (!(options.voxelSize > 0)) throw InputError(options.input, "", "a mesh needs --voxel-size H (world units) to be resampled");
   TetMeshField field = loadMeshField(desc);
   field.finalize(Affine());  // the mesh's own world
@@ -119,16 +115,20 @@ Converted fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
   if ((cells.x() + 1) * (cells.y() + 1) * (cells.z() + 1) > kMaxGridSamples)
     throw InputError(options.input, "", "--voxel-size " + std::to_string(options.voxelSize) + " would make more than " +
                                             std::to_string(std::uint64_t(kMaxGridSamples)) + " voxels");
-  Converted out;
+  ConvertedGrid out;
   out.grid = meshToVdb(field, options.voxelSize);
   if (out.grid->activeVoxelCount() == 0)
     throw InputError(options.input, "", "no voxel centre lies inside the mesh at --voxel-size " + std::to_string(options.voxelSize));
-  const openvdb::CoordBBox box = out.grid->evalActiveVoxelBoundingBox();
-  out.extentMin = box.min().asVec3i();
-  out.extentMax = box.max().asVec3i();
-  out.lo = field.lo;
-  out.hi = field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
-  out.denseVoxels = box.volume();
+  out.extent = out.grid->evalActiveVoxelBoundingBox();
+  out.lo = options.range ? options.range->lo : field.lo;
+  out.hi = options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
+  if (options.normalize) {
+    const double inv = out.hi > out.lo ? 1 / (out.hi - out.lo) : 0;
+    for (auto it = out.grid->beginValueOn(); it; ++it) it.setValue(float(normalizeDensity(*it, out.lo, inv)));
+    out.lo = 0;
+    out.hi = 1;
+  }
+  out.denseVoxels = std::size_t(out.extent.volume());
   return out;
 }
 
@@ -145,21 +145,37 @@ int runConvert(const ConvertOptions& options) {
     throw InputError(options.output, "", "output folder \"" + folder.string() + "\" does not exist");
 
   openvdb::initialize();
-  Converted made;
+  checkLevelSet(options.input, options.fog);
+  VdbConversion conversion;
+  conversion.tolerance = float(options.tolerance);
+  conversion.normalize = options.normalize;
+  conversion.range = options.range;
+  ConvertedGrid made;
   if (const auto mesh = meshInput(options.input)) {
     made = fromMesh(*mesh, options);
   } else {
-    if (options.voxelSize > 0)
-      throw InputError(options.input, "", "--voxel-size resamples meshes; grids keep their own voxels");
-    made = fromGrid(loadInput(options.input), options);
+    std::optional<ConvertedGrid> streamed;
+    if (const auto raw = rawInput(options.input)) streamed = rawToVdb(*raw, conversion);
+    if (streamed) {
+      made = std::move(*streamed);
+    } else {
+      GridField field = loadInput(options.input);
+      made = denseToVdb(field, conversion);
+    }
+    if (options.voxelSize > 0) {
+      resampleVdb(made, options.voxelSize);
+      if (double(made.extent.volume()) > kMaxGridSamples)
+        throw InputError(options.input, "", "--voxel-size " + std::to_string(options.voxelSize) + " makes too many voxels");
+    }
   }
   openvdb::FloatGrid::Ptr grid = made.grid;
   grid->setName(options.grid);
   grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-  grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(made.extentMin));
-  grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(made.extentMax));
+  grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(made.extent.min().asVec3i()));
+  grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(made.extent.max().asVec3i()));
   grid->insertMeta("fieldray:source", openvdb::StringMetadata(fs::path(options.input).filename().string()));
   grid->insertMeta("fieldray:value_range", openvdb::Vec2DMetadata(openvdb::Vec2d(made.lo, made.hi)));
+  if (options.normalize) grid->insertMeta("fieldray:normalized", openvdb::BoolMetadata(true));
   grid->setSaveFloatAsHalf(options.half);
 
   // Atomic: a temporary file beside the output, renamed into place.

@@ -52,7 +52,13 @@ int main(int argc, char** argv) {
   convertCmd->add_option("output", convert.output, "output .vdb")->required();
   convertCmd->add_option("--grid", convert.grid, "grid name (default density)");
   convertCmd->add_flag("--half", convert.half, "store values as 16-bit floats");
-  convertCmd->add_option("--voxel-size", convert.voxelSize, "meshes: resample at voxel size H (world units)");
+  convertCmd->add_option("--voxel-size", convert.voxelSize, "resample at voxel size H (world units); required for meshes");
+  std::vector<double> convertRange;
+  convertCmd->add_option("--range", convertRange, "LO,HI: the value range recorded, and used by --normalize")
+      ->expected(2)
+      ->delimiter(',');
+  convertCmd->add_flag("--normalize", convert.normalize, "store (v - lo)/(hi - lo) clamped to [0, 1]");
+  convertCmd->add_flag("--fog", convert.fog, "convert a level set to a fog volume");
   convertCmd->add_option("--tolerance", convert.tolerance, "values within T of the background 0 become inactive")
       ->check(CLI::NonNegativeNumber);
 
@@ -68,7 +74,13 @@ int main(int argc, char** argv) {
     if (*renderCmd) return cli::runRender(render);
     if (*colorCmd) return cli::runColor(color);
     if (*sweepCmd) return cli::runSweep(sweep);
-    if (*convertCmd) return cli::runConvert(convert);
+    if (*convertCmd) {
+      if (!convertRange.empty()) {
+        if (!(convertRange[1] > convertRange[0])) throw InputError("", "", "--range needs LO < HI");
+        convert.range = ValueRange{convertRange[0], convertRange[1]};
+      }
+      return cli::runConvert(convert);
+    }
     if (*infoCmd) return cli::runInfo(infoFile);
     return 0;
   } catch (const CLI::Success& e) {
