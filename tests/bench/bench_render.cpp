@@ -4,7 +4,7 @@
 //       Embree, no HDDA, no output), with the same integrator math
 //   (c) the paper's workload: a 64×64×400 layered noise field at 512², all properties
 //   (d) 1 vs all threads; time against pixel count
-//   (e) the bracket mesh (issue #4): load time, and tet crossings per second at 512²
+//   (f) the bracket mesh (issue #4): load time, and tet crossings per second at 512²
 // The whole-process comparison with vdb_render is tests/bench/run.sh.
 // Usage: fieldray_bench [SMOKE.vdb]   (default ../shared/data/vdb/smoke.vdb beside the checkout)
 #include <tbb/blocked_range2d.h>
@@ -105,11 +105,11 @@ int writeVolume(const std::string& path, int n) {
 
 namespace fs = std::filesystem;
 
-/// (e) Load (read, tetrahedralise, adjacency, Embree) and render of the bracket mesh.
+/// (f) Load (read, tetrahedralise, adjacency, Embree) and render of the bracket mesh.
 void benchBracket(int repeats) {
   const fs::path vtu = fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/fem/kiefer_bracket_quadtet.vtu";
   if (!fs::exists(vtu)) {
-    std::printf("(e) skipped: %s not found\n", vtu.string().c_str());
+    std::printf("(f) skipped: %s not found\n", vtu.string().c_str());
     return;
   }
   nlohmann::json js = nlohmann::json::parse(R"({
@@ -133,7 +133,7 @@ void benchBracket(int repeats) {
       scene->boundary->intervals(ray, scratch, intervals);
       for (const RayInterval& iv : intervals) crossings += mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim, [](std::int32_t, double, double) {});
     }
-  std::printf("(e) bracket mesh, %zu tets: load %.3f s (target < 1)\n", mesh.tets.size(), load);
+  std::printf("(f) bracket mesh, %zu tets: load %.3f s (target < 1)\n", mesh.tets.size(), load);
   report("    render 512^2", t, stats);
   std::printf("    %.1f M tet crossings in %.3f s = %.1f M crossings/s (target >= 20)\n\n", crossings / 1e6, t,
               crossings / t / 1e6);
