@@ -135,6 +135,8 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
   auto fail = [&](const std::string& why) -> InputError { return InputError(file, jsonPath, why); };
   const std::size_t nPoints = cells.points.size(), nCells = cells.cellCount();
   if (cells.offsets.size() != nCells + 1) throw fail("cell offsets and cell types disagree in count");
+  // Node numbers are 32-bit in the walk; hexahedra and wedges add a centre node each.
+  if (double(nPoints) + double(nCells) > 2e9) throw fail("more than 2·10⁹ points and cells");
   for (const Vec3d& p : cells.points)
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) throw fail("a point has a non-finite coordinate");
 

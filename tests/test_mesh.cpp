@@ -446,6 +446,9 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
   desc.file = bracket;
   const TetMeshField field = TetMeshField::fromMesh(b, desc);
   EXPECT_GT(field.boundaryFaces.size(), 1000u);
+  std::string err;
+  EXPECT_EQ(test::runFieldray("info " + bracket, &err), 0) << err;
+  EXPECT_EQ(test::runFieldray("info " + post, &err), 0) << err;
 }
 
 }  // namespace
