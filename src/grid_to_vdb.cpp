@@ -4,12 +4,11 @@
 #include <openvdb/tools/GridTransformer.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Prune.h>
-
 #include <tbb/parallel_pipeline.h>
 
 #include <cmath>
-#include <memory>
 #include <limits>
+#include <memory>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
@@ -38,7 +37,8 @@ ConvertedGrid denseToVdb(GridField& field, const VdbConversion& options) {
   ConvertedGrid out;
   const DenseSamples& s = field.samples;
   out.lo = options.range ? options.range->lo : field.lo;
-  out.hi = options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
+  out.hi =
+      options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
   if (options.normalize) {
     normalizeInPlace(field.samples.data(), s.size(), out.lo, out.hi);
     out.lo = 0;
@@ -46,7 +46,8 @@ ConvertedGrid denseToVdb(GridField& field, const VdbConversion& options) {
   }
   out.grid = openvdb::FloatGrid::create(0.0f);
   out.grid->setTransform(vdbTransform(field.worldFromIndex));
-  const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0), openvdb::Coord(s.nx() - 1, s.ny() - 1, s.nz() - 1));
+  const openvdb::CoordBBox box(openvdb::Coord(0, 0, 0),
+                               openvdb::Coord(s.nx() - 1, s.ny() - 1, s.nz() - 1));
   openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(box, s.data());
   openvdb::tools::copyFromDense(dense, *out.grid, options.tolerance);
   openvdb::tools::prune(out.grid->tree(), options.tolerance);
@@ -55,7 +56,11 @@ ConvertedGrid denseToVdb(GridField& field, const VdbConversion& options) {
   return out;
 }
 
-std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion& options) {
+std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion& given) {
+  // A scene's field.range counts as the range when the command line gives none (as in denseToVdb,
+  // where the loader applied it).
+  VdbConversion options = given;
+  if (!options.range && raw.range) options.range = raw.range;
   constexpr int kDepth = 8;  // one leaf node deep: slabs never share a leaf
   double lo = INFINITY, hi = -INFINITY;
   bool finite = true;
@@ -84,7 +89,8 @@ std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion&
   }
   ConvertedGrid out;
   out.grid = openvdb::FloatGrid::create(0.0f);
-  const double nlo = options.range ? options.range->lo : lo, nhi = options.range ? options.range->hi : hi;
+  const double nlo = options.range ? options.range->lo : lo,
+               nhi = options.range ? options.range->hi : hi;
   const bool scanning = !options.normalize || !options.range;
   // A three-stage pipeline, so reading overlaps building: read a slab and scan its range
   // (serial), copy it into a tree of its own (parallel), merge that tree into the grid
@@ -98,40 +104,44 @@ std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion&
   };
   RawSlabReader reader(raw, kDepth);
   tbb::parallel_pipeline(
-      kSlabs,
-      tbb::make_filter<void, std::shared_ptr<Slab>>(
-          tbb::filter_mode::serial_in_order,
-          [&](tbb::flow_control& fc) -> std::shared_ptr<Slab> {
-            auto slab = std::make_shared<Slab>();
-            if (!finite || !reader.next(slab->z0, slab->n, slab->values)) {
-              fc.stop();
-              return nullptr;
-            }
-            if (scanning) scan(slab->values.data(), slab->values.size());
-            return slab;
-          }) &
-          tbb::make_filter<std::shared_ptr<Slab>, std::shared_ptr<Slab>>(
-              tbb::filter_mode::parallel,
-              [&](std::shared_ptr<Slab> slab) {
-                if (options.normalize) normalizeInPlace(slab->values.data(), slab->values.size(), nlo, nhi);
-                const openvdb::CoordBBox box(openvdb::Coord(0, 0, slab->z0),
-                                             openvdb::Coord(int(raw.dims[0]) - 1, int(raw.dims[1]) - 1, slab->z0 + slab->n - 1));
-                openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(box, slab->values.data());
-                slab->tree = std::make_shared<openvdb::FloatTree>(0.0f);
-                openvdb::tools::copyFromDense(dense, *slab->tree, options.tolerance);
-                std::vector<float>().swap(slab->values);
-                return slab;
-              }) &
-          tbb::make_filter<std::shared_ptr<Slab>, void>(tbb::filter_mode::serial_out_of_order,
-                                                        [&](std::shared_ptr<Slab> slab) {
-                                                          out.grid->tree().merge(*slab->tree, openvdb::MERGE_ACTIVE_STATES);
-                                                        }));
+      kSlabs, tbb::make_filter<void, std::shared_ptr<Slab>>(
+                  tbb::filter_mode::serial_in_order,
+                  [&](tbb::flow_control& fc) -> std::shared_ptr<Slab> {
+                    auto slab = std::make_shared<Slab>();
+                    if (!finite || !reader.next(slab->z0, slab->n, slab->values)) {
+                      fc.stop();
+                      return nullptr;
+                    }
+                    if (scanning) scan(slab->values.data(), slab->values.size());
+                    return slab;
+                  }) &
+                  tbb::make_filter<std::shared_ptr<Slab>, std::shared_ptr<Slab>>(
+                      tbb::filter_mode::parallel,
+                      [&](std::shared_ptr<Slab> slab) {
+                        if (options.normalize)
+                          normalizeInPlace(slab->values.data(), slab->values.size(), nlo, nhi);
+                        const openvdb::CoordBBox box(
+                            openvdb::Coord(0, 0, slab->z0),
+                            openvdb::Coord(int(raw.dims[0]) - 1, int(raw.dims[1]) - 1,
+                                           slab->z0 + slab->n - 1));
+                        openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(
+                            box, slab->values.data());
+                        slab->tree = std::make_shared<openvdb::FloatTree>(0.0f);
+                        openvdb::tools::copyFromDense(dense, *slab->tree, options.tolerance);
+                        std::vector<float>().swap(slab->values);
+                        return slab;
+                      }) &
+                  tbb::make_filter<std::shared_ptr<Slab>, void>(
+                      tbb::filter_mode::serial_out_of_order, [&](std::shared_ptr<Slab> slab) {
+                        out.grid->tree().merge(*slab->tree, openvdb::MERGE_ACTIVE_STATES);
+                      }));
   if (!finite) return std::nullopt;
   openvdb::tools::prune(out.grid->tree(), options.tolerance);
   Affine worldFromIndex = Affine::scaleTranslate(raw.spacing, raw.origin);
   out.grid->setTransform(vdbTransform(worldFromIndex));
-  out.extent = openvdb::CoordBBox(openvdb::Coord(0, 0, 0),
-                                  openvdb::Coord(int(raw.dims[0]) - 1, int(raw.dims[1]) - 1, int(raw.dims[2]) - 1));
+  out.extent = openvdb::CoordBBox(
+      openvdb::Coord(0, 0, 0),
+      openvdb::Coord(int(raw.dims[0]) - 1, int(raw.dims[1]) - 1, int(raw.dims[2]) - 1));
   out.lo = options.normalize ? 0 : options.range ? options.range->lo : lo;
   out.hi = options.normalize ? 1 : options.range ? options.range->hi : hi;
   out.denseVoxels = slice * std::size_t(raw.dims[2]);
@@ -145,13 +155,16 @@ void resampleVdb(ConvertedGrid& converted, double h) {
   for (int c = 0; c < 8; ++c) {
     const openvdb::Coord& a = converted.extent.min();
     const openvdb::Coord& b = converted.extent.max();
-    const openvdb::Vec3d corner(c & 1 ? b.x() : a.x(), c & 2 ? b.y() : a.y(), c & 4 ? b.z() : a.z());
+    const openvdb::Vec3d corner(c & 1 ? b.x() : a.x(), c & 2 ? b.y() : a.y(),
+                                c & 4 ? b.z() : a.z());
     const openvdb::Vec3d w = source.transform().indexToWorld(corner);
     lo = openvdb::math::minComponent(lo, w);
     hi = openvdb::math::maxComponent(hi, w);
   }
-  const openvdb::Coord cmin(int(std::ceil(lo.x() / h - 1e-9)), int(std::ceil(lo.y() / h - 1e-9)), int(std::ceil(lo.z() / h - 1e-9)));
-  const openvdb::Coord cmax(int(std::floor(hi.x() / h + 1e-9)), int(std::floor(hi.y() / h + 1e-9)), int(std::floor(hi.z() / h + 1e-9)));
+  const openvdb::Coord cmin(int(std::ceil(lo.x() / h - 1e-9)), int(std::ceil(lo.y() / h - 1e-9)),
+                            int(std::ceil(lo.z() / h - 1e-9)));
+  const openvdb::Coord cmax(int(std::floor(hi.x() / h + 1e-9)), int(std::floor(hi.y() / h + 1e-9)),
+                            int(std::floor(hi.z() / h + 1e-9)));
   auto target = openvdb::FloatGrid::create(0.0f);
   target->setTransform(openvdb::math::Transform::createLinearTransform(h));
   openvdb::tools::resampleToMatch<openvdb::tools::BoxSampler>(source, *target);

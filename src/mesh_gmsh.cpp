@@ -16,36 +16,61 @@ namespace {
 /// Gmsh element type → (VTK type, node count); VTK type 0 = skipped (no volume), -1 unknown.
 std::pair<int, int> gmshType(int t) {
   switch (t) {
-    case 4: return {10, 4};    // tet
-    case 11: return {24, 10};  // quadratic tet
-    case 29: return {24, 20};  // cubic tet: corners
-    case 5: return {12, 8};    // hex
-    case 12: return {29, 27};  // triquadratic hex
-    case 17: return {25, 20};  // serendipity hex
-    case 6: return {13, 6};    // prism
-    case 13: return {32, 18};
-    case 18: return {26, 15};
-    case 7: return {14, 5};    // pyramid
-    case 14: return {27, 14};
-    case 19: return {27, 13};
-    case 15: return {0, 1};    // point
-    case 1: return {0, 2};     // lines, triangles, quads and their higher orders
-    case 8: return {0, 3};
-    case 2: return {0, 3};
-    case 9: return {0, 6};
-    case 3: return {0, 4};
-    case 10: return {0, 9};
-    case 16: return {0, 8};
-    case 20: return {0, 9};
-    case 21: return {0, 10};
-    case 26: return {0, 4};
-    default: return {-1, 0};
+    case 4:
+      return {10, 4};  // tet
+    case 11:
+      return {24, 10};  // quadratic tet
+    case 29:
+      return {24, 20};  // cubic tet: corners
+    case 5:
+      return {12, 8};  // hex
+    case 12:
+      return {29, 27};  // triquadratic hex
+    case 17:
+      return {25, 20};  // serendipity hex
+    case 6:
+      return {13, 6};  // prism
+    case 13:
+      return {32, 18};
+    case 18:
+      return {26, 15};
+    case 7:
+      return {14, 5};  // pyramid
+    case 14:
+      return {27, 14};
+    case 19:
+      return {27, 13};
+    case 15:
+      return {0, 1};  // point
+    case 1:
+      return {0, 2};  // lines, triangles, quads and their higher orders
+    case 8:
+      return {0, 3};
+    case 2:
+      return {0, 3};
+    case 9:
+      return {0, 6};
+    case 3:
+      return {0, 4};
+    case 10:
+      return {0, 9};
+    case 16:
+      return {0, 8};
+    case 20:
+      return {0, 9};
+    case 21:
+      return {0, 10};
+    case 26:
+      return {0, 4};
+    default:
+      return {-1, 0};
   }
 }
 
 class GmshReader {
  public:
-  GmshReader(const std::string& file, const std::string& jsonPath) : file_(file), path_(jsonPath), in_(file) {
+  GmshReader(const std::string& file, const std::string& jsonPath)
+      : file_(file), path_(jsonPath), in_(file) {
     if (!in_) throw fail("cannot open file");
   }
 
@@ -64,8 +89,10 @@ class GmshReader {
         in_ >> binary >> dataSize;
         if (!in_) throw fail("malformed $MeshFormat");
         if (binary) throw fail("binary .msh files are not supported; save the mesh as ASCII");
-        if (version_ != 2.2 && !(version_ >= 4.0 && version_ < 5)) throw fail("unsupported .msh version " + std::to_string(version_));
-        if (version_ >= 4.0 && version_ != 4.1) throw fail("unsupported .msh version " + std::to_string(version_) + " (use 2.2 or 4.1)");
+        if (version_ != 2.2 && !(version_ >= 4.0 && version_ < 5))
+          throw fail("unsupported .msh version " + std::to_string(version_));
+        if (version_ >= 4.0 && version_ != 4.1)
+          throw fail("unsupported .msh version " + std::to_string(version_) + " (use 2.2 or 4.1)");
         haveFormat = true;
         expect("$EndMeshFormat");
       } else if (section == "$Nodes") {
@@ -87,7 +114,8 @@ class GmshReader {
         // $PhysicalNames, $Entities, $PartitionedEntities, …: not needed.
         const std::string end = "$End" + section.substr(1);
         std::string w;
-        while (in_ >> w && w != end) {}
+        while (in_ >> w && w != end) {
+        }
         if (w != end) throw fail("file ended in " + section);
       } else {
         throw fail("unexpected \"" + section + "\" outside a section");
@@ -116,7 +144,8 @@ class GmshReader {
   }
   void expect(const std::string& word) {
     std::string w;
-    if (!(in_ >> w) || w != word) throw fail("expected " + word + (w.empty() ? "" : ", got \"" + w + "\""));
+    if (!(in_ >> w) || w != word)
+      throw fail("expected " + word + (w.empty() ? "" : ", got \"" + w + "\""));
   }
   /// A count that the rest of the file could hold (each item takes at least `bytes` characters).
   void plausible(long long n, int bytes, const char* what) {
@@ -124,11 +153,13 @@ class GmshReader {
     in_.seekg(0, std::ios::end);
     const auto left = in_.tellg() - here;
     in_.seekg(here);
-    if (double(n) * bytes > double(left)) throw fail(std::string(what) + " count " + std::to_string(n) + " exceeds the file");
+    if (double(n) * bytes > double(left))
+      throw fail(std::string(what) + " count " + std::to_string(n) + " exceeds the file");
   }
 
   void addNode(UnstructuredCells& cells, long long tag, const Vec3d& p) {
-    if (!nodeIndex_.emplace(tag, std::int64_t(cells.points.size())).second) throw fail("node " + std::to_string(tag) + " defined twice");
+    if (!nodeIndex_.emplace(tag, std::int64_t(cells.points.size())).second)
+      throw fail("node " + std::to_string(tag) + " defined twice");
     cells.points.push_back(p);
   }
 
@@ -161,16 +192,22 @@ class GmshReader {
         addNode(cells, tags[i], Vec3d(x, y, z));
       }
     }
-    if (std::size_t(n) != cells.points.size()) throw fail("$Nodes declares " + std::to_string(n) + " nodes, its blocks hold " + std::to_string(cells.points.size()));
+    if (std::size_t(n) != cells.points.size())
+      throw fail("$Nodes declares " + std::to_string(n) + " nodes, its blocks hold " +
+                 std::to_string(cells.points.size()));
   }
 
-  void addElement(UnstructuredCells& cells, long long tag, int gmsh, const std::vector<long long>& nodeTags) {
+  void addElement(UnstructuredCells& cells, long long tag, int gmsh,
+                  const std::vector<long long>& nodeTags) {
     const auto [vtk, nodes] = gmshType(gmsh);
-    if (vtk < 0) throw fail("element " + std::to_string(tag) + " has unsupported Gmsh type " + std::to_string(gmsh));
+    if (vtk < 0)
+      throw fail("element " + std::to_string(tag) + " has unsupported Gmsh type " +
+                 std::to_string(gmsh));
     elementIndex_.emplace(tag, std::int64_t(cells.types.size()));
     for (long long t : nodeTags) {
       const auto it = nodeIndex_.find(t);
-      if (it == nodeIndex_.end()) throw fail("element " + std::to_string(tag) + " uses undefined node " + std::to_string(t));
+      if (it == nodeIndex_.end())
+        throw fail("element " + std::to_string(tag) + " uses undefined node " + std::to_string(t));
       cells.connectivity.push_back(it->second);
     }
     cells.offsets.push_back(std::int64_t(cells.connectivity.size()));
@@ -187,7 +224,9 @@ class GmshReader {
       const long long tags = count("$Elements");
       for (long long k = 0; k < tags; ++k) number("$Elements");
       const int nodeCount = gmshType(type).second;
-      if (nodeCount == 0) throw fail("element " + std::to_string(tag) + " has unsupported Gmsh type " + std::to_string(type));
+      if (nodeCount == 0)
+        throw fail("element " + std::to_string(tag) + " has unsupported Gmsh type " +
+                   std::to_string(type));
       nodes.resize(nodeCount);
       for (auto& t : nodes) t = number("$Elements");
       addElement(cells, tag, type, nodes);
@@ -207,7 +246,9 @@ class GmshReader {
       const long long inBlock = count("$Elements");
       plausible(inBlock, 8, "$Elements block");
       const int nodeCount = gmshType(type).second;
-      if (nodeCount == 0) throw fail("element block " + std::to_string(b) + " has unsupported Gmsh type " + std::to_string(type));
+      if (nodeCount == 0)
+        throw fail("element block " + std::to_string(b) + " has unsupported Gmsh type " +
+                   std::to_string(type));
       nodes.resize(nodeCount);
       for (long long i = 0; i < inBlock; ++i) {
         const long long tag = number("$Elements");
@@ -215,7 +256,9 @@ class GmshReader {
         addElement(cells, tag, type, nodes);
       }
     }
-    if (std::size_t(n) != cells.types.size()) throw fail("$Elements declares " + std::to_string(n) + " elements, its blocks hold " + std::to_string(cells.types.size()));
+    if (std::size_t(n) != cells.types.size())
+      throw fail("$Elements declares " + std::to_string(n) + " elements, its blocks hold " +
+                 std::to_string(cells.types.size()));
   }
 
   /// $NodeData / $ElementData (same layout in 2.2 and 4.1): string, real and integer tags,
@@ -241,23 +284,30 @@ class GmshReader {
     number(what);
     const long long components = number(what), n = number(what);
     for (long long i = 3; i < ints; ++i) number(what);
-    if (components < 1 || components > 9) throw fail(std::string(what) + " has " + std::to_string(components) + " components");
+    if (components < 1 || components > 9)
+      throw fail(std::string(what) + " has " + std::to_string(components) + " components");
     const std::size_t size = perCell ? cells.types.size() : cells.points.size();
-    if (n < 0 || std::size_t(n) > size) throw fail(std::string(what) + " has " + std::to_string(n) + " entries for " + std::to_string(size));
+    if (n < 0 || std::size_t(n) > size)
+      throw fail(std::string(what) + " has " + std::to_string(n) + " entries for " +
+                 std::to_string(size));
     a.values.assign(size, 0);
     std::vector<char> seen(size, 0);
     const auto& index = perCell ? elementIndex_ : nodeIndex_;
     for (long long i = 0; i < n; ++i) {
       const long long tag = number(what);
       const auto it = index.find(tag);
-      if (it == index.end()) throw fail(std::string(what) + " \"" + a.name + "\" names unknown tag " + std::to_string(tag));
+      if (it == index.end())
+        throw fail(std::string(what) + " \"" + a.name + "\" names unknown tag " +
+                   std::to_string(tag));
       a.values[it->second] = real(what);
       seen[it->second] = 1;
       for (long long k = 1; k < components; ++k) real(what);
     }
     if (!perCell)
       for (std::size_t i = 0; i < size; ++i)
-        if (!seen[i]) throw fail(std::string(what) + " \"" + a.name + "\" has no value for node index " + std::to_string(i));
+        if (!seen[i])
+          throw fail(std::string(what) + " \"" + a.name + "\" has no value for node index " +
+                     std::to_string(i));
     return a;
   }
 
@@ -269,6 +319,8 @@ class GmshReader {
 
 }  // namespace
 
-UnstructuredCells readGmsh(const std::string& file, const std::string& jsonPath) { return GmshReader(file, jsonPath).read(); }
+UnstructuredCells readGmsh(const std::string& file, const std::string& jsonPath) {
+  return GmshReader(file, jsonPath).read();
+}
 
 }  // namespace fieldray

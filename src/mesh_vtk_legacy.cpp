@@ -17,7 +17,8 @@ namespace {
 
 class LegacyReader {
  public:
-  LegacyReader(const std::string& file, const std::string& jsonPath) : file_(file), path_(jsonPath), in_(file, std::ios::binary) {
+  LegacyReader(const std::string& file, const std::string& jsonPath)
+      : file_(file), path_(jsonPath), in_(file, std::ios::binary) {
     if (!in_) throw fail("cannot open file");
     size_ = std::filesystem::file_size(file);
   }
@@ -31,7 +32,8 @@ class LegacyReader {
     std::getline(in_, line);  // title
     std::string encoding;
     in_ >> encoding;
-    if (encoding != "ASCII" && encoding != "BINARY") throw fail("expected ASCII or BINARY, got \"" + encoding + "\"");
+    if (encoding != "ASCII" && encoding != "BINARY")
+      throw fail("expected ASCII or BINARY, got \"" + encoding + "\"");
     binary_ = encoding == "BINARY";
 
     UnstructuredCells cells;
@@ -46,13 +48,15 @@ class LegacyReader {
       previous = word;
       if (word == "DATASET") {
         in_ >> dataset;
-        if (dataset != "UNSTRUCTURED_GRID") throw fail("DATASET " + dataset + " is not UNSTRUCTURED_GRID");
+        if (dataset != "UNSTRUCTURED_GRID")
+          throw fail("DATASET " + dataset + " is not UNSTRUCTURED_GRID");
       } else if (word == "POINTS") {
         const long long n = count("POINTS");
         const std::string type = token("POINTS");
         const auto xyz = values(3 * n, type, "POINTS");
         cells.points.resize(n);
-        for (long long i = 0; i < n; ++i) cells.points[i] = Vec3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+        for (long long i = 0; i < n; ++i)
+          cells.points[i] = Vec3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
         havePoints = true;
       } else if (word == "CELLS") {
         const long long a = count("CELLS"), b = count("CELLS");
@@ -76,13 +80,17 @@ class LegacyReader {
           cells.connectivity.clear();
           std::size_t i = 0;
           for (long long c = 0; c < a; ++c) {
-            if (i >= cellList.size()) throw fail("CELLS lists fewer cells than its count " + std::to_string(a));
+            if (i >= cellList.size())
+              throw fail("CELLS lists fewer cells than its count " + std::to_string(a));
             const auto k = static_cast<long long>(cellList[i++]);
-            if (k < 0 || i + std::size_t(k) > cellList.size()) throw fail("CELLS entry " + std::to_string(c) + " runs past the list");
+            if (k < 0 || i + std::size_t(k) > cellList.size())
+              throw fail("CELLS entry " + std::to_string(c) + " runs past the list");
             cells.offsets.push_back(std::int64_t(cells.connectivity.size()));
-            for (long long j = 0; j < k; ++j) cells.connectivity.push_back(std::int64_t(cellList[i++]));
+            for (long long j = 0; j < k; ++j)
+              cells.connectivity.push_back(std::int64_t(cellList[i++]));
           }
-          if (i != cellList.size()) throw fail("CELLS size " + std::to_string(b) + " does not match its cells");
+          if (i != cellList.size())
+            throw fail("CELLS size " + std::to_string(b) + " does not match its cells");
           cells.offsets.push_back(std::int64_t(cells.connectivity.size()));
         }
         haveCells = true;
@@ -101,10 +109,13 @@ class LegacyReader {
         std::getline(in_, rest);
         int components = 1;
         std::istringstream(rest) >> components;
-        if (components < 1 || components > 4) throw fail("SCALARS " + name + " has " + std::to_string(components) + " components");
-        if (token("SCALARS") != "LOOKUP_TABLE") throw fail("expected LOOKUP_TABLE after SCALARS " + name);
+        if (components < 1 || components > 4)
+          throw fail("SCALARS " + name + " has " + std::to_string(components) + " components");
+        if (token("SCALARS") != "LOOKUP_TABLE")
+          throw fail("expected LOOKUP_TABLE after SCALARS " + name);
         token("LOOKUP_TABLE");
-        addArray(cells, name, attrPerCell, values(attrCount * components, type, "SCALARS " + name), components);
+        addArray(cells, name, attrPerCell, values(attrCount * components, type, "SCALARS " + name),
+                 components);
       } else if (word == "FIELD") {
         token("FIELD");
         const long long arrays = count("FIELD");
@@ -114,7 +125,8 @@ class LegacyReader {
           const std::string type = token("FIELD " + name);
           auto v = values(components * tuples, type, "FIELD array " + name);
           // Dataset-level field data (before POINT_DATA/CELL_DATA) is metadata, not a field.
-          if (attrCount >= 0 && tuples == attrCount) addArray(cells, name, attrPerCell, std::move(v), int(components));
+          if (attrCount >= 0 && tuples == attrCount)
+            addArray(cells, name, attrPerCell, std::move(v), int(components));
         }
       } else if (word == "VECTORS" || word == "NORMALS") {
         const std::string name = token(word), type = token(word);
@@ -132,9 +144,11 @@ class LegacyReader {
       } else if (word == "METADATA") {
         // VTK 9's information block: lines up to the next blank line.
         std::getline(in_, line);
-        while (std::getline(in_, line) && !line.empty()) {}
+        while (std::getline(in_, line) && !line.empty()) {
+        }
       } else {
-        throw fail("unexpected \"" + word + "\"" + (section.empty() ? "" : " after " + section + " (more values than its count?)"));
+        throw fail("unexpected \"" + word + "\"" +
+                   (section.empty() ? "" : " after " + section + " (more values than its count?)"));
       }
     }
     if (dataset.empty()) throw fail("no DATASET line");
@@ -142,7 +156,8 @@ class LegacyReader {
     if (!haveCells) throw fail("no CELLS");
     if (!haveTypes) throw fail("no CELL_TYPES");
     if (cells.offsets.size() != cells.types.size() + 1)
-      throw fail("CELLS has " + std::to_string(cells.offsets.size() - 1) + " cells, CELL_TYPES " + std::to_string(cells.types.size()));
+      throw fail("CELLS has " + std::to_string(cells.offsets.size() - 1) + " cells, CELL_TYPES " +
+                 std::to_string(cells.types.size()));
     return cells;
   }
 
@@ -161,7 +176,8 @@ class LegacyReader {
     } catch (const std::exception&) {
       throw fail("expected a count in " + where + ", got \"" + t + "\"");
     }
-    if (used != t.size() || n < 0) throw fail("expected a count in " + where + ", got \"" + t + "\"");
+    if (used != t.size() || n < 0)
+      throw fail("expected a count in " + where + ", got \"" + t + "\"");
     return n;
   }
 
@@ -177,8 +193,10 @@ class LegacyReader {
     if (binary_) {
       in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
       std::vector<unsigned char> raw(out.size() * bytes);
-      if (!in_.read(reinterpret_cast<char*>(raw.data()), std::streamsize(raw.size()))) throw fail("file ended in " + where);
-      for (std::size_t i = 0; i < out.size(); ++i) out[i] = vtk_legacy::decodeBigEndian(type, &raw[i * bytes]);
+      if (!in_.read(reinterpret_cast<char*>(raw.data()), std::streamsize(raw.size())))
+        throw fail("file ended in " + where);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = vtk_legacy::decodeBigEndian(type, &raw[i * bytes]);
     } else {
       for (double& v : out)
         if (!(in_ >> v)) throw fail("file ended or holds a non-number in " + where);
@@ -186,7 +204,8 @@ class LegacyReader {
     return out;
   }
 
-  static void addArray(UnstructuredCells& cells, const std::string& name, bool perCell, std::vector<double> v, int components) {
+  static void addArray(UnstructuredCells& cells, const std::string& name, bool perCell,
+                       std::vector<double> v, int components) {
     UnstructuredCells::Array a;
     a.name = name;
     a.perCell = perCell;

@@ -18,10 +18,12 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
     if (nPoints < 0 || nCells < 0) doc.fail("<Piece> without NumberOfPoints and NumberOfCells");
     const pugi::xml_node points = vtk_xml::findArray(piece.child("Points"), "");
     if (!points) doc.fail("<Piece> without a Points DataArray");
-    if (points.attribute("NumberOfComponents").as_int(1) != 3) doc.fail("Points must have 3 components");
+    if (points.attribute("NumberOfComponents").as_int(1) != 3)
+      doc.fail("Points must have 3 components");
     const auto xyz = doc.values(points, std::size_t(nPoints), true);
     const auto base = std::int64_t(cells.points.size());
-    for (long long i = 0; i < nPoints; ++i) cells.points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    for (long long i = 0; i < nPoints; ++i)
+      cells.points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
 
     const pugi::xml_node cellNode = piece.child("Cells");
     const pugi::xml_node conn = vtk_xml::findArray(cellNode, "connectivity");
@@ -31,7 +33,8 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
     const auto ends = doc.values(offs, std::size_t(nCells), false);
     const auto kinds = doc.values(types, std::size_t(nCells), false);
     const double connLength = nCells ? ends.back() : 0;
-    if (!(connLength >= 0 && connLength <= 1e10)) doc.fail("offsets end at " + std::to_string(connLength));
+    if (!(connLength >= 0 && connLength <= 1e10))
+      doc.fail("offsets end at " + std::to_string(connLength));
     const auto ids = doc.values(conn, std::size_t(connLength), false);
     const auto connBase = std::int64_t(cells.connectivity.size());
     for (double id : ids) cells.connectivity.push_back(std::int64_t(id) + base);
@@ -53,7 +56,8 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
         if (first) {
           arrays.push_back({name, perCell, std::move(v)});
         } else {
-          if (k >= arrays.size() || arrays[k].name != name) doc.fail("pieces carry different arrays");
+          if (k >= arrays.size() || arrays[k].name != name)
+            doc.fail("pieces carry different arrays");
           arrays[k].values.insert(arrays[k].values.end(), v.begin(), v.end());
         }
         ++k;

@@ -14,7 +14,7 @@
 
 namespace fieldray {
 
-GridField loadMhdField(const FieldDesc& desc) {
+MhdData readMhdHeader(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
   std::ifstream in(desc.file, std::ios::binary);
@@ -77,7 +77,14 @@ GridField loadMhdField(const FieldDesc& desc) {
     const std::filesystem::path p(data);
     raw.file = (p.is_absolute() ? p : std::filesystem::path(desc.file).parent_path() / p).string();
   }
+  return {raw, compressed};
+}
+
+GridField loadMhdField(const FieldDesc& desc) {
+  const auto [raw, compressed] = readMhdHeader(desc);
   if (!compressed) return loadRawField(raw);
+  const std::string path = desc.path + ".file";
+  auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
 
   // The compressed stream: the rest of the .mha, or the whole data file.
   std::ifstream src(raw.file, std::ios::binary);
@@ -88,7 +95,7 @@ GridField loadMhdField(const FieldDesc& desc) {
                                : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
                                : raw.sampleType == SampleType::Float64 ? 8 : 4;
   const double need = double(raw.dims[0]) * raw.dims[1] * raw.dims[2] * bytesPer;
-  if (need > kMaxGridSamples * 8) throw fail("DimSize " + get("DimSize") + " exceeds the grid limit");
+  if (need > kMaxGridSamples * 8) throw fail("DimSize exceeds the grid limit");
   // zlib cannot expand data more than about 1032 times.
   if (need > 1032.0 * double(packed.size()) + 1024)
     throw fail("the compressed data (" + std::to_string(packed.size()) + " bytes) cannot hold " +

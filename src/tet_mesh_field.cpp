@@ -27,7 +27,8 @@ TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
   faces.reserve(4 * n);
   for (std::size_t t = 0; t < n; ++t)
     for (int i = 0; i < 4; ++i) {
-      std::array<std::int32_t, 3> key = {mesh.tets[t][kFaces[i][0]], mesh.tets[t][kFaces[i][1]], mesh.tets[t][kFaces[i][2]]};
+      std::array<std::int32_t, 3> key = {mesh.tets[t][kFaces[i][0]], mesh.tets[t][kFaces[i][1]],
+                                         mesh.tets[t][kFaces[i][2]]};
       std::sort(key.begin(), key.end());
       faces.push_back({key, std::uint32_t(t), std::int8_t(i)});
       f.tets[t].neighbor[i] = -1;
@@ -41,8 +42,9 @@ TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
     while (j < faces.size() && faces[j].key == faces[i].key) ++j;
     if (j - i > 2)
       throw InputError(desc.file, desc.path + ".file",
-                       "a face is shared by " + std::to_string(j - i) + " tets (tets " + std::to_string(faces[i].tet) +
-                           " and " + std::to_string(faces[i + 1].tet) + " overlap)");
+                       "a face is shared by " + std::to_string(j - i) + " tets (tets " +
+                           std::to_string(faces[i].tet) + " and " +
+                           std::to_string(faces[i + 1].tet) + " overlap)");
     if (j - i == 2) {
       const Face &a = faces[i], &b = faces[i + 1];
       f.tets[a.tet].neighbor[a.face] = std::int32_t(b.tet);
@@ -81,7 +83,8 @@ void TetMeshField::finalize(const Affine& fittedFromWorld) {
   for (Vec3d& p : mesh.nodes) p = fittedFromWorld.apply(p);
   for (std::size_t t = 0; t < tets.size(); ++t) {
     const auto& ids = mesh.tets[t];
-    const Vec3d p[4] = {mesh.nodes[ids[0]], mesh.nodes[ids[1]], mesh.nodes[ids[2]], mesh.nodes[ids[3]]};
+    const Vec3d p[4] = {mesh.nodes[ids[0]], mesh.nodes[ids[1]], mesh.nodes[ids[2]],
+                        mesh.nodes[ids[3]]};
     Tet& k = tets[t];
     for (int i = 0; i < 4; ++i) {
       const Vec3d &a = p[kFaces[i][0]], &b = p[kFaces[i][1]], &c = p[kFaces[i][2]];
@@ -91,7 +94,8 @@ void TetMeshField::finalize(const Affine& fittedFromWorld) {
     // ∇v from the edge vectors: g = Σ Δv_i (e_j × e_k) / (e1 · (e2 × e3)).
     const Vec3d e1 = p[1] - p[0], e2 = p[2] - p[0], e3 = p[3] - p[0];
     const double v0 = mesh.values[ids[0]];
-    const double dv1 = mesh.values[ids[1]] - v0, dv2 = mesh.values[ids[2]] - v0, dv3 = mesh.values[ids[3]] - v0;
+    const double dv1 = mesh.values[ids[1]] - v0, dv2 = mesh.values[ids[2]] - v0,
+                 dv3 = mesh.values[ids[3]] - v0;
     const double det = e1.dot(e2.cross(e3));
     k.gradient = (e2.cross(e3) * dv1 + e3.cross(e1) * dv2 + e1.cross(e2) * dv3) / det;
     k.constant = v0 - k.gradient.dot(p[0]);
@@ -103,7 +107,8 @@ TriangleMesh TetMeshField::extentMesh() const {
   TriangleMesh out;
   out.vertices = mesh.nodes;
   out.triangles.reserve(boundaryFaces.size());
-  for (const auto& f : boundaryFaces) out.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+  for (const auto& f : boundaryFaces)
+    out.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
   return out;
 }
 
@@ -117,7 +122,8 @@ void TetMeshField::buildLocator() {
   const Vec3d size = hi - lo;
   // Cells about half a mean tet across, so a cell lists few tets (measured on the bracket:
   // coarser cells make point location the walk's largest cost).
-  const double volume = std::max(size.x(), 1e-12) * std::max(size.y(), 1e-12) * std::max(size.z(), 1e-12);
+  const double volume =
+      std::max(size.x(), 1e-12) * std::max(size.y(), 1e-12) * std::max(size.z(), 1e-12);
   const double cell = std::cbrt(volume / (8.0 * double(std::max<std::size_t>(tets.size(), 1))));
   for (int a = 0; a < 3; ++a) {
     gridRes_[a] = std::clamp(int(std::ceil(size[a] / cell)), 1, 256);
@@ -134,8 +140,10 @@ void TetMeshField::buildLocator() {
       }
     for (int k = 0; k < 3; ++k) {
       const double pad = 1e-9 * (1 + std::abs(a[k]) + std::abs(b[k]));
-      lo3[k] = std::clamp(int(std::floor((a[k] - pad - gridMin_[k]) / gridCell_[k])), 0, gridRes_[k] - 1);
-      hi3[k] = std::clamp(int(std::floor((b[k] + pad - gridMin_[k]) / gridCell_[k])), 0, gridRes_[k] - 1);
+      lo3[k] = std::clamp(int(std::floor((a[k] - pad - gridMin_[k]) / gridCell_[k])), 0,
+                          gridRes_[k] - 1);
+      hi3[k] = std::clamp(int(std::floor((b[k] + pad - gridMin_[k]) / gridCell_[k])), 0,
+                          gridRes_[k] - 1);
     }
   };
   cellStart_.assign(cells + 1, 0);
@@ -153,7 +161,10 @@ void TetMeshField::buildLocator() {
         for (int y = a[1]; y <= b[1]; ++y)
           for (int x = a[0]; x <= b[0]; ++x) {
             const std::size_t c = (std::size_t(z) * gridRes_[1] + y) * gridRes_[0] + x;
-            if (pass == 0) ++cellStart_[c + 1]; else cellTets_[fill[c]++] = std::uint32_t(t);
+            if (pass == 0)
+              ++cellStart_[c + 1];
+            else
+              cellTets_[fill[c]++] = std::uint32_t(t);
           }
     }
   }
@@ -168,11 +179,12 @@ void TetMeshField::forCandidates(const Vec3d& x, Fn&& fn) const {
     c[k] = std::clamp(int(std::floor(u)), 0, gridRes_[k] - 1);
   }
   const std::size_t cell = (std::size_t(c[2]) * gridRes_[1] + c[1]) * gridRes_[0] + c[0];
-  for (std::uint32_t i = cellStart_[cell]; i < cellStart_[cell + 1]; ++i) fn(std::int32_t(cellTets_[i]));
+  for (std::uint32_t i = cellStart_[cell]; i < cellStart_[cell + 1]; ++i)
+    fn(std::int32_t(cellTets_[i]));
 }
 
-bool TetMeshField::locateForward(const Vec3d& o, const Vec3d& d, double t, std::int32_t& tet, double& exitT,
-                                 int& exitFace) const {
+bool TetMeshField::locateForward(const Vec3d& o, const Vec3d& d, double t, std::int32_t& tet,
+                                 double& exitT, int& exitFace) const {
   const double eps = 1e-9 * (1 + std::abs(t));
   double best = t + eps;
   tet = -1;
@@ -181,8 +193,10 @@ bool TetMeshField::locateForward(const Vec3d& o, const Vec3d& d, double t, std::
     const Tet& c = tets[k];
     // Cheap rejection first: x must lie in the tet (to a tolerance) before any division.
     for (int i = 0; i < 4; ++i)
-      if (c.offset[i] - c.normal[i].dot(x) < -1e-7 * c.normal[i].length() * (1 + std::abs(t))) return;
-    double tIn = -std::numeric_limits<double>::infinity(), tOut = std::numeric_limits<double>::infinity();
+      if (c.offset[i] - c.normal[i].dot(x) < -1e-7 * c.normal[i].length() * (1 + std::abs(t)))
+        return;
+    double tIn = -std::numeric_limits<double>::infinity(),
+           tOut = std::numeric_limits<double>::infinity();
     int face = -1;
     for (int i = 0; i < 4; ++i) {
       const double nd = c.normal[i].dot(d), num = c.offset[i] - c.normal[i].dot(o);

@@ -11,12 +11,16 @@ namespace fieldray::vtk_legacy {
 
 /// Bytes per value of a legacy type name (`float`, `vtktypeint64`, …); 0 if unknown.
 inline std::size_t typeSize(const std::string& type) {
-  if (type == "unsigned_char" || type == "char" || type == "vtktypeint8" || type == "vtktypeuint8") return 1;
-  if (type == "short" || type == "unsigned_short" || type == "vtktypeint16" || type == "vtktypeuint16") return 2;
-  if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtktypeint32" || type == "vtktypeuint32")
+  if (type == "unsigned_char" || type == "char" || type == "vtktypeint8" || type == "vtktypeuint8")
+    return 1;
+  if (type == "short" || type == "unsigned_short" || type == "vtktypeint16" ||
+      type == "vtktypeuint16")
+    return 2;
+  if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtktypeint32" ||
+      type == "vtktypeuint32")
     return 4;
-  if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtkIdType" || type == "vtktypeint64" ||
-      type == "vtktypeuint64")
+  if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtkIdType" ||
+      type == "vtktypeint64" || type == "vtktypeuint64")
     return 8;
   return 0;
 }

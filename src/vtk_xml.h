@@ -11,7 +11,6 @@
 #pragma once
 
 #include <pugixml.hpp>
-
 #include <string>
 #include <vector>
 
@@ -27,12 +26,14 @@ class Document {
 
   /// The values of a DataArray, first component of each tuple or all of them, checked
   /// against the expected tuple count (bytes or numbers present).
-  std::vector<double> values(const pugi::xml_node& dataArray, std::size_t tuples, bool allComponents) const;
+  std::vector<double> values(const pugi::xml_node& dataArray, std::size_t tuples,
+                             bool allComponents) const;
 
   [[noreturn]] void fail(const std::string& why) const;
 
  private:
-  std::vector<unsigned char> payload(const pugi::xml_node& dataArray, const std::string& name) const;
+  std::vector<unsigned char> payload(const pugi::xml_node& dataArray,
+                                     const std::string& name) const;
 
   std::string file_, path_;
   pugi::xml_document doc_;

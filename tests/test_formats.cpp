@@ -244,6 +244,38 @@ TEST(Convert, RangeNormalizeAndVoxelSize) {
   EXPECT_FALSE(test::fs::exists(dir.file("bad.vdb")));
 }
 
+TEST(Convert, MetaImageStreamsLikeRaw) {
+  // An uncompressed .mha takes the streaming route; a compressed one the dense route; both
+  // must store the same voxels.
+  TempDir dir;
+  const int nx = 10, ny = 7, nz = 12;
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, [](int i, int j, int k) { return (i + j) % 3 ? 0.0 : 1.0 + i - 0.5 * k; });
+  std::ifstream in(dir.file("v.raw"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string header = "NDims = 3\nDimSize = 10 7 12\nElementSpacing = 0.5 0.5 2\nElementType = MET_FLOAT\n";
+  test::writeText(dir.file("a.mha"), header + "ElementDataFile = LOCAL\n" + bytes);
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+  z.resize(size);
+  test::writeText(dir.file("b.mha"), header + "CompressedData = True\nElementDataFile = LOCAL\n" + z);
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("a.mha") + " " + dir.file("a.vdb"), &err), 0) << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("b.mha") + " " + dir.file("b.vdb"), &err), 0) << err;
+  const auto a = readDensity(dir.file("a.vdb")), b = readDensity(dir.file("b.vdb"));
+  EXPECT_EQ(a->activeVoxelCount(), b->activeVoxelCount());
+  auto ea = a->getConstAccessor(), eb = b->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const openvdb::Coord c(i, j, k);
+        ASSERT_EQ(ea.getValue(c), eb.getValue(c));
+        ASSERT_EQ(ea.isValueOn(c), eb.isValueOn(c));
+      }
+  EXPECT_EQ(a->voxelSize(), openvdb::Vec3d(0.5, 0.5, 2));
+  EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"), b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
+}
+
 TEST(Convert, LevelSetsNeedFog) {
   const std::string sphere = test::sharedData("vdb/sphere.vdb");
   if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";

@@ -30,7 +30,8 @@ test::LinearField dyadicField() {
   return f;
 }
 
-std::unique_ptr<Scene> buildMeshScene(const TempDir& dir, const std::string& file, const json& extra = json::object()) {
+std::unique_ptr<Scene> buildMeshScene(const TempDir& dir, const std::string& file,
+                                      const json& extra = json::object()) {
   json s = {{"field", {{"type", "mesh"}, {"file", file}}},
             {"fit", "none"},
             {"image", {{"width", 24}, {"height", 20}}},
@@ -61,7 +62,8 @@ class LinearMeshTest : public ::testing::Test {
     d.normalize();
     double t0, t1;
     ASSERT_TRUE(test::chord(o, d, Vec3d(0, 0, 0), Vec3d(1, 1, 1), t0, t1)) << what;
-    expectProperties(traceRay(scene, WorldRay(o, d)), test::linearTruth(field, lo, hi, o, d, t0, t1, 1.5, 2.0), what);
+    expectProperties(traceRay(scene, WorldRay(o, d)),
+                     test::linearTruth(field, lo, hi, o, d, t0, t1, 1.5, 2.0), what);
   }
 
   TempDir dir;
@@ -89,9 +91,11 @@ TEST_F(LinearMeshTest, RaysThroughVerticesAndEdgesKeepTheirLength) {
   expectTruth(*s, Vec3d(0.5, 0.5, 3), Vec3d(0, 0, -1), "through the centre vertex");
   expectTruth(*s, Vec3d(-1, 0.5, -1), Vec3d(1, 0, 1), "through a face diagonal");
   // A constant field: Λ is the chord length exactly.
-  const FemMesh ones = test::kuhnMesh({2, 2, 2}, 0.5, Vec3d(0, 0, 0), [](const Vec3d&) { return 1.0; });
+  const FemMesh ones =
+      test::kuhnMesh({2, 2, 2}, 0.5, Vec3d(0, 0, 0), [](const Vec3d&) { return 1.0; });
   test::writeText(dir.file("ones.vtk"), test::legacyVtk(ones, true));
-  const auto c = buildMeshScene(dir, "ones.vtk", {{"field", {{"range", {0, 1}}}}, {"model", {{"gamma", 1.0}}}});
+  const auto c = buildMeshScene(dir, "ones.vtk",
+                                {{"field", {{"range", {0, 1}}}}, {"model", {{"gamma", 1.0}}}});
   const Vec3d dirs[] = {Vec3d(1, 0, 0), Vec3d(1, 1, 1), Vec3d(1, 1, 0), Vec3d(0, 1, 1)};
   for (Vec3d d : dirs) {
     d.normalize();
@@ -104,8 +108,14 @@ TEST_F(LinearMeshTest, RaysThroughVerticesAndEdgesKeepTheirLength) {
 
 TEST_F(LinearMeshTest, BothProjectionsThroughTheCamera) {
   for (const char* projection : {"perspective", "orthographic"}) {
-    json cam = {{"projection", projection}, {"eye", {2.5, 1.9, 3.1}}, {"target", {0.5, 0.45, 0.5}}, {"up", {0, 1, 0}}};
-    if (std::string(projection) == "perspective") cam["fov"] = 40; else cam["height"] = 1.8;
+    json cam = {{"projection", projection},
+                {"eye", {2.5, 1.9, 3.1}},
+                {"target", {0.5, 0.45, 0.5}},
+                {"up", {0, 1, 0}}};
+    if (std::string(projection) == "perspective")
+      cam["fov"] = 40;
+    else
+      cam["height"] = 1.8;
     const auto s = buildMeshScene(dir, "cube.vtk", {{"camera", cam}});
     const PropertyImage img = renderProperties(*s);
     const Camera camera(s->camera, img.width, img.height);
@@ -119,7 +129,8 @@ TEST_F(LinearMeshTest, BothProjectionsThroughTheCamera) {
           EXPECT_EQ(img.A[i], 0);
           continue;
         }
-        const PropertySet want = test::linearTruth(field, lo, hi, ray.eye(), ray.dir(), t0, t1, 1.5, 2.0);
+        const PropertySet want =
+            test::linearTruth(field, lo, hi, ray.eye(), ray.dir(), t0, t1, 1.5, 2.0);
         EXPECT_NEAR(img.A[i], want.A, 1e-6) << projection << " " << x << "," << y;  // float image
         EXPECT_NEAR(img.I[i], want.I, 1e-6);
         EXPECT_NEAR(img.C[i], want.C, 1e-6 * want.C);
@@ -142,8 +153,9 @@ TEST_F(LinearMeshTest, HexahedraAndWedgesSplitIntoTheSameField) {
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 2; ++i) {
-        const std::int64_t c[8] = {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
-                                   id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
+        const std::int64_t c[8] = {
+            id(i, j, k),     id(i + 1, j, k),     id(i + 1, j + 1, k),     id(i, j + 1, k),
+            id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
         hex.cells.push_back(std::vector<std::int64_t>(c, c + 8));
         hex.types.push_back(12);
         wedge.cells.push_back({c[0], c[1], c[2], c[4], c[5], c[6]});
@@ -166,7 +178,8 @@ TEST_F(LinearMeshTest, PyramidsSplitIntoTheSameField) {
   for (int i = 0; i < 8; ++i) pyr.points.push_back(Vec3d(i & 1, (i >> 1) & 1, (i >> 2) & 1));
   pyr.points.push_back(Vec3d(0.5, 0.5, 0.5));
   for (const Vec3d& p : pyr.points) pyr.values.push_back(field(p));
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces) {
     pyr.cells.push_back({f[0], f[1], f[2], f[3], 8});
     pyr.types.push_back(14);
@@ -179,7 +192,8 @@ TEST_F(LinearMeshTest, PyramidsSplitIntoTheSameField) {
 
 TEST_F(LinearMeshTest, ClipPlanesAndBoundsStillApply) {
   // S = mesh ∩ {x ≤ 0.5}: the walk starts by point location where the clip plane cuts in.
-  const auto s = buildMeshScene(dir, "cube.vtk", {{"clip", {{{"point", {0.5, 0, 0}}, {"normal", {1, 0, 0}}}}}});
+  const auto s = buildMeshScene(dir, "cube.vtk",
+                                {{"clip", {{{"point", {0.5, 0, 0}}, {"normal", {1, 0, 0}}}}}});
   const Vec3d o(2, 0.3, 0.6), d(-1, 0, 0);
   const PropertySet got = traceRay(*s, WorldRay(o, d));
   expectProperties(got, test::linearTruth(field, lo, hi, o, d, 1.5, 2, 1.5, 2.0), "clipped");
@@ -187,7 +201,8 @@ TEST_F(LinearMeshTest, ClipPlanesAndBoundsStillApply) {
 
 TEST_F(LinearMeshTest, ThresholdAndSliceModesReadTheMeshExactly) {
   // The surface v = 1.1 of the linear field: a plane the threshold hit must lie on.
-  json t = {{"mode", "threshold"}, {"threshold", {{"value", 1.1}}},
+  json t = {{"mode", "threshold"},
+            {"threshold", {{"value", 1.1}}},
             {"camera", {{"eye", {2.5, 1.9, 3.1}}, {"target", {0.5, 0.45, 0.5}}, {"fov", 40}}}};
   const auto ts = buildMeshScene(dir, "cube.vtk", t);
   const ThresholdImage timg = renderThreshold(*ts);
@@ -205,7 +220,8 @@ TEST_F(LinearMeshTest, ThresholdAndSliceModesReadTheMeshExactly) {
       EXPECT_NEAR(std::abs(timg.Nx[i] * g.x() + timg.Ny[i] * g.y() + timg.Nz[i] * g.z()), 1, 1e-5);
     }
   EXPECT_GT(hits, 15);
-  json sl = {{"mode", "slice"}, {"slices", {{{"axis", "y"}, {"at", 0.3}}}}, {"camera", t["camera"]}};
+  json sl = {
+      {"mode", "slice"}, {"slices", {{{"axis", "y"}, {"at", 0.3}}}}, {"camera", t["camera"]}};
   const auto ss = buildMeshScene(dir, "cube.vtk", sl);
   const SliceImage simg = renderSlices(*ss);
   hits = 0;
@@ -224,10 +240,12 @@ TEST_F(LinearMeshTest, ThresholdAndSliceModesReadTheMeshExactly) {
 TEST(Mesh, NonConvexMeshIsCrossedInTwoIntervals) {
   // An L of three unit cubes: [0,2]×[0,1]×[0,1] plus [0,1]×[1,2]×[0,1].
   TempDir dir;
-  const FemMesh l = test::kuhnMesh({2, 2, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d&) { return 1.0; },
-                                   [](int i, int j, int) { return !(i == 1 && j == 1); });
+  const FemMesh l = test::kuhnMesh(
+      {2, 2, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d&) { return 1.0; },
+      [](int i, int j, int) { return !(i == 1 && j == 1); });
   test::writeText(dir.file("l.vtk"), test::legacyVtk(l, false));
-  const auto s = buildMeshScene(dir, "l.vtk", {{"field", {{"range", {0, 1}}}}, {"model", {{"gamma", 1.0}}}});
+  const auto s =
+      buildMeshScene(dir, "l.vtk", {{"field", {{"range", {0, 1}}}}, {"model", {{"gamma", 1.0}}}});
   // The line x + y = 2.5 at z = 0.5: upper arm for x in [0.5, 1], the notch, lower arm for
   // x in [1.5, 2]. It enters through a face diagonal of the top face (x = z).
   const Vec3d d = Vec3d(1, -1, 0) / std::sqrt(2.0);
@@ -250,7 +268,9 @@ TEST(Mesh, NonConvexMeshIsCrossedInTwoIntervals) {
 TEST(Mesh, PhaseFunctionIsExactPerTet) {
   // Two regions of different gradient: j differs per tet, and I = Σ j_k (T_in − T_out)/τ.
   TempDir dir;
-  const FemMesh m = test::kuhnMesh({2, 1, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d& p) { return p.x() <= 1 ? 0.5 * p.x() : 0.5 + 0.25 * (p.x() - 1); });
+  const FemMesh m = test::kuhnMesh({2, 1, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d& p) {
+    return p.x() <= 1 ? 0.5 * p.x() : 0.5 + 0.25 * (p.x() - 1);
+  });
   test::writeText(dir.file("m.vtk"), test::legacyVtk(m, false));
   const auto s = buildMeshScene(dir, "m.vtk",
                                 {{"field", {{"range", {0, 1}}}},
@@ -267,9 +287,11 @@ TEST(Mesh, PhaseFunctionIsExactPerTet) {
 TEST(Mesh, ClampedRangeSplitsSegmentsExactly) {
   // ρ = clamp(2x − 0.5): bends at x = 0.25 and 0.75 inside single tets.
   TempDir dir;
-  const FemMesh m = test::kuhnMesh({1, 1, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d& p) { return p.x(); });
+  const FemMesh m =
+      test::kuhnMesh({1, 1, 1}, 1, Vec3d(0, 0, 0), [](const Vec3d& p) { return p.x(); });
   test::writeText(dir.file("m.vtk"), test::legacyVtk(m, false));
-  const auto s = buildMeshScene(dir, "m.vtk", {{"field", {{"range", {0.25, 0.75}}}}, {"model", {{"gamma", 1.0}}}});
+  const auto s = buildMeshScene(
+      dir, "m.vtk", {{"field", {{"range", {0.25, 0.75}}}}, {"model", {{"gamma", 1.0}}}});
   const PropertySet p = traceRay(*s, WorldRay(Vec3d(-1, 0.3, 0.6), Vec3d(1, 0, 0)));
   EXPECT_NEAR(p.Lambda, 0.25 + 0.25, 1e-12);  // ramp 0→1 over 0.5 (area 0.25), then 1 over 0.25
   EXPECT_NEAR(p.M, 1, 1e-12);
@@ -277,7 +299,8 @@ TEST(Mesh, ClampedRangeSplitsSegmentsExactly) {
 }
 
 FemMesh referenceMesh() {
-  FemMesh m = test::kuhnMesh({2, 1, 1}, 0.5, Vec3d(1, 2, 3), [](const Vec3d& p) { return p.x() * p.y() - p.z(); });
+  FemMesh m = test::kuhnMesh({2, 1, 1}, 0.5, Vec3d(1, 2, 3),
+                             [](const Vec3d& p) { return p.x() * p.y() - p.z(); });
   return m;
 }
 
@@ -298,10 +321,14 @@ TEST(MeshReaders, EveryFormatRoundTripsAMeshTheTestWrote) {
   TempDir dir;
   const FemMesh m = referenceMesh();
   const std::vector<std::pair<std::string, std::string>> files = {
-      {"a.vtk", test::legacyVtk(m, false)},          {"b.vtk", test::legacyVtk(m, true)},
-      {"c.vtu", test::vtu(m, test::VtuMode::Ascii)}, {"d.vtu", test::vtu(m, test::VtuMode::Base64)},
-      {"e.vtu", test::vtu(m, test::VtuMode::Zlib)},  {"f.vtu", test::vtu(m, test::VtuMode::Appended)},
-      {"g.msh", test::gmsh(m, false)},               {"h.msh", test::gmsh(m, true)}};
+      {"a.vtk", test::legacyVtk(m, false)},
+      {"b.vtk", test::legacyVtk(m, true)},
+      {"c.vtu", test::vtu(m, test::VtuMode::Ascii)},
+      {"d.vtu", test::vtu(m, test::VtuMode::Base64)},
+      {"e.vtu", test::vtu(m, test::VtuMode::Zlib)},
+      {"f.vtu", test::vtu(m, test::VtuMode::Appended)},
+      {"g.msh", test::gmsh(m, false)},
+      {"h.msh", test::gmsh(m, true)}};
   for (const auto& [name, text] : files) {
     test::writeText(dir.file(name), text);
     expectSameMesh(loadTetMesh(dir.file(name), "", "field"), m, name);
@@ -320,7 +347,8 @@ TEST(MeshReaders, QuadraticTetsUseCornersAndCellDataIsAveraged) {
   std::vector<std::int64_t> t1 = {0, 1, 2, 3}, t2 = {0, 2, 1, 4};
   for (auto* t : {&t1, &t2}) {
     const auto c = *t;
-    for (auto [a, b] : {std::pair{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}}) t->push_back(mid(int(c[a]), int(c[b])));
+    for (auto [a, b] : {std::pair{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}})
+      t->push_back(mid(int(c[a]), int(c[b])));
   }
   m.cells = {t1, t2};
   m.types = {24, 24};
@@ -332,7 +360,9 @@ TEST(MeshReaders, QuadraticTetsUseCornersAndCellDataIsAveraged) {
   ASSERT_EQ(t.tets.size(), 2u);
   for (std::size_t n = 0; n < t.nodes.size(); ++n) {
     const Vec3d& p = t.nodes[n];
-    const double want = p == Vec3d(0, 0, 1) ? 2 : p == Vec3d(0, 0, -1) ? 6 : 4;  // shared nodes: mean
+    const double want = p == Vec3d(0, 0, 1)    ? 2
+                        : p == Vec3d(0, 0, -1) ? 6
+                                               : 4;  // shared nodes: mean
     EXPECT_EQ(t.values[n], want) << p;
   }
   EXPECT_TRUE(t.arrayWasPerCell);
@@ -385,12 +415,17 @@ TEST(MeshConvert, VoxelsInsideTheMeshHoldTheFieldAndTheNotchStaysEmpty) {
   TempDir dir;
   // The L of the non-convex test, with a linear field; voxel centres at multiples of 0.25.
   const test::LinearField f = dyadicField();
-  const FemMesh l = test::kuhnMesh({2, 2, 1}, 1, Vec3d(0, 0, 0), f, [](int i, int j, int) { return !(i == 1 && j == 1); });
+  const FemMesh l = test::kuhnMesh({2, 2, 1}, 1, Vec3d(0, 0, 0), f,
+                                   [](int i, int j, int) { return !(i == 1 && j == 1); });
   test::writeText(dir.file("l.vtu"), test::vtu(l, test::VtuMode::Zlib));
   std::string err;
   EXPECT_EQ(test::runFieldray("convert " + dir.file("l.vtu") + " " + dir.file("l.vdb"), &err), 2);
   EXPECT_NE(err.find("--voxel-size"), std::string::npos) << err;
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("l.vtu") + " " + dir.file("l.vdb") + " --voxel-size 0.25", &err), 0) << err;
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("l.vtu") + " " + dir.file("l.vdb") + " --voxel-size 0.25", &err),
+      0)
+      << err;
   openvdb::initialize();
   openvdb::io::File file(dir.file("l.vdb"));
   file.open();
@@ -403,8 +438,8 @@ TEST(MeshConvert, VoxelsInsideTheMeshHoldTheFieldAndTheNotchStaysEmpty) {
     for (int j = -1; j <= 9; ++j)
       for (int i = -1; i <= 9; ++i) {
         const Vec3d x = Vec3d(i, j, k) * 0.25;
-        const bool inL = x.x() >= 0 && x.y() >= 0 && x.z() >= 0 && x.z() <= 1 && x.x() <= 2 && x.y() <= 2 &&
-                         !(x.x() > 1 && x.y() > 1);
+        const bool inL = x.x() >= 0 && x.y() >= 0 && x.z() >= 0 && x.z() <= 1 && x.x() <= 2 &&
+                         x.y() <= 2 && !(x.x() > 1 && x.y() > 1);
         const openvdb::Coord c(i, j, k);
         EXPECT_EQ(acc.isValueOn(c), inL) << x;
         if (inL) {
@@ -418,7 +453,8 @@ TEST(MeshConvert, VoxelsInsideTheMeshHoldTheFieldAndTheNotchStaysEmpty) {
              {"fit", "none"},
              {"model", {{"tau", 1.5}, {"gamma", 1.0}, {"step", 0.1}}}};
   const auto vdbScene = buildScene(parseScene(js, dir.file("vdb.json")));
-  const auto meshScene = buildMeshScene(dir, "l.vtu", {{"field", {{"range", {0.0, 2.0}}}}, {"model", {{"gamma", 1.0}}}});
+  const auto meshScene = buildMeshScene(
+      dir, "l.vtu", {{"field", {{"range", {0.0, 2.0}}}}, {"model", {{"gamma", 1.0}}}});
   const WorldRay ray(Vec3d(0.4, 0.3, 3), Vec3d(0, 0, -1));
   const PropertySet a = traceRay(*vdbScene, ray), b = traceRay(*meshScene, ray);
   EXPECT_NEAR(a.Lambda, b.Lambda, 1e-6);
@@ -426,7 +462,8 @@ TEST(MeshConvert, VoxelsInsideTheMeshHoldTheFieldAndTheNotchStaysEmpty) {
 }
 
 TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
-  const std::string post = test::sharedData("fem/post.vtk"), bracket = test::sharedData("fem/kiefer_bracket_quadtet.vtu");
+  const std::string post = test::sharedData("fem/post.vtk"),
+                    bracket = test::sharedData("fem/kiefer_bracket_quadtet.vtu");
   if (post.empty() || bracket.empty()) GTEST_SKIP() << "../shared/data/fem absent";
   const TetMesh p = loadTetMesh(post, "Pressure", "field");
   EXPECT_EQ(p.nodes.size(), 2288u);

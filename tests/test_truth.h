@@ -11,7 +11,8 @@
 namespace fieldray::test {
 
 /// Entry and exit of a ray through an axis-aligned box (slab method).
-inline bool chord(const Vec3d& o, const Vec3d& d, const Vec3d& lo, const Vec3d& hi, double& t0, double& t1) {
+inline bool chord(const Vec3d& o, const Vec3d& d, const Vec3d& lo, const Vec3d& hi, double& t0,
+                  double& t1) {
   t0 = 0;
   t1 = 1e300;
   for (int a = 0; a < 3; ++a) {
@@ -29,8 +30,8 @@ struct LinearField {
 };
 
 /// Closed-form properties of a ray through a box holding a linear field, ρ = (v − lo)/(hi − lo).
-inline PropertySet linearTruth(const LinearField& f, double lo, double hi, const Vec3d& o, const Vec3d& d,
-                        double t0, double t1, double tau, double gamma) {
+inline PropertySet linearTruth(const LinearField& f, double lo, double hi, const Vec3d& o,
+                               const Vec3d& d, double t0, double t1, double tau, double gamma) {
   const double a = (f(o) - lo) / (hi - lo), b = f.g.dot(d) / (hi - lo);  // ρ(t) = a + b t
   PropertySet p;
   const double r0 = a + b * t0, r1 = a + b * t1;

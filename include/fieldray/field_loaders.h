@@ -58,6 +58,14 @@ GridField loadVtiField(const FieldDesc& desc);
 /// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
 GridField loadSegyField(const FieldDesc& desc);
 
+/// A MetaImage header as a raw description of its samples (file, offset, dims, type, byte
+/// order, spacing, origin), and whether the samples are zlib-compressed.
+struct MhdData {
+  FieldDesc raw;
+  bool compressed = false;
+};
+MhdData readMhdHeader(const FieldDesc& desc);
+
 /// MetaImage `.mhd` (detached data file) or `.mha` (data after the header), raw or zlib
 /// (CompressedData = True).
 GridField loadMhdField(const FieldDesc& desc);

@@ -25,7 +25,7 @@ struct VdbConversion {
 struct ConvertedGrid {
   openvdb::FloatGrid::Ptr grid;
   openvdb::CoordBBox extent;  ///< the source's extent in the grid's index space
-  double lo = 0, hi = 0;      ///< the value range recorded (the data's, --range, or [0, 1] normalised)
+  double lo = 0, hi = 0;  ///< the value range recorded (the data's, --range, or [0, 1] normalised)
   std::size_t denseVoxels = 0;
 };
 

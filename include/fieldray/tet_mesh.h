@@ -39,8 +39,8 @@ struct UnstructuredCells {
 /// A mesh of linear tetrahedra with one scalar per node, in the file's coordinates.
 struct TetMesh {
   std::vector<Vec3d> nodes;
-  std::vector<double> values;                        ///< per node
-  std::vector<std::array<std::int32_t, 4>> tets;     ///< positively oriented (VTK's convention)
+  std::vector<double> values;                     ///< per node
+  std::vector<std::array<std::int32_t, 4>> tets;  ///< positively oriented (VTK's convention)
   std::string arrayName;
   bool arrayWasPerCell = false;
   std::vector<std::string> notes;  ///< what the conversion did, for `fieldray info`

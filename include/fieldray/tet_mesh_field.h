@@ -34,20 +34,20 @@ class TetMeshField {
  public:
   /// One tet, laid out for the walk. Face i is opposite node i.
   struct Tet {
-    std::array<Vec3d, 4> normal;  ///< outward, unnormalised
-    std::array<double, 4> offset;  ///< face plane: normal·x = offset
-    std::array<std::int32_t, 4> neighbor;  ///< tet across face i, −1 on the boundary
+    std::array<Vec3d, 4> normal;              ///< outward, unnormalised
+    std::array<double, 4> offset;             ///< face plane: normal·x = offset
+    std::array<std::int32_t, 4> neighbor;     ///< tet across face i, −1 on the boundary
     std::array<std::int8_t, 4> neighborFace;  ///< the same face's index in the neighbour
-    Vec3d gradient;  ///< v(x) = constant + gradient·x
+    Vec3d gradient;                           ///< v(x) = constant + gradient·x
     double constant = 0;
   };
 
-  TetMesh mesh;             ///< nodes in the data's world until finalize(), then fitted
+  TetMesh mesh;  ///< nodes in the data's world until finalize(), then fitted
   std::vector<Tet> tets;
   std::vector<std::array<std::int32_t, 3>> boundaryFaces;  ///< outward node triples
-  std::vector<std::int32_t> boundaryTet;      ///< the tet of each boundary face
-  std::vector<std::int8_t> boundaryTetFace;   ///< its face index in that tet
-  double lo = 0, invSpan = 1;  ///< normalisation (DESIGN §1)
+  std::vector<std::int32_t> boundaryTet;                   ///< the tet of each boundary face
+  std::vector<std::int8_t> boundaryTetFace;                ///< its face index in that tet
+  double lo = 0, invSpan = 1;                              ///< normalisation (DESIGN §1)
   /// No sampling lattice: the generic marchSpan then samples only span ends (the tet faces).
   static constexpr double step = std::numeric_limits<double>::infinity();
 
@@ -62,13 +62,17 @@ class TetMeshField {
 
   /// The tet the ray o + t·d moves into from t (the one holding the longest length beyond t
   /// among those containing the point), its exit t and exit face; false if none.
-  bool locateForward(const Vec3d& o, const Vec3d& d, double t, std::int32_t& tet, double& exitT, int& exitFace) const;
+  bool locateForward(const Vec3d& o, const Vec3d& d, double t, std::int32_t& tet, double& exitT,
+                     int& exitFace) const;
   /// A tet containing point x (with a small tolerance), or −1.
   std::int32_t locatePoint(const Vec3d& x) const;
-  double valueIn(std::int32_t tet, const Vec3d& x) const { return tets[tet].constant + tets[tet].gradient.dot(x); }
+  double valueIn(std::int32_t tet, const Vec3d& x) const {
+    return tets[tet].constant + tets[tet].gradient.dot(x);
+  }
 
   /// Exit of ray o + t·d from `tet` entered through face `entry` (−1: none) at tIn.
-  void exitOf(std::int32_t tet, int entry, const Vec3d& o, const Vec3d& d, double tIn, double& exitT, int& exitFace) const {
+  void exitOf(std::int32_t tet, int entry, const Vec3d& o, const Vec3d& d, double tIn,
+              double& exitT, int& exitFace) const {
     const Tet& k = tets[tet];
     exitT = std::numeric_limits<double>::infinity();
     exitFace = -1;
@@ -89,7 +93,8 @@ class TetMeshField {
   /// contiguous (tb of one = ta of the next); returns the number of tets crossed. `entryFace`:
   /// the boundary face the ray enters through at a (from Embree), or −1 to locate a.
   template <class SegmentFn>
-  std::size_t walk(const Vec3d& o, const Vec3d& d, double a, double b, std::int32_t entryFace, SegmentFn&& segment) const {
+  std::size_t walk(const Vec3d& o, const Vec3d& d, double a, double b, std::int32_t entryFace,
+                   SegmentFn&& segment) const {
     const double eps = 1e-9 * (1 + std::abs(b));
     std::int32_t k;
     double exitT;
@@ -133,7 +138,8 @@ class TetMeshField {
   /// other t (a threshold hit, a slice plane) are located in the mesh.
   class RaySampler {
    public:
-    RaySampler(const TetMeshField& f, const WorldRay& ray) : field_(&f), o_(ray.eye()), d_(ray.dir()) {}
+    RaySampler(const TetMeshField& f, const WorldRay& ray)
+        : field_(&f), o_(ray.eye()), d_(ray.dir()) {}
     double value(double t) const {
       const std::int32_t k = tetAt(t);
       return k >= 0 ? field_->valueIn(k, o_ + d_ * t) : field_->lo;
@@ -167,11 +173,13 @@ class TetMeshField {
   /// Calls march(a, b) once per tet segment of `iv` (the generic marchSpan then samples the
   /// two ends, which is exact: the field is linear in between).
   template <class MarchFn>
-  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState&, MarchFn&& march) const {
-    walk(sampler.origin(), sampler.direction(), iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
-      sampler.setSpan(k, a, b);
-      march(a, b);
-    });
+  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState&,
+                   MarchFn&& march) const {
+    walk(sampler.origin(), sampler.direction(), iv.t0, iv.t1, iv.entryPrim,
+         [&](std::int32_t k, double a, double b) {
+           sampler.setSpan(k, a, b);
+           march(a, b);
+         });
   }
 
  private:
@@ -191,8 +199,9 @@ void setFieldRange(TetMeshField& field, const FieldDesc& desc);
 /// function j is the tet's own (the gradient is constant in a tet), and the normalisation's
 /// clamp at 0 and 1 splits a segment where it bends, so every property stays exact.
 template <bool kPhase, class PhaseT>
-void integrateEmitter(const TetMeshField& field, const WorldRay& ray, const std::vector<RayInterval>& intervals,
-                      TetMeshField::ThreadState&, const PhaseT& phase, PropertyIntegrator& integrator) {
+void integrateEmitter(const TetMeshField& field, const WorldRay& ray,
+                      const std::vector<RayInterval>& intervals, TetMeshField::ThreadState&,
+                      const PhaseT& phase, PropertyIntegrator& integrator) {
   const Vec3d o = ray.eye(), d = ray.dir();
   for (const RayInterval& iv : intervals) {
     field.walk(o, d, iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {

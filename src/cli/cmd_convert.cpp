@@ -75,12 +75,24 @@ GridField loadInput(const std::string& input) {
   throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
 }
 
-/// The raw description when `input` is a scene whose field is raw (streamed, no dense copy).
+/// The raw description when `input` holds plain samples — a raw scene, an uncompressed
+/// MetaImage — which are streamed without a dense copy.
 std::optional<FieldDesc> rawInput(const std::string& input) {
-  if (lowerExtension(input) != ".json") return std::nullopt;
-  const SceneDesc scene = parseScene(readJsonFile(input), input);
-  if (scene.field.type == FieldDesc::Type::Raw) return scene.field;
-  return std::nullopt;
+  const std::string ext = lowerExtension(input);
+  FieldDesc desc;
+  desc.file = input;
+  desc.path = "";
+  if (ext == ".json") {
+    const SceneDesc scene = parseScene(readJsonFile(input), input);
+    desc = scene.field;
+    if (desc.type == FieldDesc::Type::Raw) return desc;
+    if (desc.type != FieldDesc::Type::Mhd) return std::nullopt;
+  } else if (ext != ".mhd" && ext != ".mha") {
+    return std::nullopt;
+  }
+  const MhdData mhd = readMhdHeader(desc);
+  if (mhd.compressed) return std::nullopt;
+  return mhd.raw;
 }
 
 /// A level set is converted only when asked (--fog): the values change meaning.
