@@ -19,7 +19,8 @@ struct ActiveSpans::Walker::Impl {
   std::vector<openvdb::math::Ray<double>::TimeSpan> hits;
 };
 
-ActiveSpans::ActiveSpans(std::shared_ptr<const Topology> topology) : topology_(std::move(topology)) {}
+ActiveSpans::ActiveSpans(std::shared_ptr<const Topology> topology)
+    : topology_(std::move(topology)) {}
 
 ActiveSpans::Walker::Walker(const Topology& topology)
     : impl_(new Impl{SpanIntersector(*topology.master), topology.localOrigin, {}}) {}
@@ -53,7 +54,8 @@ std::unique_ptr<ActiveSpans> makeActiveSpans(const openvdb::FloatGrid& grid,
   topology->dilated = openvdb::BoolGrid::create(false);
   topology->dilated->setTransform(grid.transform().copy());
   topology->dilated->tree().topologyUnion(grid.tree());
-  openvdb::tools::dilateActiveValues(topology->dilated->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+  openvdb::tools::dilateActiveValues(topology->dilated->tree(), 1,
+                                     openvdb::tools::NN_FACE_EDGE_VERTEX,
                                      openvdb::tools::EXPAND_TILES);
   topology->master = std::make_unique<SpanIntersector>(*topology->dilated);
   topology->localOrigin = Vec3d(localOrigin.x(), localOrigin.y(), localOrigin.z());

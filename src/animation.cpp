@@ -21,7 +21,9 @@ FrameRange parseFrameRange(const std::string& text, int frames) {
     throw InputError("", "", "--frames expects A:B or A, got \"" + text + "\"");
   }
   if (r.first < 0 || r.last >= frames || r.first > r.last)
-    throw InputError("", "", "--frames " + text + " is outside the animation's frames 0:" + std::to_string(frames - 1));
+    throw InputError(
+        "", "",
+        "--frames " + text + " is outside the animation's frames 0:" + std::to_string(frames - 1));
   return r;
 }
 
@@ -60,7 +62,9 @@ std::string frameFileName(const std::string& pattern, int frame, int frames) {
   if (first == std::string::npos) {
     const std::filesystem::path p(pattern);
     const int digits = std::max<int>(4, int(std::to_string(frames - 1).size()));
-    name = (p.parent_path() / (p.stem().string() + "_" + std::string(digits, '#') + p.extension().string())).string();
+    name = (p.parent_path() /
+            (p.stem().string() + "_" + std::string(digits, '#') + p.extension().string()))
+               .string();
     first = name.find('#');
   }
   auto last = name.find_first_not_of('#', first);

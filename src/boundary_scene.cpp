@@ -11,7 +11,8 @@ namespace fieldray {
 TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi) {
   TriangleMesh m;
   for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                            i & 4 ? hi.z() : lo.z());
   // Counter-clockwise seen from outside, so (v1 − v0) × (v2 − v0) points out.
   const std::uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
                                      {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
@@ -37,10 +38,12 @@ BoundaryScene::~BoundaryScene() { rtcReleaseScene(scene_); }
 
 std::uint32_t BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
   RTCGeometry geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh.vertices.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
     for (int a = 0; a < 3; ++a) vertices[3 * i + a] = float(mesh.vertices[i][a]);
   Mesh record{side, {}};
@@ -59,7 +62,9 @@ std::uint32_t BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
   return id;
 }
 
-void BoundaryScene::addClipPlane(const Vec3d& point, const Vec3d& normal) { clips_.push_back({point, normal}); }
+void BoundaryScene::addClipPlane(const Vec3d& point, const Vec3d& normal) {
+  clips_.push_back({point, normal});
+}
 
 void BoundaryScene::commit() { rtcCommitScene(scene_); }
 
@@ -134,18 +139,20 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
     const double t = (p.offset - p.normal.dot(o)) / nd;
     crossings.push_back({t < 0 ? 0 : t, h.geomID, h.primID, nd < 0});
   }
-  std::sort(crossings.begin(), crossings.end(), [](const SurfaceCrossing& a, const SurfaceCrossing& b) {
-    if (a.t != b.t) return a.t < b.t;
-    if (a.mesh != b.mesh) return a.mesh < b.mesh;
-    return a.entering > b.entering;
-  });
+  std::sort(crossings.begin(), crossings.end(),
+            [](const SurfaceCrossing& a, const SurfaceCrossing& b) {
+              if (a.t != b.t) return a.t < b.t;
+              if (a.mesh != b.mesh) return a.mesh < b.mesh;
+              return a.entering > b.entering;
+            });
   // One crossing per mesh and direction at (numerically) the same t: an edge or vertex hit.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < crossings.size(); ++i) {
     bool duplicate = false;
     for (std::size_t k = kept; k-- > 0;) {
       if (crossings[i].t - crossings[k].t > 1e-9 * (1 + crossings[i].t)) break;
-      if (crossings[k].mesh == crossings[i].mesh && crossings[k].entering == crossings[i].entering) {
+      if (crossings[k].mesh == crossings[i].mesh &&
+          crossings[k].entering == crossings[i].entering) {
         duplicate = true;
         break;
       }

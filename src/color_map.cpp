@@ -48,12 +48,24 @@ void hsvToRgb(double h, double s, double v, float rgb[3]) {
   const double c = v * s, hp = h / 60, x = c * (1 - std::abs(std::fmod(hp, 2.0) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;
   switch (int(hp)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   rgb[0] = float(r + m);
   rgb[1] = float(g + m);
@@ -79,7 +91,8 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
     }
     const double h = color.hue.source == ChannelDesc::Source::Constant
                          ? color.hue.constant
-                         : color.hueLow + (color.hueHigh - color.hueLow) * channelValue(color.hue, ranges.hue, i);
+                         : color.hueLow + (color.hueHigh - color.hueLow) *
+                                              channelValue(color.hue, ranges.hue, i);
     const double s = color.saturation.source == ChannelDesc::Source::Constant
                          ? color.saturation.constant
                          : 1 - channelValue(color.saturation, ranges.saturation, i);

@@ -21,7 +21,8 @@ bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi
 
 void replaceNonFinite(float* values, std::size_t count, double lo, double hi) {
   for (std::size_t i = 0; i < count; ++i)
-    if (!std::isfinite(values[i])) values[i] = values[i] > 0 ? float(hi) : float(lo);  // NaN fails "> 0"
+    if (!std::isfinite(values[i]))
+      values[i] = values[i] > 0 ? float(hi) : float(lo);  // NaN fails "> 0"
 }
 
 void setFieldRange(GridField& field, const FieldDesc& desc, double lo, double hi) {

@@ -10,7 +10,8 @@ void GridField::finalize(double stepFraction) {
   worldGradientFromIndex = indexFromWorld.linear.transpose();
   double spacing = 1e300;
   for (int a = 0; a < 3; ++a) {
-    const Vec3d column(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a), worldFromIndex.linear(2, a));
+    const Vec3d column(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a),
+                       worldFromIndex.linear(2, a));
     spacing = std::min(spacing, column.length());
   }
   step = stepFraction * spacing;

@@ -15,12 +15,14 @@ namespace {
 
 std::string extensionOf(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
 const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
-const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G", "surface.B"};
+const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G",
+                                        "surface.B"};
 
 }  // namespace
 
@@ -28,8 +30,10 @@ bool isPropertyFormat(const std::string& path) { return extensionOf(path) == ".e
 
 void checkOutputPath(const std::string& path) {
   const std::string ext = extensionOf(path);
-  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
-    throw InputError(path, "", "unsupported output format \"" + ext + "\" (use .exr, .png, .tif or .jpg)");
+  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
+      ext != ".jpeg")
+    throw InputError(path, "",
+                     "unsupported output format \"" + ext + "\" (use .exr, .png, .tif or .jpg)");
   const fs::path folder = fs::path(path).parent_path();
   if (!folder.empty() && !fs::is_directory(folder))
     throw InputError(path, "", "output folder \"" + folder.string() + "\" does not exist");
@@ -37,7 +41,8 @@ void checkOutputPath(const std::string& path) {
 }
 
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
-  std::vector<NamedChannel> out = {{"M", &image.M}, {"D", &image.D}, {"I", &image.I}, {"C", &image.C}, {"A", &image.A}};
+  std::vector<NamedChannel> out = {
+      {"M", &image.M}, {"D", &image.D}, {"I", &image.I}, {"C", &image.C}, {"A", &image.A}};
   if (image.hasSurfaces()) {
     out.push_back({kSurfaceChannels[0], &image.surfaceW});
     out.push_back({kSurfaceChannels[1], &image.surfaceT});
@@ -106,7 +111,8 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   for (int c = 0; c < 5; ++c) {
     index[c] = spec.channelindex(kPropertyChannels[c]);
     if (index[c] < 0)
-      throw InputError(path, "", std::string("not a property image: no channel ") + kPropertyChannels[c]);
+      throw InputError(path, "",
+                       std::string("not a property image: no channel ") + kPropertyChannels[c]);
   }
   if (spec.width <= 0 || spec.height <= 0 || double(spec.width) * spec.height > 64.0 * 1024 * 1024)
     throw InputError(path, "", "image size out of range");
@@ -119,7 +125,8 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
     for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];
   int surface[5];
   bool haveSurfaces = true;
-  for (int c = 0; c < 5; ++c) haveSurfaces &= (surface[c] = spec.channelindex(kSurfaceChannels[c])) >= 0;
+  for (int c = 0; c < 5; ++c)
+    haveSurfaces &= (surface[c] = spec.channelindex(kSurfaceChannels[c])) >= 0;
   if (haveSurfaces) {
     image.addSurfaceChannels();
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {
@@ -133,7 +140,8 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   }
   metadata.clear();
   for (const auto& attr : spec.extra_attribs)
-    if (attr.type() == OIIO::TypeDesc::STRING) metadata.emplace_back(attr.name().string(), attr.get_string());
+    if (attr.type() == OIIO::TypeDesc::STRING)
+      metadata.emplace_back(attr.name().string(), attr.get_string());
   return image;
 }
 

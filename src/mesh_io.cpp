@@ -3,8 +3,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <assimp/Importer.hpp>
 #include <array>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -15,7 +15,8 @@
 namespace fieldray {
 
 TriangleMesh loadTriangleMesh(const std::string& file, const std::string& jsonPath) {
-  if (!std::filesystem::is_regular_file(file)) throw InputError(file, jsonPath, "cannot open mesh file");
+  if (!std::filesystem::is_regular_file(file))
+    throw InputError(file, jsonPath, "cannot open mesh file");
   Assimp::Importer importer;  // owns the imported scene (RAII)
   const aiScene* scene = importer.ReadFile(
       file, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType);
@@ -24,21 +25,24 @@ TriangleMesh loadTriangleMesh(const std::string& file, const std::string& jsonPa
   TriangleMesh mesh;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* in = scene->mMeshes[m];
-    if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // points and lines bound nothing
+    if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
+      continue;  // points and lines bound nothing
     const auto base = std::uint32_t(mesh.vertices.size());
     for (unsigned v = 0; v < in->mNumVertices; ++v)
       mesh.vertices.emplace_back(in->mVertices[v].x, in->mVertices[v].y, in->mVertices[v].z);
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      mesh.triangles.push_back(
+          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
   if (mesh.triangles.empty()) throw InputError(file, jsonPath, "mesh has no triangles");
   return mesh;
 }
 
-MeshReport checkClosedMesh(TriangleMesh& mesh, const std::string& file, const std::string& jsonPath) {
+MeshReport checkClosedMesh(TriangleMesh& mesh, const std::string& file,
+                           const std::string& jsonPath) {
   MeshReport report;
   // Weld: formats like STL and OBJ-with-UV-seams repeat a position once per face or per seam.
   std::map<std::array<double, 3>, std::uint32_t> firstAt;
@@ -66,7 +70,8 @@ MeshReport checkClosedMesh(TriangleMesh& mesh, const std::string& file, const st
   }
   mesh.vertices = std::move(welded);
   mesh.triangles = std::move(triangles);
-  if (mesh.triangles.empty()) throw InputError(file, jsonPath, "mesh has no non-degenerate triangle");
+  if (mesh.triangles.empty())
+    throw InputError(file, jsonPath, "mesh has no non-degenerate triangle");
 
   // Closed: every undirected edge used by exactly two triangles. Consistent: they traverse it
   // in opposite directions, so each directed edge occurs once.
@@ -80,8 +85,10 @@ MeshReport checkClosedMesh(TriangleMesh& mesh, const std::string& file, const st
     const auto reverse = directed.find((b << 32) | a);
     const int back = reverse == directed.end() ? 0 : reverse->second;
     if (a > b && reverse != directed.end()) continue;  // count each undirected edge once
-    if (count + back != 2) ++open;
-    else if (count != 1) ++inconsistent;
+    if (count + back != 2)
+      ++open;
+    else if (count != 1)
+      ++inconsistent;
   }
   if (open)
     throw InputError(file, jsonPath,
@@ -95,7 +102,8 @@ MeshReport checkClosedMesh(TriangleMesh& mesh, const std::string& file, const st
   double volume = 0;  // divergence theorem: Σ v0 · (v1 × v2) / 6
   for (const auto& t : mesh.triangles)
     volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6;
-  if (volume == 0 || !std::isfinite(volume)) throw InputError(file, jsonPath, "mesh encloses no volume");
+  if (volume == 0 || !std::isfinite(volume))
+    throw InputError(file, jsonPath, "mesh encloses no volume");
   if (volume < 0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     report.flipped = true;

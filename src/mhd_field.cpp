@@ -2,12 +2,12 @@
 // `key = value` text lines, then the raw samples, which the raw loader reads; with
 // CompressedData = True the samples are one zlib stream (as ITK writes them), inflated into
 // memory first, never past the size the header implies.
+#include <zlib.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <zlib.h>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
@@ -23,7 +23,8 @@ MhdData readMhdHeader(const FieldDesc& desc) {
   std::string line;
   while (std::getline(in, line)) {
     const auto eq = line.find('=');
-    if (eq == std::string::npos) throw fail("expected \"Key = Value\", got \"" + line.substr(0, 40) + "\"");
+    if (eq == std::string::npos)
+      throw fail("expected \"Key = Value\", got \"" + line.substr(0, 40) + "\"");
     auto trim = [](std::string s) {
       s.erase(0, s.find_first_not_of(" \t\r"));
       s.erase(s.find_last_not_of(" \t\r") + 1);
@@ -39,7 +40,8 @@ MhdData readMhdHeader(const FieldDesc& desc) {
     if (it == header.end()) throw fail("missing " + key);
     return it->second;
   };
-  if (get("NDims") != "3") throw fail("NDims " + get("NDims") + ": fieldray reads 3D scalar volumes");
+  if (get("NDims") != "3")
+    throw fail("NDims " + get("NDims") + ": fieldray reads 3D scalar volumes");
   if (header.count("ElementNumberOfChannels") && header["ElementNumberOfChannels"] != "1")
     throw fail("ElementNumberOfChannels must be 1");
   const bool compressed = header.count("CompressedData") && header["CompressedData"] == "True";
@@ -53,22 +55,28 @@ MhdData readMhdHeader(const FieldDesc& desc) {
   if (header.count("ElementSpacing")) {
     std::istringstream s(header["ElementSpacing"]);
     for (int a = 0; a < 3; ++a)
-      if (!(s >> raw.spacing[a]) || !(raw.spacing[a] > 0)) throw fail("ElementSpacing must give three positive numbers");
+      if (!(s >> raw.spacing[a]) || !(raw.spacing[a] > 0))
+        throw fail("ElementSpacing must give three positive numbers");
   }
-  const std::string offsetKey = header.count("Offset") ? "Offset" : header.count("Origin") ? "Origin" : "";
+  const std::string offsetKey = header.count("Offset")   ? "Offset"
+                                : header.count("Origin") ? "Origin"
+                                                         : "";
   if (!offsetKey.empty()) {
     std::istringstream s(header[offsetKey]);
     for (int a = 0; a < 3; ++a)
       if (!(s >> raw.origin[a])) throw fail(offsetKey + " must give three numbers");
   }
   const std::map<std::string, SampleType> types = {
-      {"MET_UCHAR", SampleType::UInt8},  {"MET_SHORT", SampleType::Int16},   {"MET_USHORT", SampleType::UInt16},
-      {"MET_INT", SampleType::Int32},    {"MET_FLOAT", SampleType::Float32}, {"MET_DOUBLE", SampleType::Float64}};
+      {"MET_UCHAR", SampleType::UInt8},   {"MET_SHORT", SampleType::Int16},
+      {"MET_USHORT", SampleType::UInt16}, {"MET_INT", SampleType::Int32},
+      {"MET_FLOAT", SampleType::Float32}, {"MET_DOUBLE", SampleType::Float64}};
   const auto type = types.find(get("ElementType"));
   if (type == types.end()) throw fail("unsupported ElementType " + get("ElementType"));
   raw.sampleType = type->second;
-  const std::string order = header.count("BinaryDataByteOrderMSB") ? header["BinaryDataByteOrderMSB"]
-                            : header.count("ElementByteOrderMSB") ? header["ElementByteOrderMSB"] : "False";
+  const std::string order = header.count("BinaryDataByteOrderMSB")
+                                ? header["BinaryDataByteOrderMSB"]
+                            : header.count("ElementByteOrderMSB") ? header["ElementByteOrderMSB"]
+                                                                  : "False";
   raw.bigEndian = order == "True";
   const std::string data = get("ElementDataFile");
   if (data == "LOCAL") {
@@ -91,9 +99,11 @@ GridField loadMhdField(const FieldDesc& desc) {
   if (!src) throw InputError(raw.file, path, "cannot open file");
   src.seekg(std::streamoff(raw.byteOffset));
   const std::string packed((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-  const std::size_t bytesPer = raw.sampleType == SampleType::UInt8 ? 1
-                               : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
-                               : raw.sampleType == SampleType::Float64 ? 8 : 4;
+  const std::size_t bytesPer =
+      raw.sampleType == SampleType::UInt8                                           ? 1
+      : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
+      : raw.sampleType == SampleType::Float64                                       ? 8
+                                                                                    : 4;
   const double need = double(raw.dims[0]) * raw.dims[1] * raw.dims[2] * bytesPer;
   if (need > kMaxGridSamples * 8) throw fail("DimSize exceeds the grid limit");
   // zlib cannot expand data more than about 1032 times.
@@ -102,7 +112,8 @@ GridField loadMhdField(const FieldDesc& desc) {
                std::to_string(std::uintmax_t(need)) + " bytes of samples");
   std::vector<unsigned char> bytes(static_cast<std::size_t>(need));
   z_stream z{};
-  if (inflateInit2(&z, 15 + 32) != Z_OK) throw fail("zlib initialisation failed");  // zlib or gzip header
+  if (inflateInit2(&z, 15 + 32) != Z_OK)
+    throw fail("zlib initialisation failed");  // zlib or gzip header
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
   z.avail_in = uInt(packed.size());
   z.next_out = bytes.data();
@@ -111,9 +122,11 @@ GridField loadMhdField(const FieldDesc& desc) {
   const std::size_t produced = bytes.size() - z.avail_out;
   inflateEnd(&z);
   if (status != Z_STREAM_END)
-    throw fail(produced == bytes.size() ? "the compressed data holds more than DimSize × ElementType"
-                                        : "the compressed data is truncated or corrupt (inflated " +
-                                              std::to_string(produced) + " of " + std::to_string(bytes.size()) + " bytes)");
+    throw fail(produced == bytes.size()
+                   ? "the compressed data holds more than DimSize × ElementType"
+                   : "the compressed data is truncated or corrupt (inflated " +
+                         std::to_string(produced) + " of " + std::to_string(bytes.size()) +
+                         " bytes)");
   return rawFieldFromBytes(raw, bytes.data(), bytes.size());
 }
 

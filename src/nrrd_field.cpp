@@ -39,7 +39,8 @@ std::uintmax_t dataBytes(const NrrdIoState& nio, const std::string& file) {
   const fs::path folder = fs::path(file).parent_path();
   std::uintmax_t total = 0;
   if (nio.dataFNFormat) {
-    for (int i = nio.dataFNMin; nio.dataFNStep > 0 ? i <= nio.dataFNMax : i >= nio.dataFNMax; i += nio.dataFNStep) {
+    for (int i = nio.dataFNMin; nio.dataFNStep > 0 ? i <= nio.dataFNMax : i >= nio.dataFNMax;
+         i += nio.dataFNStep) {
       char name[4096];
       std::snprintf(name, sizeof name, nio.dataFNFormat, i);
       const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : folder / name;
@@ -72,27 +73,36 @@ GridField loadNrrdField(const FieldDesc& desc) {
     if (nrrdLoad(header.get(), desc.file.c_str(), nio.get()))
       throw InputError(desc.file, path, "cannot read NRRD: " + nrrdError());
     if (header->dim != 3)
-      throw InputError(desc.file, path, "NRRD has " + std::to_string(header->dim) + " axes; fieldray reads 3D scalar volumes");
+      throw InputError(
+          desc.file, path,
+          "NRRD has " + std::to_string(header->dim) + " axes; fieldray reads 3D scalar volumes");
     double count = 1;
     for (unsigned a = 0; a < 3; ++a) {
-      if (header->axis[a].size < 2) throw InputError(desc.file, path, "every axis needs at least 2 samples");
+      if (header->axis[a].size < 2)
+        throw InputError(desc.file, path, "every axis needs at least 2 samples");
       count *= double(header->axis[a].size);
     }
-    if (count > kMaxGridSamples) throw InputError(desc.file, path, "NRRD of " + std::to_string(count) + " samples exceeds the limit");
+    if (count > kMaxGridSamples)
+      throw InputError(desc.file, path,
+                       "NRRD of " + std::to_string(count) + " samples exceeds the limit");
     const double need = count * double(nrrdTypeSize[header->type]);
     const double have = double(dataBytes(*nio, desc.file));
     // Raw data must be there byte for byte; deflate expands at most ~1032:1.
     const bool raw = nio->encoding == nrrdEncodingRaw;
     if (raw ? have < need : have * 1032 < need)
-      throw InputError(desc.file, path, "NRRD header claims " + std::to_string(std::uintmax_t(need)) +
-                                            " bytes of data, but its files hold " + std::to_string(std::uintmax_t(have)));
+      throw InputError(desc.file, path,
+                       "NRRD header claims " + std::to_string(std::uintmax_t(need)) +
+                           " bytes of data, but its files hold " +
+                           std::to_string(std::uintmax_t(have)));
   }
   NrrdPtr nrrd(nrrdNew());
   if (nrrdLoad(nrrd.get(), desc.file.c_str(), nullptr))
     throw InputError(desc.file, path, "cannot read NRRD data: " + nrrdError());
-  if (nrrd->type == nrrdTypeBlock) throw InputError(desc.file, path, "NRRD of type block is not a scalar field");
+  if (nrrd->type == nrrdTypeBlock)
+    throw InputError(desc.file, path, "NRRD of type block is not a scalar field");
 
-  const int nx = int(nrrd->axis[0].size), ny = int(nrrd->axis[1].size), nz = int(nrrd->axis[2].size);
+  const int nx = int(nrrd->axis[0].size), ny = int(nrrd->axis[1].size),
+            nz = int(nrrd->axis[2].size);
   GridField field;
   field.samples = DenseSamples(nx, ny, nz);
   float* out = field.samples.data();
@@ -107,10 +117,13 @@ GridField loadNrrdField(const FieldDesc& desc) {
     for (int r = 0; r < 3; ++r) directions &= std::isfinite(nrrd->axis[a].spaceDirection[r]) != 0;
   if (directions) {
     for (int a = 0; a < 3; ++a)
-      for (int r = 0; r < 3; ++r) field.worldFromIndex.linear(r, a) = nrrd->axis[a].spaceDirection[r];
+      for (int r = 0; r < 3; ++r)
+        field.worldFromIndex.linear(r, a) = nrrd->axis[a].spaceDirection[r];
     for (int r = 0; r < 3; ++r)
-      field.worldFromIndex.offset[r] = std::isfinite(nrrd->spaceOrigin[r]) ? nrrd->spaceOrigin[r] : 0;
-    if (std::abs(field.worldFromIndex.linear.det()) < 1e-300 || !std::isfinite(field.worldFromIndex.linear.det()))
+      field.worldFromIndex.offset[r] =
+          std::isfinite(nrrd->spaceOrigin[r]) ? nrrd->spaceOrigin[r] : 0;
+    if (std::abs(field.worldFromIndex.linear.det()) < 1e-300 ||
+        !std::isfinite(field.worldFromIndex.linear.det()))
       throw InputError(desc.file, path, "NRRD space directions are degenerate");
   } else {
     Vec3d spacing(1, 1, 1);

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
@@ -13,12 +13,16 @@ namespace {
 
 std::size_t sampleBytes(SampleType t) {
   switch (t) {
-    case SampleType::UInt8: return 1;
+    case SampleType::UInt8:
+      return 1;
     case SampleType::Int16:
-    case SampleType::UInt16: return 2;
+    case SampleType::UInt16:
+      return 2;
     case SampleType::Int32:
-    case SampleType::Float32: return 4;
-    case SampleType::Float64: return 8;
+    case SampleType::Float32:
+      return 4;
+    case SampleType::Float64:
+      return 8;
   }
   return 1;
 }
@@ -35,12 +39,18 @@ float decode(const unsigned char* p, bool swap) {
 
 float decodeSample(SampleType t, const unsigned char* p, bool swap) {
   switch (t) {
-    case SampleType::UInt8: return p[0];
-    case SampleType::Int16: return decode<std::int16_t>(p, swap);
-    case SampleType::UInt16: return decode<std::uint16_t>(p, swap);
-    case SampleType::Int32: return decode<std::int32_t>(p, swap);
-    case SampleType::Float32: return decode<float>(p, swap);
-    case SampleType::Float64: return decode<double>(p, swap);
+    case SampleType::UInt8:
+      return p[0];
+    case SampleType::Int16:
+      return decode<std::int16_t>(p, swap);
+    case SampleType::UInt16:
+      return decode<std::uint16_t>(p, swap);
+    case SampleType::Int32:
+      return decode<std::int32_t>(p, swap);
+    case SampleType::Float32:
+      return decode<float>(p, swap);
+    case SampleType::Float64:
+      return decode<double>(p, swap);
   }
   return 0;
 }
@@ -54,7 +64,8 @@ std::ifstream openSamples(const FieldDesc& desc, std::uintmax_t need) {
   if (ec) throw InputError(desc.file, filePath, "cannot open file: " + ec.message());
   if (have < desc.byteOffset || have - desc.byteOffset != need)
     throw InputError(desc.file, desc.path + ".dims",
-                     "file holds " + std::to_string(have - std::min<std::uintmax_t>(have, desc.byteOffset)) +
+                     "file holds " +
+                         std::to_string(have - std::min<std::uintmax_t>(have, desc.byteOffset)) +
                          " bytes of samples, but dims and dtype need " + std::to_string(need));
   std::ifstream in(desc.file, std::ios::binary);
   if (!in) throw InputError(desc.file, filePath, "cannot open file");
@@ -68,7 +79,8 @@ GridField loadRawField(const FieldDesc& desc) {
   const std::string filePath = desc.path + ".file";
   const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
   if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".dims", "grid of " + std::to_string(count) + " samples exceeds the limit");
+    throw InputError(desc.file, desc.path + ".dims",
+                     "grid of " + std::to_string(count) + " samples exceeds the limit");
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const std::uintmax_t need = std::uintmax_t(count) * bytesPer;
   std::ifstream in = openSamples(desc, need);
@@ -86,7 +98,8 @@ GridField loadRawField(const FieldDesc& desc) {
     for (long long row = 0; row < desc.dims[1] * desc.dims[2]; ++row) {
       if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(chunk.size())))
         throw InputError(desc.file, filePath, "file ended early");
-      for (long long i = 0; i < desc.dims[0]; ++i) *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], swap);
+      for (long long i = 0; i < desc.dims[0]; ++i)
+        *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], swap);
     }
   }
   finishRawField(field, desc);
@@ -114,7 +127,8 @@ bool RawSlabReader::next(int& z0, int& n, std::vector<float>& values) {
     bytes_.resize(count * bytesPer_);
     if (!in_.read(reinterpret_cast<char*>(bytes_.data()), std::streamsize(bytes_.size())))
       throw InputError(desc_.file, desc_.path + ".file", "file ended early");
-    for (std::size_t i = 0; i < count; ++i) values[i] = decodeSample(desc_.sampleType, &bytes_[i * bytesPer_], desc_.bigEndian);
+    for (std::size_t i = 0; i < count; ++i)
+      values[i] = decodeSample(desc_.sampleType, &bytes_[i * bytesPer_], desc_.bigEndian);
   }
   return true;
 }
@@ -123,14 +137,17 @@ GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, s
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
   if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".file", "grid of " + std::to_string(count) + " samples exceeds the limit");
+    throw InputError(desc.file, desc.path + ".file",
+                     "grid of " + std::to_string(count) + " samples exceeds the limit");
   if (double(size) != count * double(bytesPer))
-    throw InputError(desc.file, desc.path + ".file", "data holds " + std::to_string(size) + " bytes, the header needs " +
-                                                         std::to_string(std::uintmax_t(count) * bytesPer));
+    throw InputError(desc.file, desc.path + ".file",
+                     "data holds " + std::to_string(size) + " bytes, the header needs " +
+                         std::to_string(std::uintmax_t(count) * bytesPer));
   GridField field;
   field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), int(desc.dims[2]));
   float* out = field.samples.data();
-  for (std::size_t i = 0; i < field.samples.size(); ++i) out[i] = decodeSample(desc.sampleType, bytes + i * bytesPer, desc.bigEndian);
+  for (std::size_t i = 0; i < field.samples.size(); ++i)
+    out[i] = decodeSample(desc.sampleType, bytes + i * bytesPer, desc.bigEndian);
   finishRawField(field, desc);
   return field;
 }

@@ -40,7 +40,8 @@ struct Tracer {
   /// Front-to-back composite of the drawn surfaces the last ray crossed with the field's
   /// light, which is spread along the ray as its intensity accumulates. Surfaces bound the
   /// runs of S, so the intensity in front of a surface is the total at the last run end.
-  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, PropertyImage& image, std::size_t i) const {
+  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, PropertyImage& image,
+                         std::size_t i) const {
     const auto& ends = integrator.runEnds();
     std::size_t e = 0;
     double T = 1, w = 0, before = 0, reached = 0;
@@ -52,7 +53,8 @@ struct Tracer {
       if (p.I > 0) w += (reached - before) / p.I * T;
       before = reached;
       // A thin shaded layer: headlight shading shows the solid's shape from any side.
-      const double shade = 0.35 + 0.65 * std::abs(scene.boundary->unitNormal(c.mesh, c.prim).dot(ray.dir()));
+      const double shade =
+          0.35 + 0.65 * std::abs(scene.boundary->unitNormal(c.mesh, c.prim).dot(ray.dir()));
       color += style.color * (T * style.opacity * shade);
       T *= 1 - style.opacity;
     }
@@ -80,8 +82,7 @@ unsigned long long renderTile(const Scene& scene, const FieldT& field, const Cam
       image.I[i] = float(p.I);
       image.C[i] = float(p.C);
       image.A[i] = float(p.A);
-      if (scene.drawsSurfaces)
-        tracer.compositeSurfaces(ray, p, image, i);
+      if (scene.drawsSurfaces) tracer.compositeSurfaces(ray, p, image, i);
     }
   }
   return tracer.integrator.samples();
@@ -98,7 +99,9 @@ PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, R
   std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
   parallelTiles(width, height, [&](const tbb::blocked_range2d<int>& tile) {
-    samples += std::visit([&](const auto& field) { return renderTile(scene, field, camera, tile, image); }, scene.field);
+    samples +=
+        std::visit([&](const auto& field) { return renderTile(scene, field, camera, tile, image); },
+                   scene.field);
     const std::size_t n = done += tile.rows().size() * tile.cols().size();
     if (progress) progress(n / total);
   });

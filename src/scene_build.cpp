@@ -28,19 +28,37 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
 
   // Load in the data's own world, then fit (DESIGN §2).
   switch (desc.field.type) {
-    case FieldDesc::Type::Raw: scene->field = loadRawField(desc.field); break;
-    case FieldDesc::Type::Vdb: scene->field = loadVdbField(desc.field); break;
-    case FieldDesc::Type::Nrrd: scene->field = loadNrrdField(desc.field); break;
+    case FieldDesc::Type::Raw:
+      scene->field = loadRawField(desc.field);
+      break;
+    case FieldDesc::Type::Vdb:
+      scene->field = loadVdbField(desc.field);
+      break;
+    case FieldDesc::Type::Nrrd:
+      scene->field = loadNrrdField(desc.field);
+      break;
     case FieldDesc::Type::Vtk:
       // One extension, two datasets: image data is a grid, an unstructured grid a mesh.
-      if (isVtkUnstructured(desc.field.file)) scene->field = loadMeshField(desc.field);
-      else scene->field = loadVtkField(desc.field);
+      if (isVtkUnstructured(desc.field.file))
+        scene->field = loadMeshField(desc.field);
+      else
+        scene->field = loadVtkField(desc.field);
       break;
-    case FieldDesc::Type::Mesh: scene->field = loadMeshField(desc.field); break;
-    case FieldDesc::Type::Vti: scene->field = loadVtiField(desc.field); break;
-    case FieldDesc::Type::Segy: scene->field = loadSegyField(desc.field); break;
-    case FieldDesc::Type::Mhd: scene->field = loadMhdField(desc.field); break;
-    case FieldDesc::Type::Charges: scene->field = makeChargesField(desc.field); break;
+    case FieldDesc::Type::Mesh:
+      scene->field = loadMeshField(desc.field);
+      break;
+    case FieldDesc::Type::Vti:
+      scene->field = loadVtiField(desc.field);
+      break;
+    case FieldDesc::Type::Segy:
+      scene->field = loadSegyField(desc.field);
+      break;
+    case FieldDesc::Type::Mhd:
+      scene->field = loadMhdField(desc.field);
+      break;
+    case FieldDesc::Type::Charges:
+      scene->field = makeChargesField(desc.field);
+      break;
   }
   Vec3d lo, hi;
   std::visit([&](const auto& f) { boundsOf(f.extentMesh(), lo, hi); }, scene->field);
@@ -91,11 +109,13 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
     for (Vec3d& v : mesh.vertices) v = fittedFromMesh.apply(v);
     const MeshReport report = checkClosedMesh(mesh, b.file, b.path + ".mesh");
     if (report.flipped)
-      scene->warnings.push_back(b.file + ": " + b.path + ".mesh: the mesh faces inward; flipped it outward");
+      scene->warnings.push_back(b.file + ": " + b.path +
+                                ".mesh: the mesh faces inward; flipped it outward");
     if (report.droppedDegenerate)
-      scene->warnings.push_back(b.file + ": " + b.path + ".mesh: dropped " + std::to_string(report.droppedDegenerate) +
-                                " degenerate triangles");
-    scene->boundary->addMesh(mesh, b.inside ? BoundaryScene::Side::Inside : BoundaryScene::Side::Outside);
+      scene->warnings.push_back(b.file + ": " + b.path + ".mesh: dropped " +
+                                std::to_string(report.droppedDegenerate) + " degenerate triangles");
+    scene->boundary->addMesh(mesh,
+                             b.inside ? BoundaryScene::Side::Inside : BoundaryScene::Side::Outside);
     scene->surfaces.push_back({b.drawSurface, b.surfaceOpacity, b.surfaceColor});
     scene->drawsSurfaces |= b.drawSurface;
   }

@@ -13,11 +13,16 @@ namespace fs = std::filesystem;
 
 const char* propertyName(Property p) {
   switch (p) {
-    case Property::M: return "M";
-    case Property::D: return "D";
-    case Property::I: return "I";
-    case Property::C: return "C";
-    case Property::A: return "A";
+    case Property::M:
+      return "M";
+    case Property::D:
+      return "D";
+    case Property::I:
+      return "I";
+    case Property::C:
+      return "C";
+    case Property::A:
+      return "A";
   }
   return "?";
 }
@@ -39,7 +44,8 @@ nlohmann::json readJsonFile(const std::string& file) {
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at ..."
     std::string what = e.what();
     const auto pos = what.find("] ");
-    throw InputError(file, "", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    throw InputError(file, "",
+                     "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 
@@ -61,7 +67,8 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
     std::string part = key.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
     if (!part.empty()) {
       if (!node->is_object() && !node->is_null())
-        throw InputError("", key, "--set: \"" + part + "\" is inside a value that is not an object");
+        throw InputError("", key,
+                         "--set: \"" + part + "\" is inside a value that is not an object");
       node = &(*node)[part];
     }
     if (end == std::string::npos) break;
@@ -102,8 +109,7 @@ std::optional<ValueRange> parseRange(ObjectReader& obj) {
 }
 
 SampleType parseSampleType(const JsonNode& node) {
-  const std::string s =
-      node.choice({"uint8", "int16", "uint16", "int32", "float32", "float64"});
+  const std::string s = node.choice({"uint8", "int16", "uint16", "int32", "float32", "float64"});
   if (s == "uint8") return SampleType::UInt8;
   if (s == "int16") return SampleType::Int16;
   if (s == "uint16") return SampleType::UInt16;
@@ -116,27 +122,37 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "mesh", "auto"});
+  std::string type = obj.require("type").choice(
+      {"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "mesh", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
     std::string ext = fs::path(file.string()).extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".vdb") type = "vdb";
-    else if (ext == ".nrrd" || ext == ".nhdr") type = "nrrd";
-    else if (ext == ".vtk") type = "vtk";
-    else if (ext == ".vti") type = "vti";
-    else if (ext == ".mhd" || ext == ".mha") type = "mhd";
-    else if (ext == ".sgy" || ext == ".segy") type = "segy";
-    else if (ext == ".vtu" || ext == ".msh") type = "mesh";
-    else file.fail("cannot tell the format of \"" + file.string() + "\" from its extension; give field.type");
+    if (ext == ".vdb")
+      type = "vdb";
+    else if (ext == ".nrrd" || ext == ".nhdr")
+      type = "nrrd";
+    else if (ext == ".vtk")
+      type = "vtk";
+    else if (ext == ".vti")
+      type = "vti";
+    else if (ext == ".mhd" || ext == ".mha")
+      type = "mhd";
+    else if (ext == ".sgy" || ext == ".segy")
+      type = "segy";
+    else if (ext == ".vtu" || ext == ".msh")
+      type = "mesh";
+    else
+      file.fail("cannot tell the format of \"" + file.string() +
+                "\" from its extension; give field.type");
   }
   if (type == "segy") {
     f.type = FieldDesc::Type::Segy;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto v = obj.get("value")) {
       const std::string value = v->choice({"raw", "abs", "envelope"});
-      f.segyValue = value == "abs" ? FieldDesc::SegyValue::Abs
+      f.segyValue = value == "abs"        ? FieldDesc::SegyValue::Abs
                     : value == "envelope" ? FieldDesc::SegyValue::Envelope
                                           : FieldDesc::SegyValue::Raw;
     }
@@ -150,7 +166,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto a = obj.get("array")) f.array = a->string();
   } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd") {
-    f.type = type == "nrrd" ? FieldDesc::Type::Nrrd
+    f.type = type == "nrrd"  ? FieldDesc::Type::Nrrd
              : type == "vtk" ? FieldDesc::Type::Vtk
              : type == "vti" ? FieldDesc::Type::Vti
                              : FieldDesc::Type::Mhd;
@@ -275,7 +291,7 @@ std::vector<LightDesc> parseLights(const JsonNode& node) {
 
 Property parseProperty(const JsonNode& node) {
   const std::string s = node.choice({"M", "D", "I", "C", "A"});
-  return s == "M" ? Property::M
+  return s == "M"   ? Property::M
          : s == "D" ? Property::D
          : s == "I" ? Property::I
          : s == "C" ? Property::C
@@ -311,7 +327,8 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue) {
       ch.range = {v[0], v[1]};
     } else if (pct) {
       const auto v = pct->numbers(2);
-      if (!(v[0] >= 0 && v[1] <= 100 && v[1] > v[0])) pct->fail("percentiles must satisfy 0 <= lo < hi <= 100");
+      if (!(v[0] >= 0 && v[1] <= 100 && v[1] > v[0]))
+        pct->fail("percentiles must satisfy 0 <= lo < hi <= 100");
       ch.rangeMode = ChannelDesc::RangeMode::Percentile;
       ch.range = {v[0], v[1]};
     }
@@ -362,9 +379,9 @@ void parseTransform(const JsonNode& node, BoundDesc& b) {
       const Vec3d deg = rot->vec3();
       for (int a = 0; a < 3; ++a) {
         const double r = deg[a] * M_PI / 180, c = std::cos(r), s = std::sin(r);
-        M3 R = a == 0 ? M3{1, 0, 0, 0, c, -s, 0, s, c}
-             : a == 1 ? M3{c, 0, s, 0, 1, 0, -s, 0, c}
-                      : M3{c, -s, 0, s, c, 0, 0, 0, 1};
+        M3 R = a == 0   ? M3{1, 0, 0, 0, c, -s, 0, s, c}
+               : a == 1 ? M3{c, 0, s, 0, 1, 0, -s, 0, c}
+                        : M3{c, -s, 0, s, c, 0, 0, 0, 1};
         linear = mul(R, linear);
       }
     }
@@ -397,7 +414,8 @@ std::vector<BoundDesc> parseBounds(const JsonNode& node, const std::string& fold
         if (auto c = so.get("color")) {
           b.surfaceColor = c->vec3();
           for (int i = 0; i < 3; ++i)
-            if (b.surfaceColor[i] < 0 || b.surfaceColor[i] > 1) c->fail("colour components must lie in [0, 1]");
+            if (b.surfaceColor[i] < 0 || b.surfaceColor[i] > 1)
+              c->fail("colour components must lie in [0, 1]");
         }
         so.finish();
       }
@@ -472,7 +490,8 @@ SliceDesc parseSlices(const JsonNode& node) {
     for (const JsonNode& item : node.items()) s.planes.push_back(parseSlicePlane(item));
   } else {
     ObjectReader obj(node);
-    for (const JsonNode& item : obj.require("planes").items()) s.planes.push_back(parseSlicePlane(item));
+    for (const JsonNode& item : obj.require("planes").items())
+      s.planes.push_back(parseSlicePlane(item));
     if (auto c = obj.get("color")) s.hue = c->choice({"grey", "hue"}) == "hue";
     if (auto r = obj.get("range")) {
       const auto v = r->numbers(2);
@@ -523,7 +542,8 @@ AnimationDesc parseAnimation(const JsonNode& node) {
                               std::all_of(pair[1].json().begin(), pair[1].json().end(),
                                           [](const nlohmann::json& v) { return v.is_number(); }));
         if (!numeric) pair[1].fail("key values must be numbers or arrays of numbers");
-        if (!key.points.empty() && pair[1].json().is_array() != key.points.front().second.is_array())
+        if (!key.points.empty() &&
+            pair[1].json().is_array() != key.points.front().second.is_array())
           pair[1].fail("all values of a key must have the same shape");
         key.points.emplace_back(frame, pair[1].json());
       }
@@ -554,7 +574,8 @@ ColorDesc parseColor(const JsonNode& node) {
   if (auto b = obj.get("background")) {
     c.background = b->vec3();
     for (int i = 0; i < 3; ++i)
-      if (c.background[i] < 0 || c.background[i] > 1) b->fail("colour components must lie in [0, 1]");
+      if (c.background[i] < 0 || c.background[i] > 1)
+        b->fail("colour components must lie in [0, 1]");
   }
   obj.finish();
   return c;
@@ -570,20 +591,27 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
   obj.get("description");  // free text, ignored
   if (auto m = obj.get("mode")) {
     const std::string mode = m->choice({"emitter", "threshold", "slice", "xray"});
-    d.mode = mode == "emitter" ? Mode::Emitter : mode == "threshold" ? Mode::Threshold
-           : mode == "slice"   ? Mode::Slice   : Mode::Xray;
+    d.mode = mode == "emitter"     ? Mode::Emitter
+             : mode == "threshold" ? Mode::Threshold
+             : mode == "slice"     ? Mode::Slice
+                                   : Mode::Xray;
   }
   // The blocks of every mode are read (one scene can switch modes with --set mode=…).
-  if (auto t = obj.get("threshold")) d.threshold = parseThreshold(*t);
-  else if (d.mode == Mode::Threshold) throw InputError(file, "threshold", "mode \"threshold\" needs this block");
-  if (auto s = obj.get("slices")) d.slices = parseSlices(*s);
-  else if (d.mode == Mode::Slice) throw InputError(file, "slices", "mode \"slice\" needs this block");
+  if (auto t = obj.get("threshold"))
+    d.threshold = parseThreshold(*t);
+  else if (d.mode == Mode::Threshold)
+    throw InputError(file, "threshold", "mode \"threshold\" needs this block");
+  if (auto s = obj.get("slices"))
+    d.slices = parseSlices(*s);
+  else if (d.mode == Mode::Slice)
+    throw InputError(file, "slices", "mode \"slice\" needs this block");
   if (auto x = obj.get("xray")) d.xray = parseXray(*x);
   if (auto a = obj.get("animation")) d.animation = parseAnimation(*a);
   if (auto b = obj.get("bounds")) d.bounds = parseBounds(*b, d.folder);
   if (auto c = obj.get("clip")) d.clips = parseClips(*c);
   d.field = parseField(obj.require("field"), d.folder);
-  if (auto f = obj.get("fit")) d.fit = f->choice({"unit", "none"}) == "unit" ? Fit::Unit : Fit::None;
+  if (auto f = obj.get("fit"))
+    d.fit = f->choice({"unit", "none"}) == "unit" ? Fit::Unit : Fit::None;
   if (auto c = obj.get("camera")) d.camera = parseCamera(*c);
   if (auto i = obj.get("image")) d.image = parseImage(*i);
   if (auto l = obj.get("lights")) d.lights = parseLights(*l);

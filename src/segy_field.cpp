@@ -28,17 +28,23 @@ float sampleAt(int format, const char* trace, int k) {
   };
   switch (format) {
     case SEGY_IBM_FLOAT_4_BYTE:
-    case SEGY_IEEE_FLOAT_4_BYTE: return as(float());
-    case SEGY_SIGNED_INTEGER_4_BYTE: return as(std::int32_t());
-    case SEGY_SIGNED_SHORT_2_BYTE: return as(std::int16_t());
-    case SEGY_SIGNED_CHAR_1_BYTE: return as(std::int8_t());
-    default: return NAN;
+    case SEGY_IEEE_FLOAT_4_BYTE:
+      return as(float());
+    case SEGY_SIGNED_INTEGER_4_BYTE:
+      return as(std::int32_t());
+    case SEGY_SIGNED_SHORT_2_BYTE:
+      return as(std::int16_t());
+    case SEGY_SIGNED_CHAR_1_BYTE:
+      return as(std::int8_t());
+    default:
+      return NAN;
   }
 }
 
 bool supportedFormat(int format) {
-  return format == SEGY_IBM_FLOAT_4_BYTE || format == SEGY_IEEE_FLOAT_4_BYTE || format == SEGY_SIGNED_INTEGER_4_BYTE ||
-         format == SEGY_SIGNED_SHORT_2_BYTE || format == SEGY_SIGNED_CHAR_1_BYTE;
+  return format == SEGY_IBM_FLOAT_4_BYTE || format == SEGY_IEEE_FLOAT_4_BYTE ||
+         format == SEGY_SIGNED_INTEGER_4_BYTE || format == SEGY_SIGNED_SHORT_2_BYTE ||
+         format == SEGY_SIGNED_CHAR_1_BYTE;
 }
 
 /// The envelope of a trace: the magnitude of its analytic signal x + i·H[x] (H the Hilbert
@@ -75,7 +81,8 @@ class TraceEnvelope {
     }
     for (int k = n_ / 2 + 1; k < n_; ++k) spectrum_[k][0] = spectrum_[k][1] = 0;
     fftw_execute(backward_);
-    for (int k = 0; k < n_; ++k) trace[k * stride] = float(std::hypot(analytic_[k][0], analytic_[k][1]) / n_);
+    for (int k = 0; k < n_; ++k)
+      trace[k * stride] = float(std::hypot(analytic_[k][0], analytic_[k][1]) / n_);
   }
 
  private:
@@ -98,35 +105,45 @@ GridField loadSegyField(const FieldDesc& desc) {
   const int format = segy_format(bin), samples = segy_samples(bin);
   const long trace0 = segy_trace0(bin);
   const int bsize = segy_trsize(format, samples);
-  if (samples < 2) throw fail("SEG-Y traces need at least 2 samples, the header says " + std::to_string(samples));
-  if (bsize <= 0 || !supportedFormat(format)) throw fail("unsupported SEG-Y sample format " + std::to_string(format));
+  if (samples < 2)
+    throw fail("SEG-Y traces need at least 2 samples, the header says " + std::to_string(samples));
+  if (bsize <= 0 || !supportedFormat(format))
+    throw fail("unsupported SEG-Y sample format " + std::to_string(format));
   // segyio reads whole 4-byte words unless told the sample size (it would drop the last
   // sample of an odd-length int16 trace).
-  if (segy_set_format(fp.get(), format) != SEGY_OK) throw fail("unsupported SEG-Y sample format " + std::to_string(format));
+  if (segy_set_format(fp.get(), format) != SEGY_OK)
+    throw fail("unsupported SEG-Y sample format " + std::to_string(format));
   int traces = 0;
   const int counted = segy_traces(fp.get(), &traces, trace0, bsize);
-  if (counted == SEGY_TRACE_SIZE_MISMATCH) throw fail("file size is not a whole number of traces (truncated?)");
+  if (counted == SEGY_TRACE_SIZE_MISMATCH)
+    throw fail("file size is not a whole number of traces (truncated?)");
   if (counted != SEGY_OK) throw fail("cannot count the SEG-Y traces");
   int sorting = 0;
-  if (segy_sorting(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, SEGY_TR_OFFSET, &sorting, trace0, bsize) != SEGY_OK ||
+  if (segy_sorting(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, SEGY_TR_OFFSET, &sorting, trace0,
+                   bsize) != SEGY_OK ||
       (sorting != SEGY_INLINE_SORTING && sorting != SEGY_CROSSLINE_SORTING))
     throw fail("cannot tell the inline/crossline sorting: not a regular post-stack 3D cube");
   int offsets = 0;
-  if (segy_offsets(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, traces, &offsets, trace0, bsize) != SEGY_OK || offsets != 1)
+  if (segy_offsets(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, traces, &offsets, trace0, bsize) !=
+          SEGY_OK ||
+      offsets != 1)
     throw fail("pre-stack SEG-Y (several offsets) is not a scalar volume");
   int inlines = 0, crosslines = 0;
-  if (segy_lines_count(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, sorting, offsets, &inlines, &crosslines, trace0,
-                       bsize) != SEGY_OK ||
+  if (segy_lines_count(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, sorting, offsets, &inlines,
+                       &crosslines, trace0, bsize) != SEGY_OK ||
       double(inlines) * crosslines != traces)
     throw fail("inline x crossline count does not match the " + std::to_string(traces) + " traces");
-  if (inlines < 2 || crosslines < 2) throw fail("the cube needs at least 2 inlines and 2 crosslines");
-  if (double(inlines) * crosslines * samples > kMaxGridSamples) throw fail("cube exceeds the sample limit");
+  if (inlines < 2 || crosslines < 2)
+    throw fail("the cube needs at least 2 inlines and 2 crosslines");
+  if (double(inlines) * crosslines * samples > kMaxGridSamples)
+    throw fail("cube exceeds the sample limit");
 
   GridField field;
   field.samples = DenseSamples(crosslines, inlines, samples);
   std::vector<char> raw(static_cast<std::size_t>(bsize));
   for (int t = 0; t < traces; ++t) {
-    if (segy_readtrace(fp.get(), t, raw.data(), trace0, bsize) != SEGY_OK) throw fail("cannot read trace " + std::to_string(t));
+    if (segy_readtrace(fp.get(), t, raw.data(), trace0, bsize) != SEGY_OK)
+      throw fail("cannot read trace " + std::to_string(t));
     segy_to_native(format, samples, raw.data());  // byte order (and IBM → IEEE), not the type
     const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
     const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;

@@ -9,8 +9,8 @@ namespace fieldray {
 namespace {
 
 template <class FieldT>
-void sliceTile(const Scene& scene, const FieldT& field, const Camera& camera, const tbb::blocked_range2d<int>& tile,
-               SliceImage& img) {
+void sliceTile(const Scene& scene, const FieldT& field, const Camera& camera,
+               const tbb::blocked_range2d<int>& tile, SliceImage& img) {
   BoundaryScratch scratch;
   std::vector<RayInterval> intervals;
   const SliceDesc& desc = scene.desc.slices;
@@ -44,7 +44,8 @@ void sliceTile(const Scene& scene, const FieldT& field, const Camera& camera, co
         continue;
       }
       const double v = field.raySampler(ray).value(best);
-      const double shade = 0.65 + 0.35 * std::abs(bestPlane->normal.dot(ray.dir()));  // orientation cue
+      const double shade =
+          0.65 + 0.35 * std::abs(bestPlane->normal.dot(ray.dir()));  // orientation cue
       const double x01 = normalizeDensity(v, lo, invSpan);
       if (desc.hue) {
         hsvToRgb(240 * (1 - x01), 1, shade, rgb);

@@ -12,7 +12,8 @@ namespace {
 template <class Sampler>
 class ThresholdSearch {
  public:
-  ThresholdSearch(const Sampler& sampler, const ThresholdDesc& desc) : sampler_(sampler), desc_(desc) {}
+  ThresholdSearch(const Sampler& sampler, const ThresholdDesc& desc)
+      : sampler_(sampler), desc_(desc) {}
 
   bool inRun() const { return open_; }
   double lastT() const { return t_; }
@@ -36,7 +37,9 @@ class ThresholdSearch {
   double hit() const { return hit_; }
 
  private:
-  bool inside(double v) const { return desc_.window ? v >= desc_.lo && v <= desc_.hi : v >= desc_.value; }
+  bool inside(double v) const {
+    return desc_.window ? v >= desc_.lo && v <= desc_.hi : v >= desc_.value;
+  }
   bool crossing(double a, double b, double& bound) const {
     if (inside(a) == inside(b)) return false;
     if (!desc_.window) {
@@ -51,7 +54,10 @@ class ThresholdSearch {
     const bool aAbove = sampler_.value(ta) >= bound;
     for (int i = 0; i < 60 && tb - ta > 1e-13 * (1 + std::abs(tb)); ++i) {
       const double tm = 0.5 * (ta + tb);
-      if ((sampler_.value(tm) >= bound) == aAbove) ta = tm; else tb = tm;
+      if ((sampler_.value(tm) >= bound) == aAbove)
+        ta = tm;
+      else
+        tb = tm;
     }
     return 0.5 * (ta + tb);
   }
@@ -99,12 +105,14 @@ void thresholdTile(const Scene& scene, const FieldT& field, const Camera& camera
       auto light = [&](const Vec3d& L, double w) {
         shade += w * std::max(0.0, n.dot(L));
         Vec3d h = L - ray.dir();
-        if (h.length() > 0) specular += 0.3 * w * std::pow(std::max(0.0, n.dot(h / h.length())), 32);
+        if (h.length() > 0)
+          specular += 0.3 * w * std::pow(std::max(0.0, n.dot(h / h.length())), 32);
       };
       if (scene.desc.lights.empty()) light(-ray.dir(), 1 - desc.ambient);
       for (const LightDesc& l : scene.desc.lights) light(l.direction, l.weight);
       float base[3] = {float(desc.color[0]), float(desc.color[1]), float(desc.color[2])};
-      if (desc.colorByValue) hsvToRgb(240 * (1 - normalizeDensity(v, field.lo, field.invSpan)), 0.75, 1, base);
+      if (desc.colorByValue)
+        hsvToRgb(240 * (1 - normalizeDensity(v, field.lo, field.invSpan)), 0.75, 1, base);
       for (int c = 0; c < 3; ++c) rgb[c] = float(std::min(1.0, base[c] * shade + specular));
       img.Z[i] = float(t);
       img.A[i] = 1;
@@ -125,7 +133,8 @@ ThresholdImage renderThreshold(const Scene& scene) {
   for (auto* c : {&img.Z, &img.A, &img.Nx, &img.Ny, &img.Nz}) c->assign(n, 0);
   const Camera camera(scene.camera, img.width, img.height);
   parallelTiles(img.width, img.height, [&](const tbb::blocked_range2d<int>& tile) {
-    std::visit([&](const auto& field) { thresholdTile(scene, field, camera, tile, img); }, scene.field);
+    std::visit([&](const auto& field) { thresholdTile(scene, field, camera, tile, img); },
+               scene.field);
   });
   return img;
 }

@@ -22,7 +22,8 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
     if (!desc.grid.empty()) {
       if (!file.hasGrid(desc.grid)) {
         std::string names;
-        for (auto it = file.beginName(); it != file.endName(); ++it) names += (names.empty() ? "" : ", ") + *it;
+        for (auto it = file.beginName(); it != file.endName(); ++it)
+          names += (names.empty() ? "" : ", ") + *it;
         throw InputError(desc.file, desc.path + ".grid",
                          "no grid named \"" + desc.grid + "\" (the file has: " + names + ")");
       }
@@ -37,8 +38,9 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
     file.close();
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)
-      throw InputError(desc.file, desc.path + ".grid",
-                       "grid \"" + base->getName() + "\" holds " + base->valueType() + ", not float");
+      throw InputError(
+          desc.file, desc.path + ".grid",
+          "grid \"" + base->getName() + "\" holds " + base->valueType() + ", not float");
     return grid;
   } catch (const openvdb::Exception& e) {
     throw InputError(desc.file, desc.path + ".file", std::string("cannot read VDB: ") + e.what());
@@ -57,7 +59,8 @@ GridField loadVdbField(const FieldDesc& desc) {
     openvdb::tools::sdfToFogVolume(*grid);
   }
   if (grid->activeVoxelCount() == 0)
-    throw InputError(desc.file, desc.path + ".grid", "grid \"" + grid->getName() + "\" has no active voxels");
+    throw InputError(desc.file, desc.path + ".grid",
+                     "grid \"" + grid->getName() + "\" has no active voxels");
 
   // DESIGN §2: values at inactive voxels are the background.
   const float background = grid->background();
@@ -68,14 +71,17 @@ GridField loadVdbField(const FieldDesc& desc) {
   const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
   const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
   if (extentMin && extentMax) {
-    extent = openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
-    if (extent.empty()) throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
+    extent =
+        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
+    if (extent.empty())
+      throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
   }
   const openvdb::Coord size = extent.dim();  // voxel centres per axis
   const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
   if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".grid",
-                     "active extent of " + std::to_string(count) + " voxels is too large for the dense sampler");
+    throw InputError(
+        desc.file, desc.path + ".grid",
+        "active extent of " + std::to_string(count) + " voxels is too large for the dense sampler");
 
   GridField field;
   field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, background);
@@ -90,7 +96,8 @@ GridField loadVdbField(const FieldDesc& desc) {
     lo = std::min(lo, double(v));
     hi = std::max(hi, double(v));
   }
-  if (!(lo <= hi)) throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
+  if (!(lo <= hi))
+    throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
   // A grid from `fieldray convert` records its source's range: the default normalisation then
   // matches the source's (whose inactive zeros count towards its min).

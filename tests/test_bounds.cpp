@@ -23,8 +23,13 @@ constexpr double kTau = 1.5, kGamma = 2, kC = 0.625;  // exact in float32
 /// A constant field c on the box [−2, 2]³ (fit none), orthographic camera along −z.
 json boundedScene(const TempDir& dir, const json& bounds) {
   test::writeRawFloat(dir.file("c.raw"), 5, 5, 5, [](int, int, int) { return kC; });
-  return json{{"field", {{"type", "raw"}, {"file", "c.raw"}, {"dims", {5, 5, 5}}, {"dtype", "float32"},
-                         {"origin", {-2, -2, -2}}, {"range", {0, 1}}}},
+  return json{{"field",
+               {{"type", "raw"},
+                {"file", "c.raw"},
+                {"dims", {5, 5, 5}},
+                {"dtype", "float32"},
+                {"origin", {-2, -2, -2}},
+                {"range", {0, 1}}}},
               {"fit", "none"},
               {"camera", {{"projection", "orthographic"}, {"eye", {0, 0, 5}}, {"height", 4}}},
               {"image", {{"width", 8}, {"height", 8}}},
@@ -68,7 +73,8 @@ TEST(Bounds, IcosphereChordsAreExactForEveryReader) {
   test::writeStl(dir.file("s.stl"), sphere);  // one vertex per corner: welded on load
   for (const char* file : {"s.obj", "s.ply", "s.stl"}) {
     json s = boundedScene(dir, {{{"mesh", file}}});
-    s["camera"] = {{"projection", "perspective"}, {"eye", {1.5, 1.0, 6}}, {"target", {0, 0, 0}}, {"fov", 40}};
+    s["camera"] = {
+        {"projection", "perspective"}, {"eye", {1.5, 1.0, 6}}, {"target", {0, 0, 0}}, {"fov", 40}};
     s["image"] = {{"width", 24}, {"height", 24}};
     const auto scene = build(s, dir);
     const PropertyImage img = renderProperties(*scene);
@@ -80,12 +86,12 @@ TEST(Bounds, IcosphereChordsAreExactForEveryReader) {
         double t0, t1, b0, b1;
         double chord = 0;
         if (test::convexChord(sphere, ray.eye(), ray.dir(), t0, t1) &&
-            test::convexChord(boxMesh(Vec3d(-2, -2, -2), Vec3d(2, 2, 2)), ray.eye(), ray.dir(), b0, b1))
+            test::convexChord(boxMesh(Vec3d(-2, -2, -2), Vec3d(2, 2, 2)), ray.eye(), ray.dir(), b0,
+                              b1))
           chord = std::max(0.0, std::min(t1, b1) - std::max(t0, b0));
         hits += chord > 0;
         // assimp reads vertices as float (ai_real), and A is stored as float.
-        EXPECT_NEAR(img.A[y * 24 + x], opacityOf(chord), 2e-6)
-            << file << " " << x << "," << y;
+        EXPECT_NEAR(img.A[y * 24 + x], opacityOf(chord), 2e-6) << file << " " << x << "," << y;
       }
     EXPECT_GT(hits, 100) << file;
   }
@@ -95,7 +101,9 @@ TEST(Bounds, HollowShellInsideOneOutsideTheOther) {
   TempDir dir;
   test::writeObj(dir.file("outer.obj"), boxMesh(Vec3d(-1.5, -1.5, -1.5), Vec3d(1.5, 1.5, 1.5)));
   test::writeObj(dir.file("inner.obj"), boxMesh(Vec3d(-0.9, -0.9, -0.9), Vec3d(0.9, 0.9, 0.9)));
-  const auto scene = build(boundedScene(dir, {{{"mesh", "outer.obj"}}, {{"mesh", "inner.obj"}, {"side", "outside"}}}), dir);
+  const auto scene = build(
+      boundedScene(dir, {{{"mesh", "outer.obj"}}, {{"mesh", "inner.obj"}, {"side", "outside"}}}),
+      dir);
   const PropertyImage img = renderProperties(*scene);
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 8; ++x) {
@@ -147,13 +155,17 @@ TEST(Bounds, TransformMovesTheMeshIntoTheFieldsWorld) {
   test::writeObj(dir.file("unit.obj"), boxMesh(Vec3d(0, 0, 0), Vec3d(1, 1, 1)));
   const json transform = {{"scale", 2}, {"rotate", {0, 0, 90}}, {"translate", {1, -1, -1}}};
   json s = boundedScene(dir, json::array({{{"mesh", "unit.obj"}, {"transform", transform}}}));
-  // scale → [0,2]³, rotate 90° about z → x ∈ [−2,0], y ∈ [0,2], translate → x ∈ [−1,1], y ∈ [−1,1], z ∈ [−1,1]
+  // scale → [0,2]³, rotate 90° about z → x ∈ [−2,0], y ∈ [0,2], translate → x ∈ [−1,1], y ∈ [−1,1],
+  // z ∈ [−1,1]
   const auto scene = build(s, dir);
-  EXPECT_NEAR(traceRay(*scene, WorldRay(Vec3d(0.9, 0.9, 5), Vec3d(0, 0, -1))).A, opacityOf(2), 1e-9);
+  EXPECT_NEAR(traceRay(*scene, WorldRay(Vec3d(0.9, 0.9, 5), Vec3d(0, 0, -1))).A, opacityOf(2),
+              1e-9);
   EXPECT_EQ(traceRay(*scene, WorldRay(Vec3d(1.1, 0, 5), Vec3d(0, 0, -1))).A, 0);
-  s["bounds"][0]["transform"] = {{"matrix", {{2, 0, 0, -1}, {0, 2, 0, -1}, {0, 0, 2, -1}, {0, 0, 0, 1}}}};
+  s["bounds"][0]["transform"] = {
+      {"matrix", {{2, 0, 0, -1}, {0, 2, 0, -1}, {0, 0, 2, -1}, {0, 0, 0, 1}}}};
   const auto matrix = build(s, dir);
-  EXPECT_NEAR(traceRay(*matrix, WorldRay(Vec3d(-0.9, 0.9, 5), Vec3d(0, 0, -1))).A, opacityOf(2), 1e-9);
+  EXPECT_NEAR(traceRay(*matrix, WorldRay(Vec3d(-0.9, 0.9, 5), Vec3d(0, 0, -1))).A, opacityOf(2),
+              1e-9);
 }
 
 TEST(Bounds, UnitFitMovesMeshesWithTheField) {
@@ -162,7 +174,8 @@ TEST(Bounds, UnitFitMovesMeshesWithTheField) {
   json s = boundedScene(dir, {{{"mesh", "cube.obj"}}});
   s["fit"] = "unit";  // the extent [−2,2]³ becomes [−0.5,0.5]³, the cube [−0.25,0.25]³
   const auto scene = build(s, dir);
-  EXPECT_NEAR(traceRay(*scene, WorldRay(Vec3d(0.2, -0.2, 3), Vec3d(0, 0, -1))).A, opacityOf(0.5), 1e-9);
+  EXPECT_NEAR(traceRay(*scene, WorldRay(Vec3d(0.2, -0.2, 3), Vec3d(0, 0, -1))).A, opacityOf(0.5),
+              1e-9);
   EXPECT_EQ(traceRay(*scene, WorldRay(Vec3d(0.3, 0, 3), Vec3d(0, 0, -1))).A, 0);
 }
 
@@ -181,15 +194,20 @@ TEST(Bounds, OpenAndInconsistentMeshesAreRefused) {
   open.triangles.pop_back();
   test::writeObj(dir.file("open.obj"), open);
   const std::string e1 = buildError(boundedScene(dir, {{{"mesh", "open.obj"}}}), dir);
-  EXPECT_NE(e1.find("open.obj: bounds[0].mesh: mesh is not closed: 3 open edges"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("open.obj: bounds[0].mesh: mesh is not closed: 3 open edges"),
+            std::string::npos)
+      << e1;
   TriangleMesh twisted = boxMesh(Vec3d(-1, -1, -1), Vec3d(1, 1, 1));
   std::swap(twisted.triangles[3][1], twisted.triangles[3][2]);
   test::writeObj(dir.file("twisted.obj"), twisted);
   const std::string e2 = buildError(boundedScene(dir, {{{"mesh", "twisted.obj"}}}), dir);
   EXPECT_NE(e2.find("not consistently oriented: 3 edges"), std::string::npos) << e2;
   test::writeText(dir.file("junk.obj"), "this is not a mesh\n");
-  EXPECT_NE(buildError(boundedScene(dir, {{{"mesh", "junk.obj"}}}), dir).find("junk.obj: bounds[0].mesh"), std::string::npos);
-  EXPECT_NE(buildError(boundedScene(dir, {{{"mesh", "none.obj"}}}), dir).find("cannot open"), std::string::npos);
+  EXPECT_NE(
+      buildError(boundedScene(dir, {{{"mesh", "junk.obj"}}}), dir).find("junk.obj: bounds[0].mesh"),
+      std::string::npos);
+  EXPECT_NE(buildError(boundedScene(dir, {{{"mesh", "none.obj"}}}), dir).find("cannot open"),
+            std::string::npos);
 }
 
 TEST(Bounds, InwardMeshIsFlippedAndDegenerateTrianglesAreHarmless) {
@@ -202,14 +220,16 @@ TEST(Bounds, InwardMeshIsFlippedAndDegenerateTrianglesAreHarmless) {
   ASSERT_EQ(scene->warnings.size(), 2u);
   EXPECT_NE(scene->warnings[0].find("flipped"), std::string::npos);
   const PropertyImage img = renderProperties(*scene);
-  for (std::size_t i = 0; i < img.pixelCount(); ++i) ASSERT_TRUE(std::isfinite(img.A[i]) && std::isfinite(img.C[i]));
+  for (std::size_t i = 0; i < img.pixelCount(); ++i)
+    ASSERT_TRUE(std::isfinite(img.A[i]) && std::isfinite(img.C[i]));
   EXPECT_NEAR(img.A[3 * 8 + 3], opacityOf(2), 1e-6);
 }
 
 TEST(Bounds, SurfacesCompositeFrontToBack) {
   TempDir dir;
   test::writeObj(dir.file("cube.obj"), boxMesh(Vec3d(-1, -1, -1), Vec3d(1, 1, 1)));
-  json s = boundedScene(dir, {{{"mesh", "cube.obj"}, {"surface", {{"opacity", 0.5}, {"color", {1, 0.5, 0}}}}}});
+  json s = boundedScene(
+      dir, {{{"mesh", "cube.obj"}, {"surface", {{"opacity", 0.5}, {"color", {1, 0.5, 0}}}}}});
   const auto scene = build(s, dir);
   const PropertyImage img = renderProperties(*scene);
   ASSERT_TRUE(img.hasSurfaces());

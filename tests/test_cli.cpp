@@ -1,11 +1,10 @@
 // The command line end to end: render to EXR and read the values back, `color` re-mapping,
 // and one test per class of bad input (exit 2, one line naming file and JSON path, no output).
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 
 #include <cmath>
-
-#include <OpenImageIO/imageio.h>
-#include <openvdb/openvdb.h>
 
 #include "fieldray/color_map.h"
 #include "fieldray/image_io.h"
@@ -43,13 +42,16 @@ class CliTest : public ::testing::Test {
     EXPECT_EQ(runFieldray(args, &err), 2) << args << "\n" << err;
     EXPECT_EQ(err.rfind("fieldray: error: ", 0), 0u) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-    for (const auto& m : mentions) EXPECT_NE(err.find(m), std::string::npos) << "'" << m << "' not in: " << err;
+    for (const auto& m : mentions)
+      EXPECT_NE(err.find(m), std::string::npos) << "'" << m << "' not in: " << err;
   }
   TempDir dir;
 };
 
 TEST_F(CliTest, RenderWritesPropertiesThatReadBack) {
-  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr") + " -o " + dir.file("p.png")), 0);
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr") + " -o " +
+                        dir.file("p.png")),
+            0);
   ImageMetadata meta;
   const PropertyImage img = readPropertyImage(dir.file("p.exr"), meta);
   ASSERT_EQ(img.width, 8);
@@ -70,7 +72,8 @@ TEST_F(CliTest, RenderWritesPropertiesThatReadBack) {
 }
 
 TEST_F(CliTest, OutputFromSceneAndSetOverrides) {
-  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q --set model.tau=4 --set output=o2.exr"), 0);
+  ASSERT_EQ(
+      runFieldray("render " + dir.file("s.json") + " -q --set model.tau=4 --set output=o2.exr"), 0);
   ImageMetadata meta;
   const PropertyImage img = readPropertyImage(dir.file("o2.exr"), meta);
   EXPECT_NEAR(img.A[3 * 8 + 3], 1 - std::exp(-4 * 0.6 * 3), 1e-6);
@@ -78,9 +81,14 @@ TEST_F(CliTest, OutputFromSceneAndSetOverrides) {
 
 TEST_F(CliTest, ColorRemapsWithoutTracingAndMatchesRender) {
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
-  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q --set color.hue_degrees=[120,60] --set color.saturation=1 -o " + dir.file("direct.exr")), 0);
-  ASSERT_EQ(runFieldray("color " + dir.file("p.exr") + " --set color.hue_degrees=[120,60] --set color.saturation=1 -o " + dir.file("remap.exr")), 0);
-
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") +
+                        " -q --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        dir.file("direct.exr")),
+            0);
+  ASSERT_EQ(runFieldray("color " + dir.file("p.exr") +
+                        " --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        dir.file("remap.exr")),
+            0);
 
   // Compare the colour channels through the same reader.
   auto rgb = [](const std::string& path) {
@@ -146,7 +154,8 @@ TEST_F(CliTest, BadVdbGrids) {
   json s = constantScene();
   s["field"] = {{"type", "vdb"}, {"file", "g.vdb"}, {"grid", "nope"}};
   write(s);
-  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "no grid named \"nope\"", "velocity"});
+  expectRejected("render " + dir.file("s.json"),
+                 {"g.vdb", "field.grid", "no grid named \"nope\"", "velocity"});
   s["field"]["grid"] = "velocity";
   write(s);
   expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "not float"});
@@ -161,13 +170,16 @@ TEST_F(CliTest, InfoDescribesScenesAndVdbFiles) {
   EXPECT_EQ(runFieldray("info " + dir.file("c.raw"), &err), 2);  // raw needs a scene for its dims
   EXPECT_NE(err.find("unsupported format"), std::string::npos) << err;
   EXPECT_EQ(runFieldray("info " + dir.file("nothing.vdb"), &err), 2);
-  test::writeText(dir.file("t.nrrd"), std::string("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n") +
-                                          std::string("\x01\x02\x03\x04\x05\x06\x07\x08"));
+  test::writeText(
+      dir.file("t.nrrd"),
+      std::string("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n") +
+          std::string("\x01\x02\x03\x04\x05\x06\x07\x08"));
   EXPECT_EQ(runFieldray("info " + dir.file("t.nrrd"), &err), 0) << err;
 }
 
 TEST_F(CliTest, BadOutputsLeaveNothingBehind) {
-  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("x.bmpx"), {"x.bmpx", "unsupported"});
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("x.bmpx"),
+                 {"x.bmpx", "unsupported"});
   expectRejected("render " + dir.file("s.json") + " -o " + dir.file("nodir/x.png"), {"nodir"});
   // An error during the render never touches an existing output.
   test::writeText(dir.file("keep.png"), "precious");
@@ -187,7 +199,9 @@ TEST_F(CliTest, ColorRejectsNonPropertyImages) {
   EXPECT_EQ(runFieldray("color " + dir.file("p.png") + " -o " + dir.file("q.png"), &err), 2);
   EXPECT_NE(err.find("not a property image"), std::string::npos) << err;
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
-  EXPECT_EQ(runFieldray("color " + dir.file("p.exr") + " --set model.tau=2 -o " + dir.file("q.png"), &err), 2);
+  EXPECT_EQ(runFieldray("color " + dir.file("p.exr") + " --set model.tau=2 -o " + dir.file("q.png"),
+                        &err),
+            2);
 }
 
 TEST(RealData, SmokeVdbRendersAndInfoDescribesIt) {

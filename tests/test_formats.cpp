@@ -4,9 +4,9 @@
 
 #include <cstring>
 
+#include "fem_util.h"
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
-#include "fem_util.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -51,9 +51,12 @@ TEST(Nrrd, AttachedBigEndianInt16WithSpacings) {
         bytes.push_back(char((v >> 8) & 0xff));
         bytes.push_back(char(v & 0xff));
       }
-  test::writeText(dir.file("a.nrrd"), "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 2 1.25\n"
-                                      "endian: big\nencoding: raw\n\n" + bytes);
-  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz, [](int i, int j, int k) { return std::lround(sampleValue(i, j, k)); });
+  test::writeText(dir.file("a.nrrd"),
+                  "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 2 1.25\n"
+                  "endian: big\nencoding: raw\n\n" +
+                      bytes);
+  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz,
+                      [](int i, int j, int k) { return std::lround(sampleValue(i, j, k)); });
   const GridField nrrd = loadNrrdField(nrrdDesc(dir.file("a.nrrd")));
   expectSameSamples(nrrd, loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz)));
   EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(0, 0), 0.5);
@@ -65,10 +68,13 @@ TEST(Nrrd, DetachedMultiFileAndGzipWithSpaceDirections) {
   TempDir dir;
   const int nx = 6, ny = 5, nz = 4;
   for (int k = 0; k < nz; ++k)
-    test::writeRawFloat(dir.file("slice." + std::to_string(k + 1)), nx, ny, 1, [&](int i, int j, int) { return sampleValue(i, j, k); });
-  test::writeText(dir.file("m.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: raw\n"
-                                      "space: right-anterior-superior\nspace directions: (0,0.5,0) (1,0,0) (0,0,2)\n"
-                                      "space origin: (10,20,30)\ndata file: slice.%d 1 4 1\n");
+    test::writeRawFloat(dir.file("slice." + std::to_string(k + 1)), nx, ny, 1,
+                        [&](int i, int j, int) { return sampleValue(i, j, k); });
+  test::writeText(
+      dir.file("m.nhdr"),
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: raw\n"
+      "space: right-anterior-superior\nspace directions: (0,0.5,0) (1,0,0) (0,0,2)\n"
+      "space origin: (10,20,30)\ndata file: slice.%d 1 4 1\n");
   test::writeRawFloat(dir.file("m.raw"), nx, ny, nz, sampleValue);
   const GridField multi = loadNrrdField(nrrdDesc(dir.file("m.nhdr")));
   expectSameSamples(multi, loadRawField(rawDesc(dir.file("m.raw"), nx, ny, nz)));
@@ -81,14 +87,17 @@ TEST(Nrrd, DetachedMultiFileAndGzipWithSpaceDirections) {
   gzFile gz = gzopen(dir.file("g.raw.gz").c_str(), "wb");
   gzwrite(gz, raw.data(), unsigned(raw.size()));
   gzclose(gz);
-  test::writeText(dir.file("g.nhdr"), "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: gzip\n"
-                                      "data file: g.raw.gz\n");
+  test::writeText(
+      dir.file("g.nhdr"),
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: gzip\n"
+      "data file: g.raw.gz\n");
   expectSameSamples(loadNrrdField(nrrdDesc(dir.file("g.nhdr"))), multi);
 }
 
 TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
   TempDir dir;
-  auto expectError = [&](const std::string& name, const std::string& text, const std::string& mention) {
+  auto expectError = [&](const std::string& name, const std::string& text,
+                         const std::string& mention) {
     test::writeText(dir.file(name), text);
     try {
       loadNrrdField(nrrdDesc(dir.file(name)));
@@ -97,11 +106,23 @@ TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
       EXPECT_NE(std::string(e.what()).find(mention), std::string::npos) << e.what();
     }
   };
-  expectError("huge.nrrd", "NRRD0004\ntype: double\ndimension: 3\nsizes: 100000 100000 100000\nendian: little\nencoding: raw\n\n", "exceeds the limit");
-  expectError("short.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\nendian: little\nencoding: raw\n\n1234", "claims 4000 bytes");
+  expectError("huge.nrrd",
+              "NRRD0004\ntype: double\ndimension: 3\nsizes: 100000 100000 100000\nendian: "
+              "little\nencoding: raw\n\n",
+              "exceeds the limit");
+  expectError(
+      "short.nrrd",
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\nendian: little\nencoding: raw\n\n1234",
+      "claims 4000 bytes");
   expectError("junk.nrrd", "this is no nrrd", "cannot read NRRD");
-  expectError("twod.nrrd", "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: raw\n\n0123456789abcdef", "2 axes");
-  expectError("missing.nhdr", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\ndata file: nothere.raw\n", "nothere");
+  expectError("twod.nrrd",
+              "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: "
+              "raw\n\n0123456789abcdef",
+              "2 axes");
+  expectError("missing.nhdr",
+              "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: "
+              "raw\ndata file: nothere.raw\n",
+              "nothere");
 }
 
 TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {
@@ -140,22 +161,32 @@ std::string vti(int nx, int ny, int nz, const std::string& format, bool zlib) {
     } else if (zlib) {
       uLongf size = compressBound(uLong(bytes.size()));
       std::string z(size, '\0');
-      compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+      compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+               uLong(bytes.size()));
       z.resize(size);
-      body = "format=\"binary\">" + test::base64(u32(1) + u32(std::uint32_t(bytes.size())) + u32(0) + u32(std::uint32_t(size))) +
+      body = "format=\"binary\">" +
+             test::base64(u32(1) + u32(std::uint32_t(bytes.size())) + u32(0) +
+                          u32(std::uint32_t(size))) +
              test::base64(z) + "</DataArray>";
     } else {
-      body = "format=\"binary\">" + test::base64(u32(std::uint32_t(bytes.size())) + bytes) + "</DataArray>";
+      body = "format=\"binary\">" + test::base64(u32(std::uint32_t(bytes.size())) + bytes) +
+             "</DataArray>";
     }
-    return "<Piece Extent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " " + std::to_string(1 + z0) + " " +
-           std::to_string(z1) + "\"><PointData Scalars=\"density\"><DataArray type=\"Float32\" Name=\"other\" format=\"ascii\">" +
-           std::string(std::size_t(nx * ny * (z1 - z0)), '1').replace(0, 0, "") + "</DataArray>"
-           "<DataArray type=\"Float32\" Name=\"density\" " + body + "</PointData></Piece>\n";
+    return "<Piece Extent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " " +
+           std::to_string(1 + z0) + " " + std::to_string(z1) +
+           "\"><PointData Scalars=\"density\"><DataArray type=\"Float32\" Name=\"other\" "
+           "format=\"ascii\">" +
+           std::string(std::size_t(nx * ny * (z1 - z0)), '1').replace(0, 0, "") +
+           "</DataArray>"
+           "<DataArray type=\"Float32\" Name=\"density\" " +
+           body + "</PointData></Piece>\n";
   };
-  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\"";
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt32\"";
   if (zlib) out += " compressor=\"vtkZLibDataCompressor\"";
-  out += "><ImageData WholeExtent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " 1 " + std::to_string(nz) +
-         "\" Origin=\"10 20 30\" Spacing=\"0.5 2 1.25\">\n";
+  out += "><ImageData WholeExtent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) +
+         " 1 " + std::to_string(nz) + "\" Origin=\"10 20 30\" Spacing=\"0.5 2 1.25\">\n";
   out += piece(0, nz / 2) + piece(nz / 2, nz) + "</ImageData>\n";
   if (!appended.empty()) out += "<AppendedData encoding=\"raw\">_" + appended + "</AppendedData>\n";
   return out + "</VTKFile>\n";
@@ -166,7 +197,8 @@ TEST(Vti, EveryEncodingReadsLikeRaw) {
   const int nx = 6, ny = 4, nz = 5;
   test::writeRawFloat(dir.file("a.raw"), nx, ny, nz, sampleValue);
   const GridField raw = loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz));
-  for (const auto& [format, zlib] : std::vector<std::pair<std::string, bool>>{{"binary", false}, {"binary", true}, {"appended", false}}) {
+  for (const auto& [format, zlib] : std::vector<std::pair<std::string, bool>>{
+           {"binary", false}, {"binary", true}, {"appended", false}}) {
     test::writeText(dir.file("a.vti"), vti(nx, ny, nz, format, zlib));
     FieldDesc d;
     d.type = FieldDesc::Type::Vti;
@@ -182,7 +214,8 @@ TEST(Vti, EveryEncodingReadsLikeRaw) {
   FieldDesc d;
   d.file = dir.file("b.vti");
   const GridField f = loadVtiField(d);
-  for (std::size_t i = 0; i < f.samples.size(); ++i) EXPECT_NEAR(f.samples.data()[i], raw.samples.data()[i], 1e-4);
+  for (std::size_t i = 0; i < f.samples.size(); ++i)
+    EXPECT_NEAR(f.samples.data()[i], raw.samples.data()[i], 1e-4);
   // Asking for a missing array, or a truncated file: InputError naming the file.
   d.array = "missing";
   EXPECT_THROW(loadVtiField(d), InputError);
@@ -215,16 +248,29 @@ TEST(Convert, RangeNormalizeAndVoxelSize) {
   const int n = 9;
   // v = 2 + x (x in voxels, spacing 0.5): normalised over --range 2,6 → (v − 2)/4.
   test::writeRawFloat(dir.file("v.raw"), n, n, n, [](int i, int, int) { return 2.0 + i; });
-  const nlohmann::json js = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {n, n, n}}, {"dtype", "float32"}, {"spacing", 0.5}}}};
+  const nlohmann::json js = {{"field",
+                              {{"type", "raw"},
+                               {"file", "v.raw"},
+                               {"dims", {n, n, n}},
+                               {"dtype", "float32"},
+                               {"spacing", 0.5}}}};
   test::writeText(dir.file("v.json"), js.dump());
   std::string err;
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("n.vdb") + " --range 2,6 --normalize", &err), 0) << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("n.vdb") +
+                                  " --range 2,6 --normalize",
+                              &err),
+            0)
+      << err;
   auto grid = readDensity(dir.file("n.vdb"));
   auto acc = grid->getConstAccessor();
-  for (int i = 0; i < n; ++i) EXPECT_FLOAT_EQ(acc.getValue(openvdb::Coord(i, 3, 4)), std::min(1.0f, float(i) / 4)) << i;
+  for (int i = 0; i < n; ++i)
+    EXPECT_FLOAT_EQ(acc.getValue(openvdb::Coord(i, 3, 4)), std::min(1.0f, float(i) / 4)) << i;
   EXPECT_EQ(grid->metaValue<openvdb::Vec2d>("fieldray:value_range"), openvdb::Vec2d(0, 1));
   // --range alone is recorded and becomes the default normalisation of the converted grid.
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("r.vdb") + " --range 0,20", &err), 0) << err;
+  ASSERT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("r.vdb") + " --range 0,20", &err),
+            0)
+      << err;
   grid = readDensity(dir.file("r.vdb"));
   EXPECT_FLOAT_EQ(grid->getConstAccessor().getValue(openvdb::Coord(5, 0, 0)), 7.0f);  // unchanged
   FieldDesc d;
@@ -233,14 +279,21 @@ TEST(Convert, RangeNormalizeAndVoxelSize) {
   EXPECT_DOUBLE_EQ(f.lo, 0);
   EXPECT_DOUBLE_EQ(f.invSpan, 1.0 / 20);
   // --voxel-size 0.25 (half the spacing): trilinear resampling of a linear field is exact.
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("h.vdb") + " --voxel-size 0.25", &err), 0) << err;
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("v.json") + " " + dir.file("h.vdb") + " --voxel-size 0.25", &err),
+      0)
+      << err;
   grid = readDensity(dir.file("h.vdb"));
   EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.25, 0.25, 0.25));
   acc = grid->getConstAccessor();
-  for (int i = 0; i <= 16; ++i) EXPECT_NEAR(acc.getValue(openvdb::Coord(i, 8, 8)), 2.0 + i * 0.25 / 0.5, 1e-5) << i;
+  for (int i = 0; i <= 16; ++i)
+    EXPECT_NEAR(acc.getValue(openvdb::Coord(i, 8, 8)), 2.0 + i * 0.25 / 0.5, 1e-5) << i;
   EXPECT_EQ(grid->metaValue<openvdb::Vec3i>("fieldray:extent_max"), openvdb::Vec3i(16, 16, 16));
   // Bad ranges are refused before anything is written.
-  EXPECT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("bad.vdb") + " --range 5,1", &err), 2);
+  EXPECT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("bad.vdb") + " --range 5,1", &err),
+            2);
   EXPECT_FALSE(test::fs::exists(dir.file("bad.vdb")));
 }
 
@@ -249,19 +302,25 @@ TEST(Convert, MetaImageStreamsLikeRaw) {
   // must store the same voxels.
   TempDir dir;
   const int nx = 10, ny = 7, nz = 12;
-  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, [](int i, int j, int k) { return (i + j) % 3 ? 0.0 : 1.0 + i - 0.5 * k; });
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz,
+                      [](int i, int j, int k) { return (i + j) % 3 ? 0.0 : 1.0 + i - 0.5 * k; });
   std::ifstream in(dir.file("v.raw"), std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-  const std::string header = "NDims = 3\nDimSize = 10 7 12\nElementSpacing = 0.5 0.5 2\nElementType = MET_FLOAT\n";
+  const std::string header =
+      "NDims = 3\nDimSize = 10 7 12\nElementSpacing = 0.5 0.5 2\nElementType = MET_FLOAT\n";
   test::writeText(dir.file("a.mha"), header + "ElementDataFile = LOCAL\n" + bytes);
   uLongf size = compressBound(uLong(bytes.size()));
   std::string z(size, '\0');
-  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+           uLong(bytes.size()));
   z.resize(size);
-  test::writeText(dir.file("b.mha"), header + "CompressedData = True\nElementDataFile = LOCAL\n" + z);
+  test::writeText(dir.file("b.mha"),
+                  header + "CompressedData = True\nElementDataFile = LOCAL\n" + z);
   std::string err;
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("a.mha") + " " + dir.file("a.vdb"), &err), 0) << err;
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("b.mha") + " " + dir.file("b.vdb"), &err), 0) << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("a.mha") + " " + dir.file("a.vdb"), &err), 0)
+      << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("b.mha") + " " + dir.file("b.vdb"), &err), 0)
+      << err;
   const auto a = readDensity(dir.file("a.vdb")), b = readDensity(dir.file("b.vdb"));
   EXPECT_EQ(a->activeVoxelCount(), b->activeVoxelCount());
   auto ea = a->getConstAccessor(), eb = b->getConstAccessor();
@@ -273,7 +332,8 @@ TEST(Convert, MetaImageStreamsLikeRaw) {
         ASSERT_EQ(ea.isValueOn(c), eb.isValueOn(c));
       }
   EXPECT_EQ(a->voxelSize(), openvdb::Vec3d(0.5, 0.5, 2));
-  EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"), b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
+  EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"),
+            b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
 }
 
 TEST(Convert, LevelSetsNeedFog) {
@@ -283,7 +343,8 @@ TEST(Convert, LevelSetsNeedFog) {
   std::string err;
   EXPECT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb"), &err), 2);
   EXPECT_NE(err.find("--fog"), std::string::npos) << err;
-  ASSERT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb") + " --fog", &err), 0) << err;
+  ASSERT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb") + " --fog", &err), 0)
+      << err;
   const auto grid = readDensity(dir.file("s.vdb"));
   EXPECT_EQ(grid->getGridClass(), openvdb::GRID_FOG_VOLUME);
   float lo = 1e9f, hi = -1e9f;
@@ -299,15 +360,23 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   TempDir dir;
   const int nx = 12, ny = 9, nz = 7;
   // Zero (inactive after conversion) around a blob, so the active box is smaller than the extent.
-  auto f = [](int i, int j, int k) { return (i > 2 && i < 9 && j > 1 && k > 1) ? 1.0 + 0.1 * i - 0.05 * j * k : 0.0; };
+  auto f = [](int i, int j, int k) {
+    return (i > 2 && i < 9 && j > 1 && k > 1) ? 1.0 + 0.1 * i - 0.05 * j * k : 0.0;
+  };
   test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, f);
-  const nlohmann::json base = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {nx, ny, nz}}, {"dtype", "float32"}, {"spacing", {0.5, 0.5, 1}}}},
+  const nlohmann::json base = {{"field",
+                                {{"type", "raw"},
+                                 {"file", "v.raw"},
+                                 {"dims", {nx, ny, nz}},
+                                 {"dtype", "float32"},
+                                 {"spacing", {0.5, 0.5, 1}}}},
                                {"image", {{"width", 24}, {"height", 20}}},
                                {"camera", {{"eye", {0.8, 0.6, 1.7}}, {"fov", 40}}},
                                {"model", {{"tau", 3}, {"gamma", 1.5}, {"step", 0.3}}}};
   test::writeText(dir.file("raw.json"), base.dump());
   std::string err;
-  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.vdb"), &err), 0) << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.vdb"), &err), 0)
+      << err;
 
   openvdb::initialize();
   openvdb::io::File file(dir.file("v.vdb"));
@@ -317,7 +386,8 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   auto acc = grid->getConstAccessor();
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) ASSERT_EQ(acc.getValue(openvdb::Coord(i, j, k)), float(f(i, j, k))) << i << j << k;
+      for (int i = 0; i < nx; ++i)
+        ASSERT_EQ(acc.getValue(openvdb::Coord(i, j, k)), float(f(i, j, k))) << i << j << k;
   EXPECT_LT(grid->activeVoxelCount(), openvdb::Index64(nx * ny * nz));
   EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.5, 0.5, 1));
 
@@ -331,7 +401,8 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   ASSERT_EQ(test::runFieldray("render " + dir.file("raw.json") + " -q -o " + dir.file("a.exr")), 0);
   ASSERT_EQ(test::runFieldray("render " + dir.file("vdb.json") + " -q -o " + dir.file("b.exr")), 0);
   ImageMetadata m;
-  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m), b = readPropertyImage(dir.file("b.exr"), m);
+  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m),
+                      b = readPropertyImage(dir.file("b.exr"), m);
   int covered = 0;
   for (std::size_t i = 0; i < a.pixelCount(); ++i) {
     covered += a.A[i] > 0;
@@ -343,7 +414,8 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   EXPECT_GT(covered, 50);
   // Never over the input; a bad output name leaves nothing.
   EXPECT_EQ(test::runFieldray("convert " + dir.file("v.vdb") + " " + dir.file("v.vdb"), &err), 2);
-  EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err), 2);
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err),
+            2);
 }
 
 }  // namespace
@@ -353,9 +425,11 @@ namespace fieldray {
 namespace {
 
 std::string vtkHeader(const char* encoding, int nx, int ny, int nz, const std::string& arrays) {
-  return std::string("# vtk DataFile Version 3.0\ntest\n") + encoding + "\nDATASET STRUCTURED_POINTS\nDIMENSIONS " +
-         std::to_string(nx) + " " + std::to_string(ny) + " " + std::to_string(nz) +
-         "\nSPACING 0.5 1 2\nORIGIN 1 2 3\nPOINT_DATA " + std::to_string(nx * ny * nz) + "\n" + arrays;
+  return std::string("# vtk DataFile Version 3.0\ntest\n") + encoding +
+         "\nDATASET STRUCTURED_POINTS\nDIMENSIONS " + std::to_string(nx) + " " +
+         std::to_string(ny) + " " + std::to_string(nz) +
+         "\nSPACING 0.5 1 2\nORIGIN 1 2 3\nPOINT_DATA " + std::to_string(nx * ny * nz) + "\n" +
+         arrays;
 }
 
 TEST(Vtk, AsciiAndBinaryMatchRawByName) {
@@ -372,12 +446,17 @@ TEST(Vtk, AsciiAndBinaryMatchRawByName) {
         for (int c = 3; c >= 0; --c) binary.push_back(char(b[c]));  // big-endian
         skipped += "\x01\x02";
       }
-  test::writeText(dir.file("a.vtk"), vtkHeader("ASCII", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
-  test::writeText(dir.file("b.vtk"), vtkHeader("BINARY", nx, ny, nz,
-                                               "SCALARS other short\nLOOKUP_TABLE default\n" + skipped +
-                                                   "\nSCALARS density float 1\nLOOKUP_TABLE default\n" + binary));
+  test::writeText(
+      dir.file("a.vtk"),
+      vtkHeader("ASCII", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  test::writeText(dir.file("b.vtk"),
+                  vtkHeader("BINARY", nx, ny, nz,
+                            "SCALARS other short\nLOOKUP_TABLE default\n" + skipped +
+                                "\nSCALARS density float 1\nLOOKUP_TABLE default\n" + binary));
   test::writeText(dir.file("a.txt"), ascii);
-  test::writeRawFloat(dir.file("r.raw"), nx, ny, nz, [](int i, int j, int k) { return std::stof(std::to_string(sampleValue(i, j, k))); });
+  test::writeRawFloat(dir.file("r.raw"), nx, ny, nz, [](int i, int j, int k) {
+    return std::stof(std::to_string(sampleValue(i, j, k)));
+  });
   FieldDesc d;
   d.file = dir.file("a.vtk");
   const GridField a = loadVtkField(d);
@@ -390,11 +469,15 @@ TEST(Vtk, AsciiAndBinaryMatchRawByName) {
   d.array = "nope";
   EXPECT_THROW(loadVtkField(d), InputError);
   // Truncated binary payload, wrong counts, not VTK.
-  test::writeText(dir.file("t.vtk"), vtkHeader("BINARY", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + binary.substr(0, 20)));
+  test::writeText(dir.file("t.vtk"), vtkHeader("BINARY", nx, ny, nz,
+                                               "SCALARS density float\nLOOKUP_TABLE default\n" +
+                                                   binary.substr(0, 20)));
   d.file = dir.file("t.vtk");
   d.array.clear();
   EXPECT_THROW(loadVtkField(d), InputError);
-  test::writeText(dir.file("c.vtk"), vtkHeader("ASCII", nx, ny, 9, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  test::writeText(
+      dir.file("c.vtk"),
+      vtkHeader("ASCII", nx, ny, 9, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
   d.file = dir.file("c.vtk");
   EXPECT_THROW(loadVtkField(d), InputError);
   d.file = dir.file("a.txt");
@@ -424,7 +507,8 @@ void putBigEndian(std::string& buf, std::size_t offset, std::uint32_t v, int byt
 }
 
 /// A small IEEE-float, inline-sorted SEG-Y cube written from scratch.
-void writeSegy(const std::string& path, int inlines, int crosslines, int samples, float (*value)(int, int, int)) {
+void writeSegy(const std::string& path, int inlines, int crosslines, int samples,
+               float (*value)(int, int, int)) {
   std::string file = std::string(3200, ' ') + std::string(400, '\0');
   putBigEndian(file, 3200 + 16, 4000, 2);     // sample interval (µs)
   putBigEndian(file, 3200 + 20, samples, 2);  // samples per trace
@@ -450,14 +534,16 @@ TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
   TempDir dir;
   auto value = [](int xl, int il, int k) { return float(std::sin(0.7 * k) * (1 + xl) - 0.5 * il); };
   writeSegy(dir.file("c.sgy"), 4, 3, 6, value);
-  test::writeRawFloat(dir.file("c.raw"), 3, 4, 6, [&](int i, int j, int k) { return value(i, j, k); });
+  test::writeRawFloat(dir.file("c.raw"), 3, 4, 6,
+                      [&](int i, int j, int k) { return value(i, j, k); });
   FieldDesc d;
   d.file = dir.file("c.sgy");
   const GridField segy = loadSegyField(d);
   expectSameSamples(segy, loadRawField(rawDesc(dir.file("c.raw"), 3, 4, 6)));
   d.segyValue = FieldDesc::SegyValue::Abs;
   const GridField abs = loadSegyField(d);
-  for (std::size_t i = 0; i < abs.samples.size(); ++i) ASSERT_EQ(abs.samples.data()[i], std::abs(segy.samples.data()[i]));
+  for (std::size_t i = 0; i < abs.samples.size(); ++i)
+    ASSERT_EQ(abs.samples.data()[i], std::abs(segy.samples.data()[i]));
   // Truncated: not a whole number of traces.
   std::ifstream in(dir.file("c.sgy"), std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -488,12 +574,14 @@ TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
     const GridField e = loadSegyField(d);
     for (int il = 0; il < 3; ++il)
       for (int xl = 0; xl < 2; ++xl)
-        for (int k = 0; k < n; ++k) ASSERT_NEAR(e.samples.at(xl, il, k), 1 + xl + 2 * il, 1e-5) << n << " " << k;
+        for (int k = 0; k < n; ++k)
+          ASSERT_NEAR(e.samples.at(xl, il, k), 1 + xl + 2 * il, 1e-5) << n << " " << k;
   }
 }
 
 TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
-  const std::string a = test::sharedData("seismic/f3.sgy"), b = test::sharedData("seismic/f3_Format5msb_ieeefloat.sgy");
+  const std::string a = test::sharedData("seismic/f3.sgy"),
+                    b = test::sharedData("seismic/f3_Format5msb_ieeefloat.sgy");
   if (a.empty() || b.empty()) GTEST_SKIP() << "../shared/data is absent";
   FieldDesc d;
   d.file = a;
@@ -516,9 +604,10 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   TempDir dir;
   const int nx = 5, ny = 3, nz = 4;
   test::writeRawFloat(dir.file("d.raw"), nx, ny, nz, sampleValue);
-  test::writeText(dir.file("d.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementSpacing = 0.5 1 2\n"
-                                     "Offset = 1 2 3\nElementType = MET_FLOAT\nBinaryData = True\n"
-                                     "BinaryDataByteOrderMSB = False\nElementDataFile = d.raw\n");
+  test::writeText(dir.file("d.mhd"),
+                  "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementSpacing = 0.5 1 2\n"
+                  "Offset = 1 2 3\nElementType = MET_FLOAT\nBinaryData = True\n"
+                  "BinaryDataByteOrderMSB = False\nElementDataFile = d.raw\n");
   FieldDesc d;
   d.file = dir.file("d.mhd");
   const GridField mhd = loadMhdField(d);
@@ -526,7 +615,9 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   EXPECT_EQ(mhd.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
   std::ifstream in(dir.file("d.raw"), std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-  const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
+  const std::string header =
+      "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nElementDataFile = "
+      "LOCAL\n";
   test::writeText(dir.file("l.mha"), header + bytes);
   d.file = dir.file("l.mha");
   expectSameSamples(loadMhdField(d), mhd);
@@ -536,10 +627,13 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   // CompressedData = True: one zlib stream, LOCAL and detached.
   uLongf size = compressBound(uLong(bytes.size()));
   std::string z(size, '\0');
-  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size()));
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+           uLong(bytes.size()));
   z.resize(size);
-  const std::string zheader = "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = True\nCompressedDataSize = " +
-                              std::to_string(size) + "\n";
+  const std::string zheader =
+      "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = "
+      "True\nCompressedDataSize = " +
+      std::to_string(size) + "\n";
   test::writeText(dir.file("z.mha"), zheader + "ElementDataFile = LOCAL\n" + z);
   d.file = dir.file("z.mha");
   expectSameSamples(loadMhdField(d), mhd);
@@ -548,10 +642,14 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   d.file = dir.file("z.mhd");
   expectSameSamples(loadMhdField(d), mhd);
   // Truncated, or claiming far more samples than the stream can hold: refused.
-  test::writeText(dir.file("zt.mha"), zheader + "ElementDataFile = LOCAL\n" + z.substr(0, z.size() / 2));
+  test::writeText(dir.file("zt.mha"),
+                  zheader + "ElementDataFile = LOCAL\n" + z.substr(0, z.size() / 2));
   d.file = dir.file("zt.mha");
   EXPECT_THROW(loadMhdField(d), InputError);
-  test::writeText(dir.file("zb.mha"), "NDims = 3\nDimSize = 5000 3000 4000\nElementType = MET_FLOAT\nCompressedData = True\nElementDataFile = LOCAL\n" + z);
+  test::writeText(dir.file("zb.mha"),
+                  "NDims = 3\nDimSize = 5000 3000 4000\nElementType = MET_FLOAT\nCompressedData = "
+                  "True\nElementDataFile = LOCAL\n" +
+                      z);
   d.file = dir.file("zb.mha");
   EXPECT_THROW(loadMhdField(d), InputError);
 }

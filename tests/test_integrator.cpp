@@ -10,7 +10,8 @@ namespace {
 
 TEST(PowerFunction, IntegerFastPathMatchesPow) {
   for (double e : {1.0, 2.0, 6.0, 11.0, 2.5, 0.3})
-    for (double x : {0.0, 0.1, 0.5, 0.99, 1.0}) EXPECT_NEAR(PowerFunction(e)(x), std::pow(x, e), 1e-15) << e << " " << x;
+    for (double x : {0.0, 0.1, 0.5, 0.99, 1.0})
+      EXPECT_NEAR(PowerFunction(e)(x), std::pow(x, e), 1e-15) << e << " " << x;
 }
 
 TEST(Integrator, ConstantDensityClosedForm) {
@@ -93,7 +94,8 @@ TEST(Integrator, ConstantPhaseScalesIntensity) {
   PropertyIntegrator in(tau, gamma, true);
   in.reset();
   in.begin(0, 0.1, k);
-  for (int i = 1; i <= 200; ++i) in.extend(i * 0.01, 0.1 + 0.8 * std::sin(i * 0.05) * std::sin(i * 0.05), k);
+  for (int i = 1; i <= 200; ++i)
+    in.extend(i * 0.01, 0.1 + 0.8 * std::sin(i * 0.05) * std::sin(i * 0.05), k);
   const PropertySet p = in.finish();
   EXPECT_NEAR(p.I, k * p.A / tau, 1e-12);
 }

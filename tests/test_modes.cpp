@@ -1,9 +1,8 @@
 // The paper's other models and extensions (issue #6) against closed forms.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include <OpenImageIO/imageio.h>
 
 #include "fieldray/animation.h"
 #include "fieldray/error.h"
@@ -24,11 +23,18 @@ json distanceScene(const TempDir& dir) {
   test::writeRawFloat(dir.file("d.raw"), 33, 33, 33, [](int i, int j, int k) {
     return Vec3d(i / 16.0 - 1, j / 16.0 - 1, k / 16.0 - 1).length();
   });
-  return json{{"field", {{"type", "raw"}, {"file", "d.raw"}, {"dims", {33, 33, 33}}, {"dtype", "float32"}, {"spacing", 1.0 / 16}}},
-              {"fit", "none"},
-              {"camera", {{"projection", "orthographic"}, {"eye", {1, 1, 6}}, {"target", {1, 1, 1}}, {"height", 2}}},
-              {"image", {{"width", 32}, {"height", 32}}},
-              {"model", {{"tau", 1}, {"gamma", 1}, {"step", 0.5}}}};
+  return json{
+      {"field",
+       {{"type", "raw"},
+        {"file", "d.raw"},
+        {"dims", {33, 33, 33}},
+        {"dtype", "float32"},
+        {"spacing", 1.0 / 16}}},
+      {"fit", "none"},
+      {"camera",
+       {{"projection", "orthographic"}, {"eye", {1, 1, 6}}, {"target", {1, 1, 1}}, {"height", 2}}},
+      {"image", {{"width", 32}, {"height", 32}}},
+      {"model", {{"tau", 1}, {"gamma", 1}, {"step", 0.5}}}};
 }
 
 std::unique_ptr<Scene> build(const json& s, const TempDir& dir) {
@@ -66,16 +72,20 @@ TEST(Threshold, DistanceFieldGivesTheSphere) {
 
 TEST(Threshold, ExactRootOnALinearField) {
   TempDir dir;
-  test::writeRawFloat(dir.file("l.raw"), 5, 5, 5, [](int i, int j, int k) { return 0.1 * i + 0.05 * j + 0.2 * k; });
-  json s{{"field", {{"type", "raw"}, {"file", "l.raw"}, {"dims", {5, 5, 5}}, {"dtype", "float32"}}},
-         {"fit", "none"},
-         {"mode", "threshold"},
-         {"threshold", {{"value", 0.5}}},
-         {"model", {{"step", 7}}},  // far coarser than the grid: the root is still exact
-         {"camera", {{"projection", "orthographic"}, {"eye", {2, 2, 10}}, {"target", {2, 2, 0}}, {"height", 1}}},
-         {"image", {{"width", 3}, {"height", 3}}}};
+  test::writeRawFloat(dir.file("l.raw"), 5, 5, 5,
+                      [](int i, int j, int k) { return 0.1 * i + 0.05 * j + 0.2 * k; });
+  json s{
+      {"field", {{"type", "raw"}, {"file", "l.raw"}, {"dims", {5, 5, 5}}, {"dtype", "float32"}}},
+      {"fit", "none"},
+      {"mode", "threshold"},
+      {"threshold", {{"value", 0.5}}},
+      {"model", {{"step", 7}}},  // far coarser than the grid: the root is still exact
+      {"camera",
+       {{"projection", "orthographic"}, {"eye", {2, 2, 10}}, {"target", {2, 2, 0}}, {"height", 1}}},
+      {"image", {{"width", 3}, {"height", 3}}}};
   const ThresholdImage img = renderThreshold(*build(s, dir));
-  // Centre ray x = y = 2: v = 0.3 + 0.2 z = 0.5 at z = 1, so Z = 9; the normal is ∇v, flipped to face the eye.
+  // Centre ray x = y = 2: v = 0.3 + 0.2 z = 0.5 at z = 1, so Z = 9; the normal is ∇v, flipped to
+  // face the eye.
   EXPECT_NEAR(img.Z[4], 9, 1e-6);
   EXPECT_NEAR(img.Nz[4], 0.2 / std::sqrt(0.01 + 0.0025 + 0.04), 1e-5);
 }
@@ -99,13 +109,22 @@ TEST(Threshold, AWindowFindsBothFaces) {
 TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
   TempDir dir;
   auto f = [](const Vec3d& p) { return 0.5 + 0.3 * p.x() - 0.2 * p.y() + 0.1 * p.z(); };
-  test::writeRawFloat(dir.file("l.raw"), 9, 9, 9, [&](int i, int j, int k) { return f(Vec3d(i, j, k) * 0.25); });
-  json s{{"field", {{"type", "raw"}, {"file", "l.raw"}, {"dims", {9, 9, 9}}, {"dtype", "float32"}, {"spacing", 0.25}}},
-         {"fit", "none"},
-         {"mode", "slice"},
-         {"slices", {{{"point", {1, 1, 0.7}}, {"normal", {0.2, 0.1, 1}}}, {{"axis", "x"}, {"at", 0.25}}}},
-         {"camera", {{"projection", "perspective"}, {"eye", {3.5, 2.5, 5}}, {"target", {1, 1, 1}}, {"fov", 35}}},
-         {"image", {{"width", 20}, {"height", 20}}}};
+  test::writeRawFloat(dir.file("l.raw"), 9, 9, 9,
+                      [&](int i, int j, int k) { return f(Vec3d(i, j, k) * 0.25); });
+  json s{
+      {"field",
+       {{"type", "raw"},
+        {"file", "l.raw"},
+        {"dims", {9, 9, 9}},
+        {"dtype", "float32"},
+        {"spacing", 0.25}}},
+      {"fit", "none"},
+      {"mode", "slice"},
+      {"slices",
+       {{{"point", {1, 1, 0.7}}, {"normal", {0.2, 0.1, 1}}}, {{"axis", "x"}, {"at", 0.25}}}},
+      {"camera",
+       {{"projection", "perspective"}, {"eye", {3.5, 2.5, 5}}, {"target", {1, 1, 1}}, {"fov", 35}}},
+      {"image", {{"width", 20}, {"height", 20}}}};
   const auto scene = build(s, dir);
   const SliceImage img = renderSlices(*scene);
   const Camera camera(scene->camera, 20, 20);
@@ -118,7 +137,8 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
       const Vec3d p = camera.pixelRay(x, y)(img.Z[i]);
       Vec3d n(0.2, 0.1, 1);
       n.normalize();
-      const bool onPlane = std::abs((p - Vec3d(1, 1, 0.7)).dot(n)) < 1e-6 || std::abs(p.x() - 0.5) < 1e-6;
+      const bool onPlane =
+          std::abs((p - Vec3d(1, 1, 0.7)).dot(n)) < 1e-6 || std::abs(p.x() - 0.5) < 1e-6;
       EXPECT_TRUE(onPlane) << x << "," << y;
       EXPECT_NEAR(img.V[i], f(p), 1e-6);
     }
@@ -128,11 +148,20 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
 TEST(Xray, ConstantFieldTransmittance) {
   TempDir dir;
   test::writeRawFloat(dir.file("c.raw"), 4, 4, 4, [](int, int, int) { return 0.5; });
-  json s{{"field", {{"type", "raw"}, {"file", "c.raw"}, {"dims", {4, 4, 4}}, {"dtype", "float32"}, {"range", {0, 1}}}},
+  json s{{"field",
+          {{"type", "raw"},
+           {"file", "c.raw"},
+           {"dims", {4, 4, 4}},
+           {"dtype", "float32"},
+           {"range", {0, 1}}}},
          {"fit", "none"},
          {"mode", "xray"},
          {"model", {{"tau", 2}, {"gamma", 3}}},
-         {"camera", {{"projection", "orthographic"}, {"eye", {1.5, 1.5, 9}}, {"target", {1.5, 1.5, 0}}, {"height", 2}}},
+         {"camera",
+          {{"projection", "orthographic"},
+           {"eye", {1.5, 1.5, 9}},
+           {"target", {1.5, 1.5, 0}},
+           {"height", 2}}},
          {"image", {{"width", 4}, {"height", 4}}},
          {"output", "x.exr"}};
   test::writeText(dir.file("s.json"), s.dump());
@@ -182,11 +211,15 @@ TEST(Animation, FrameAloneEqualsFrameInARun) {
   test::fs::create_directories(dir.file("run"));
   test::fs::create_directories(dir.file("alone"));
   ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -q"), 0);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(test::fs::exists(dir.file("run/f_0" + std::to_string(k) + ".exr")));
-  ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -q --frames 1 -o " + dir.file("alone/f_##.exr")), 0);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(test::fs::exists(dir.file("run/f_0" + std::to_string(k) + ".exr")));
+  ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -q --frames 1 -o " +
+                              dir.file("alone/f_##.exr")),
+            0);
   EXPECT_FALSE(test::fs::exists(dir.file("alone/f_00.exr")));
   ImageMetadata m;
-  const PropertyImage a = readPropertyImage(dir.file("run/f_01.exr"), m), b = readPropertyImage(dir.file("alone/f_01.exr"), m);
+  const PropertyImage a = readPropertyImage(dir.file("run/f_01.exr"), m),
+                      b = readPropertyImage(dir.file("alone/f_01.exr"), m);
   EXPECT_EQ(a.A, b.A);
   EXPECT_EQ(a.C, b.C);
   const PropertyImage c = readPropertyImage(dir.file("run/f_02.exr"), m);
@@ -204,10 +237,12 @@ namespace {
 
 TEST(Sweep, SheetSizeAndOrder) {
   TempDir dir;
-  json s = json::parse(R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}], "range": [0, 20]},
+  json s = json::parse(
+      R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}], "range": [0, 20]},
     "mode": "xray", "image": {"width": 10, "height": 8}, "model": {"gamma": 1}})");
   test::writeText(dir.file("s.json"), s.dump());
-  ASSERT_EQ(test::runFieldray("sweep " + dir.file("s.json") + " --set-grid model.tau=1,8 --set-grid xray.invert=false,true -o " +
+  ASSERT_EQ(test::runFieldray("sweep " + dir.file("s.json") +
+                              " --set-grid model.tau=1,8 --set-grid xray.invert=false,true -o " +
                               dir.file("sheet.exr")),
             0);
   auto in = OIIO::ImageInput::open(dir.file("sheet.exr"));
@@ -232,7 +267,8 @@ TEST(Threshold, ExrCarriesTheSurfaceChannels) {
   test::writeText(dir.file("s.json"), s.dump());
   ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -o " + dir.file("t.exr")), 0);
   auto in = OIIO::ImageInput::open(dir.file("t.exr"));
-  for (const char* c : {"R", "G", "B", "Z", "A", "N.x", "N.y", "N.z"}) EXPECT_GE(in->spec().channelindex(c), 0) << c;
+  for (const char* c : {"R", "G", "B", "Z", "A", "N.x", "N.y", "N.z"})
+    EXPECT_GE(in->spec().channelindex(c), 0) << c;
 }
 
 }  // namespace

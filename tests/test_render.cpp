@@ -16,10 +16,10 @@
 namespace fieldray {
 namespace {
 
-using test::TempDir;
 using test::chord;
 using test::LinearField;
 using test::linearTruth;
+using test::TempDir;
 using json = nlohmann::json;
 
 std::unique_ptr<Scene> build(const json& scene, const TempDir& dir) {
@@ -27,7 +27,12 @@ std::unique_ptr<Scene> build(const json& scene, const TempDir& dir) {
 }
 
 json rawScene(const std::string& file, int nx, int ny, int nz, const json& spacing) {
-  return json{{"field", {{"type", "raw"}, {"file", file}, {"dims", {nx, ny, nz}}, {"dtype", "float32"}, {"spacing", spacing}}},
+  return json{{"field",
+               {{"type", "raw"},
+                {"file", file},
+                {"dims", {nx, ny, nz}},
+                {"dtype", "float32"},
+                {"spacing", spacing}}},
               {"fit", "none"},
               {"image", {{"width", 16}, {"height", 12}}},
               {"model", {{"tau", 1.5}, {"gamma", 2.0}, {"step", 0.5}}}};
@@ -39,7 +44,10 @@ TEST(Render, ConstantFieldOrthographicAxisRays) {
   test::writeRawFloat(dir.file("c.raw"), 5, 4, 6, [&](int, int, int) { return c; });
   json s = rawScene("c.raw", 5, 4, 6, {0.5, 0.25, 1.0});
   s["field"]["range"] = {0, 1};
-  s["camera"] = {{"projection", "orthographic"}, {"eye", {1, 0.375, 10}}, {"target", {1, 0.375, 0}}, {"height", 1.0}};
+  s["camera"] = {{"projection", "orthographic"},
+                 {"eye", {1, 0.375, 10}},
+                 {"target", {1, 0.375, 0}},
+                 {"height", 1.0}};
   const auto scene = build(s, dir);
   const PropertyImage img = renderProperties(*scene);
   const double tau = 1.5, gamma = 2, L = 5.0;  // z extent (6 − 1) · 1
@@ -114,8 +122,14 @@ TEST_F(LinearFieldTest, ExactAtACoarseStepOnAxisAndObliqueRays) {
 TEST_F(LinearFieldTest, BothProjectionsThroughTheCamera) {
   for (const char* projection : {"perspective", "orthographic"}) {
     json js = scene(2.0);
-    js["camera"] = {{"projection", projection}, {"eye", {4.5, 3.6, 7.0}}, {"target", {1.5, 1.4, 1.0}}, {"up", {0, 1, 0}}};
-    if (std::string(projection) == "perspective") js["camera"]["fov"] = 35; else js["camera"]["height"] = 3.0;
+    js["camera"] = {{"projection", projection},
+                    {"eye", {4.5, 3.6, 7.0}},
+                    {"target", {1.5, 1.4, 1.0}},
+                    {"up", {0, 1, 0}}};
+    if (std::string(projection) == "perspective")
+      js["camera"]["fov"] = 35;
+    else
+      js["camera"]["height"] = 3.0;
     const auto s = build(js, dir);
     const PropertyImage img = renderProperties(*s);
     const Camera camera(s->camera, img.width, img.height);
@@ -170,11 +184,12 @@ TEST(Render, NonFiniteSamplesNeverReachTheImage) {
   const PropertyImage img = renderProperties(*scene);
   int covered = 0;
   for (std::size_t i = 0; i < img.pixelCount(); ++i) {
-    for (float v : {img.M[i], img.D[i], img.I[i], img.C[i], img.A[i]}) ASSERT_TRUE(std::isfinite(v));
+    for (float v : {img.M[i], img.D[i], img.I[i], img.C[i], img.A[i]})
+      ASSERT_TRUE(std::isfinite(v));
     covered += img.A[i] > 0;
   }
   EXPECT_GT(covered, 10);
-  EXPECT_DOUBLE_EQ(scene->rangeLo, 0.0);   // the finite extremes of the data
+  EXPECT_DOUBLE_EQ(scene->rangeLo, 0.0);  // the finite extremes of the data
   EXPECT_NEAR(scene->rangeHi, 1.5, 1e-6);
 }
 
@@ -210,7 +225,8 @@ std::string writeSparseVdb(const TempDir& dir) {
         for (int i = -4; i <= 4; ++i) {
           const double r2 = i * i + j * j + k * k;
           if (r2 > 16) continue;
-          acc.setValue(openvdb::Coord(int(c.x()) + i, int(c.y()) + j, int(c.z()) + k), float(std::exp(-r2 / 8)));
+          acc.setValue(openvdb::Coord(int(c.x()) + i, int(c.y()) + j, int(c.z()) + k),
+                       float(std::exp(-r2 / 8)));
         }
   const std::string path = dir.file("sparse.vdb");
   openvdb::io::File(path).write({grid});
@@ -254,13 +270,21 @@ TEST(Render, BitIdenticalForAnyThreadCount) {
     one = renderProperties(*scene);
   }
   many = renderProperties(*scene);
-  for (auto [x, y] : {std::pair{&one.M, &many.M}, {&one.D, &many.D}, {&one.I, &many.I}, {&one.C, &many.C}, {&one.A, &many.A}})
+  for (auto [x, y] : {std::pair{&one.M, &many.M},
+                      {&one.D, &many.D},
+                      {&one.I, &many.I},
+                      {&one.C, &many.C},
+                      {&one.A, &many.A}})
     EXPECT_EQ(std::memcmp(x->data(), y->data(), x->size() * sizeof(float)), 0);
 }
 
 TEST(Render, ChargesPeakAtTheChargeAndStayFinite) {
   TempDir dir;
-  json s{{"field", {{"type", "charges"}, {"charges", {{{"position", {0, 0, 0}}, {"charge", 1}}}}, {"box", {{-1, -1, -1}, {1, 1, 1}}}, {"range", {0, 10}}}},
+  json s{{"field",
+          {{"type", "charges"},
+           {"charges", {{{"position", {0, 0, 0}}, {"charge", 1}}}},
+           {"box", {{-1, -1, -1}, {1, 1, 1}}},
+           {"range", {0, 10}}}},
          {"fit", "none"},
          {"camera", {{"projection", "orthographic"}, {"eye", {0, 0, 5}}, {"height", 2.5}}},
          {"image", {{"width", 33}, {"height", 33}}}};

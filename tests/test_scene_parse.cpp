@@ -40,7 +40,8 @@ TEST(SceneParse, Defaults) {
 }
 
 TEST(SceneParse, RelativePathsResolveAgainstTheSceneFolder) {
-  json s = json::parse(R"({"field": {"type": "vdb", "file": "../data/a.vdb"}, "output": "out/x.png"})");
+  json s =
+      json::parse(R"({"field": {"type": "vdb", "file": "../data/a.vdb"}, "output": "out/x.png"})");
   const SceneDesc d = parseScene(s, "scenes/s.json");
   EXPECT_EQ(d.field.file, "data/a.vdb");
   EXPECT_EQ(d.output, "scenes/out/x.png");
@@ -99,10 +100,14 @@ TEST(SceneParse, ErrorsNameTheJsonPath) {
   s = minimal();
   s["field"]["charges"][0]["position"] = {0, 0};
   expectError(s, "field.charges[0].position");
-  expectError(json::parse(R"({"field": {"type": "raw", "file": "a.raw", "dims": [4, 4, 1], "dtype": "float32"}})"),
-              "field.dims[2]");
-  expectError(json::parse(R"({"field": {"type": "raw", "file": "a.raw", "dims": [4, 4, 4], "dtype": "half"}})"),
-              "field.dtype");
+  expectError(
+      json::parse(
+          R"({"field": {"type": "raw", "file": "a.raw", "dims": [4, 4, 1], "dtype": "float32"}})"),
+      "field.dims[2]");
+  expectError(
+      json::parse(
+          R"({"field": {"type": "raw", "file": "a.raw", "dims": [4, 4, 4], "dtype": "half"}})"),
+      "field.dtype");
   s = minimal();
   s["color"] = {{"hue", "Q"}};
   expectError(s, "color.hue");

@@ -3,11 +3,11 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -20,9 +20,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("fieldray-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" +
-             std::to_string(::getpid()));
+    path_ = fs::temp_directory_path() / ("fieldray-" + std::string(info->test_suite_name()) + "-" +
+                                         info->name() + "-" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -59,9 +58,14 @@ inline std::string sharedData(const std::string& relative) {
 }
 
 /// Runs the fieldray binary with `args`; returns the exit status, stderr in `err`.
-inline int runFieldray(const std::string& args, std::string* err = nullptr, const std::string& errFile = "") {
-  const std::string errPath = errFile.empty() ? (fs::temp_directory_path() / ("fieldray-stderr-" + std::to_string(::getpid()))).string() : errFile;
-  const std::string cmd = std::string(FIELDRAY_BINARY) + " " + args + " 2>" + errPath + " >/dev/null";
+inline int runFieldray(const std::string& args, std::string* err = nullptr,
+                       const std::string& errFile = "") {
+  const std::string errPath =
+      errFile.empty()
+          ? (fs::temp_directory_path() / ("fieldray-stderr-" + std::to_string(::getpid()))).string()
+          : errFile;
+  const std::string cmd =
+      std::string(FIELDRAY_BINARY) + " " + args + " 2>" + errPath + " >/dev/null";
   const int status = std::system(cmd.c_str());
   if (err) {
     std::ifstream in(errPath);

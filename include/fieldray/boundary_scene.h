@@ -92,7 +92,7 @@ class BoundaryScene {
 
  private:
   struct Plane {
-    Vec3d normal;  // outward, unnormalised
+    Vec3d normal;   // outward, unnormalised
     double offset;  // normal · v0
   };
   struct Mesh {

@@ -49,7 +49,9 @@ class ChargesField {
    public:
     RaySampler(const ChargesField& f, const WorldRay& ray) : field_(&f), ray_(ray) {}
     double value(double t) const { return field_->potential(ray_(t)); }
-    double value(double t, Vec3d& worldGradient) const { return field_->potential(ray_(t), worldGradient); }
+    double value(double t, Vec3d& worldGradient) const {
+      return field_->potential(ray_(t), worldGradient);
+    }
 
    private:
     const ChargesField* field_;

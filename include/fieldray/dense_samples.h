@@ -49,7 +49,8 @@ class DenseSamples {
     const double y0 = x00 + c.fy * (x10 - x00), y1 = x01 + c.fy * (x11 - x01);
     const double dx0 = (c100 - c000) + c.fy * ((c110 - c010) - (c100 - c000));
     const double dx1 = (c101 - c001) + c.fy * ((c111 - c011) - (c101 - c001));
-    gradient = Vec3d(dx0 + c.fz * (dx1 - dx0), (x10 - x00) + c.fz * ((x11 - x01) - (x10 - x00)), y1 - y0);
+    gradient =
+        Vec3d(dx0 + c.fz * (dx1 - dx0), (x10 - x00) + c.fz * ((x11 - x01) - (x10 - x00)), y1 - y0);
     return y0 + c.fz * (y1 - y0);
   }
 
@@ -73,9 +74,7 @@ class DenseSamples {
     c.base = index(i, j, k);
     return c;
   }
-  std::size_t index(int i, int j, int k) const {
-    return (std::size_t(k) * ny_ + j) * nx_ + i;
-  }
+  std::size_t index(int i, int j, int k) const { return (std::size_t(k) * ny_ + j) * nx_ + i; }
 
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::size_t sliceSize_ = 0;

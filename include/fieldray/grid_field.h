@@ -20,9 +20,9 @@ class GridField {
  public:
   DenseSamples samples;
   Affine worldFromIndex, indexFromWorld;
-  Vec3d extentMax{1, 1, 1};  ///< extent in local index space is [0, extentMax]
-  double lo = 0, invSpan = 1;  ///< normalisation (DESIGN §1)
-  double step = 1;             ///< sampling step in world units
+  Vec3d extentMax{1, 1, 1};      ///< extent in local index space is [0, extentMax]
+  double lo = 0, invSpan = 1;    ///< normalisation (DESIGN §1)
+  double step = 1;               ///< sampling step in world units
   Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
   std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
 
@@ -46,7 +46,9 @@ class GridField {
   class RaySampler {
    public:
     RaySampler(const GridField& f, const WorldRay& ray)
-        : field_(&f), o_(f.indexFromWorld.apply(ray.eye())), d_(f.indexFromWorld.applyLinear(ray.dir())) {}
+        : field_(&f),
+          o_(f.indexFromWorld.apply(ray.eye())),
+          d_(f.indexFromWorld.applyLinear(ray.dir())) {}
     double value(double t) const { return field_->samples.sample(o_ + d_ * t); }
     double value(double t, Vec3d& worldGradient) const {
       Vec3d g;
@@ -67,7 +69,8 @@ class GridField {
   /// With HDDA, outside the active spans v is the background's, so the interval's ends and
   /// the spans' ends join them exactly with constant segments.
   template <class MarchFn>
-  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState& state, MarchFn&& march) const {
+  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState& state,
+                   MarchFn&& march) const {
     if (!state.walker) {
       march(iv.t0, iv.t1);
       return;

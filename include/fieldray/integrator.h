@@ -30,9 +30,8 @@ class PowerFunction {
  public:
   explicit PowerFunction(double exponent)
       : exponent_(exponent),
-        integer_(exponent == std::floor(exponent) && exponent >= 1 && exponent <= 64
-                     ? int(exponent)
-                     : 0) {}
+        integer_(exponent == std::floor(exponent) && exponent >= 1 && exponent <= 64 ? int(exponent)
+                                                                                     : 0) {}
   double operator()(double x) const {
     if (integer_ == 0) return std::pow(x, exponent_);
     double result = 1, base = x;
@@ -116,7 +115,8 @@ class PropertyIntegrator {
 
   /// Closes the current run; the next begin() starts a disjoint interval of S.
   void endRun() {
-    if (record_ && open_) runEnds_.push_back({t_, withPhase_ ? p_.I : -std::expm1(-tau_ * p_.Lambda) / tau_});
+    if (record_ && open_)
+      runEnds_.push_back({t_, withPhase_ ? p_.I : -std::expm1(-tau_ * p_.Lambda) / tau_});
     open_ = false;
   }
   bool inRun() const { return open_; }

@@ -3,9 +3,9 @@
 // keys nobody asked for.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <openvdb/math/Vec3.h>
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>

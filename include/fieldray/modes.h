@@ -22,7 +22,7 @@ ThresholdImage renderThreshold(const Scene& scene);
 
 struct SliceImage {
   int width = 0, height = 0;
-  std::vector<float> rgb;  ///< interleaved: the planes (over the emitter when asked)
+  std::vector<float> rgb;      ///< interleaved: the planes (over the emitter when asked)
   std::vector<float> V, Z, A;  ///< raw field value at the first plane hit in S, its distance, hit
 };
 

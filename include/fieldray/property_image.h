@@ -18,7 +18,13 @@ struct PropertyImage {
 
   PropertyImage() = default;
   PropertyImage(int w, int h)
-      : width(w), height(h), M(std::size_t(w) * h), D(M.size()), I(M.size()), C(M.size()), A(M.size()) {}
+      : width(w),
+        height(h),
+        M(std::size_t(w) * h),
+        D(M.size()),
+        I(M.size()),
+        C(M.size()),
+        A(M.size()) {}
 
   std::size_t pixelCount() const { return M.size(); }
   bool hasSurfaces() const { return !surfaceW.empty(); }
@@ -31,11 +37,16 @@ struct PropertyImage {
   }
   const std::vector<float>& channel(Property p) const {
     switch (p) {
-      case Property::M: return M;
-      case Property::D: return D;
-      case Property::I: return I;
-      case Property::C: return C;
-      case Property::A: break;
+      case Property::M:
+        return M;
+      case Property::D:
+        return D;
+      case Property::I:
+        return I;
+      case Property::C:
+        return C;
+      case Property::A:
+        break;
     }
     return A;
   }

@@ -15,7 +15,8 @@ namespace fieldray {
 /// Feeds `integrator` the samples of span [a, b] ⊂ interval (t0 = start of the interval,
 /// lattice step h). `density(t, j)` returns ρ at t and sets the phase value j.
 template <class DensityFn, class Sink = PropertyIntegrator>
-inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density, Sink& integrator) {
+inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density,
+                      Sink& integrator) {
   double j = 1;
   if (!integrator.inRun()) {
     const double rho = density(a, j);
@@ -40,8 +41,10 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
 /// The emitter model over every interval of S: traversal by the field, integration by
 /// `integrator`. Dispatched per tile on the concrete field type (no virtual call per sample).
 template <bool kPhase, class FieldT, class PhaseT>
-void integrateEmitter(const FieldT& field, const WorldRay& ray, const std::vector<RayInterval>& intervals,
-                      typename FieldT::ThreadState& state, const PhaseT& phase, PropertyIntegrator& integrator) {
+void integrateEmitter(const FieldT& field, const WorldRay& ray,
+                      const std::vector<RayInterval>& intervals,
+                      typename FieldT::ThreadState& state, const PhaseT& phase,
+                      PropertyIntegrator& integrator) {
   const auto sampler = field.raySampler(ray);
   auto density = [&](double t, double& j) {
     if constexpr (kPhase) {
@@ -54,7 +57,9 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray, const std::vecto
     }
   };
   for (const RayInterval& iv : intervals) {
-    field.forEachSpan(sampler, iv, state, [&](double a, double b) { marchSpan(iv.t0, field.step, a, b, density, integrator); });
+    field.forEachSpan(sampler, iv, state, [&](double a, double b) {
+      marchSpan(iv.t0, field.step, a, b, density, integrator);
+    });
     integrator.endRun();
   }
 }

@@ -35,12 +35,12 @@ struct Scene {
   std::unique_ptr<BoundaryScene> boundary;  ///< mesh 0: the extent; then the bounding meshes
   std::vector<SurfaceStyle> surfaces;       ///< per boundary mesh
   bool drawsSurfaces = false;
-  std::vector<std::string> warnings;        ///< for the user (main prints them)
-  CameraDesc camera;                        ///< as given, or framing the extent
+  std::vector<std::string> warnings;  ///< for the user (main prints them)
+  CameraDesc camera;                  ///< as given, or framing the extent
   PhaseFunction phase{PhaseMode::None, {}, 0};
   std::vector<FittedPlane> slicePlanes;  ///< mode slice
-  double rangeLo = 0, rangeHi = 1;  ///< the field's normalisation range
-  double fitScale = 1;              ///< fitted = fitScale · (world − fitCentre)
+  double rangeLo = 0, rangeHi = 1;       ///< the field's normalisation range
+  double fitScale = 1;                   ///< fitted = fitScale · (world − fitCentre)
   Vec3d fitCentre{0, 0, 0};
 };
 

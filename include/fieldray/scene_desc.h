@@ -3,10 +3,10 @@
 // Every user-facing value keeps the JSON path it came from, so build-time errors can name it.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <openvdb/math/Vec3.h>
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,10 +31,10 @@ struct FieldDesc {
   enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Mesh };
   enum class SegyValue { Raw, Abs, Envelope };
   Type type = Type::Charges;
-  std::string path = "field";  ///< JSON path of the block, for errors
-  std::string file;            ///< resolved against the scene's folder (vdb, raw)
-  std::string grid;            ///< vdb: grid name; empty = first float grid
-  std::string array;           ///< vtk, vti, mesh: array name; empty = the first
+  std::string path = "field";            ///< JSON path of the block, for errors
+  std::string file;                      ///< resolved against the scene's folder (vdb, raw)
+  std::string grid;                      ///< vdb: grid name; empty = first float grid
+  std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
   std::optional<ValueRange> range;
   // raw
@@ -88,7 +88,7 @@ struct ChannelDesc {
   Property property = Property::M;
   double constant = 0;  ///< hue in degrees, saturation and value in [0, 1]
   RangeMode rangeMode = RangeMode::Image;
-  ValueRange range;    ///< Fixed: property values; Percentile: percentiles in [0, 100]
+  ValueRange range;  ///< Fixed: property values; Percentile: percentiles in [0, 100]
   bool invert = false;
 };
 
@@ -102,8 +102,8 @@ struct ColorDesc {
 
 /// A closed triangle mesh bounding S (issue #3), in the field's own world coordinates.
 struct BoundDesc {
-  std::string path;  ///< JSON path of the entry, for errors
-  std::string file;  ///< resolved
+  std::string path;    ///< JSON path of the entry, for errors
+  std::string file;    ///< resolved
   bool inside = true;  ///< S keeps the inside (true) or the outside (false)
   /// world ← mesh file coordinates: p' = linear · p + offset (scale, then rotate, then translate)
   std::array<double, 9> linear{1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -142,10 +142,10 @@ struct SlicePlane {
 /// Cross-section rendering (Figure 7).
 struct SliceDesc {
   std::vector<SlicePlane> planes;
-  bool hue = false;  ///< colour by hue (240° → 0°) instead of grey
+  bool hue = false;                 ///< colour by hue (240° → 0°) instead of grey
   std::optional<ValueRange> range;  ///< raw values mapped to 0 and 1; default the field's range
-  bool emitter = false;  ///< also show the emitter in the half-space behind the planes
-  double opacity = 1;    ///< of the planes over the emitter
+  bool emitter = false;             ///< also show the emitter in the half-space behind the planes
+  double opacity = 1;               ///< of the planes over the emitter
 };
 
 struct XrayDesc {
@@ -159,16 +159,16 @@ struct AnimationDesc {
   Vec3d axis{0, 1, 0};
   double degrees = 0;
   struct Key {
-    std::string path;  ///< dotted scene path, as --set
+    std::string path;                                       ///< dotted scene path, as --set
     std::vector<std::pair<double, nlohmann::json>> points;  ///< (frame, value), frames ascending
   };
   std::vector<Key> keys;
 };
 
 struct SceneDesc {
-  std::string file;        ///< the scene file, for error messages
-  std::string folder;      ///< relative paths resolve against it
-  nlohmann::json source;   ///< the scene after --set overrides (written as image metadata)
+  std::string file;       ///< the scene file, for error messages
+  std::string folder;     ///< relative paths resolve against it
+  nlohmann::json source;  ///< the scene after --set overrides (written as image metadata)
   FieldDesc field;
   Fit fit = Fit::Unit;
   CameraDesc camera;

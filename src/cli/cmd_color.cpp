@@ -21,11 +21,13 @@ int runColor(const ColorOptions& options) {
       throw InputError(options.input, "", "metadata fieldray:scene is not valid JSON");
     }
   }
-  if (!scene.is_object()) throw InputError(options.input, "", "metadata fieldray:scene is not a JSON object");
+  if (!scene.is_object())
+    throw InputError(options.input, "", "metadata fieldray:scene is not a JSON object");
   if (!scene.contains("color")) scene["color"] = nlohmann::json::object();
   for (const std::string& assignment : options.overrides) {
     if (assignment.rfind("color.", 0) != 0)
-      throw InputError("", "", "--set: fieldray color only changes color.* keys, got \"" + assignment + "\"");
+      throw InputError(
+          "", "", "--set: fieldray color only changes color.* keys, got \"" + assignment + "\"");
     applyOverride(scene, assignment);
   }
   // The stored scene names the mode and the mapping; parsing opens no data file.

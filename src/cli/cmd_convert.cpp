@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <optional>
 #include <iostream>
+#include <optional>
 
 #include "commands.h"
 #include "fieldray/error.h"
@@ -60,19 +60,31 @@ GridField loadInput(const std::string& input) {
   if (ext == ".json") {
     const SceneDesc scene = parseScene(readJsonFile(input), input);
     switch (scene.field.type) {
-      case FieldDesc::Type::Raw: return loadRawField(scene.field);
-      case FieldDesc::Type::Vdb: return loadVdbField(scene.field);
-      case FieldDesc::Type::Nrrd: return loadNrrdField(scene.field);
-      case FieldDesc::Type::Vtk: return loadVtkField(scene.field);
-      case FieldDesc::Type::Vti: return loadVtiField(scene.field);
-      case FieldDesc::Type::Segy: return loadSegyField(scene.field);
-      case FieldDesc::Type::Mhd: return loadMhdField(scene.field);
-      case FieldDesc::Type::Charges: break;
-      case FieldDesc::Type::Mesh: break;
+      case FieldDesc::Type::Raw:
+        return loadRawField(scene.field);
+      case FieldDesc::Type::Vdb:
+        return loadVdbField(scene.field);
+      case FieldDesc::Type::Nrrd:
+        return loadNrrdField(scene.field);
+      case FieldDesc::Type::Vtk:
+        return loadVtkField(scene.field);
+      case FieldDesc::Type::Vti:
+        return loadVtiField(scene.field);
+      case FieldDesc::Type::Segy:
+        return loadSegyField(scene.field);
+      case FieldDesc::Type::Mhd:
+        return loadMhdField(scene.field);
+      case FieldDesc::Type::Charges:
+        break;
+      case FieldDesc::Type::Mesh:
+        break;
     }
     throw InputError(input, "field.type", "an analytic field has no samples to convert");
   }
-  throw InputError(input, "", "unsupported input format \"" + ext + "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
+  throw InputError(
+      input, "",
+      "unsupported input format \"" + ext +
+          "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
 }
 
 /// The raw description when `input` holds plain samples — a raw scene, an uncompressed
@@ -104,8 +116,10 @@ void checkLevelSet(const std::string& input, bool fog) {
     for (auto it = file.beginName(); it != file.endName(); ++it) {
       const auto meta = file.readGridMetadata(*it);
       if (meta->getGridClass() == openvdb::GRID_LEVEL_SET && !fog)
-        throw InputError(input, "", "grid \"" + *it + "\" is a level set; --fog converts it to a fog volume " +
-                                        "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
+        throw InputError(
+            input, "",
+            "grid \"" + *it + "\" is a level set; --fog converts it to a fog volume " +
+                "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
       break;  // the first float grid is the one read; the loader checks its type
     }
   } catch (const openvdb::Exception& e) {
@@ -114,7 +128,9 @@ void checkLevelSet(const std::string& input, bool fog) {
 }
 
 ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
-  if (!(options.voxelSize > 0)) throw InputError(options.input, "", "a mesh needs --voxel-size H (world units) to be resampled");
+  if (!(options.voxelSize > 0))
+    throw InputError(options.input, "",
+                     "a mesh needs --voxel-size H (world units) to be resampled");
   TetMeshField field = loadMeshField(desc);
   field.finalize(Affine());  // the mesh's own world
   Vec3d lo = field.mesh.nodes[0], hi = lo;
@@ -125,18 +141,24 @@ ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
     }
   const Vec3d cells = (hi - lo) / options.voxelSize;
   if ((cells.x() + 1) * (cells.y() + 1) * (cells.z() + 1) > kMaxGridSamples)
-    throw InputError(options.input, "", "--voxel-size " + std::to_string(options.voxelSize) + " would make more than " +
-                                            std::to_string(std::uint64_t(kMaxGridSamples)) + " voxels");
+    throw InputError(options.input, "",
+                     "--voxel-size " + std::to_string(options.voxelSize) +
+                         " would make more than " + std::to_string(std::uint64_t(kMaxGridSamples)) +
+                         " voxels");
   ConvertedGrid out;
   out.grid = meshToVdb(field, options.voxelSize);
   if (out.grid->activeVoxelCount() == 0)
-    throw InputError(options.input, "", "no voxel centre lies inside the mesh at --voxel-size " + std::to_string(options.voxelSize));
+    throw InputError(options.input, "",
+                     "no voxel centre lies inside the mesh at --voxel-size " +
+                         std::to_string(options.voxelSize));
   out.extent = out.grid->evalActiveVoxelBoundingBox();
   out.lo = options.range ? options.range->lo : field.lo;
-  out.hi = options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
+  out.hi =
+      options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
   if (options.normalize) {
     const double inv = out.hi > out.lo ? 1 / (out.hi - out.lo) : 0;
-    for (auto it = out.grid->beginValueOn(); it; ++it) it.setValue(float(normalizeDensity(*it, out.lo, inv)));
+    for (auto it = out.grid->beginValueOn(); it; ++it)
+      it.setValue(float(normalizeDensity(*it, out.lo, inv)));
     out.lo = 0;
     out.hi = 1;
   }
@@ -154,7 +176,8 @@ int runConvert(const ConvertOptions& options) {
     throw InputError(options.output, "", "output would overwrite the input");
   const fs::path folder = fs::path(options.output).parent_path();
   if (!folder.empty() && !fs::is_directory(folder))
-    throw InputError(options.output, "", "output folder \"" + folder.string() + "\" does not exist");
+    throw InputError(options.output, "",
+                     "output folder \"" + folder.string() + "\" does not exist");
 
   openvdb::initialize();
   checkLevelSet(options.input, options.fog);
@@ -177,7 +200,9 @@ int runConvert(const ConvertOptions& options) {
     if (options.voxelSize > 0) {
       resampleVdb(made, options.voxelSize);
       if (double(made.extent.volume()) > kMaxGridSamples)
-        throw InputError(options.input, "", "--voxel-size " + std::to_string(options.voxelSize) + " makes too many voxels");
+        throw InputError(
+            options.input, "",
+            "--voxel-size " + std::to_string(options.voxelSize) + " makes too many voxels");
     }
   }
   openvdb::FloatGrid::Ptr grid = made.grid;
@@ -185,14 +210,17 @@ int runConvert(const ConvertOptions& options) {
   grid->setGridClass(openvdb::GRID_FOG_VOLUME);
   grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(made.extent.min().asVec3i()));
   grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(made.extent.max().asVec3i()));
-  grid->insertMeta("fieldray:source", openvdb::StringMetadata(fs::path(options.input).filename().string()));
-  grid->insertMeta("fieldray:value_range", openvdb::Vec2DMetadata(openvdb::Vec2d(made.lo, made.hi)));
+  grid->insertMeta("fieldray:source",
+                   openvdb::StringMetadata(fs::path(options.input).filename().string()));
+  grid->insertMeta("fieldray:value_range",
+                   openvdb::Vec2DMetadata(openvdb::Vec2d(made.lo, made.hi)));
   if (options.normalize) grid->insertMeta("fieldray:normalized", openvdb::BoolMetadata(true));
   grid->setSaveFloatAsHalf(options.half);
 
   // Atomic: a temporary file beside the output, renamed into place.
   const fs::path target(options.output);
-  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const fs::path temp = target.parent_path() /
+                        ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
   try {
     openvdb::io::File(temp.string()).write({grid});
   } catch (const openvdb::Exception& e) {
@@ -202,12 +230,15 @@ int runConvert(const ConvertOptions& options) {
   fs::rename(temp, target, ec);
   if (ec) {
     fs::remove(temp, ec);
-    throw InputError(options.output, "", "cannot move the finished file into place: " + ec.message());
+    throw InputError(options.output, "",
+                     "cannot move the finished file into place: " + ec.message());
   }
-  const double denseBytes = double(made.denseVoxels) * sizeof(float), fileBytes = double(fs::file_size(target));
-  std::cout << options.output << ": grid \"" << options.grid << "\", " << grid->activeVoxelCount() << " active of "
-            << made.denseVoxels << " voxels, memory " << grid->memUsage() / 1048576.0 << " MiB, file " << fileBytes / 1048576.0
-            << " MiB (" << denseBytes / fileBytes << "x smaller than dense float32)\n";
+  const double denseBytes = double(made.denseVoxels) * sizeof(float),
+               fileBytes = double(fs::file_size(target));
+  std::cout << options.output << ": grid \"" << options.grid << "\", " << grid->activeVoxelCount()
+            << " active of " << made.denseVoxels << " voxels, memory "
+            << grid->memUsage() / 1048576.0 << " MiB, file " << fileBytes / 1048576.0 << " MiB ("
+            << denseBytes / fileBytes << "x smaller than dense float32)\n";
   return 0;
 }
 

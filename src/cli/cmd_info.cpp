@@ -28,12 +28,14 @@ void printVdb(const std::string& path) {
       const openvdb::Vec3d voxel = grid->voxelSize();
       std::cout << "grid \"" << grid->getName() << "\"\n"
                 << "  type          " << grid->valueType() << "\n"
-                << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass()) << "\n"
+                << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass())
+                << "\n"
                 << "  voxel size    " << voxel.x() << " " << voxel.y() << " " << voxel.z() << "\n"
                 << "  map           " << grid->transform().mapType() << ", index (0,0,0) at world "
                 << grid->transform().indexToWorld(openvdb::Vec3d(0, 0, 0)) << "\n"
                 << "  index bbox    " << bbox.min() << " - " << bbox.max() << "\n"
-                << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x " << bbox.dim().z() << "\n"
+                << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x "
+                << bbox.dim().z() << "\n"
                 << "  active voxels " << grid->activeVoxelCount() << "\n"
                 << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB\n";
       if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
@@ -56,12 +58,14 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
   const Affine& m = grid.worldFromIndex;
   std::cout << path << ": " << kind << "\n"
             << "  dims          " << n.x() << " x " << n.y() << " x " << n.z() << "\n"
-            << "  spacing       " << Vec3d(m.linear(0, 0), m.linear(1, 0), m.linear(2, 0)).length() << " "
-            << Vec3d(m.linear(0, 1), m.linear(1, 1), m.linear(2, 1)).length() << " "
+            << "  spacing       " << Vec3d(m.linear(0, 0), m.linear(1, 0), m.linear(2, 0)).length()
+            << " " << Vec3d(m.linear(0, 1), m.linear(1, 1), m.linear(2, 1)).length() << " "
             << Vec3d(m.linear(0, 2), m.linear(1, 2), m.linear(2, 2)).length() << "\n"
             << "  origin        " << m.offset << "\n"
-            << "  value range   " << grid.lo << " " << grid.lo + (grid.invSpan > 0 ? 1 / grid.invSpan : 0) << "\n"
-            << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB as float32\n";
+            << "  value range   " << grid.lo << " "
+            << grid.lo + (grid.invSpan > 0 ? 1 / grid.invSpan : 0) << "\n"
+            << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0)
+            << " MiB as float32\n";
 }
 
 /// A finite-element mesh: what was read and how it became tets.
@@ -78,8 +82,10 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
             << "  tets          " << field.tets.size() << " linear\n"
             << "  boundary      " << field.boundaryFaces.size() << " faces\n"
             << "  bounds        " << lo << " - " << hi << "\n"
-            << "  array         \"" << field.mesh.arrayName << "\" (" << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data)\n"
-            << "  value range   " << field.lo << " " << field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0) << "\n";
+            << "  array         \"" << field.mesh.arrayName << "\" ("
+            << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data)\n"
+            << "  value range   " << field.lo << " "
+            << field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0) << "\n";
   for (const std::string& note : field.mesh.notes) std::cout << "  note          " << note << "\n";
 }
 
@@ -90,13 +96,14 @@ void printScene(const std::string& path) {
   if (const auto* grid = std::get_if<GridField>(&scene->field)) {
     const Vec3d n = grid->extentMax + Vec3d(1, 1, 1);
     std::cout << "  field         grid (" << scene->desc.field.file << ")\n"
-              << "  samples       " << n.x() << " x " << n.y() << " x " << n.z() << " in the extent, "
-              << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0) << " MiB dense\n"
+              << "  samples       " << n.x() << " x " << n.y() << " x " << n.z()
+              << " in the extent, " << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0)
+              << " MiB dense\n"
               << "  empty space   " << (grid->activeSpans ? "skipped by HDDA" : "marched") << "\n"
               << "  step          " << grid->step << " (fitted world units)\n";
   } else if (const auto* mesh = std::get_if<TetMeshField>(&scene->field)) {
-    std::cout << "  field         mesh (" << scene->desc.field.file << "), " << mesh->tets.size() << " tets, array \""
-              << mesh->mesh.arrayName << "\"\n"
+    std::cout << "  field         mesh (" << scene->desc.field.file << "), " << mesh->tets.size()
+              << " tets, array \"" << mesh->mesh.arrayName << "\"\n"
               << "  traversal     exact tet walk (no step)\n";
   } else if (const auto* charges = std::get_if<ChargesField>(&scene->field)) {
     std::cout << "  field         " << charges->charges.size() << " point charges, analytic\n"
@@ -104,7 +111,8 @@ void printScene(const std::string& path) {
   }
   std::cout << "  range         " << scene->rangeLo << " " << scene->rangeHi << "\n"
             << "  fit           scale " << scene->fitScale << " about " << scene->fitCentre << "\n"
-            << "  camera eye    " << scene->camera.eye << " target " << scene->camera.target << "\n";
+            << "  camera eye    " << scene->camera.eye << " target " << scene->camera.target
+            << "\n";
 }
 
 }  // namespace
@@ -135,7 +143,10 @@ int runInfo(const std::string& file) {
   } else if (ext == ".sgy" || ext == ".segy") {
     printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
   } else {
-    throw InputError(file, "", "unsupported format \"" + ext + "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh and scene .json)");
+    throw InputError(file, "",
+                     "unsupported format \"" + ext +
+                         "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, "
+                         ".msh and scene .json)");
   }
   return 0;
 }

@@ -26,8 +26,10 @@ GridAxis parseGridAxis(const std::string& spec) {
   std::string rest = spec.substr(eq + 1);
   for (std::size_t pos = 0; pos <= rest.size();) {
     const auto comma = rest.find(',', pos);
-    const std::string v = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    if (v.empty()) throw InputError("", "", "--set-grid " + axis.key + ": empty value in \"" + rest + "\"");
+    const std::string v =
+        rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (v.empty())
+      throw InputError("", "", "--set-grid " + axis.key + ": empty value in \"" + rest + "\"");
     axis.values.push_back(v);
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -43,12 +45,15 @@ std::string shortKey(const std::string& key) {
 }  // namespace
 
 int runSweep(const SweepOptions& options) {
-  if (options.grid.empty()) throw InputError("", "", "sweep needs at least one --set-grid KEY=V1,V2,...");
+  if (options.grid.empty())
+    throw InputError("", "", "sweep needs at least one --set-grid KEY=V1,V2,...");
   std::vector<GridAxis> axes;
   for (const std::string& g : options.grid) axes.push_back(parseGridAxis(g));
   std::size_t count = 1;
   for (const GridAxis& a : axes) count *= a.values.size();
-  if (count > 400) throw InputError("", "", "sweep of " + std::to_string(count) + " images exceeds the limit of 400");
+  if (count > 400)
+    throw InputError("", "",
+                     "sweep of " + std::to_string(count) + " images exceeds the limit of 400");
   for (const std::string& out : options.outputs) checkOutputPath(out);
 
   const nlohmann::json base = readSceneWithOverrides(options.scene, options.overrides);
@@ -78,17 +83,19 @@ int runSweep(const SweepOptions& options) {
     if (index == 0) {
       tileW = tile.width;
       tileH = tile.height;
-      sheet.reset(OIIO::ImageSpec(int(columns) * (tileW + pad) + pad, int(rows) * (tileH + pad) + pad, 3,
-                                  OIIO::TypeDesc::FLOAT));
+      sheet.reset(OIIO::ImageSpec(int(columns) * (tileW + pad) + pad,
+                                  int(rows) * (tileH + pad) + pad, 3, OIIO::TypeDesc::FLOAT));
       OIIO::ImageBufAlgo::zero(sheet);
     }
     OIIO::ImageBuf image(OIIO::ImageSpec(tile.width, tile.height, 3, OIIO::TypeDesc::FLOAT),
                          const_cast<float*>(tile.rgb.data()));
-    const int x = pad + int(index % columns) * (tileW + pad), y = pad + int(index / columns) * (tileH + pad);
+    const int x = pad + int(index % columns) * (tileW + pad),
+              y = pad + int(index / columns) * (tileH + pad);
     OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, image);
     const float white[3] = {1, 1, 1};
     const int size = std::max(10, tileH / 14);
-    OIIO::ImageBufAlgo::render_text(sheet, x + 6, y + size + 2, label, size, font, white);  // no font: no label
+    OIIO::ImageBufAlgo::render_text(sheet, x + 6, y + size + 2, label, size, font,
+                                    white);  // no font: no label
   }
   std::vector<float> rgb(std::size_t(sheet.spec().width) * sheet.spec().height * 3);
   sheet.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());

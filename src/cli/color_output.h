@@ -4,7 +4,6 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 
@@ -15,7 +14,8 @@
 namespace fieldray::cli {
 
 /// The colour image of a property image under the scene's mode and colour block.
-std::vector<float> colorize(const SceneDesc& desc, const PropertyImage& properties, ColorRanges& ranges);
+std::vector<float> colorize(const SceneDesc& desc, const PropertyImage& properties,
+                            ColorRanges& ranges);
 
 /// The scene and the colour ranges used, as image metadata.
 void addColorMetadata(ImageMetadata& metadata, const SceneDesc& desc, const ColorRanges& ranges);
@@ -31,6 +31,7 @@ std::string rangeText(double lo, double hi);
 
 /// Draws a hue scale with the hue property's range (labels when a font is found) into the
 /// bottom of an interleaved RGB image.
-void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color, const ColorRanges& ranges);
+void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
+                const ColorRanges& ranges);
 
 }  // namespace fieldray::cli

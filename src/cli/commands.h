@@ -2,11 +2,11 @@
 // (InputError → 2) and mapped once, in main().
 #pragma once
 
-#include "fieldray/scene_desc.h"
-
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "fieldray/scene_desc.h"
 
 namespace fieldray::cli {
 
@@ -37,7 +37,7 @@ struct ConvertOptions {
   std::string grid = "density";
   bool half = false;
   double tolerance = 0;
-  double voxelSize = 0;  ///< resampling voxel size (world units); meshes need one
+  double voxelSize = 0;             ///< resampling voxel size (world units); meshes need one
   std::optional<ValueRange> range;  ///< recorded range, and the one --normalize uses
   bool normalize = false;
   bool fog = false;  ///< level sets: convert to a fog volume

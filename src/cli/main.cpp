@@ -20,46 +20,70 @@ int main(int argc, char** argv) {
   cli::RenderOptions render;
   auto* renderCmd = app.add_subcommand("render", "render a scene file");
   renderCmd->add_option("scene", render.scene, "scene JSON file")->required();
-  renderCmd->add_option("-o,--output", render.outputs, "output image (.exr, .png, .tif, .jpg); repeatable")
+  renderCmd
+      ->add_option("-o,--output", render.outputs,
+                   "output image (.exr, .png, .tif, .jpg); repeatable")
       ->allow_extra_args(false);
-  renderCmd->add_option("--set", render.overrides, "override a scene value: KEY=VALUE (dotted KEY, JSON VALUE)")
+  renderCmd
+      ->add_option("--set", render.overrides,
+                   "override a scene value: KEY=VALUE (dotted KEY, JSON VALUE)")
       ->allow_extra_args(false);
-  renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
   renderCmd->add_flag("-q,--quiet", render.quiet, "no progress on stderr");
   renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
-  renderCmd->add_option("--frames", render.frames, "animation frames to render: A:B (inclusive) or A");
+  renderCmd->add_option("--frames", render.frames,
+                        "animation frames to render: A:B (inclusive) or A");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");
   colorCmd->add_option("input", color.input, "property image written by render")->required();
-  colorCmd->add_option("-o,--output", color.outputs, "output image; repeatable")->required()->allow_extra_args(false);
-  colorCmd->add_option("--set", color.overrides, "override a colour value: color.KEY=VALUE")->allow_extra_args(false);
+  colorCmd->add_option("-o,--output", color.outputs, "output image; repeatable")
+      ->required()
+      ->allow_extra_args(false);
+  colorCmd->add_option("--set", color.overrides, "override a colour value: color.KEY=VALUE")
+      ->allow_extra_args(false);
 
   cli::SweepOptions sweep;
-  auto* sweepCmd = app.add_subcommand("sweep", "render every combination of values as one labelled sheet");
+  auto* sweepCmd =
+      app.add_subcommand("sweep", "render every combination of values as one labelled sheet");
   sweepCmd->add_option("scene", sweep.scene, "scene JSON file")->required();
   sweepCmd->add_option("--set-grid", sweep.grid, "KEY=V1,V2,...: one axis of the sweep; repeatable")
-      ->required()->allow_extra_args(false);
-  sweepCmd->add_option("--set", sweep.overrides, "override a scene value for every image: KEY=VALUE")
+      ->required()
       ->allow_extra_args(false);
-  sweepCmd->add_option("-o,--output", sweep.outputs, "the contact sheet (.png, .exr, ...); repeatable")
-      ->required()->allow_extra_args(false);
-  sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  sweepCmd
+      ->add_option("--set", sweep.overrides, "override a scene value for every image: KEY=VALUE")
+      ->allow_extra_args(false);
+  sweepCmd
+      ->add_option("-o,--output", sweep.outputs, "the contact sheet (.png, .exr, ...); repeatable")
+      ->required()
+      ->allow_extra_args(false);
+  sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
 
   cli::ConvertOptions convert;
-  auto* convertCmd = app.add_subcommand("convert", "convert a volume (.vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, scene .json) or a mesh (.vtu, .msh, .vtk) to a VDB float grid");
+  auto* convertCmd =
+      app.add_subcommand("convert",
+                         "convert a volume (.vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, "
+                         "scene .json) or a mesh (.vtu, .msh, .vtk) to a VDB float grid");
   convertCmd->add_option("input", convert.input, "input volume")->required();
   convertCmd->add_option("output", convert.output, "output .vdb")->required();
   convertCmd->add_option("--grid", convert.grid, "grid name (default density)");
   convertCmd->add_flag("--half", convert.half, "store values as 16-bit floats");
-  convertCmd->add_option("--voxel-size", convert.voxelSize, "resample at voxel size H (world units); required for meshes");
+  convertCmd->add_option("--voxel-size", convert.voxelSize,
+                         "resample at voxel size H (world units); required for meshes");
   std::vector<double> convertRange;
-  convertCmd->add_option("--range", convertRange, "LO,HI: the value range recorded, and used by --normalize")
+  convertCmd
+      ->add_option("--range", convertRange,
+                   "LO,HI: the value range recorded, and used by --normalize")
       ->expected(2)
       ->delimiter(',');
-  convertCmd->add_flag("--normalize", convert.normalize, "store (v - lo)/(hi - lo) clamped to [0, 1]");
+  convertCmd->add_flag("--normalize", convert.normalize,
+                       "store (v - lo)/(hi - lo) clamped to [0, 1]");
   convertCmd->add_flag("--fog", convert.fog, "convert a level set to a fog volume");
-  convertCmd->add_option("--tolerance", convert.tolerance, "values within T of the background 0 become inactive")
+  convertCmd
+      ->add_option("--tolerance", convert.tolerance,
+                   "values within T of the background 0 become inactive")
       ->check(CLI::NonNegativeNumber);
 
   std::string infoFile;
@@ -70,7 +94,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     std::unique_ptr<tbb::global_control> parallelism;
     if (threads > 0)
-      parallelism = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+      parallelism = std::make_unique<tbb::global_control>(
+          tbb::global_control::max_allowed_parallelism, threads);
     if (*renderCmd) return cli::runRender(render);
     if (*colorCmd) return cli::runColor(color);
     if (*sweepCmd) return cli::runSweep(sweep);

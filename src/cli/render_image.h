@@ -3,7 +3,6 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +15,7 @@ namespace fieldray::cli {
 
 struct RenderedImage {
   int width = 0, height = 0;
-  std::vector<float> rgb;  ///< interleaved
+  std::vector<float> rgb;                                            ///< interleaved
   std::vector<std::pair<std::string, std::vector<float>>> channels;  ///< written to .exr
   ImageMetadata metadata;
 };
@@ -25,6 +24,7 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options);
 void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs);
 
 /// A scene file with `--set` overrides applied; errors name the file.
-nlohmann::json readSceneWithOverrides(const std::string& file, const std::vector<std::string>& overrides);
+nlohmann::json readSceneWithOverrides(const std::string& file,
+                                      const std::vector<std::string>& overrides);
 
 }  // namespace fieldray::cli

@@ -40,44 +40,49 @@ double bestSeconds(int repeats, F&& f) {
 }
 
 /// The bare loop: same camera rays, same lattice, same trilinear sampler and integrator.
-unsigned long long bareDenseLoop(const Scene& scene, const GridField& grid, std::vector<float>& sink) {
+unsigned long long bareDenseLoop(const Scene& scene, const GridField& grid,
+                                 std::vector<float>& sink) {
   const int w = scene.desc.image.width, h = scene.desc.image.height;
   const Camera camera(scene.camera, w, h);
   sink.assign(std::size_t(w) * h, 0);
   std::atomic<unsigned long long> samples{0};
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& tile) {
-    PropertyIntegrator integrator(scene.desc.model.tau, scene.desc.model.gamma, false);
-    for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
-      for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-        const WorldRay ray = camera.pixelRay(x, y);
-        const Vec3d o = grid.indexFromWorld.apply(ray.eye()), d = grid.indexFromWorld.applyLinear(ray.dir());
-        double t0 = 0, t1 = 1e300;
-        for (int a = 0; a < 3; ++a) {
-          const double ta = (0 - o[a]) / d[a], tb = (grid.extentMax[a] - o[a]) / d[a];
-          t0 = std::max(t0, std::min(ta, tb));
-          t1 = std::min(t1, std::max(ta, tb));
-        }
-        integrator.reset();
-        if (t1 > t0) {
-          auto rho = [&](double t) { return normalizeDensity(grid.samples.sample(o + d * t), grid.lo, grid.invSpan); };
-          integrator.begin(t0, rho(t0));
-          for (double k = 1;; k += 1) {
-            const double t = t0 + k * grid.step;
-            if (t >= t1) break;
-            integrator.extend(t, rho(t));
+  tbb::parallel_for(
+      tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& tile) {
+        PropertyIntegrator integrator(scene.desc.model.tau, scene.desc.model.gamma, false);
+        for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
+          for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+            const WorldRay ray = camera.pixelRay(x, y);
+            const Vec3d o = grid.indexFromWorld.apply(ray.eye()),
+                        d = grid.indexFromWorld.applyLinear(ray.dir());
+            double t0 = 0, t1 = 1e300;
+            for (int a = 0; a < 3; ++a) {
+              const double ta = (0 - o[a]) / d[a], tb = (grid.extentMax[a] - o[a]) / d[a];
+              t0 = std::max(t0, std::min(ta, tb));
+              t1 = std::min(t1, std::max(ta, tb));
+            }
+            integrator.reset();
+            if (t1 > t0) {
+              auto rho = [&](double t) {
+                return normalizeDensity(grid.samples.sample(o + d * t), grid.lo, grid.invSpan);
+              };
+              integrator.begin(t0, rho(t0));
+              for (double k = 1;; k += 1) {
+                const double t = t0 + k * grid.step;
+                if (t >= t1) break;
+                integrator.extend(t, rho(t));
+              }
+              integrator.extend(t1, rho(t1));
+            }
+            sink[std::size_t(y) * w + x] = float(integrator.finish().A);
           }
-          integrator.extend(t1, rho(t1));
-        }
-        sink[std::size_t(y) * w + x] = float(integrator.finish().A);
-      }
-    samples += integrator.samples();
-  });
+        samples += integrator.samples();
+      });
   return samples;
 }
 
 void report(const char* name, double seconds, const RenderStats& stats) {
-  std::printf("%-44s %8.3f s  %7.2f Mrays/s  %8.1f Msamples/s\n", name, seconds, stats.rays / seconds / 1e6,
-              stats.samples / seconds / 1e6);
+  std::printf("%-44s %8.3f s  %7.2f Mrays/s  %8.1f Msamples/s\n", name, seconds,
+              stats.rays / seconds / 1e6, stats.samples / seconds / 1e6);
 }
 
 std::unique_ptr<Scene> sceneFrom(const nlohmann::json& js, const std::string& file) {
@@ -98,7 +103,8 @@ int writeVolume(const std::string& path, int n) {
         const double r2 = x * x + y * y + z * z;
         row[i] = r2 < 0.7 ? float((0.7 - r2) * (1.2 + std::sin(9 * x) * std::cos(7 * y))) : 0.0f;
       }
-      out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
+      out.write(reinterpret_cast<const char*>(row.data()),
+                std::streamsize(row.size() * sizeof(float)));
     }
   return out ? 0 : 1;
 }
@@ -107,7 +113,8 @@ namespace fs = std::filesystem;
 
 /// (f) Load (read, tetrahedralise, adjacency, Embree) and render of the bracket mesh.
 void benchBracket(int repeats) {
-  const fs::path vtu = fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/fem/kiefer_bracket_quadtet.vtu";
+  const fs::path vtu =
+      fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/fem/kiefer_bracket_quadtet.vtu";
   if (!fs::exists(vtu)) {
     std::printf("(f) skipped: %s not found\n", vtu.string().c_str());
     return;
@@ -131,19 +138,25 @@ void benchBracket(int repeats) {
     for (int x = 0; x < 512; ++x) {
       const WorldRay ray = camera.pixelRay(x, y);
       scene->boundary->intervals(ray, scratch, intervals);
-      for (const RayInterval& iv : intervals) crossings += mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim, [](std::int32_t, double, double) {});
+      for (const RayInterval& iv : intervals)
+        crossings += mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim,
+                               [](std::int32_t, double, double) {});
     }
   std::printf("(f) bracket mesh, %zu tets: load %.3f s (target < 1)\n", mesh.tets.size(), load);
   report("    render 512^2", t, stats);
-  std::printf("    %.1f M tet crossings in %.3f s = %.1f M crossings/s (target >= 20)\n\n", crossings / 1e6, t,
-              crossings / t / 1e6);
+  std::printf("    %.1f M tet crossings in %.3f s = %.1f M crossings/s (target >= 20)\n\n",
+              crossings / 1e6, t, crossings / t / 1e6);
 }
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::string(argv[1]) == "--write-volume") return writeVolume(argv[2], std::atoi(argv[3]));
-  const std::string smoke = argc > 1 ? argv[1] : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();
+  if (argc == 4 && std::string(argv[1]) == "--write-volume")
+    return writeVolume(argv[2], std::atoi(argv[3]));
+  const std::string smoke =
+      argc > 1 ? argv[1]
+               : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();
   const int repeats = 5;
-  std::printf("fieldray_bench: best of %d, %u hardware threads\n\n", repeats, std::thread::hardware_concurrency());
+  std::printf("fieldray_bench: best of %d, %u hardware threads\n\n", repeats,
+              std::thread::hardware_concurrency());
 
   if (fs::exists(smoke)) {
     nlohmann::json js = nlohmann::json::parse(R"({
@@ -159,17 +172,23 @@ int main(int argc, char** argv) {
 
     std::vector<float> sink;
     RenderStats bare{stats.rays, 0};
-    const double limit = bestSeconds(repeats, [&] { bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->field), sink); });
+    const double limit = bestSeconds(repeats, [&] {
+      bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->field), sink);
+    });
     report("(b) same rays: bare dense trilinear loop", limit, bare);
-    std::printf("    fieldray / bare loop = %.2f (target <= 1.25); HDDA skipped %.0f%% of the samples\n\n",
-                render / limit, 100.0 * (1 - double(stats.samples) / bare.samples));
+    std::printf(
+        "    fieldray / bare loop = %.2f (target <= 1.25); HDDA skipped %.0f%% of the samples\n\n",
+        render / limit, 100.0 * (1 - double(stats.samples) / bare.samples));
 
     double oneThread = 0;
     for (int threads : {1, 2}) {
       tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
       const double t = bestSeconds(3, [&] { renderProperties(*scene, {}, &stats); });
       std::printf("(d) smoke 512^2, %d thread(s): %.3f s\n", threads, t);
-      if (threads == 1) oneThread = t; else std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", oneThread / t);
+      if (threads == 1)
+        oneThread = t;
+      else
+        std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", oneThread / t);
     }
     // (e) issue #3: the same view bounded by an 81,920-triangle sphere (smoke.vdb world units)
     const fs::path sphere = fs::temp_directory_path() / "fieldray-bench-sphere.obj";
@@ -178,7 +197,8 @@ int main(int argc, char** argv) {
     bounded["bounds"] = {{{"mesh", sphere.string()}}};
     const auto boundedScene = sceneFrom(bounded, "bench.json");
     RenderStats boundedStats;
-    const double withMesh = bestSeconds(repeats, [&] { renderProperties(*boundedScene, {}, &boundedStats); });
+    const double withMesh =
+        bestSeconds(repeats, [&] { renderProperties(*boundedScene, {}, &boundedStats); });
     report("(e) same, bounded by an 81,920-triangle mesh", withMesh, boundedStats);
     std::printf("    bounded / unbounded = %.2f (target <= 1.3)\n\n", withMesh / render);
     fs::remove(sphere);
@@ -188,7 +208,8 @@ int main(int argc, char** argv) {
       sized["image"] = {{"width", size}, {"height", size}};
       const auto s = sceneFrom(sized, "bench.json");
       const double t = bestSeconds(3, [&] { renderProperties(*s, {}, &stats); });
-      std::printf("(d) smoke %4d^2: %.3f s, %.1f ns/pixel\n", size, t, t / (double(size) * size) * 1e9);
+      std::printf("(d) smoke %4d^2: %.3f s, %.1f ns/pixel\n", size, t,
+                  t / (double(size) * size) * 1e9);
     }
     std::printf("\n");
   } else {
@@ -204,7 +225,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 400; ++k)
       for (int j = 0; j < 64; ++j)
         for (int i = 0; i < 64; ++i) {
-          const double depth = k + 6 * std::sin(i * 0.09) + 4 * std::cos(j * 0.07);  // folded layers
+          const double depth =
+              k + 6 * std::sin(i * 0.09) + 4 * std::cos(j * 0.07);  // folded layers
           const float v = float(std::sin(depth * 0.25) * std::exp(-0.002 * k) + noise(rng));
           out.write(reinterpret_cast<const char*>(&v), sizeof v);
         }
@@ -219,7 +241,8 @@ int main(int argc, char** argv) {
   RenderStats stats;
   const double t = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
   report("(c) 64x64x400 layers 512^2: all properties", t, stats);
-  std::printf("    the paper (1988, on a VAX 11/780-class machine): 2550 s; ratio %.0fx\n", 2550 / t);
+  std::printf("    the paper (1988, on a VAX 11/780-class machine): 2550 s; ratio %.0fx\n",
+              2550 / t);
   fs::remove(raw);
   benchBracket(repeats);
   return 0;
