@@ -485,6 +485,35 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
   EXPECT_GT(field.boundaryFaces.size(), 1000u);
   std::string err;
   EXPECT_EQ(test::runFieldray("info " + bracket, &err), 0) << err;
+
+  // On the real bracket: along every ray of a render the walk covers exactly the intervals
+  // Embree found — no length lost at edges, vertices or cracks, none counted twice.
+  json js = {{"field", {{"type", "mesh"}, {"file", bracket}}}, {"image", {{"width", 96}, {"height", 96}}},
+             {"camera", {{"eye", {1.3, -1.6, 1.4}}, {"target", {0, 0, 0}}, {"up", {0, 0, 1}}, {"fov", 34}}}};
+  const auto scene = buildScene(parseScene(js, "bracket.json"));
+  const auto& mesh = std::get<TetMeshField>(scene->field);
+  const Camera camera(scene->camera, 96, 96);
+  BoundaryScratch scratch;
+  std::vector<RayInterval> intervals;
+  int covered = 0;
+  double worst = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const WorldRay ray = camera.pixelRay(x, y);
+      scene->boundary->intervals(ray, scratch, intervals);
+      for (const RayInterval& iv : intervals) {
+        double walked = 0, last = iv.t0;
+        mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t, double a, double b) {
+          EXPECT_NEAR(a, last, 1e-12);  // contiguous
+          walked += b - a;
+          last = b;
+        });
+        worst = std::max(worst, std::abs(walked - (iv.t1 - iv.t0)));
+        ++covered;
+      }
+    }
+  EXPECT_GT(covered, 1000);
+  EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(test::runFieldray("info " + post, &err), 0) << err;
 }
 
