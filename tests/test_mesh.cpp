@@ -119,25 +119,10 @@ TEST_F(LinearMeshTest, BothProjectionsThroughTheCamera) {
     const auto s = buildMeshScene(dir, "cube.vtk", {{"camera", cam}});
     const PropertyImage img = renderProperties(*s);
     const Camera camera(s->camera, img.width, img.height);
-    int checked = 0;
-    for (int y = 0; y < img.height; ++y)
-      for (int x = 0; x < img.width; ++x) {
-        const WorldRay ray = camera.pixelRay(x, y);
-        double t0, t1;
-        const std::size_t i = std::size_t(y) * img.width + x;
-        if (!test::chord(ray.eye(), ray.dir(), Vec3d(0, 0, 0), Vec3d(1, 1, 1), t0, t1)) {
-          EXPECT_EQ(img.A[i], 0);
-          continue;
-        }
-        const PropertySet want =
-            test::linearTruth(field, lo, hi, ray.eye(), ray.dir(), t0, t1, 1.5, 2.0);
-        EXPECT_NEAR(img.A[i], want.A, 1e-6) << projection << " " << x << "," << y;  // float image
-        EXPECT_NEAR(img.I[i], want.I, 1e-6);
-        EXPECT_NEAR(img.C[i], want.C, 1e-6 * want.C);
-        EXPECT_NEAR(img.D[i], want.D, 1e-6 * want.D);
-        EXPECT_NEAR(img.M[i], want.M, 1e-6);
-        ++checked;
-      }
+    // Float image channels: 1e-6.
+    const int checked =
+        test::expectImageMatchesLinearTruth(img, camera, Vec3d(0, 0, 0), Vec3d(1, 1, 1), field, lo,
+                                            hi, 1.5, 2.0, 1e-6, 1e-6, projection);
     EXPECT_GT(checked, 100) << projection;
   }
 }
@@ -488,8 +473,10 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
 
   // On the real bracket: along every ray of a render the walk covers exactly the intervals
   // Embree found — no length lost at edges, vertices or cracks, none counted twice.
-  json js = {{"field", {{"type", "mesh"}, {"file", bracket}}}, {"image", {{"width", 96}, {"height", 96}}},
-             {"camera", {{"eye", {1.3, -1.6, 1.4}}, {"target", {0, 0, 0}}, {"up", {0, 0, 1}}, {"fov", 34}}}};
+  json js = {{"field", {{"type", "mesh"}, {"file", bracket}}},
+             {"image", {{"width", 96}, {"height", 96}}},
+             {"camera",
+              {{"eye", {1.3, -1.6, 1.4}}, {"target", {0, 0, 0}}, {"up", {0, 0, 1}}, {"fov", 34}}}};
   const auto scene = buildScene(parseScene(js, "bracket.json"));
   const auto& mesh = std::get<TetMeshField>(scene->field);
   const Camera camera(scene->camera, 96, 96);
@@ -503,11 +490,12 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
       scene->boundary->intervals(ray, scratch, intervals);
       for (const RayInterval& iv : intervals) {
         double walked = 0, last = iv.t0;
-        mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t, double a, double b) {
-          EXPECT_NEAR(a, last, 1e-12);  // contiguous
-          walked += b - a;
-          last = b;
-        });
+        mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim,
+                  [&](std::int32_t, double a, double b) {
+                    EXPECT_NEAR(a, last, 1e-12);  // contiguous
+                    walked += b - a;
+                    last = b;
+                  });
         worst = std::max(worst, std::abs(walked - (iv.t1 - iv.t0)));
         ++covered;
       }

@@ -133,23 +133,8 @@ TEST_F(LinearFieldTest, BothProjectionsThroughTheCamera) {
     const auto s = build(js, dir);
     const PropertyImage img = renderProperties(*s);
     const Camera camera(s->camera, img.width, img.height);
-    int checked = 0;
-    for (int y = 0; y < img.height; ++y)
-      for (int x = 0; x < img.width; ++x) {
-        const WorldRay ray = camera.pixelRay(x, y);
-        double t0, t1;
-        const std::size_t i = std::size_t(y) * img.width + x;
-        if (!chord(ray.eye(), ray.dir(), Vec3d(0, 0, 0), boxHi, t0, t1)) {
-          EXPECT_EQ(img.A[i], 0);
-          continue;
-        }
-        const PropertySet want = linearTruth(field, lo, hi, ray.eye(), ray.dir(), t0, t1, 1.5, 2.0);
-        EXPECT_NEAR(img.A[i], want.A, 2e-6) << projection << " " << x << "," << y;
-        EXPECT_NEAR(img.C[i], want.C, 2e-5 * want.C);
-        EXPECT_NEAR(img.D[i], want.D, 2e-5 * want.D);
-        EXPECT_NEAR(img.M[i], want.M, 2e-6);
-        ++checked;
-      }
+    const int checked = test::expectImageMatchesLinearTruth(
+        img, camera, Vec3d(0, 0, 0), boxHi, field, lo, hi, 1.5, 2.0, 2e-6, 2e-5, projection);
     EXPECT_GT(checked, 40) << projection;
   }
 }

@@ -2,10 +2,15 @@
 // properties of a ray through a linear field.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "fieldray/camera.h"
 #include "fieldray/integrator.h"
+#include "fieldray/property_image.h"
 #include "fieldray/scene_desc.h"
 
 namespace fieldray::test {
@@ -44,6 +49,35 @@ inline PropertySet linearTruth(const LinearField& f, double lo, double hi, const
   p.M = std::max(r0, r1);
   p.D = r0 >= r1 ? t0 : t1;
   return p;
+}
+
+/// Compares every pixel of a render of a linear field inside the box [boxLo, boxHi] with the
+/// closed forms (pixels whose ray misses the box must be empty); returns the pixels checked.
+/// `absTol` bounds A, I and M, `relTol` the relative error of C and D.
+inline int expectImageMatchesLinearTruth(const PropertyImage& img, const Camera& camera,
+                                         const Vec3d& boxLo, const Vec3d& boxHi,
+                                         const LinearField& field, double lo, double hi, double tau,
+                                         double gamma, double absTol, double relTol,
+                                         const std::string& what) {
+  int checked = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const WorldRay ray = camera.pixelRay(x, y);
+      double t0, t1;
+      const std::size_t i = std::size_t(y) * img.width + x;
+      if (!chord(ray.eye(), ray.dir(), boxLo, boxHi, t0, t1)) {
+        EXPECT_EQ(img.A[i], 0) << what;
+        continue;
+      }
+      const PropertySet want = linearTruth(field, lo, hi, ray.eye(), ray.dir(), t0, t1, tau, gamma);
+      EXPECT_NEAR(img.A[i], want.A, absTol) << what << " " << x << "," << y;
+      EXPECT_NEAR(img.I[i], want.I, absTol) << what << " " << x << "," << y;
+      EXPECT_NEAR(img.C[i], want.C, relTol * want.C) << what << " " << x << "," << y;
+      EXPECT_NEAR(img.D[i], want.D, relTol * want.D) << what << " " << x << "," << y;
+      EXPECT_NEAR(img.M[i], want.M, absTol) << what << " " << x << "," << y;
+      ++checked;
+    }
+  return checked;
 }
 
 }  // namespace fieldray::test
