@@ -148,7 +148,7 @@ std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion&
   return out;
 }
 
-void resampleVdb(ConvertedGrid& converted, double h) {
+void resampleVdb(ConvertedGrid& converted, double h, const std::string& file) {
   const openvdb::FloatGrid& source = *converted.grid;
   // The source extent's corners in world, then the voxel centres of size h inside their box.
   openvdb::Vec3d lo(1e300), hi(-1e300);
@@ -165,11 +165,20 @@ void resampleVdb(ConvertedGrid& converted, double h) {
                             int(std::ceil(lo.z() / h - 1e-9)));
   const openvdb::Coord cmax(int(std::floor(hi.x() / h + 1e-9)), int(std::floor(hi.y() / h + 1e-9)),
                             int(std::floor(hi.z() / h + 1e-9)));
+  const openvdb::CoordBBox extent(cmin, cmax);
+  if (extent.empty() ||
+      double(extent.dim().x()) * extent.dim().y() * extent.dim().z() > kMaxGridSamples)
+    throw InputError(
+        file, "",
+        "--voxel-size " + std::to_string(h) + " gives " +
+            (extent.empty()
+                 ? std::string("no voxel inside the extent")
+                 : "more than " + std::to_string(std::uint64_t(kMaxGridSamples)) + " voxels"));
   auto target = openvdb::FloatGrid::create(0.0f);
   target->setTransform(openvdb::math::Transform::createLinearTransform(h));
   openvdb::tools::resampleToMatch<openvdb::tools::BoxSampler>(source, *target);
   converted.grid = target;
-  converted.extent = openvdb::CoordBBox(cmin, cmax);
+  converted.extent = extent;
   converted.denseVoxels = std::size_t(converted.extent.volume());
 }
 

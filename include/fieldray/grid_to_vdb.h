@@ -39,7 +39,8 @@ ConvertedGrid denseToVdb(GridField& field, const VdbConversion& options);
 std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion& options);
 
 /// Resamples onto axis-aligned voxels of size h in the same world (trilinear); the extent
-/// becomes the voxels whose centres lie in the source's extent box.
-void resampleVdb(ConvertedGrid& converted, double h);
+/// becomes the voxels whose centres lie in the source's extent box. InputError naming `file`
+/// before anything is allocated when that box would hold more than kMaxGridSamples voxels.
+void resampleVdb(ConvertedGrid& converted, double h, const std::string& file);
 
 }  // namespace fieldray

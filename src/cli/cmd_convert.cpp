@@ -197,13 +197,7 @@ int runConvert(const ConvertOptions& options) {
       GridField field = loadInput(options.input);
       made = denseToVdb(field, conversion);
     }
-    if (options.voxelSize > 0) {
-      resampleVdb(made, options.voxelSize);
-      if (double(made.extent.volume()) > kMaxGridSamples)
-        throw InputError(
-            options.input, "",
-            "--voxel-size " + std::to_string(options.voxelSize) + " makes too many voxels");
-    }
+    if (options.voxelSize > 0) resampleVdb(made, options.voxelSize, options.input);
   }
   openvdb::FloatGrid::Ptr grid = made.grid;
   grid->setName(options.grid);
