@@ -1,8 +1,10 @@
 // Gmsh meshes (`.msh`, ASCII, versions 2.2 and 4.1): $Nodes, $Elements and the scalar
-// $NodeData / $ElementData blocks (the last block of a name wins: the latest time step).
+// $NodeData / $ElementData / $ElementNodeData blocks (the last block of a name wins: the
+// latest time step).
 // Node and element tags are arbitrary numbers in Gmsh; they are mapped to indices. Element
 // types are mapped onto VTK's numbers (corner nodes first in both), so tet_mesh.cpp handles
 // every file format alike.
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <unordered_map>
@@ -105,11 +107,15 @@ class GmshReader {
         version_ == 2.2 ? elements22(cells) : elements41(cells);
         haveElements = true;
         expect("$EndElements");
-      } else if (section == "$NodeData" || section == "$ElementData") {
+      } else if (section == "$NodeData" || section == "$ElementData" ||
+                 section == "$ElementNodeData") {
         if (!haveElements) throw fail(section + " before $Elements");
-        auto array = dataBlock(section == "$ElementData", cells);
+        const DataKind kind = section == "$NodeData"      ? DataKind::Node
+                              : section == "$ElementData" ? DataKind::Element
+                                                          : DataKind::ElementNode;
+        auto array = dataBlock(kind, cells);
         data[array.name] = std::move(array);
-        expect(section == "$NodeData" ? "$EndNodeData" : "$EndElementData");
+        expect("$End" + section.substr(1));
       } else if (section.size() > 1 && section[0] == '$') {
         // $PhysicalNames, $Entities, $PartitionedEntities, …: not needed.
         const std::string end = "$End" + section.substr(1);
@@ -261,12 +267,20 @@ class GmshReader {
                  std::to_string(cells.types.size()));
   }
 
-  /// $NodeData / $ElementData (same layout in 2.2 and 4.1): string, real and integer tags,
-  /// then "tag value…" lines. The first component of each is kept.
-  UnstructuredCells::Array dataBlock(bool perCell, const UnstructuredCells& cells) {
-    const char* what = perCell ? "$ElementData" : "$NodeData";
+  enum class DataKind { Node, Element, ElementNode };
+
+  /// $NodeData, $ElementData and $ElementNodeData (same layout in 2.2 and 4.1): string, real
+  /// and integer tags, then one entry per node or element — "tag value…", or for element-node
+  /// data "tag nodeCount value…" with one value per node of the element. The first component
+  /// is kept. Element-node data (what Gmsh's own views often hold) is averaged onto the nodes,
+  /// like cell data; nodes without a value read as NaN, which only matters (an error) if a tet
+  /// uses them.
+  UnstructuredCells::Array dataBlock(DataKind kind, const UnstructuredCells& cells) {
+    const char* what = kind == DataKind::Node      ? "$NodeData"
+                       : kind == DataKind::Element ? "$ElementData"
+                                                   : "$ElementNodeData";
     UnstructuredCells::Array a;
-    a.perCell = perCell;
+    a.perCell = kind == DataKind::Element;
     const long long strings = count(what);
     std::string line;
     std::getline(in_, line);
@@ -286,28 +300,41 @@ class GmshReader {
     for (long long i = 3; i < ints; ++i) number(what);
     if (components < 1 || components > 9)
       throw fail(std::string(what) + " has " + std::to_string(components) + " components");
-    const std::size_t size = perCell ? cells.types.size() : cells.points.size();
+    const std::size_t size = kind == DataKind::Node ? cells.points.size() : cells.types.size();
     if (n < 0 || std::size_t(n) > size)
       throw fail(std::string(what) + " has " + std::to_string(n) + " entries for " +
                  std::to_string(size));
-    a.values.assign(size, 0);
-    std::vector<char> seen(size, 0);
-    const auto& index = perCell ? elementIndex_ : nodeIndex_;
+    const auto& index = kind == DataKind::Node ? nodeIndex_ : elementIndex_;
+    const std::size_t out = kind == DataKind::Element ? cells.types.size() : cells.points.size();
+    std::vector<double> sum(out, 0);
+    std::vector<int> uses(out, 0);
     for (long long i = 0; i < n; ++i) {
       const long long tag = number(what);
       const auto it = index.find(tag);
       if (it == index.end())
         throw fail(std::string(what) + " \"" + a.name + "\" names unknown tag " +
                    std::to_string(tag));
-      a.values[it->second] = real(what);
-      seen[it->second] = 1;
-      for (long long k = 1; k < components; ++k) real(what);
+      if (kind != DataKind::ElementNode) {
+        sum[it->second] = real(what);
+        uses[it->second] = 1;
+        for (long long k = 1; k < components; ++k) real(what);
+        continue;
+      }
+      const std::int64_t e = it->second, first = cells.offsets[e];
+      const long long nodes = number(what);
+      if (nodes != cells.offsets[e + 1] - first)
+        throw fail(std::string(what) + " gives " + std::to_string(nodes) + " nodes for element " +
+                   std::to_string(tag) + ", which has " +
+                   std::to_string(cells.offsets[e + 1] - first));
+      for (long long k = 0; k < nodes; ++k) {
+        const std::int64_t node = cells.connectivity[first + k];
+        sum[node] += real(what);
+        ++uses[node];
+        for (long long c = 1; c < components; ++c) real(what);
+      }
     }
-    if (!perCell)
-      for (std::size_t i = 0; i < size; ++i)
-        if (!seen[i])
-          throw fail(std::string(what) + " \"" + a.name + "\" has no value for node index " +
-                     std::to_string(i));
+    a.values.resize(out);
+    for (std::size_t i = 0; i < out; ++i) a.values[i] = uses[i] ? sum[i] / uses[i] : std::nan("");
     return a;
   }
 

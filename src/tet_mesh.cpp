@@ -253,8 +253,6 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
   } else {
     values = chosen->values;
   }
-  for (double v : values)
-    if (!std::isfinite(v)) throw fail("array \"" + chosen->name + "\" holds a non-finite value");
 
   Tetrahedraliser t(cells, values, file, jsonPath);
   for (std::size_t c = 0; c < nCells; ++c) {
@@ -304,6 +302,9 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
   for (auto& tet : t.tets)
     for (auto& n : tet) {
       if (remap[n] < 0) {
+        if (!std::isfinite(values[n]))
+          throw fail("array \"" + chosen->name + "\" has no finite value at node " +
+                     std::to_string(n) + ", which a tet uses");
         remap[n] = std::int32_t(mesh.nodes.size());
         mesh.nodes.push_back(cells.points[n]);
         mesh.values.push_back(values[n]);

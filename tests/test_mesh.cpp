@@ -8,6 +8,7 @@
 
 #include "fem_util.h"
 #include "fieldray/camera.h"
+#include "fieldray/error.h"
 #include "fieldray/modes.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
@@ -317,6 +318,34 @@ TEST(MeshReaders, EveryFormatRoundTripsAMeshTheTestWrote) {
   for (const auto& [name, text] : files) {
     test::writeText(dir.file(name), text);
     expectSameMesh(loadTetMesh(dir.file(name), "", "field"), m, name);
+  }
+}
+
+TEST(MeshReaders, GmshElementNodeDataIsAveragedOntoNodes) {
+  // What Gmsh's own views write (e.g. Plugin(MathEval)): one value per node of each element.
+  // A continuous field gives every copy of a node the same value, so the mean is exact.
+  TempDir dir;
+  const FemMesh m = referenceMesh();
+  for (bool v41 : {false, true}) {
+    std::string text = test::gmsh(m, v41);
+    text.erase(text.find("$NodeData"));
+    text +=
+        "$ElementNodeData\n1\n\"view\"\n1\n0.0\n3\n0\n1\n" + std::to_string(m.cells.size()) + "\n";
+    for (std::size_t c = 0; c < m.cells.size(); ++c) {
+      text += std::to_string(100 + c) + " " + std::to_string(m.cells[c].size());
+      for (auto n : m.cells[c]) text += " " + std::to_string(m.values[n]);
+      text += "\n";
+    }
+    test::writeText(dir.file("e.msh"), text + "$EndElementNodeData\n");
+    const TetMesh t = loadTetMesh(dir.file("e.msh"), "view", "field");
+    for (std::size_t tet = 0; tet < t.tets.size(); ++tet)
+      for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(t.values[t.tets[tet][i]], m.values[m.cells[tet][i]], 1e-5);
+    // A node count that disagrees with the element is refused.
+    const auto at = text.find("100 4 ", text.find("$ElementNodeData"));
+    test::writeText(dir.file("bad.msh"),
+                    text.substr(0, at) + "100 3 " + text.substr(at + 6) + "$EndElementNodeData\n");
+    EXPECT_THROW(loadTetMesh(dir.file("bad.msh"), "view", "field"), InputError);
   }
 }
 
