@@ -25,6 +25,7 @@ add_library(fieldray_core STATIC
   src/grid_to_vdb.cpp
   src/image_io.cpp
   src/json_reader.cpp
+  src/load_grid.cpp
   src/mesh_gmsh.cpp
   src/mesh_io.cpp
   src/mesh_to_vdb.cpp

@@ -3,7 +3,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"

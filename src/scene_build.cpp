@@ -27,39 +27,17 @@ std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
   const double step = desc.model.step;
 
   // Load in the data's own world, then fit (DESIGN §2).
-  switch (desc.field.type) {
-    case FieldDesc::Type::Raw:
-      scene->field = loadRawField(desc.field);
-      break;
-    case FieldDesc::Type::Vdb:
-      scene->field = loadVdbField(desc.field);
-      break;
-    case FieldDesc::Type::Nrrd:
-      scene->field = loadNrrdField(desc.field);
-      break;
-    case FieldDesc::Type::Vtk:
-      // One extension, two datasets: image data is a grid, an unstructured grid a mesh.
-      if (isVtkUnstructured(desc.field.file))
-        scene->field = loadMeshField(desc.field);
-      else
-        scene->field = loadVtkField(desc.field);
-      break;
-    case FieldDesc::Type::Mesh:
-      scene->field = loadMeshField(desc.field);
-      break;
-    case FieldDesc::Type::Vti:
-      scene->field = loadVtiField(desc.field);
-      break;
-    case FieldDesc::Type::Segy:
-      scene->field = loadSegyField(desc.field);
-      break;
-    case FieldDesc::Type::Mhd:
-      scene->field = loadMhdField(desc.field);
-      break;
-    case FieldDesc::Type::Charges:
-      scene->field = makeChargesField(desc.field);
-      break;
-  }
+  // One extension, two datasets: a legacy VTK file may hold an unstructured grid (a mesh).
+  const FieldDesc::Type type =
+      desc.field.type == FieldDesc::Type::Vtk && isVtkUnstructured(desc.field.file)
+          ? FieldDesc::Type::Mesh
+          : desc.field.type;
+  if (type == FieldDesc::Type::Mesh)
+    scene->field = loadMeshField(desc.field);
+  else if (type == FieldDesc::Type::Charges)
+    scene->field = makeChargesField(desc.field);
+  else
+    scene->field = loadGridField(desc.field);
   Vec3d lo, hi;
   std::visit([&](const auto& f) { boundsOf(f.extentMesh(), lo, hi); }, scene->field);
   if (desc.fit == Fit::Unit) {

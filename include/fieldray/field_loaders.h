@@ -13,6 +13,9 @@
 
 namespace fieldray {
 
+/// The grid loader of desc.type (raw, vdb, nrrd, vtk, vti, segy, mhd); InputError otherwise.
+GridField loadGridField(const FieldDesc& desc);
+
 /// The most lattice samples a grid field may hold (4 bytes each).
 constexpr double kMaxGridSamples = 1.5e9;
 

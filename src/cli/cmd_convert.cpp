@@ -30,78 +30,47 @@ std::string lowerExtension(const std::string& file) {
   return ext;
 }
 
-/// The mesh field description when `input` is a mesh (file or scene), else nothing.
-std::optional<FieldDesc> meshInput(const std::string& input) {
+/// The input as a field description, read once: a scene's field, or the file by its
+/// extension. A legacy VTK file holding an unstructured grid is a mesh.
+FieldDesc inputField(const std::string& input) {
   const std::string ext = lowerExtension(input);
   FieldDesc desc;
   desc.file = input;
   desc.path = "";
-  if (ext == ".vtu" || ext == ".msh" || (ext == ".vtk" && isVtkUnstructured(input))) return desc;
   if (ext == ".json") {
-    const SceneDesc scene = parseScene(readJsonFile(input), input);
-    if (scene.field.type == FieldDesc::Type::Mesh ||
-        (scene.field.type == FieldDesc::Type::Vtk && isVtkUnstructured(scene.field.file)))
-      return scene.field;
+    desc = parseScene(readJsonFile(input), input).field;
+    if (desc.type == FieldDesc::Type::Charges)
+      throw InputError(input, "field.type", "an analytic field has no samples to convert");
+  } else if (ext == ".vdb") {
+    desc.type = FieldDesc::Type::Vdb;
+  } else if (ext == ".nrrd" || ext == ".nhdr") {
+    desc.type = FieldDesc::Type::Nrrd;
+  } else if (ext == ".vtk") {
+    desc.type = FieldDesc::Type::Vtk;
+  } else if (ext == ".vti") {
+    desc.type = FieldDesc::Type::Vti;
+  } else if (ext == ".sgy" || ext == ".segy") {
+    desc.type = FieldDesc::Type::Segy;
+  } else if (ext == ".mhd" || ext == ".mha") {
+    desc.type = FieldDesc::Type::Mhd;
+  } else if (ext == ".vtu" || ext == ".msh") {
+    desc.type = FieldDesc::Type::Mesh;
+  } else {
+    throw InputError(input, "",
+                     "unsupported input format \"" + ext +
+                         "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or "
+                         "a scene .json)");
   }
-  return std::nullopt;
+  if (desc.type == FieldDesc::Type::Vtk && isVtkUnstructured(desc.file))
+    desc.type = FieldDesc::Type::Mesh;
+  return desc;
 }
 
-GridField loadInput(const std::string& input) {
-  const std::string ext = lowerExtension(input);
-  FieldDesc desc;
-  desc.file = input;
-  desc.path = "";
-  if (ext == ".vdb") return loadVdbField(desc);
-  if (ext == ".nrrd" || ext == ".nhdr") return loadNrrdField(desc);
-  if (ext == ".vtk") return loadVtkField(desc);
-  if (ext == ".vti") return loadVtiField(desc);
-  if (ext == ".sgy" || ext == ".segy") return loadSegyField(desc);
-  if (ext == ".mhd" || ext == ".mha") return loadMhdField(desc);
-  if (ext == ".json") {
-    const SceneDesc scene = parseScene(readJsonFile(input), input);
-    switch (scene.field.type) {
-      case FieldDesc::Type::Raw:
-        return loadRawField(scene.field);
-      case FieldDesc::Type::Vdb:
-        return loadVdbField(scene.field);
-      case FieldDesc::Type::Nrrd:
-        return loadNrrdField(scene.field);
-      case FieldDesc::Type::Vtk:
-        return loadVtkField(scene.field);
-      case FieldDesc::Type::Vti:
-        return loadVtiField(scene.field);
-      case FieldDesc::Type::Segy:
-        return loadSegyField(scene.field);
-      case FieldDesc::Type::Mhd:
-        return loadMhdField(scene.field);
-      case FieldDesc::Type::Charges:
-        break;
-      case FieldDesc::Type::Mesh:
-        break;
-    }
-    throw InputError(input, "field.type", "an analytic field has no samples to convert");
-  }
-  throw InputError(
-      input, "",
-      "unsupported input format \"" + ext +
-          "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or a scene .json)");
-}
-
-/// The raw description when `input` holds plain samples — a raw scene, an uncompressed
-/// MetaImage — which are streamed without a dense copy.
-std::optional<FieldDesc> rawInput(const std::string& input) {
-  const std::string ext = lowerExtension(input);
-  FieldDesc desc;
-  desc.file = input;
-  desc.path = "";
-  if (ext == ".json") {
-    const SceneDesc scene = parseScene(readJsonFile(input), input);
-    desc = scene.field;
-    if (desc.type == FieldDesc::Type::Raw) return desc;
-    if (desc.type != FieldDesc::Type::Mhd) return std::nullopt;
-  } else if (ext != ".mhd" && ext != ".mha") {
-    return std::nullopt;
-  }
+/// The raw description when the input holds plain samples — raw, an uncompressed MetaImage —
+/// which are streamed without a dense copy.
+std::optional<FieldDesc> plainSamples(const FieldDesc& desc) {
+  if (desc.type == FieldDesc::Type::Raw) return desc;
+  if (desc.type != FieldDesc::Type::Mhd) return std::nullopt;
   const MhdData mhd = readMhdHeader(desc);
   if (mhd.compressed) return std::nullopt;
   return mhd.raw;
@@ -186,15 +155,16 @@ int runConvert(const ConvertOptions& options) {
   conversion.normalize = options.normalize;
   conversion.range = options.range;
   ConvertedGrid made;
-  if (const auto mesh = meshInput(options.input)) {
-    made = fromMesh(*mesh, options);
+  const FieldDesc input = inputField(options.input);
+  if (input.type == FieldDesc::Type::Mesh) {
+    made = fromMesh(input, options);
   } else {
     std::optional<ConvertedGrid> streamed;
-    if (const auto raw = rawInput(options.input)) streamed = rawToVdb(*raw, conversion);
+    if (const auto raw = plainSamples(input)) streamed = rawToVdb(*raw, conversion);
     if (streamed) {
       made = std::move(*streamed);
     } else {
-      GridField field = loadInput(options.input);
+      GridField field = loadGridField(input);
       made = denseToVdb(field, conversion);
     }
     if (options.voxelSize > 0) resampleVdb(made, options.voxelSize, options.input);
