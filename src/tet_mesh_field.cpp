@@ -112,13 +112,19 @@ TriangleMesh TetMeshField::extentMesh() const {
   return out;
 }
 
-void TetMeshField::buildLocator() {
-  Vec3d lo(1e300, 1e300, 1e300), hi = -lo;
+void TetMeshField::nodeBounds(Vec3d& lo, Vec3d& hi) const {
+  lo = Vec3d(1e300, 1e300, 1e300);
+  hi = -lo;
   for (const Vec3d& p : mesh.nodes)
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], p[a]);
       hi[a] = std::max(hi[a], p[a]);
     }
+}
+
+void TetMeshField::buildLocator() {
+  Vec3d lo, hi;
+  nodeBounds(lo, hi);
   const Vec3d size = hi - lo;
   // Cells about half a mean tet across, so a cell lists few tets (measured on the bracket:
   // coarser cells make point location the walk's largest cost).

@@ -59,6 +59,8 @@ class TetMeshField {
   void finalize(const Affine& fittedFromWorld);
 
   TriangleMesh extentMesh() const;
+  /// The bounding box of the nodes.
+  void nodeBounds(Vec3d& lo, Vec3d& hi) const;
 
   /// The tet the ray o + t·d moves into from t (the one holding the longest length beyond t
   /// among those containing the point), its exit t and exit face; false if none.

@@ -102,12 +102,8 @@ ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
                      "a mesh needs --voxel-size H (world units) to be resampled");
   TetMeshField field = loadMeshField(desc);
   field.finalize(Affine());  // the mesh's own world
-  Vec3d lo = field.mesh.nodes[0], hi = lo;
-  for (const Vec3d& p : field.mesh.nodes)
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p[a]);
-      hi[a] = std::max(hi[a], p[a]);
-    }
+  Vec3d lo, hi;
+  field.nodeBounds(lo, hi);
   const Vec3d cells = (hi - lo) / options.voxelSize;
   if ((cells.x() + 1) * (cells.y() + 1) * (cells.z() + 1) > kMaxGridSamples)
     throw InputError(options.input, "",

@@ -71,12 +71,8 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
 /// A finite-element mesh: what was read and how it became tets.
 void printMesh(const std::string& path, const FieldDesc& desc) {
   const TetMeshField field = loadMeshField(desc);
-  Vec3d lo = field.mesh.nodes[0], hi = lo;
-  for (const Vec3d& p : field.mesh.nodes)
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p[a]);
-      hi[a] = std::max(hi[a], p[a]);
-    }
+  Vec3d lo, hi;
+  field.nodeBounds(lo, hi);
   std::cout << path << ": finite-element mesh\n"
             << "  nodes         " << field.mesh.nodes.size() << " (used by tets)\n"
             << "  tets          " << field.tets.size() << " linear\n"
