@@ -17,10 +17,14 @@ add_library(fieldray_core STATIC
   src/animation.cpp
   src/boundary_scene.cpp
   src/camera.cpp
+  src/colorize.cpp
   src/color_map.cpp
   src/dense_samples.cpp
+  src/emitter_integrator.cpp
   src/error.cpp
   src/field_values.cpp
+  src/film.cpp
+  src/geometry.cpp
   src/grid_field.cpp
   src/grid_to_vdb.cpp
   src/image_io.cpp
@@ -35,14 +39,15 @@ add_library(fieldray_core STATIC
   src/nrrd_field.cpp
   src/raw_field.cpp
   src/render.cpp
-  src/scene_build.cpp
+  src/scene_data.cpp
   src/scene_parse.cpp
   src/segy_field.cpp
-  src/slice.cpp
+  src/slice_integrator.cpp
   src/tet_mesh.cpp
   src/tet_mesh_field.cpp
-  src/threshold.cpp
+  src/threshold_integrator.cpp
   src/vdb_field.cpp
+  src/view.cpp
   src/vti_field.cpp
   src/vtk_field.cpp
   src/vtk_xml.cpp

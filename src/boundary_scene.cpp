@@ -8,21 +8,6 @@
 
 namespace fieldray {
 
-TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
-                            i & 4 ? hi.z() : lo.z());
-  // Counter-clockwise seen from outside, so (v1 − v0) × (v2 − v0) points out.
-  const std::uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
-
 EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(nullptr)) {
   if (!device_) throw std::runtime_error("cannot create an Embree device");
 }
@@ -62,17 +47,7 @@ std::uint32_t BoundaryScene::addMesh(const TriangleMesh& mesh, Side side) {
   return id;
 }
 
-void BoundaryScene::addClipPlane(const Vec3d& point, const Vec3d& normal) {
-  clips_.push_back({point, normal});
-}
-
 void BoundaryScene::commit() { rtcCommitScene(scene_); }
-
-bool BoundaryScene::unclipped(const Vec3d& point) const {
-  for (const ClipPlane& c : clips_)
-    if ((point - c.point).dot(c.normal) > 0) return false;
-  return true;
-}
 
 Vec3d BoundaryScene::unitNormal(std::uint32_t mesh, std::uint32_t prim) const {
   const Vec3d& n = meshes_[mesh].planes[prim].normal;
@@ -100,8 +75,8 @@ void collectAndReject(const RTCFilterFunctionNArguments* args) {
 
 }  // namespace
 
-void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
-                              std::vector<RayInterval>& out) const {
+void BoundaryScene::intervals(const WorldRay& ray, const std::vector<ClipPlane>& clips,
+                              BoundaryScratch& scratch, std::vector<RayInterval>& out) const {
   out.clear();
   auto& crossings = scratch.crossings;
   auto& raw = scratch.raw;
@@ -186,25 +161,7 @@ void BoundaryScene::intervals(const WorldRay& ray, BoundaryScratch& scratch,
     inside = now;
   }
 
-  // Clip planes keep {t : s0 + t·ds <= 0} of every interval.
-  for (const ClipPlane& c : clips_) {
-    const double s0 = (o - c.point).dot(c.normal), ds = d.dot(c.normal);
-    std::size_t n = 0;
-    for (RayInterval iv : out) {
-      if (ds == 0) {
-        if (s0 > 0) continue;
-      } else if (ds > 0) {
-        iv.t1 = std::min(iv.t1, -s0 / ds);
-      } else {
-        if (-s0 / ds > iv.t0) {
-          iv.t0 = -s0 / ds;
-          iv.entryPrim = -1;
-        }
-      }
-      if (iv.t1 > iv.t0) out[n++] = iv;
-    }
-    out.resize(n);
-  }
+  clipIntervals(clips, ray, out);
 }
 
 }  // namespace fieldray

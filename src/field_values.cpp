@@ -25,22 +25,13 @@ void replaceNonFinite(float* values, std::size_t count, double lo, double hi) {
       values[i] = values[i] > 0 ? float(hi) : float(lo);  // NaN fails "> 0"
 }
 
-void setFieldRange(GridField& field, const FieldDesc& desc, double lo, double hi) {
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
-}
-
 void normalizeGridSamples(GridField& field, const FieldDesc& desc) {
   double lo, hi;
   float* values = field.samples.data();
   if (!finiteMinMax(values, field.samples.size(), lo, hi))
     throw InputError(desc.file, desc.path + ".file", "no finite sample in the data");
   replaceNonFinite(values, field.samples.size(), lo, hi);
-  setFieldRange(field, desc, lo, hi);
+  field.valueRange = {lo, hi};
 }
 
 }  // namespace fieldray

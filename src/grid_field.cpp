@@ -4,7 +4,7 @@
 
 namespace fieldray {
 
-void GridField::finalize(double stepFraction) {
+void GridField::finalize() {
   indexFromWorld = worldFromIndex.inverse();
   // ∇_world v = (∂idx/∂world)^T ∇_idx v
   worldGradientFromIndex = indexFromWorld.linear.transpose();
@@ -14,7 +14,7 @@ void GridField::finalize(double stepFraction) {
                        worldFromIndex.linear(2, a));
     spacing = std::min(spacing, column.length());
   }
-  step = stepFraction * spacing;
+  minSpacing_ = spacing;
 }
 
 TriangleMesh GridField::extentMesh() const {

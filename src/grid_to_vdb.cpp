@@ -36,9 +36,9 @@ openvdb::math::Transform::Ptr vdbTransform(const Affine& worldFromIndex) {
 ConvertedGrid denseToVdb(GridField& field, const VdbConversion& options) {
   ConvertedGrid out;
   const DenseSamples& s = field.samples;
-  out.lo = options.range ? options.range->lo : field.lo;
-  out.hi =
-      options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
+  const ValueRange range = options.range ? *options.range : field.valueRange;
+  out.lo = range.lo;
+  out.hi = range.hi;
   if (options.normalize) {
     normalizeInPlace(field.samples.data(), s.size(), out.lo, out.hi);
     out.lo = 0;

@@ -174,12 +174,7 @@ ChargesField makeChargesField(const FieldDesc& desc) {
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  field.valueRange = {lo, hi};
   return field;
 }
 

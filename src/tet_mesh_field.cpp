@@ -8,6 +8,12 @@
 namespace fieldray {
 namespace {
 
+ValueRange nodeValueRange(const TetMesh& mesh) {
+  if (mesh.values.empty()) return {0, 0};
+  const auto [mn, mx] = std::minmax_element(mesh.values.begin(), mesh.values.end());
+  return {*mn, *mx};
+}
+
 /// The outward faces of a positively oriented tet; face i is opposite node i.
 constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
@@ -61,22 +67,8 @@ TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
     i = j;
   }
   f.mesh = std::move(mesh);
-  setFieldRange(f, desc);
+  f.valueRange = nodeValueRange(f.mesh);
   return f;
-}
-
-void setFieldRange(TetMeshField& field, const FieldDesc& desc) {
-  double lo = 0, hi = 0;
-  if (desc.range) {
-    lo = desc.range->lo;
-    hi = desc.range->hi;
-  } else if (!field.mesh.values.empty()) {
-    const auto [mn, mx] = std::minmax_element(field.mesh.values.begin(), field.mesh.values.end());
-    lo = *mn;
-    hi = *mx;
-  }
-  field.lo = lo;
-  field.invSpan = hi > lo ? 1 / (hi - lo) : 0;
 }
 
 void TetMeshField::finalize(const Affine& fittedFromWorld) {

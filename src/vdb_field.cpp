@@ -108,7 +108,7 @@ GridField loadVdbField(const FieldDesc& desc) {
       rangeHi = recorded->value()[1];
     }
   }
-  setFieldRange(field, desc, rangeLo, rangeHi);
+  field.valueRange = {rangeLo, rangeHi};
   field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
 
   // worldFromIndex of the grid, then shifted so local index 0 is the extent's minimum.

@@ -18,7 +18,7 @@ class BoxTest : public ::testing::Test {
   std::vector<RayInterval> run(const Vec3d& o, Vec3d d) {
     d.normalize();
     std::vector<RayInterval> out;
-    scene.intervals(WorldRay(o, d), scratch, out);
+    scene.intervals(WorldRay(o, d), {}, scratch, out);
     return out;
   }
   BoundaryScene scene;
@@ -85,7 +85,7 @@ TEST(BoundaryScene, OutsideSideKeepsTheComplement) {
   scene.commit();
   BoundaryScratch scratch;
   std::vector<RayInterval> out;
-  scene.intervals(WorldRay(Vec3d(0, 0, 5), Vec3d(0, 0, -1)), scratch, out);
+  scene.intervals(WorldRay(Vec3d(0, 0, 5), Vec3d(0, 0, -1)), {}, scratch, out);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_DOUBLE_EQ(out[0].t0, 3);
   EXPECT_DOUBLE_EQ(out[0].t1, 4);

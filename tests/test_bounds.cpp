@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fieldray/camera.h"
 #include "fieldray/error.h"
 #include "fieldray/image_io.h"
 #include "fieldray/mesh_io.h"
@@ -78,7 +79,7 @@ TEST(Bounds, IcosphereChordsAreExactForEveryReader) {
     s["image"] = {{"width", 24}, {"height", 24}};
     const auto scene = build(s, dir);
     const PropertyImage img = renderProperties(*scene);
-    const Camera camera(scene->camera, 24, 24);
+    const Camera camera(scene->view.camera, 24, 24);
     int hits = 0;
     for (int y = 0; y < 24; ++y)
       for (int x = 0; x < 24; ++x) {
@@ -217,8 +218,8 @@ TEST(Bounds, InwardMeshIsFlippedAndDegenerateTrianglesAreHarmless) {
   inward.triangles.push_back({0, 0, 5});  // repeated vertex
   test::writeObj(dir.file("in.obj"), inward);
   const auto scene = build(boundedScene(dir, {{{"mesh", "in.obj"}}}), dir);
-  ASSERT_EQ(scene->warnings.size(), 2u);
-  EXPECT_NE(scene->warnings[0].find("flipped"), std::string::npos);
+  ASSERT_EQ(scene->data->warnings.size(), 2u);
+  EXPECT_NE(scene->data->warnings[0].find("flipped"), std::string::npos);
   const PropertyImage img = renderProperties(*scene);
   for (std::size_t i = 0; i < img.pixelCount(); ++i)
     ASSERT_TRUE(std::isfinite(img.A[i]) && std::isfinite(img.C[i]));

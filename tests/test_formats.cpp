@@ -36,8 +36,8 @@ void expectSameSamples(const GridField& a, const GridField& b) {
   ASSERT_EQ(a.samples.size(), b.samples.size());
   EXPECT_EQ(std::memcmp(a.samples.data(), b.samples.data(), a.samples.size() * sizeof(float)), 0);
   EXPECT_EQ(a.extentMax, b.extentMax);
-  EXPECT_DOUBLE_EQ(a.lo, b.lo);
-  EXPECT_DOUBLE_EQ(a.invSpan, b.invSpan);
+  EXPECT_DOUBLE_EQ(a.valueRange.lo, b.valueRange.lo);
+  EXPECT_DOUBLE_EQ(a.valueRange.hi, b.valueRange.hi);
 }
 
 TEST(Nrrd, AttachedBigEndianInt16WithSpacings) {
@@ -132,8 +132,8 @@ TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {
   EXPECT_EQ(f.samples.nx(), 64);
   EXPECT_EQ(f.samples.ny(), 64);
   EXPECT_EQ(f.samples.nz(), 93);
-  EXPECT_DOUBLE_EQ(f.lo, 0);
-  EXPECT_NEAR(1 / f.invSpan, 3700, 300);  // SOURCES.md: values 0..3700
+  EXPECT_DOUBLE_EQ(f.valueRange.lo, 0);
+  EXPECT_NEAR(f.valueRange.hi, 3700, 300);  // SOURCES.md: values 0..3700
   EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(0, 0), 3.2);
   EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(2, 2), 1.5);
 }
@@ -276,8 +276,8 @@ TEST(Convert, RangeNormalizeAndVoxelSize) {
   FieldDesc d;
   d.file = dir.file("r.vdb");
   const GridField f = loadVdbField(d);
-  EXPECT_DOUBLE_EQ(f.lo, 0);
-  EXPECT_DOUBLE_EQ(f.invSpan, 1.0 / 20);
+  EXPECT_DOUBLE_EQ(f.valueRange.lo, 0);
+  EXPECT_DOUBLE_EQ(f.valueRange.hi, 20);
   // --voxel-size 0.25 (half the spacing): trilinear resampling of a linear field is exact.
   ASSERT_EQ(
       test::runFieldray(
@@ -492,8 +492,8 @@ TEST(RealData, IronProteinLoads) {
   const GridField f = loadVtkField(d);
   EXPECT_EQ(f.samples.nx(), 68);
   EXPECT_EQ(f.samples.nz(), 68);
-  EXPECT_GE(f.lo, 0);
-  EXPECT_LE(f.lo + 1 / f.invSpan, 255);
+  EXPECT_GE(f.valueRange.lo, 0);
+  EXPECT_LE(f.valueRange.hi, 255);
 }
 
 }  // namespace

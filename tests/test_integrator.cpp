@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fieldray/integrator.h"
+#include "fieldray/normalization.h"
 
 namespace fieldray {
 namespace {

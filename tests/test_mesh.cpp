@@ -9,7 +9,6 @@
 #include "fem_util.h"
 #include "fieldray/camera.h"
 #include "fieldray/error.h"
-#include "fieldray/modes.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
 #include "test_truth.h"
@@ -119,7 +118,7 @@ TEST_F(LinearMeshTest, BothProjectionsThroughTheCamera) {
       cam["height"] = 1.8;
     const auto s = buildMeshScene(dir, "cube.vtk", {{"camera", cam}});
     const PropertyImage img = renderProperties(*s);
-    const Camera camera(s->camera, img.width, img.height);
+    const Camera camera(s->view.camera, img.width, img.height);
     // Float image channels: 1e-6.
     const int checked =
         test::expectImageMatchesLinearTruth(img, camera, Vec3d(0, 0, 0), Vec3d(1, 1, 1), field, lo,
@@ -191,34 +190,36 @@ TEST_F(LinearMeshTest, ThresholdAndSliceModesReadTheMeshExactly) {
             {"threshold", {{"value", 1.1}}},
             {"camera", {{"eye", {2.5, 1.9, 3.1}}, {"target", {0.5, 0.45, 0.5}}, {"fov", 40}}}};
   const auto ts = buildMeshScene(dir, "cube.vtk", t);
-  const ThresholdImage timg = renderThreshold(*ts);
-  const Camera camera(ts->camera, timg.width, timg.height);
+  const Film timg = renderFilm(*ts);
+  const Camera camera(ts->view.camera, timg.width(), timg.height());
   int hits = 0;
-  for (int y = 0; y < timg.height; ++y)
-    for (int x = 0; x < timg.width; ++x) {
-      const std::size_t i = std::size_t(y) * timg.width + x;
-      if (timg.A[i] == 0) continue;
+  for (int y = 0; y < timg.height(); ++y)
+    for (int x = 0; x < timg.width(); ++x) {
+      const std::size_t i = std::size_t(y) * timg.width() + x;
+      if (timg["A"][i] == 0) continue;
       ++hits;
-      EXPECT_NEAR(field(camera.pixelRay(x, y)(timg.Z[i])), 1.1, 1e-6) << x << "," << y;
+      EXPECT_NEAR(field(camera.pixelRay(x, y)(timg["Z"][i])), 1.1, 1e-6) << x << "," << y;
       // The normal is the gradient's direction (facing the viewer).
       Vec3d g = field.g;
       g.normalize();
-      EXPECT_NEAR(std::abs(timg.Nx[i] * g.x() + timg.Ny[i] * g.y() + timg.Nz[i] * g.z()), 1, 1e-5);
+      EXPECT_NEAR(
+          std::abs(timg["N.x"][i] * g.x() + timg["N.y"][i] * g.y() + timg["N.z"][i] * g.z()), 1,
+          1e-5);
     }
   EXPECT_GT(hits, 15);
   json sl = {
       {"mode", "slice"}, {"slices", {{{"axis", "y"}, {"at", 0.3}}}}, {"camera", t["camera"]}};
   const auto ss = buildMeshScene(dir, "cube.vtk", sl);
-  const SliceImage simg = renderSlices(*ss);
+  const Film simg = renderFilm(*ss);
   hits = 0;
-  for (int y = 0; y < simg.height; ++y)
-    for (int x = 0; x < simg.width; ++x) {
-      const std::size_t i = std::size_t(y) * simg.width + x;
-      if (simg.A[i] == 0) continue;
+  for (int y = 0; y < simg.height(); ++y)
+    for (int x = 0; x < simg.width(); ++x) {
+      const std::size_t i = std::size_t(y) * simg.width() + x;
+      if (simg["slice.A"][i] == 0) continue;
       ++hits;
-      const Vec3d p = camera.pixelRay(x, y)(simg.Z[i]);
+      const Vec3d p = camera.pixelRay(x, y)(simg["slice.Z"][i]);
       EXPECT_NEAR(p.y(), 0.3, 1e-6);
-      EXPECT_NEAR(simg.V[i], field(p), 1e-6);
+      EXPECT_NEAR(simg["slice.V"][i], field(p), 1e-6);
     }
   EXPECT_GT(hits, 15);
 }
@@ -246,7 +247,7 @@ TEST(Mesh, NonConvexMeshIsCrossedInTwoIntervals) {
   // Boundary crossings: two entries, two exits.
   BoundaryScratch scratch;
   std::vector<RayInterval> intervals;
-  s->boundary->intervals(ray, scratch, intervals);
+  s->data->boundary->intervals(ray, s->view.clips, scratch, intervals);
   ASSERT_EQ(intervals.size(), 2u);
   EXPECT_NEAR(intervals[1].t0 - intervals[0].t1, piece, 1e-12);
 }
@@ -507,8 +508,8 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
              {"camera",
               {{"eye", {1.3, -1.6, 1.4}}, {"target", {0, 0, 0}}, {"up", {0, 0, 1}}, {"fov", 34}}}};
   const auto scene = buildScene(parseScene(js, "bracket.json"));
-  const auto& mesh = std::get<TetMeshField>(scene->field);
-  const Camera camera(scene->camera, 96, 96);
+  const auto& mesh = std::get<TetMeshField>(scene->data->field);
+  const Camera camera(scene->view.camera, 96, 96);
   BoundaryScratch scratch;
   std::vector<RayInterval> intervals;
   int covered = 0;
@@ -516,7 +517,7 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
   for (int y = 0; y < 96; ++y)
     for (int x = 0; x < 96; ++x) {
       const WorldRay ray = camera.pixelRay(x, y);
-      scene->boundary->intervals(ray, scratch, intervals);
+      scene->data->boundary->intervals(ray, scene->view.clips, scratch, intervals);
       for (const RayInterval& iv : intervals) {
         double walked = 0, last = iv.t0;
         mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim,

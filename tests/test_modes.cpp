@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "fieldray/animation.h"
+#include "fieldray/camera.h"
 #include "fieldray/error.h"
 #include "fieldray/image_io.h"
-#include "fieldray/modes.h"
 #include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
 #include "test_util.h"
@@ -48,7 +48,7 @@ TEST(Threshold, DistanceFieldGivesTheSphere) {
   json s = distanceScene(dir);
   s["mode"] = "threshold";
   s["threshold"] = {{"value", 0.6}};
-  const ThresholdImage img = renderThreshold(*build(s, dir));
+  const Film img = renderFilm(*build(s, dir));
   int hits = 0;
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) {
@@ -57,15 +57,15 @@ TEST(Threshold, DistanceFieldGivesTheSphere) {
       const double r2 = (p.x() - 1) * (p.x() - 1) + (p.y() - 1) * (p.y() - 1);
       if (std::abs(std::sqrt(r2) - 0.6) < 0.03) continue;  // the silhouette's edge, within a cell
       const bool inside = r2 < 0.36;
-      ASSERT_EQ(img.A[i], inside ? 1.0f : 0.0f) << x << "," << y;
+      ASSERT_EQ(img["A"][i], inside ? 1.0f : 0.0f) << x << "," << y;
       if (!inside) continue;
       ++hits;
       // Z: the sphere's entry, 6 − (1 + sqrt(0.36 − r²)). The trilinear |p| overestimates
       // |p| by O(h²) (≲ 3e-3 here), which moves Z by that over the cosine of the incidence.
       const double z = std::sqrt(0.36 - r2);
-      EXPECT_NEAR(img.Z[i], 5 - z, 3e-3 / std::max(z / 0.6, 0.25)) << x << "," << y;
+      EXPECT_NEAR(img["Z"][i], 5 - z, 3e-3 / std::max(z / 0.6, 0.25)) << x << "," << y;
       const Vec3d radial = Vec3d(p.x() - 1, p.y() - 1, z) / 0.6;
-      EXPECT_GT(radial.dot(Vec3d(img.Nx[i], img.Ny[i], img.Nz[i])), 0.995);
+      EXPECT_GT(radial.dot(Vec3d(img["N.x"][i], img["N.y"][i], img["N.z"][i])), 0.995);
     }
   EXPECT_GT(hits, 250);
 }
@@ -83,11 +83,11 @@ TEST(Threshold, ExactRootOnALinearField) {
       {"camera",
        {{"projection", "orthographic"}, {"eye", {2, 2, 10}}, {"target", {2, 2, 0}}, {"height", 1}}},
       {"image", {{"width", 3}, {"height", 3}}}};
-  const ThresholdImage img = renderThreshold(*build(s, dir));
+  const Film img = renderFilm(*build(s, dir));
   // Centre ray x = y = 2: v = 0.3 + 0.2 z = 0.5 at z = 1, so Z = 9; the normal is ∇v, flipped to
   // face the eye.
-  EXPECT_NEAR(img.Z[4], 9, 1e-6);
-  EXPECT_NEAR(img.Nz[4], 0.2 / std::sqrt(0.01 + 0.0025 + 0.04), 1e-5);
+  EXPECT_NEAR(img["Z"][4], 9, 1e-6);
+  EXPECT_NEAR(img["N.z"][4], 0.2 / std::sqrt(0.01 + 0.0025 + 0.04), 1e-5);
 }
 
 TEST(Threshold, AWindowFindsBothFaces) {
@@ -96,14 +96,14 @@ TEST(Threshold, AWindowFindsBothFaces) {
   s["mode"] = "threshold";
   // Inside [0.3, 5] starts at the extent: the first crossing is the inner face (v = 0.3) …
   s["threshold"] = {{"window", {0.3, 5}}};
-  const ThresholdImage inner = renderThreshold(*build(s, dir));
+  const Film inner = renderFilm(*build(s, dir));
   // (trilinear |p| overestimates by O(h²/r): the inner sphere's error is twice the outer's)
-  EXPECT_NEAR(inner.Z[16 * 32 + 16], 5 - std::sqrt(0.09 - 2 * std::pow(1 / 32.0, 2)), 6e-3);
+  EXPECT_NEAR(inner["Z"][16 * 32 + 16], 5 - std::sqrt(0.09 - 2 * std::pow(1 / 32.0, 2)), 6e-3);
   // … while [0, 0.6] starts outside: the first crossing is the outer face (v = 0.6).
   s["threshold"] = {{"window", {0, 0.6}}};
-  const ThresholdImage outer = renderThreshold(*build(s, dir));
-  EXPECT_NEAR(outer.Z[16 * 32 + 16], 5 - std::sqrt(0.36 - 2 * std::pow(1 / 32.0, 2)), 3e-3);
-  EXPECT_LT(outer.Z[16 * 32 + 16], inner.Z[16 * 32 + 16]);  // different faces
+  const Film outer = renderFilm(*build(s, dir));
+  EXPECT_NEAR(outer["Z"][16 * 32 + 16], 5 - std::sqrt(0.36 - 2 * std::pow(1 / 32.0, 2)), 3e-3);
+  EXPECT_LT(outer["Z"][16 * 32 + 16], inner["Z"][16 * 32 + 16]);  // different faces
 }
 
 TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
@@ -126,21 +126,21 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
        {{"projection", "perspective"}, {"eye", {3.5, 2.5, 5}}, {"target", {1, 1, 1}}, {"fov", 35}}},
       {"image", {{"width", 20}, {"height", 20}}}};
   const auto scene = build(s, dir);
-  const SliceImage img = renderSlices(*scene);
-  const Camera camera(scene->camera, 20, 20);
+  const Film img = renderFilm(*scene);
+  const Camera camera(scene->view.camera, 20, 20);
   int hits = 0;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 20; ++x) {
       const std::size_t i = std::size_t(y) * 20 + x;
-      if (img.A[i] == 0) continue;
+      if (img["slice.A"][i] == 0) continue;
       ++hits;
-      const Vec3d p = camera.pixelRay(x, y)(img.Z[i]);
+      const Vec3d p = camera.pixelRay(x, y)(img["slice.Z"][i]);
       Vec3d n(0.2, 0.1, 1);
       n.normalize();
       const bool onPlane =
           std::abs((p - Vec3d(1, 1, 0.7)).dot(n)) < 1e-6 || std::abs(p.x() - 0.5) < 1e-6;
       EXPECT_TRUE(onPlane) << x << "," << y;
-      EXPECT_NEAR(img.V[i], f(p), 1e-6);
+      EXPECT_NEAR(img["slice.V"][i], f(p), 1e-6);
     }
   EXPECT_GT(hits, 100);
 }
@@ -197,8 +197,8 @@ TEST(Animation, FramesNamesAndOrbit) {
   EXPECT_NEAR(f1.camera.target.y(), 0.1, 1e-12);
   // Frame 1 of 4 orbits 90° about +y: the eye moves from +z to +x.
   const auto scene = buildScene(frameScene(s, desc, 1));
-  EXPECT_NEAR(scene->camera.eye.x(), 2, 1e-9);
-  EXPECT_NEAR(scene->camera.eye.z(), 0, 1e-9);
+  EXPECT_NEAR(scene->view.camera.eye.x(), 2, 1e-9);
+  EXPECT_NEAR(scene->view.camera.eye.z(), 0, 1e-9);
 }
 
 TEST(Animation, FrameAloneEqualsFrameInARun) {

@@ -132,7 +132,7 @@ TEST_F(LinearFieldTest, BothProjectionsThroughTheCamera) {
       js["camera"]["height"] = 3.0;
     const auto s = build(js, dir);
     const PropertyImage img = renderProperties(*s);
-    const Camera camera(s->camera, img.width, img.height);
+    const Camera camera(s->view.camera, img.width, img.height);
     const int checked = test::expectImageMatchesLinearTruth(
         img, camera, Vec3d(0, 0, 0), boxHi, field, lo, hi, 1.5, 2.0, 2e-6, 2e-5, projection);
     EXPECT_GT(checked, 40) << projection;
@@ -174,8 +174,8 @@ TEST(Render, NonFiniteSamplesNeverReachTheImage) {
     covered += img.A[i] > 0;
   }
   EXPECT_GT(covered, 10);
-  EXPECT_DOUBLE_EQ(scene->rangeLo, 0.0);  // the finite extremes of the data
-  EXPECT_NEAR(scene->rangeHi, 1.5, 1e-6);
+  EXPECT_DOUBLE_EQ(scene->view.normalization.lo, 0.0);  // the finite extremes of the data
+  EXPECT_NEAR(scene->view.normalization.hi(), 1.5, 1e-6);
 }
 
 TEST(Render, UnitFitScalesTheLongestSideToOne) {
@@ -227,8 +227,9 @@ TEST(Render, HddaSkippingMatchesBruteForceMarching) {
          {"model", {{"tau", 4}, {"gamma", 1.5}, {"step", 0.2}}}};
   const auto skipping = build(s, dir);
   const auto brute = build(s, dir);
-  ASSERT_TRUE(std::get<GridField>(skipping->field).activeSpans);
-  std::get<GridField>(brute->field).activeSpans.reset();
+  ASSERT_TRUE(std::get<GridField>(skipping->data->field).activeSpans);
+  // The test turns HDDA off in its own private load (loaded data is otherwise immutable).
+  std::get<GridField>(const_cast<Field&>(brute->data->field)).activeSpans.reset();
   const PropertyImage a = renderProperties(*skipping), b = renderProperties(*brute);
   int hits = 0;
   for (std::size_t i = 0; i < a.pixelCount(); ++i) {

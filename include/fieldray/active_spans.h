@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include "fieldray/boundary_scene.h"
+#include "fieldray/geometry.h"
 
 namespace fieldray {
 

@@ -3,7 +3,7 @@
 
 #include <openvdb/math/Mat3.h>
 
-#include "fieldray/scene_desc.h"
+#include "fieldray/geometry.h"
 
 namespace fieldray {
 

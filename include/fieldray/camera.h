@@ -4,13 +4,10 @@
 // the eye perpendicular to the view direction (orthographic).
 #pragma once
 
-#include <openvdb/math/Ray.h>
-
+#include "fieldray/geometry.h"
 #include "fieldray/scene_desc.h"
 
 namespace fieldray {
-
-using WorldRay = openvdb::math::Ray<double>;
 
 class Camera {
  public:

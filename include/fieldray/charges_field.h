@@ -4,9 +4,11 @@
 // traversal interface as GridField (RaySampler, forEachSpan), without empty-space skipping.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
-#include "fieldray/boundary_scene.h"
+#include "fieldray/field.h"
+#include "fieldray/geometry.h"
 #include "fieldray/ray_march.h"
 
 namespace fieldray {
@@ -18,9 +20,8 @@ class ChargesField {
     double charge;   // q / (fitted-world length unit)
   };
   std::vector<Charge> charges;
-  Vec3d boxMin, boxMax;  ///< fitted world
-  double lo = 0, invSpan = 1;
-  double step = 1;  ///< world units
+  Vec3d boxMin, boxMax;   ///< fitted world
+  ValueRange valueRange;  ///< of the potential over the box: the default normalisation
 
   double potential(const Vec3d& x) const {
     double v = 0;
@@ -38,6 +39,13 @@ class ChargesField {
     }
     return v;
   }
+
+  /// The world step of the sampling lattice: `fraction` of the box's longest side / 256.
+  double latticeStep(double fraction) const {
+    const Vec3d size = boxMax - boxMin;
+    return fraction * std::max({size.x(), size.y(), size.z()}) / 256;
+  }
+  static constexpr SegmentPath kSegmentPath = SegmentPath::Lattice;
 
   TriangleMesh extentMesh() const { return boxMesh(boxMin, boxMax); }
 

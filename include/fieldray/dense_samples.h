@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "fieldray/scene_desc.h"
+#include "fieldray/geometry.h"
 
 namespace fieldray {
 

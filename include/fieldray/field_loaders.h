@@ -91,12 +91,9 @@ bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi
 /// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
 void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
 
-/// The normalisation every grid loader ends with: non-finite samples replaced by the finite
-/// extremes (InputError naming desc.file when there is none), then lo/invSpan from
-/// desc.range, or else from the samples' finite min and max.
+/// The end of every grid loader: non-finite samples replaced by the finite extremes
+/// (InputError naming desc.file when there is none), and the field's valueRange set to the
+/// samples' finite min and max. (desc.range is the view's business: it never changes a load.)
 void normalizeGridSamples(GridField& field, const FieldDesc& desc);
-
-/// Sets lo/invSpan from desc.range, or else from [lo, hi].
-void setFieldRange(GridField& field, const FieldDesc& desc, double lo, double hi);
 
 }  // namespace fieldray

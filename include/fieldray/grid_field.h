@@ -1,7 +1,7 @@
 // A field sampled on a grid (raw dense data or a VDB), held as a dense lattice over its
 // extent for leaf-free, branch-light trilinear sampling, plus (VDB only) the HDDA active-span
 // finder that skips empty space. Spaces: "local index" is the lattice's own index space
-// (0 … n−1 on each axis), "world" is the fitted world of DESIGN §2 in which rays live.
+// (0 … n−1 on each axis), "world" is the fitted world of docs/design.md §2 in which rays live.
 #pragma once
 
 #include <memory>
@@ -12,6 +12,7 @@
 #include "fieldray/active_spans.h"
 #include "fieldray/affine.h"
 #include "fieldray/dense_samples.h"
+#include "fieldray/field.h"
 #include "fieldray/ray_march.h"
 
 namespace fieldray {
@@ -21,14 +22,14 @@ class GridField {
   DenseSamples samples;
   Affine worldFromIndex, indexFromWorld;
   Vec3d extentMax{1, 1, 1};      ///< extent in local index space is [0, extentMax]
-  double lo = 0, invSpan = 1;    ///< normalisation (DESIGN §1)
-  double step = 1;               ///< sampling step in world units
+  ValueRange valueRange;         ///< the data's range: the default normalisation
   Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
   std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
 
-  /// Sets indexFromWorld, worldGradientFromIndex and step from worldFromIndex and `stepFraction`
-  /// (a fraction of the smallest voxel spacing).
-  void finalize(double stepFraction);
+  /// Sets indexFromWorld and worldGradientFromIndex from worldFromIndex.
+  void finalize();
+  /// The world step of the sampling lattice: `fraction` of the smallest voxel spacing.
+  double latticeStep(double fraction) const { return fraction * minSpacing_; }
 
   TriangleMesh extentMesh() const;
 
@@ -80,6 +81,12 @@ class GridField {
     for (const RayInterval& span : state.spans) march(span.t0, span.t1);
     march(iv.t1, iv.t1);
   }
+
+  /// Sampled on a lattice: the generic marchSpan integrates it (field.h).
+  static constexpr SegmentPath kSegmentPath = SegmentPath::Lattice;
+
+ private:
+  double minSpacing_ = 1;  ///< world units
 };
 
 }  // namespace fieldray

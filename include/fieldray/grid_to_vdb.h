@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "fieldray/grid_field.h"
+#include "fieldray/scene_desc.h"
 
 namespace fieldray {
 

@@ -155,10 +155,4 @@ class PropertyIntegrator {
   std::vector<RunEnd> runEnds_;
 };
 
-/// DESIGN §1 normalisation ρ = clamp((v − lo)/(hi − lo), 0, 1); NaN reads as 0, +Inf as 1.
-inline double normalizeDensity(double v, double lo, double invSpan) {
-  const double r = (v - lo) * invSpan;
-  return r > 0 ? (r < 1 ? r : 1) : 0;  // NaN fails "r > 0" and becomes 0
-}
-
 }  // namespace fieldray

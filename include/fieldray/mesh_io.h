@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/boundary_scene.h"
+#include "fieldray/geometry.h"
 
 namespace fieldray {
 

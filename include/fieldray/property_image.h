@@ -1,8 +1,9 @@
-// Per-pixel float channels of the ray properties (DESIGN §1), planar, row-major, y down.
+// Per-pixel float channels of the ray properties (docs/design.md §1), planar, row-major, y down.
 #pragma once
 
 #include <vector>
 
+#include "fieldray/film.h"
 #include "fieldray/scene_desc.h"
 
 namespace fieldray {
@@ -51,5 +52,9 @@ struct PropertyImage {
     return A;
   }
 };
+
+/// The emitter's channels (M, D, I, C, A, and surface.W/T/R/G/B when present) moved out of
+/// a film.
+PropertyImage propertiesFromFilm(Film& film);
 
 }  // namespace fieldray

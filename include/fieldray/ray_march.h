@@ -7,7 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fieldray/boundary_scene.h"
+#include "fieldray/field.h"
+#include "fieldray/geometry.h"
 #include "fieldray/integrator.h"
 
 namespace fieldray {
@@ -39,28 +40,33 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
 }
 
 /// The emitter model over every interval of S: traversal by the field, integration by
-/// `integrator`. Dispatched per tile on the concrete field type (no virtual call per sample).
+/// `integrator`, on the lattice of step h (world units); or, for a field with exact cells,
+/// the field's own exact path (field.h). Dispatched per tile on the concrete field type.
 template <bool kPhase, class FieldT, class PhaseT>
 void integrateEmitter(const FieldT& field, const WorldRay& ray,
                       const std::vector<RayInterval>& intervals,
-                      typename FieldT::ThreadState& state, const PhaseT& phase,
-                      PropertyIntegrator& integrator) {
-  const auto sampler = field.raySampler(ray);
-  auto density = [&](double t, double& j) {
-    if constexpr (kPhase) {
-      Vec3d g;
-      const double v = sampler.value(t, g);
-      j = phase(g * field.invSpan);
-      return normalizeDensity(v, field.lo, field.invSpan);
-    } else {
-      return normalizeDensity(sampler.value(t), field.lo, field.invSpan);
+                      typename FieldT::ThreadState& state, double h, const Normalization& norm,
+                      const PhaseT& phase, PropertyIntegrator& integrator) {
+  if constexpr (FieldT::kSegmentPath == SegmentPath::ExactCells) {
+    field.template integrateExact<kPhase>(ray, intervals, state, norm, phase, integrator);
+  } else {
+    const auto sampler = field.raySampler(ray);
+    auto density = [&](double t, double& j) {
+      if constexpr (kPhase) {
+        Vec3d g;
+        const double v = sampler.value(t, g);
+        j = phase(g * norm.invSpan);
+        return norm.density(v);
+      } else {
+        return norm.density(sampler.value(t));
+      }
+    };
+    for (const RayInterval& iv : intervals) {
+      field.forEachSpan(sampler, iv, state, [&](double a, double b) {
+        marchSpan(iv.t0, h, a, b, density, integrator);
+      });
+      integrator.endRun();
     }
-  };
-  for (const RayInterval& iv : intervals) {
-    field.forEachSpan(sampler, iv, state, [&](double a, double b) {
-      marchSpan(iv.t0, field.step, a, b, density, integrator);
-    });
-    integrator.endRun();
   }
 }
 

@@ -3,22 +3,15 @@
 // Every user-facing value keeps the JSON path it came from, so build-time errors can name it.
 #pragma once
 
-#include <openvdb/math/Vec3.h>
-
 #include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "fieldray/geometry.h"
+
 namespace fieldray {
-
-using Vec3d = openvdb::math::Vec3d;
-
-/// A numeric interval [lo, hi] given in the scene.
-struct ValueRange {
-  double lo = 0, hi = 1;
-};
 
 enum class SampleType { UInt8, Int16, UInt16, Int32, Float32, Float64 };
 

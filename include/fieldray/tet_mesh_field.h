@@ -14,7 +14,8 @@
 // steps around it, and a walk that stalls or leaves the mesh before the interval ends
 // re-locates at the current t, so no length is lost.
 //
-// Spaces: nodes, planes and gradients live in the fitted world of DESIGN §2 after finalize().
+// Spaces: nodes, planes and gradients live in the fitted world of docs/design.md §2 after
+// finalize().
 #pragma once
 
 #include <array>
@@ -24,7 +25,8 @@
 #include <vector>
 
 #include "fieldray/affine.h"
-#include "fieldray/boundary_scene.h"
+#include "fieldray/field.h"
+#include "fieldray/geometry.h"
 #include "fieldray/integrator.h"
 #include "fieldray/tet_mesh.h"
 
@@ -47,12 +49,14 @@ class TetMeshField {
   std::vector<std::array<std::int32_t, 3>> boundaryFaces;  ///< outward node triples
   std::vector<std::int32_t> boundaryTet;                   ///< the tet of each boundary face
   std::vector<std::int8_t> boundaryTetFace;                ///< its face index in that tet
-  double lo = 0, invSpan = 1;                              ///< normalisation (DESIGN §1)
-  /// No sampling lattice: the generic marchSpan then samples only span ends (the tet faces).
-  static constexpr double step = std::numeric_limits<double>::infinity();
+  ValueRange valueRange;  ///< of the node values: the default normalisation
+  /// No sampling lattice: marchSpan (threshold search) then samples only span ends (the tet
+  /// faces), and the emitter integrates each tet segment exactly (integrateExact).
+  double latticeStep(double) const { return std::numeric_limits<double>::infinity(); }
+  static constexpr SegmentPath kSegmentPath = SegmentPath::ExactCells;
 
   /// Adjacency and boundary faces (InputError for a face shared by more than two tets), and
-  /// the value range from desc.range or the node values.
+  /// the value range of the node values.
   static TetMeshField fromMesh(TetMesh mesh, const FieldDesc& desc);
 
   /// Maps the nodes by `fittedFromWorld` and builds the planes, gradients and locator.
@@ -137,19 +141,20 @@ class TetMeshField {
   ThreadState threadState() const { return {}; }
 
   /// Reads the field along one ray. The walk tells it which tet the current span lies in;
-  /// other t (a threshold hit, a slice plane) are located in the mesh.
+  /// other t (a threshold hit, a slice plane) are located in the mesh. Outside every tet (a
+  /// crack) the value is NaN, which normalises to ρ = 0 and is inside no threshold.
   class RaySampler {
    public:
     RaySampler(const TetMeshField& f, const WorldRay& ray)
         : field_(&f), o_(ray.eye()), d_(ray.dir()) {}
     double value(double t) const {
       const std::int32_t k = tetAt(t);
-      return k >= 0 ? field_->valueIn(k, o_ + d_ * t) : field_->lo;
+      return k >= 0 ? field_->valueIn(k, o_ + d_ * t) : kOutside;
     }
     double value(double t, Vec3d& worldGradient) const {
       const std::int32_t k = tetAt(t);
       worldGradient = k >= 0 ? field_->tets[k].gradient : Vec3d(0, 0, 0);
-      return k >= 0 ? field_->valueIn(k, o_ + d_ * t) : field_->lo;
+      return k >= 0 ? field_->valueIn(k, o_ + d_ * t) : kOutside;
     }
     void setSpan(std::int32_t tet, double a, double b) const {
       tet_ = tet;
@@ -160,6 +165,7 @@ class TetMeshField {
     const Vec3d& direction() const { return d_; }
 
    private:
+    static constexpr double kOutside = std::numeric_limits<double>::quiet_NaN();
     std::int32_t tetAt(double t) const {
       const double eps = 1e-9 * (1 + std::abs(t));
       if (tet_ >= 0 && t >= a_ - eps && t <= b_ + eps) return tet_;
@@ -171,6 +177,13 @@ class TetMeshField {
     mutable double a_ = 0, b_ = 0;
   };
   RaySampler raySampler(const WorldRay& ray) const { return RaySampler(*this, ray); }
+
+  /// The emitter over the tets of every interval, each tet segment one exact linear segment
+  /// (defined below).
+  template <bool kPhase, class PhaseT>
+  void integrateExact(const WorldRay& ray, const std::vector<RayInterval>& intervals,
+                      ThreadState& state, const Normalization& norm, const PhaseT& phase,
+                      PropertyIntegrator& integrator) const;
 
   /// Calls march(a, b) once per tet segment of `iv` (the generic marchSpan then samples the
   /// two ends, which is exact: the field is linear in between).
@@ -194,29 +207,27 @@ class TetMeshField {
   void forCandidates(const Vec3d& x, Fn&& fn) const;
 };
 
-/// The field's node values, as a field desc would normalise them.
-void setFieldRange(TetMeshField& field, const FieldDesc& desc);
-
 /// The emitter over a tet mesh: each tet segment is one exact linear segment; with a phase
 /// function j is the tet's own (the gradient is constant in a tet), and the normalisation's
 /// clamp at 0 and 1 splits a segment where it bends, so every property stays exact.
 template <bool kPhase, class PhaseT>
-void integrateEmitter(const TetMeshField& field, const WorldRay& ray,
-                      const std::vector<RayInterval>& intervals, TetMeshField::ThreadState&,
-                      const PhaseT& phase, PropertyIntegrator& integrator) {
+void TetMeshField::integrateExact(const WorldRay& ray, const std::vector<RayInterval>& intervals,
+                                  ThreadState&, const Normalization& norm, const PhaseT& phase,
+                                  PropertyIntegrator& integrator) const {
+  const TetMeshField& field = *this;
   const Vec3d o = ray.eye(), d = ray.dir();
   for (const RayInterval& iv : intervals) {
     field.walk(o, d, iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
       const TetMeshField::Tet& tet = field.tets[k];
       // r(t) = α + β t, the unclamped normalised density along the segment.
-      const double beta = tet.gradient.dot(d) * field.invSpan;
-      const double alpha = (tet.constant + tet.gradient.dot(o) - field.lo) * field.invSpan;
+      const double beta = tet.gradient.dot(d) * norm.invSpan;
+      const double alpha = (tet.constant + tet.gradient.dot(o) - norm.lo) * norm.invSpan;
       auto rho = [&](double t) {
         const double r = alpha + beta * t;
         return r > 0 ? (r < 1 ? r : 1) : 0;
       };
       double j = 1;
-      if constexpr (kPhase) j = phase(tet.gradient * field.invSpan);
+      if constexpr (kPhase) j = phase(tet.gradient * norm.invSpan);
       if (!integrator.inRun()) {
         integrator.begin(a, rho(a), j);
       } else if constexpr (kPhase) {

@@ -117,9 +117,11 @@ ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
                      "no voxel centre lies inside the mesh at --voxel-size " +
                          std::to_string(options.voxelSize));
   out.extent = out.grid->evalActiveVoxelBoundingBox();
-  out.lo = options.range ? options.range->lo : field.lo;
-  out.hi =
-      options.range ? options.range->hi : field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0);
+  const ValueRange range = options.range ? *options.range
+                           : desc.range  ? *desc.range
+                                         : field.valueRange;
+  out.lo = range.lo;
+  out.hi = range.hi;
   if (options.normalize) {
     const double inv = out.hi > out.lo ? 1 / (out.hi - out.lo) : 0;
     for (auto it = out.grid->beginValueOn(); it; ++it)
@@ -161,6 +163,7 @@ int runConvert(const ConvertOptions& options) {
       made = std::move(*streamed);
     } else {
       GridField field = loadGridField(input);
+      if (!conversion.range) conversion.range = input.range;  // a scene's field.range counts
       made = denseToVdb(field, conversion);
     }
     if (options.voxelSize > 0) resampleVdb(made, options.voxelSize, options.input);

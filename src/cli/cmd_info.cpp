@@ -10,8 +10,8 @@
 #include "commands.h"
 #include "fieldray/error.h"
 #include "fieldray/field_loaders.h"
-#include "fieldray/scene.h"
 #include "fieldray/scene_parse.h"
+#include "fieldray/view.h"
 
 namespace fieldray::cli {
 namespace {
@@ -62,8 +62,7 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << " " << Vec3d(m.linear(0, 1), m.linear(1, 1), m.linear(2, 1)).length() << " "
             << Vec3d(m.linear(0, 2), m.linear(1, 2), m.linear(2, 2)).length() << "\n"
             << "  origin        " << m.offset << "\n"
-            << "  value range   " << grid.lo << " "
-            << grid.lo + (grid.invSpan > 0 ? 1 / grid.invSpan : 0) << "\n"
+            << "  value range   " << grid.valueRange.lo << " " << grid.valueRange.hi << "\n"
             << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0)
             << " MiB as float32\n";
 }
@@ -80,35 +79,36 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
             << "  bounds        " << lo << " - " << hi << "\n"
             << "  array         \"" << field.mesh.arrayName << "\" ("
             << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data)\n"
-            << "  value range   " << field.lo << " "
-            << field.lo + (field.invSpan > 0 ? 1 / field.invSpan : 0) << "\n";
+            << "  value range   " << field.valueRange.lo << " " << field.valueRange.hi << "\n";
   for (const std::string& note : field.mesh.notes) std::cout << "  note          " << note << "\n";
 }
 
 /// A scene file: what its field became after loading (works for every field type).
 void printScene(const std::string& path) {
-  const auto scene = buildScene(parseScene(readJsonFile(path), path));
+  const SceneDesc desc = parseScene(readJsonFile(path), path);
+  const auto scene = buildScene(desc);
+  const SceneData& data = *scene->data;
+  const View& view = scene->view;
   std::cout << path << ": scene\n";
-  if (const auto* grid = std::get_if<GridField>(&scene->field)) {
+  if (const auto* grid = std::get_if<GridField>(&data.field)) {
     const Vec3d n = grid->extentMax + Vec3d(1, 1, 1);
-    std::cout << "  field         grid (" << scene->desc.field.file << ")\n"
+    std::cout << "  field         grid (" << desc.field.file << ")\n"
               << "  samples       " << n.x() << " x " << n.y() << " x " << n.z()
               << " in the extent, " << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0)
               << " MiB dense\n"
               << "  empty space   " << (grid->activeSpans ? "skipped by HDDA" : "marched") << "\n"
-              << "  step          " << grid->step << " (fitted world units)\n";
-  } else if (const auto* mesh = std::get_if<TetMeshField>(&scene->field)) {
-    std::cout << "  field         mesh (" << scene->desc.field.file << "), " << mesh->tets.size()
+              << "  step          " << view.step << " (fitted world units)\n";
+  } else if (const auto* mesh = std::get_if<TetMeshField>(&data.field)) {
+    std::cout << "  field         mesh (" << desc.field.file << "), " << mesh->tets.size()
               << " tets, array \"" << mesh->mesh.arrayName << "\"\n"
               << "  traversal     exact tet walk (no step)\n";
-  } else if (const auto* charges = std::get_if<ChargesField>(&scene->field)) {
+  } else if (const auto* charges = std::get_if<ChargesField>(&data.field)) {
     std::cout << "  field         " << charges->charges.size() << " point charges, analytic\n"
-              << "  step          " << charges->step << " (fitted world units)\n";
+              << "  step          " << view.step << " (fitted world units)\n";
   }
-  std::cout << "  range         " << scene->rangeLo << " " << scene->rangeHi << "\n"
-            << "  fit           scale " << scene->fitScale << " about " << scene->fitCentre << "\n"
-            << "  camera eye    " << scene->camera.eye << " target " << scene->camera.target
-            << "\n";
+  std::cout << "  range         " << view.normalization.lo << " " << view.normalization.hi() << "\n"
+            << "  fit           scale " << data.fitScale << " about " << data.fitCentre << "\n"
+            << "  camera eye    " << view.camera.eye << " target " << view.camera.target << "\n";
 }
 
 }  // namespace

@@ -5,13 +5,11 @@
 #include <cstdio>
 #include <mutex>
 
-#include "color_output.h"
 #include "commands.h"
 #include "fieldray/animation.h"
 #include "fieldray/error.h"
-#include "fieldray/modes.h"
-#include "fieldray/render.h"
 #include "fieldray/scene_parse.h"
+#include "fieldray/view.h"
 #include "render_image.h"
 
 namespace fieldray::cli {
@@ -47,66 +45,28 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 }  // namespace
 
-RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options) {
+RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
+                          SceneDataCache& cache) {
   const auto t0 = Clock::now();
-  const auto scene = buildScene(desc);
-  for (const std::string& w : scene->warnings)
-    std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
+  bool loaded = false;
+  const std::shared_ptr<const SceneData> data = cache.get(desc, &loaded);
+  if (loaded)
+    for (const std::string& w : data->warnings)
+      std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
+  const View view = makeView(*data, desc);
   const auto t1 = Clock::now();
-  RenderedImage out;
-  out.width = desc.image.width;
-  out.height = desc.image.height;
-  out.metadata = {
-      {"fieldray:field_range", rangeText(scene->rangeLo, scene->rangeHi)},
-      {"fieldray:model", "tau=" + std::to_string(desc.model.tau) +
-                             " gamma=" + std::to_string(desc.model.gamma) +
-                             " step=" + std::to_string(desc.model.step)},
-  };
   RenderStats stats;
-  auto emitter = [&] {
+  RenderedImage out;
+  {
     ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
-    return renderProperties(
-        *scene, [&](double f) { reporter(f); }, &stats);
-  };
-  if (desc.mode == Mode::Emitter || desc.mode == Mode::Xray) {
-    const PropertyImage properties = emitter();
-    ColorRanges ranges;
-    out.rgb = colorize(desc, properties, ranges);
-    addColorMetadata(out.metadata, desc, ranges);
-    for (const NamedChannel& c : propertyChannels(properties))
-      out.channels.emplace_back(c.name, *c.values);
-  } else if (desc.mode == Mode::Threshold) {
-    ThresholdImage img = renderThreshold(*scene);
-    out.rgb = std::move(img.rgb);
-    out.metadata.emplace_back("fieldray:scene", desc.source.dump());
-    out.channels = {{"Z", std::move(img.Z)},
-                    {"A", std::move(img.A)},
-                    {"N.x", std::move(img.Nx)},
-                    {"N.y", std::move(img.Ny)},
-                    {"N.z", std::move(img.Nz)}};
-  } else {
-    SliceImage img = renderSlices(*scene);
-    if (desc.slices.emitter) {
-      // The planes over the emitter of the half-space behind them.
-      const PropertyImage properties = emitter();
-      ColorRanges ranges;
-      const std::vector<float> behind = colorize(desc, properties, ranges);
-      const double a = desc.slices.opacity;
-      for (std::size_t i = 0; i < properties.pixelCount(); ++i)
-        for (int c = 0; c < 3; ++c)
-          img.rgb[3 * i + c] = img.A[i] > 0
-                                   ? float(a * img.rgb[3 * i + c] + (1 - a) * behind[3 * i + c])
-                                   : behind[3 * i + c];
-    }
-    out.rgb = std::move(img.rgb);
-    out.metadata.emplace_back("fieldray:scene", desc.source.dump());
-    out.channels = {{"V", std::move(img.V)}, {"Z", std::move(img.Z)}, {"A", std::move(img.A)}};
+    out = fieldray::renderImage(
+        *data, view, [&](double f) { reporter(f); }, &stats);
   }
   const auto t2 = Clock::now();
   if (options.stats) {
     const double render = seconds(t2 - t1);
-    std::fprintf(stderr, "fieldray: build %.3f s, render and colour %.3f s", seconds(t1 - t0),
-                 render);
+    std::fprintf(stderr, "fieldray: %s %.3f s, render and colour %.3f s",
+                 loaded ? "load" : "view (data reused)", seconds(t1 - t0), render);
     if (stats.rays)
       std::fprintf(stderr, " (%.2f Mrays/s, %.1f Msamples/s)", stats.rays / render / 1e6,
                    stats.samples / render / 1e6);
@@ -147,16 +107,18 @@ int runRender(const RenderOptions& options) {
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
-    writeRendered(renderImage(desc, options), outputs);
+    SceneDataCache cache;
+    writeRendered(renderImage(desc, options, cache), outputs);
     return 0;
   }
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
+  SceneDataCache cache;  // a frame reloads only when a keyframed data-bearing key changes
   for (int k = range.first; k <= range.last; ++k) {
     const SceneDesc frame = frameScene(json, desc, k);
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    writeRendered(renderImage(frame, options), named);
+    writeRendered(renderImage(frame, options, cache), named);
     if (!options.quiet && ::isatty(STDERR_FILENO))
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames,
                    named.front().c_str());

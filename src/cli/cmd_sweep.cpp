@@ -4,8 +4,8 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "color_output.h"
 #include "commands.h"
+#include "fieldray/colorize.h"
 #include "fieldray/error.h"
 #include "fieldray/scene_parse.h"
 #include "render_image.h"
@@ -64,6 +64,7 @@ int runSweep(const SweepOptions& options) {
   const std::string font = labelFont();
   RenderOptions quiet;
   quiet.quiet = true;
+  SceneDataCache cache;  // the tiles share one load unless a grid key is data-bearing
   for (std::size_t index = 0; index < count; ++index) {
     // Mixed-radix digits of `index`, last axis fastest.
     nlohmann::json scene = base;
@@ -79,7 +80,7 @@ int runSweep(const SweepOptions& options) {
       label += (label.empty() ? "" : "  ") + shortKey(axes[a].key) + "=" + axes[a].values[digit[a]];
     }
     scene.erase("animation");
-    const RenderedImage tile = renderImage(parseScene(scene, options.scene), quiet);
+    const RenderedImage tile = renderImage(parseScene(scene, options.scene), quiet, cache);
     if (index == 0) {
       tileW = tile.width;
       tileH = tile.height;

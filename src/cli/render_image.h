@@ -1,26 +1,21 @@
-// One rendered image in any mode, before it is written: colour, the mode's float channels and
-// metadata. Shared by `render` (one scene or its frames) and `sweep` (a contact sheet).
+// One rendered image of a scene description, through a cache of the loaded data, so the
+// frames of an animation and the tiles of a sweep load their data once (and again only when
+// a data-bearing key changes). Shared by `render` and `sweep`.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "commands.h"
-#include "fieldray/image_io.h"
-#include "fieldray/scene_desc.h"
+#include "fieldray/render.h"
+#include "fieldray/scene_data.h"
 
 namespace fieldray::cli {
 
-struct RenderedImage {
-  int width = 0, height = 0;
-  std::vector<float> rgb;                                            ///< interleaved
-  std::vector<std::pair<std::string, std::vector<float>>> channels;  ///< written to .exr
-  ImageMetadata metadata;
-};
-
-RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options);
+/// Loads (or reuses) the data of desc, renders its view; warnings and --stats on stderr.
+RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
+                          SceneDataCache& cache);
 void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs);
 
 /// A scene file with `--set` overrides applied; errors name the file.

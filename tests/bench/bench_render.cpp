@@ -42,13 +42,13 @@ double bestSeconds(int repeats, F&& f) {
 /// The bare loop: same camera rays, same lattice, same trilinear sampler and integrator.
 unsigned long long bareDenseLoop(const Scene& scene, const GridField& grid,
                                  std::vector<float>& sink) {
-  const int w = scene.desc.image.width, h = scene.desc.image.height;
-  const Camera camera(scene.camera, w, h);
+  const int w = scene.view.image.width, h = scene.view.image.height;
+  const Camera camera(scene.view.camera, w, h);
   sink.assign(std::size_t(w) * h, 0);
   std::atomic<unsigned long long> samples{0};
   tbb::parallel_for(
       tbb::blocked_range2d<int>(0, h, 16, 0, w, 16), [&](const tbb::blocked_range2d<int>& tile) {
-        PropertyIntegrator integrator(scene.desc.model.tau, scene.desc.model.gamma, false);
+        PropertyIntegrator integrator(scene.view.model.tau, scene.view.model.gamma, false);
         for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
           for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
             const WorldRay ray = camera.pixelRay(x, y);
@@ -63,11 +63,11 @@ unsigned long long bareDenseLoop(const Scene& scene, const GridField& grid,
             integrator.reset();
             if (t1 > t0) {
               auto rho = [&](double t) {
-                return normalizeDensity(grid.samples.sample(o + d * t), grid.lo, grid.invSpan);
+                return scene.view.normalization.density(grid.samples.sample(o + d * t));
               };
               integrator.begin(t0, rho(t0));
               for (double k = 1;; k += 1) {
-                const double t = t0 + k * grid.step;
+                const double t = t0 + k * scene.view.step;
                 if (t >= t1) break;
                 integrator.extend(t, rho(t));
               }
@@ -129,15 +129,15 @@ void benchBracket(int repeats) {
   RenderStats stats;
   const double t = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
   // The crossings of that render, counted by the same walk without integrating.
-  const auto& mesh = std::get<TetMeshField>(scene->field);
-  const Camera camera(scene->camera, 512, 512);
+  const auto& mesh = std::get<TetMeshField>(scene->data->field);
+  const Camera camera(scene->view.camera, 512, 512);
   BoundaryScratch scratch;
   std::vector<RayInterval> intervals;
   unsigned long long crossings = 0;
   for (int y = 0; y < 512; ++y)
     for (int x = 0; x < 512; ++x) {
       const WorldRay ray = camera.pixelRay(x, y);
-      scene->boundary->intervals(ray, scratch, intervals);
+      scene->data->boundary->intervals(ray, scene->view.clips, scratch, intervals);
       for (const RayInterval& iv : intervals)
         crossings += mesh.walk(ray.eye(), ray.dir(), iv.t0, iv.t1, iv.entryPrim,
                                [](std::int32_t, double, double) {});
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
     std::vector<float> sink;
     RenderStats bare{stats.rays, 0};
     const double limit = bestSeconds(repeats, [&] {
-      bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->field), sink);
+      bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->data->field), sink);
     });
     report("(b) same rays: bare dense trilinear loop", limit, bare);
     std::printf(

@@ -1,8 +1,11 @@
+// Threshold surfaces (the paper's Figure 8) as a tile integrator: the surface where the field
+// crosses a value (or a window's bound), found exactly per segment by bisection on the
+// interpolated field, shaded from its gradient.
 #include <cmath>
 
 #include "fieldray/color_map.h"
-#include "fieldray/modes.h"
-#include "tiles.h"
+#include "fieldray/ray_march.h"
+#include "tile_loop.h"
 
 namespace fieldray {
 namespace {
@@ -68,32 +71,46 @@ class ThresholdSearch {
   double t_ = 0, v_ = 0, hit_ = 0;
 };
 
-template <class FieldT>
-void thresholdTile(const Scene& scene, const FieldT& field, const Camera& camera,
-                   const tbb::blocked_range2d<int>& tile, ThresholdImage& img) {
-  auto state = field.threadState();
-  BoundaryScratch scratch;
-  std::vector<RayInterval> intervals;
-  const ThresholdDesc& desc = scene.desc.threshold;
-  for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
-    for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-      const std::size_t i = std::size_t(y) * img.width + x;
-      const WorldRay ray = camera.pixelRay(x, y);
-      scene.boundary->intervals(ray, scratch, intervals);
+const char* const kThresholdChannels[] = {"Z", "A", "N.x", "N.y", "N.z"};
+
+}  // namespace
+
+void ThresholdIntegrator::addChannels(const RenderContext&, Film& film) const {
+  film.rgb.assign(3 * film.pixelCount(), 0);
+  for (const char* name : kThresholdChannels) film.add(name);
+}
+
+unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
+                                                   const PixelTile& tile, Film& film) const {
+  const View& view = context.view;
+  const ThresholdDesc& desc = view.threshold;
+  float* out[5];
+  for (int c = 0; c < 5; ++c) out[c] = film[kThresholdChannels[c]].data();
+  return visitField(context.data, [&](const auto& field) {
+    using FieldT = std::decay_t<decltype(field)>;
+    auto state = field.threadState();
+    BoundaryScratch scratch;
+    std::vector<RayInterval> intervals;
+    unsigned long long samples = 0;
+    forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
+      context.data.boundary->intervals(ray, view.clips, scratch, intervals);
       const auto sampler = field.raySampler(ray);
       ThresholdSearch<typename FieldT::RaySampler> search(sampler, desc);
-      auto value = [&](double t, double&) { return sampler.value(t); };
+      auto value = [&](double t, double&) {
+        ++samples;
+        return sampler.value(t);
+      };
       for (const RayInterval& iv : intervals) {
         field.forEachSpan(sampler, iv, state, [&](double a, double b) {
-          if (!search.found()) marchSpan(iv.t0, field.step, a, b, value, search);
+          if (!search.found()) marchSpan(iv.t0, view.step, a, b, value, search);
         });
         search.endRun();
         if (search.found()) break;
       }
-      float* rgb = &img.rgb[3 * i];
+      float* rgb = &film.rgb[3 * i];
       if (!search.found()) {
-        for (int c = 0; c < 3; ++c) rgb[c] = float(scene.desc.color.background[c]);
-        continue;
+        for (int c = 0; c < 3; ++c) rgb[c] = float(view.color.background[c]);
+        return;
       }
       const double t = search.hit();
       Vec3d g;
@@ -108,35 +125,23 @@ void thresholdTile(const Scene& scene, const FieldT& field, const Camera& camera
         if (h.length() > 0)
           specular += 0.3 * w * std::pow(std::max(0.0, n.dot(h / h.length())), 32);
       };
-      if (scene.desc.lights.empty()) light(-ray.dir(), 1 - desc.ambient);
-      for (const LightDesc& l : scene.desc.lights) light(l.direction, l.weight);
+      if (view.lights.empty()) light(-ray.dir(), 1 - desc.ambient);
+      for (const LightDesc& l : view.lights) light(l.direction, l.weight);
       float base[3] = {float(desc.color[0]), float(desc.color[1]), float(desc.color[2])};
-      if (desc.colorByValue)
-        hsvToRgb(240 * (1 - normalizeDensity(v, field.lo, field.invSpan)), 0.75, 1, base);
+      if (desc.colorByValue) hsvToRgb(240 * (1 - view.normalization.density(v)), 0.75, 1, base);
       for (int c = 0; c < 3; ++c) rgb[c] = float(std::min(1.0, base[c] * shade + specular));
-      img.Z[i] = float(t);
-      img.A[i] = 1;
-      img.Nx[i] = float(n.x());
-      img.Ny[i] = float(n.y());
-      img.Nz[i] = float(n.z());
-    }
+      const double channel[5] = {t, 1, n.x(), n.y(), n.z()};
+      for (int c = 0; c < 5; ++c) out[c][i] = float(channel[c]);
+    });
+    return samples;
+  });
 }
 
-}  // namespace
-
-ThresholdImage renderThreshold(const Scene& scene) {
-  ThresholdImage img;
-  img.width = scene.desc.image.width;
-  img.height = scene.desc.image.height;
-  const std::size_t n = std::size_t(img.width) * img.height;
-  img.rgb.assign(3 * n, 0);
-  for (auto* c : {&img.Z, &img.A, &img.Nx, &img.Ny, &img.Nz}) c->assign(n, 0);
-  const Camera camera(scene.camera, img.width, img.height);
-  parallelTiles(img.width, img.height, [&](const tbb::blocked_range2d<int>& tile) {
-    std::visit([&](const auto& field) { thresholdTile(scene, field, camera, tile, img); },
-               scene.field);
-  });
-  return img;
+void ThresholdIntegrator::develop(const RenderContext& context, Film& film,
+                                  RenderedImage& image) const {
+  image.rgb = std::move(film.rgb);
+  image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
+  for (const char* name : kThresholdChannels) image.channels.emplace_back(name, film.take(name));
 }
 
 }  // namespace fieldray
