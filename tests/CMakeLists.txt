@@ -1,17 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
-  test_boundary.cpp
-  test_bounds.cpp
-  test_cli.cpp
-  test_formats.cpp
-  test_integrator.cpp
-  test_mesh.cpp
-  test_modes.cpp
-  test_render.cpp
-  test_scene_parse.cpp
+  cli/test_cli.cpp
+  field/test_mesh.cpp
+  io/test_formats.cpp
+  model/test_integrator.cpp
+  scene/test_scene_parse.cpp
+  trace/test_boundary.cpp
+  trace/test_bounds.cpp
+  trace/test_modes.cpp
+  trace/test_render.cpp
 )
 find_package(ZLIB REQUIRED)
+target_include_directories(fieldray_tests PRIVATE support)
 target_link_libraries(fieldray_tests PRIVATE fieldray_core OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"

@@ -1,7 +1,7 @@
 #include "color_output.h"
 #include "commands.h"
-#include "fieldray/error.h"
-#include "fieldray/scene_parse.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/util/error.h"
 
 namespace fieldray::cli {
 

@@ -14,11 +14,11 @@
 #include <optional>
 
 #include "commands.h"
-#include "fieldray/error.h"
-#include "fieldray/field_loaders.h"
-#include "fieldray/grid_to_vdb.h"
-#include "fieldray/mesh_to_vdb.h"
-#include "fieldray/scene_parse.h"
+#include "fieldray/io/vdb/grid_to_vdb.h"
+#include "fieldray/io/vdb/mesh_to_vdb.h"
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/util/error.h"
 
 namespace fieldray::cli {
 namespace {

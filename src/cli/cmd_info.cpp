@@ -8,10 +8,10 @@
 #include <iostream>
 
 #include "commands.h"
-#include "fieldray/error.h"
-#include "fieldray/field_loaders.h"
-#include "fieldray/scene_parse.h"
-#include "fieldray/view.h"
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/util/error.h"
 
 namespace fieldray::cli {
 namespace {

@@ -6,10 +6,10 @@
 #include <mutex>
 
 #include "commands.h"
-#include "fieldray/animation.h"
-#include "fieldray/error.h"
-#include "fieldray/scene_parse.h"
-#include "fieldray/view.h"
+#include "fieldray/scene/animation.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/util/error.h"
 #include "render_image.h"
 
 namespace fieldray::cli {

@@ -5,9 +5,9 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "commands.h"
-#include "fieldray/colorize.h"
-#include "fieldray/error.h"
-#include "fieldray/scene_parse.h"
+#include "fieldray/color/colorize.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/util/error.h"
 #include "render_image.h"
 
 namespace fieldray::cli {

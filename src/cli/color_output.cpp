@@ -1,6 +1,6 @@
 #include "color_output.h"
 
-#include "fieldray/colorize.h"
+#include "fieldray/color/colorize.h"
 
 namespace fieldray::cli {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/image_io.h"
-#include "fieldray/scene_desc.h"
+#include "fieldray/io/image/image_io.h"
+#include "fieldray/scene/scene_desc.h"
 
 namespace fieldray::cli {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/scene_desc.h"
+#include "fieldray/scene/scene_desc.h"
 
 namespace fieldray::cli {
 

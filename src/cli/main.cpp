@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "fieldray/error.h"
+#include "fieldray/util/error.h"
 
 int main(int argc, char** argv) {
   using namespace fieldray;

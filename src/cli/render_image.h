@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "fieldray/render.h"
-#include "fieldray/scene_data.h"
+#include "fieldray/scene/scene_data.h"
+#include "fieldray/trace/render.h"
 
 namespace fieldray::cli {
 

@@ -19,9 +19,10 @@
 #include <random>
 #include <string>
 
-#include "../mesh_util.h"
-#include "fieldray/render.h"
-#include "fieldray/scene_parse.h"
+#include "../support/mesh_util.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/trace/camera.h"
+#include "fieldray/trace/render.h"
 
 using namespace fieldray;
 using Clock = std::chrono::steady_clock;

@@ -1,0 +1,29 @@
+// The paper's second phase (DESIGN §3): properties → HSV → RGB. Each of H, S, V is driven by
+// one property (or a constant), normalised over the pixels with A > 0 by the property's min
+// and max in the image, a fixed range, or percentiles. H = lerp(hueLow, hueHigh, x̂) (default
+// 240° → 0°, blue low, red high), S = 1 − x̂ (depth as fog: near saturated, far grey),
+// V = x̂; `invert` flips x̂ first. Pixels with A = 0 get the background colour.
+#pragma once
+
+#include <vector>
+
+#include "fieldray/color/property_image.h"
+#include "fieldray/scene/scene_desc.h"
+
+namespace fieldray {
+
+/// The property-value ranges actually used for H, S and V (written into image metadata).
+struct ColorRanges {
+  ValueRange hue, saturation, value;
+};
+
+ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& image);
+
+/// Interleaved RGB in [0, 1], width × height × 3.
+std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& ranges,
+                                 const PropertyImage& image);
+
+/// HSV (h in degrees, s and v in [0, 1]) to RGB in [0, 1].
+void hsvToRgb(double h, double s, double v, float rgb[3]);
+
+}  // namespace fieldray

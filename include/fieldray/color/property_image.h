@@ -1,0 +1,60 @@
+// Per-pixel float channels of the ray properties (docs/design.md §1), planar, row-major, y down.
+#pragma once
+
+#include <vector>
+
+#include "fieldray/scene/scene_desc.h"
+#include "fieldray/trace/film.h"
+
+namespace fieldray {
+
+struct PropertyImage {
+  int width = 0, height = 0;
+  std::vector<float> M, D, I, C, A;
+  /// Surfaces drawn over the field (empty when none): the composite colour of a pixel is
+  /// (A > 0 ? field colour · surfaceW : background · surfaceT) + surface RGB, where surfaceW
+  /// is the weight the surfaces leave the field's light, surfaceT their total transmittance
+  /// and surfaceR/G/B their own premultiplied colour.
+  std::vector<float> surfaceW, surfaceT, surfaceR, surfaceG, surfaceB;
+
+  PropertyImage() = default;
+  PropertyImage(int w, int h)
+      : width(w),
+        height(h),
+        M(std::size_t(w) * h),
+        D(M.size()),
+        I(M.size()),
+        C(M.size()),
+        A(M.size()) {}
+
+  std::size_t pixelCount() const { return M.size(); }
+  bool hasSurfaces() const { return !surfaceW.empty(); }
+  void addSurfaceChannels() {
+    surfaceW.assign(M.size(), 1);
+    surfaceT.assign(M.size(), 1);
+    surfaceR.assign(M.size(), 0);
+    surfaceG.assign(M.size(), 0);
+    surfaceB.assign(M.size(), 0);
+  }
+  const std::vector<float>& channel(Property p) const {
+    switch (p) {
+      case Property::M:
+        return M;
+      case Property::D:
+        return D;
+      case Property::I:
+        return I;
+      case Property::C:
+        return C;
+      case Property::A:
+        break;
+    }
+    return A;
+  }
+};
+
+/// The emitter's channels (M, D, I, C, A, and surface.W/T/R/G/B when present) moved out of
+/// a film.
+PropertyImage propertiesFromFilm(Film& film);
+
+}  // namespace fieldray

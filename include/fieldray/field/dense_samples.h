@@ -1,0 +1,84 @@
+// A dense, vertex-centred lattice of float samples in local index space, x fastest, with
+// trilinear interpolation (and its exact gradient). Sampling clamps positions to the lattice,
+// so a position a rounding error outside the extent reads the boundary value.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fieldray/math/geometry.h"
+
+namespace fieldray {
+
+class DenseSamples {
+ public:
+  DenseSamples() = default;
+  /// Every dimension >= 2.
+  DenseSamples(int nx, int ny, int nz, float fill = 0);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int nz() const { return nz_; }
+  std::size_t size() const { return values_.size(); }
+  float* data() { return values_.data(); }
+  const float* data() const { return values_.data(); }
+  float& at(int i, int j, int k) { return values_[index(i, j, k)]; }
+  float at(int i, int j, int k) const { return values_[index(i, j, k)]; }
+
+  /// Trilinear interpolation at local index position p.
+  double sample(const Vec3d& p) const {
+    Cell c = locate(p);
+    const float* v = values_.data() + c.base;
+    const double x00 = v[0] + c.fx * (v[1] - v[0]);
+    const double x10 = v[nx_] + c.fx * (v[nx_ + 1] - v[nx_]);
+    const double x01 = v[sliceSize_] + c.fx * (v[sliceSize_ + 1] - v[sliceSize_]);
+    const double x11 = v[sliceSize_ + nx_] + c.fx * (v[sliceSize_ + nx_ + 1] - v[sliceSize_ + nx_]);
+    const double y0 = x00 + c.fy * (x10 - x00), y1 = x01 + c.fy * (x11 - x01);
+    return y0 + c.fz * (y1 - y0);
+  }
+
+  /// Trilinear value and its gradient with respect to the local index position.
+  double sample(const Vec3d& p, Vec3d& gradient) const {
+    Cell c = locate(p);
+    const float* v = values_.data() + c.base;
+    const double c000 = v[0], c100 = v[1], c010 = v[nx_], c110 = v[nx_ + 1];
+    const double c001 = v[sliceSize_], c101 = v[sliceSize_ + 1];
+    const double c011 = v[sliceSize_ + nx_], c111 = v[sliceSize_ + nx_ + 1];
+    const double x00 = c000 + c.fx * (c100 - c000), x10 = c010 + c.fx * (c110 - c010);
+    const double x01 = c001 + c.fx * (c101 - c001), x11 = c011 + c.fx * (c111 - c011);
+    const double y0 = x00 + c.fy * (x10 - x00), y1 = x01 + c.fy * (x11 - x01);
+    const double dx0 = (c100 - c000) + c.fy * ((c110 - c010) - (c100 - c000));
+    const double dx1 = (c101 - c001) + c.fy * ((c111 - c011) - (c101 - c001));
+    gradient =
+        Vec3d(dx0 + c.fz * (dx1 - dx0), (x10 - x00) + c.fz * ((x11 - x01) - (x10 - x00)), y1 - y0);
+    return y0 + c.fz * (y1 - y0);
+  }
+
+ private:
+  struct Cell {
+    std::size_t base;
+    double fx, fy, fz;
+  };
+  static void axis(double x, int n, int& i, double& f) {
+    x = x > 0 ? (x < n - 1 ? x : n - 1) : 0;
+    i = int(x);
+    if (i > n - 2) i = n - 2;
+    f = x - i;
+  }
+  Cell locate(const Vec3d& p) const {
+    int i, j, k;
+    Cell c;
+    axis(p.x(), nx_, i, c.fx);
+    axis(p.y(), ny_, j, c.fy);
+    axis(p.z(), nz_, k, c.fz);
+    c.base = index(i, j, k);
+    return c;
+  }
+  std::size_t index(int i, int j, int k) const { return (std::size_t(k) * ny_ + j) * nx_ + i; }
+
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::size_t sliceSize_ = 0;
+  std::vector<float> values_;
+};
+
+}  // namespace fieldray

@@ -1,0 +1,92 @@
+// A field sampled on a grid (raw dense data or a VDB), held as a dense lattice over its
+// extent for leaf-free, branch-light trilinear sampling, plus (VDB only) the HDDA active-span
+// finder that skips empty space. Spaces: "local index" is the lattice's own index space
+// (0 … n−1 on each axis), "world" is the fitted world of docs/design.md §2 in which rays live.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fieldray/field/active_spans.h"
+#include "fieldray/field/dense_samples.h"
+#include "fieldray/field/field.h"
+#include "fieldray/field/ray_march.h"
+#include "fieldray/math/affine.h"
+
+namespace fieldray {
+
+class GridField {
+ public:
+  DenseSamples samples;
+  Affine worldFromIndex, indexFromWorld;
+  Vec3d extentMax{1, 1, 1};      ///< extent in local index space is [0, extentMax]
+  ValueRange valueRange;         ///< the data's range: the default normalisation
+  Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
+  std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
+
+  /// Sets indexFromWorld and worldGradientFromIndex from worldFromIndex.
+  void finalize();
+  /// The world step of the sampling lattice: `fraction` of the smallest voxel spacing.
+  double latticeStep(double fraction) const { return fraction * minSpacing_; }
+
+  TriangleMesh extentMesh() const;
+
+  struct ThreadState {
+    std::optional<ActiveSpans::Walker> walker;
+    std::vector<RayInterval> spans;
+  };
+  ThreadState threadState() const {
+    ThreadState s;
+    if (activeSpans) s.walker.emplace(activeSpans->walker());
+    return s;
+  }
+
+  /// Reads the field along one ray: raw values v(t) and their world gradient.
+  class RaySampler {
+   public:
+    RaySampler(const GridField& f, const WorldRay& ray)
+        : field_(&f),
+          o_(f.indexFromWorld.apply(ray.eye())),
+          d_(f.indexFromWorld.applyLinear(ray.dir())) {}
+    double value(double t) const { return field_->samples.sample(o_ + d_ * t); }
+    double value(double t, Vec3d& worldGradient) const {
+      Vec3d g;
+      const double v = field_->samples.sample(o_ + d_ * t, g);
+      worldGradient = field_->worldGradientFromIndex * g;
+      return v;
+    }
+    const Vec3d& indexOrigin() const { return o_; }
+    const Vec3d& indexDirection() const { return d_; }  ///< unnormalised: t stays world t
+
+   private:
+    const GridField* field_;
+    Vec3d o_, d_;
+  };
+  RaySampler raySampler(const WorldRay& ray) const { return RaySampler(*this, ray); }
+
+  /// Calls march(a, b) for the parts of interval `iv` that need sampling, front to back.
+  /// With HDDA, outside the active spans v is the background's, so the interval's ends and
+  /// the spans' ends join them exactly with constant segments.
+  template <class MarchFn>
+  void forEachSpan(const RaySampler& sampler, const RayInterval& iv, ThreadState& state,
+                   MarchFn&& march) const {
+    if (!state.walker) {
+      march(iv.t0, iv.t1);
+      return;
+    }
+    state.walker->spans(sampler.indexOrigin(), sampler.indexDirection(), iv.t0, iv.t1, state.spans);
+    march(iv.t0, iv.t0);
+    for (const RayInterval& span : state.spans) march(span.t0, span.t1);
+    march(iv.t1, iv.t1);
+  }
+
+  /// Sampled on a lattice: the generic marchSpan integrates it (field.h).
+  static constexpr SegmentPath kSegmentPath = SegmentPath::Lattice;
+
+ private:
+  double minSpacing_ = 1;  ///< world units
+};
+
+}  // namespace fieldray

@@ -1,0 +1,40 @@
+// Image files through OpenImageIO (DESIGN §4). `.exr`: float32 R,G,B (the colour-mapped image)
+// and M,D,I,C,A (raw properties) plus metadata; `.png`, `.tif`, `.jpg`: 8-bit colour. Every
+// write is atomic: a temporary file in the target folder, renamed over the target at the end,
+// so an error never leaves a partial file nor touches an existing one.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fieldray/color/property_image.h"
+
+namespace fieldray {
+
+/// String metadata written as image attributes ("fieldray:scene", "fieldray:range:hue", …).
+using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
+
+/// Throws InputError unless `path` has a supported extension and a folder that exists.
+void checkOutputPath(const std::string& path);
+
+/// True for `.exr` (the property image); false for 8-bit colour formats.
+bool isPropertyFormat(const std::string& path);
+
+/// One float channel of an `.exr`, width × height values.
+struct NamedChannel {
+  std::string name;
+  const std::vector<float>* values;
+};
+
+/// The channels of a property image: M, D, I, C, A, and surface.W/T/R/G/B when drawn.
+std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
+
+/// Writes `rgb` (interleaved, [0, 1]) and, for `.exr`, the named float channels after R,G,B.
+void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgb,
+                const std::vector<NamedChannel>& channels, const ImageMetadata& metadata);
+
+/// Reads the M,D,I,C,A channels and the metadata of an `.exr` written by writeImage.
+PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata);
+
+}  // namespace fieldray

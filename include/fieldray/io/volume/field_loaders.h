@@ -1,0 +1,99 @@
+// Loaders that turn a FieldDesc into a renderable field, in the data's own world coordinates
+// (the scene builder applies the fit afterwards). They open data files; errors name the file
+// and the JSON path of the block that asked for it. Value ranges default to the data's
+// finite min and max.
+#pragma once
+
+#include <fstream>
+#include <vector>
+
+#include "fieldray/field/charges_field.h"
+#include "fieldray/field/grid_field.h"
+#include "fieldray/field/tet_mesh_field.h"
+
+namespace fieldray {
+
+/// The grid loader of desc.type (raw, vdb, nrrd, vtk, vti, segy, mhd); InputError otherwise.
+GridField loadGridField(const FieldDesc& desc);
+
+/// The most lattice samples a grid field may hold (4 bytes each).
+constexpr double kMaxGridSamples = 1.5e9;
+
+/// Dense samples from a raw file (DESIGN §5 `raw`). Non-finite samples: NaN and −Inf read as
+/// the data's finite minimum, +Inf as its finite maximum.
+GridField loadRawField(const FieldDesc& desc);
+
+/// Dense samples of desc's dims and dtype decoded from memory (decompressed data); the
+/// byte count must match exactly.
+GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size);
+
+/// Reads a raw file (desc as for loadRawField) in slabs of `depth` z-slices, front to back:
+/// next() gives z0, the slab's depth n and n·Nx·Ny floats, x fastest; false at the end.
+/// Nothing larger than one slab is held.
+class RawSlabReader {
+ public:
+  RawSlabReader(const FieldDesc& desc, int depth);
+  bool next(int& z0, int& n, std::vector<float>& values);
+
+ private:
+  FieldDesc desc_;
+  int depth_;
+  std::size_t bytesPer_ = 4, slice_ = 0;
+  long long z_ = 0;
+  std::ifstream in_;
+  std::vector<unsigned char> bytes_;
+};
+
+/// The end of every raw load: normalisation, the spacing/origin map and the extent.
+void finishRawField(GridField& field, const FieldDesc& desc);
+
+/// A scalar volume from NRRD (`.nrrd`, `.nhdr` with detached or multi-file data, raw or gzip,
+/// every scalar type and endianness): spacings, or space directions and origin.
+GridField loadNrrdField(const FieldDesc& desc);
+
+/// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name.
+GridField loadVtkField(const FieldDesc& desc);
+
+/// VTK XML image data (`.vti`): ascii, base64 or zlib arrays, inline or appended; point data
+/// by name (default: the PointData's Scalars, else the first); Origin, Spacing, Direction.
+GridField loadVtiField(const FieldDesc& desc);
+
+/// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
+GridField loadSegyField(const FieldDesc& desc);
+
+/// A MetaImage header as a raw description of its samples (file, offset, dims, type, byte
+/// order, spacing, origin), and whether the samples are zlib-compressed.
+struct MhdData {
+  FieldDesc raw;
+  bool compressed = false;
+};
+MhdData readMhdHeader(const FieldDesc& desc);
+
+/// MetaImage `.mhd` (detached data file) or `.mha` (data after the header), raw or zlib
+/// (CompressedData = True).
+GridField loadMhdField(const FieldDesc& desc);
+
+/// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
+/// values: as for raw files, against the finite min and max of the active values.
+GridField loadVdbField(const FieldDesc& desc);
+
+/// A finite-element mesh (`.vtk` UNSTRUCTURED_GRID, `.vtu`, `.msh`) as linear tets with the
+/// point scalar desc.array (tet_mesh.h says how other cells and cell data are converted).
+TetMeshField loadMeshField(const FieldDesc& desc);
+
+/// The analytic point-charge potential in its box. Default range: the finite min and max of
+/// the potential on a 65³ lattice over the box.
+ChargesField makeChargesField(const FieldDesc& desc);
+
+/// The data's finite min and max over `values` (count values); false if none is finite.
+bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi);
+
+/// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
+void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
+
+/// The end of every grid loader: non-finite samples replaced by the finite extremes
+/// (InputError naming desc.file when there is none), and the field's valueRange set to the
+/// samples' finite min and max. (desc.range is the view's business: it never changes a load.)
+void normalizeGridSamples(GridField& field, const FieldDesc& desc);
+
+}  // namespace fieldray

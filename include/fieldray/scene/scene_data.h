@@ -1,0 +1,68 @@
+// The loaded part of a scene (docs/design.md §3): the field, the Embree scene of the extent
+// and bounding meshes, and the fit, built once from a scene's data-bearing keys (`field` but
+// its `range`, `fit`, `bounds`) and immutable afterwards, so any number of views (animation
+// frames, sweep tiles, a viewer's requests, Python calls) render from one load.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "fieldray/field/charges_field.h"
+#include "fieldray/field/grid_field.h"
+#include "fieldray/field/tet_mesh_field.h"
+#include "fieldray/math/affine.h"
+#include "fieldray/scene/scene_desc.h"
+#include "fieldray/trace/boundary_scene.h"
+
+namespace fieldray {
+
+/// The closed set of field types; the tile loop dispatches on it once per tile.
+using Field = std::variant<GridField, ChargesField, TetMeshField>;
+FIELDRAY_CHECK_FIELD(GridField);
+FIELDRAY_CHECK_FIELD(ChargesField);
+FIELDRAY_CHECK_FIELD(TetMeshField);
+
+/// How a bounding mesh's surface is drawn; indexed by BoundaryScene mesh id.
+struct SurfaceStyle {
+  bool draw = false;
+  double opacity = 0;
+  Vec3d color{0, 0, 0};
+};
+
+struct SceneData {
+  Field field;                              ///< in the fitted world
+  std::unique_ptr<BoundaryScene> boundary;  ///< mesh 0: the extent; then the bounding meshes
+  std::vector<SurfaceStyle> surfaces;       ///< per boundary mesh
+  bool drawsSurfaces = false;
+  std::vector<std::string> warnings;  ///< for the user, once per load
+  double fitScale = 1;                ///< fitted = fitScale · (world − fitCentre)
+  Vec3d fitCentre{0, 0, 0};
+  Affine fittedFromWorld;
+  Vec3d extentMin, extentMax;  ///< bounding box of the extent, fitted world
+  std::string key;             ///< dataKey() of the description it was loaded from
+
+  /// The data's own value range: the normalisation when the view gives no field.range.
+  ValueRange valueRange() const;
+};
+
+/// Opens the data files of desc and builds the loaded part.
+std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc);
+
+/// The data-bearing keys of a parsed scene as one string (the scene folder, `field` without
+/// `range`, `fit`, `bounds`); two descriptions with equal keys share a load. Empty when the
+/// description carries no source JSON (never shared).
+std::string dataKey(const SceneDesc& desc);
+
+/// The last load, reused while the data-bearing keys stay the same (animation, sweep).
+class SceneDataCache {
+ public:
+  /// The data for desc; `loaded` tells whether this call opened the files.
+  std::shared_ptr<const SceneData> get(const SceneDesc& desc, bool* loaded = nullptr);
+
+ private:
+  std::shared_ptr<const SceneData> data_;
+};
+
+}  // namespace fieldray

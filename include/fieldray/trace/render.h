@@ -1,0 +1,55 @@
+// Rendering a view of loaded data: the one TBB tile loop runs the view's mode integrator
+// (tile_integrator.h) over 16×16 tiles into one Film, then the integrator develops the film
+// into the image (colour, the channels written to .exr, metadata). Pixels are independent,
+// so the image is bit-identical for any thread count.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fieldray/io/image/image_io.h"
+#include "fieldray/model/integrator.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/film.h"
+
+namespace fieldray {
+
+class TileIntegrator;
+
+/// Called with the fraction of pixels done, from any thread (the callee synchronises).
+using ProgressFn = std::function<void(double)>;
+
+/// Work done by a render.
+struct RenderStats {
+  unsigned long long rays = 0, samples = 0;
+};
+
+/// One rendered image in any mode, before it is written.
+struct RenderedImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;                                            ///< interleaved
+  std::vector<std::pair<std::string, std::vector<float>>> channels;  ///< written to .exr
+  ImageMetadata metadata;
+};
+
+/// The film of `integrator` over the view's image.
+Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
+                const ProgressFn& progress = {}, RenderStats* stats = nullptr);
+
+/// The view rendered in its mode and developed.
+RenderedImage renderImage(const SceneData& data, const View& view, const ProgressFn& progress = {},
+                          RenderStats* stats = nullptr);
+
+/// The film of the scene's mode (tests).
+Film renderFilm(const Scene& scene);
+
+/// The emitter's properties M, D, I, C, A (and surface channels) of a scene in any mode.
+PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress = {},
+                               RenderStats* stats = nullptr);
+
+/// The emitter properties of one ray (the emitter's loop body, for tests).
+PropertySet traceRay(const Scene& scene, const WorldRay& ray);
+
+}  // namespace fieldray

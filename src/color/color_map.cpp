@@ -1,0 +1,114 @@
+#include "fieldray/color/color_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fieldray {
+namespace {
+
+ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
+  if (ch.source == ChannelDesc::Source::Constant) return {ch.constant, ch.constant};
+  if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) return ch.range;
+  const std::vector<float>& values = image.channel(ch.property);
+  std::vector<float> covered;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (image.A[i] > 0) covered.push_back(values[i]);
+  if (covered.empty()) return {0, 1};
+  if (ch.rangeMode == ChannelDesc::RangeMode::Image) {
+    const auto [mn, mx] = std::minmax_element(covered.begin(), covered.end());
+    return {*mn, *mx};
+  }
+  // Nearest-rank percentiles.
+  std::sort(covered.begin(), covered.end());
+  auto at = [&](double pct) {
+    const double rank = pct / 100 * double(covered.size() - 1);
+    return double(covered[std::size_t(std::lround(rank))]);
+  };
+  return {at(ch.range.lo), at(ch.range.hi)};
+}
+
+/// x̂ of DESIGN §3: the value normalised to [0, 1] by the channel's range, inverted on request.
+double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
+  double n;
+  if (r.hi > r.lo) {
+    n = (x - r.lo) / (r.hi - r.lo);
+    n = n > 0 ? (n < 1 ? n : 1) : 0;
+  } else {
+    n = x >= r.lo ? 1 : 0;  // a flat image: every covered pixel sits at the top
+  }
+  return ch.invert ? 1 - n : n;
+}
+
+}  // namespace
+
+void hsvToRgb(double h, double s, double v, float rgb[3]) {
+  // Written out: OpenImageIO offers colour-space conversions through OCIO, not HSV.
+  h = std::fmod(h, 360.0);
+  if (h < 0) h += 360;
+  const double c = v * s, hp = h / 60, x = c * (1 - std::abs(std::fmod(hp, 2.0) - 1)), m = v - c;
+  double r = 0, g = 0, b = 0;
+  switch (int(hp)) {
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
+  }
+  rgb[0] = float(r + m);
+  rgb[1] = float(g + m);
+  rgb[2] = float(b + m);
+}
+
+ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& image) {
+  return {resolveChannel(color.hue, image), resolveChannel(color.saturation, image),
+          resolveChannel(color.value, image)};
+}
+
+std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& ranges,
+                                 const PropertyImage& image) {
+  std::vector<float> rgb(image.pixelCount() * 3);
+  auto channelValue = [&](const ChannelDesc& ch, const ValueRange& r, std::size_t i) {
+    return normalized(ch, r, image.channel(ch.property)[i]);
+  };
+  for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+    float* out = &rgb[3 * i];
+    if (!(image.A[i] > 0)) {
+      for (int c = 0; c < 3; ++c) out[c] = float(color.background[c]);
+      continue;
+    }
+    const double h = color.hue.source == ChannelDesc::Source::Constant
+                         ? color.hue.constant
+                         : color.hueLow + (color.hueHigh - color.hueLow) *
+                                              channelValue(color.hue, ranges.hue, i);
+    const double s = color.saturation.source == ChannelDesc::Source::Constant
+                         ? color.saturation.constant
+                         : 1 - channelValue(color.saturation, ranges.saturation, i);
+    const double v = color.value.source == ChannelDesc::Source::Constant
+                         ? color.value.constant
+                         : channelValue(color.value, ranges.value, i);
+    hsvToRgb(h, s, v, out);
+  }
+  if (image.hasSurfaces()) {
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+      const float keep = image.A[i] > 0 ? image.surfaceW[i] : image.surfaceT[i];
+      const float surface[3] = {image.surfaceR[i], image.surfaceG[i], image.surfaceB[i]};
+      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgb[3 * i + c] * keep + surface[c];
+    }
+  }
+  return rgb;
+}
+
+}  // namespace fieldray

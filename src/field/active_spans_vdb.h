@@ -1,0 +1,16 @@
+// Private to the library: builds an ActiveSpans from an OpenVDB grid.
+#pragma once
+
+#include <openvdb/openvdb.h>
+
+#include "fieldray/field/active_spans.h"
+
+namespace fieldray {
+
+/// `localOrigin` is the VDB index coordinate of local index (0, 0, 0). Returns nullptr when the
+/// grid's voxels are not uniform (OpenVDB's intersector requires it): then rays are marched
+/// through the whole extent.
+std::unique_ptr<ActiveSpans> makeActiveSpans(const openvdb::FloatGrid& grid,
+                                             const openvdb::Coord& localOrigin);
+
+}  // namespace fieldray

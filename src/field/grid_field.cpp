@@ -1,0 +1,29 @@
+#include "fieldray/field/grid_field.h"
+
+#include <algorithm>
+
+namespace fieldray {
+
+void GridField::finalize() {
+  indexFromWorld = worldFromIndex.inverse();
+  // ∇_world v = (∂idx/∂world)^T ∇_idx v
+  worldGradientFromIndex = indexFromWorld.linear.transpose();
+  double spacing = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    const Vec3d column(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a),
+                       worldFromIndex.linear(2, a));
+    spacing = std::min(spacing, column.length());
+  }
+  minSpacing_ = spacing;
+}
+
+TriangleMesh GridField::extentMesh() const {
+  TriangleMesh mesh = boxMesh(Vec3d(0, 0, 0), extentMax);
+  for (Vec3d& v : mesh.vertices) v = worldFromIndex.apply(v);
+  // A mirroring transform (negative determinant) turns the box inside out: restore outward.
+  if (worldFromIndex.linear.det() < 0)
+    for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
+  return mesh;
+}
+
+}  // namespace fieldray

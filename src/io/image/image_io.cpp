@@ -1,0 +1,148 @@
+#include "fieldray/io/image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace fs = std::filesystem;
+namespace {
+
+std::string extensionOf(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
+const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G",
+                                        "surface.B"};
+
+}  // namespace
+
+bool isPropertyFormat(const std::string& path) { return extensionOf(path) == ".exr"; }
+
+void checkOutputPath(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
+      ext != ".jpeg")
+    throw InputError(path, "",
+                     "unsupported output format \"" + ext + "\" (use .exr, .png, .tif or .jpg)");
+  const fs::path folder = fs::path(path).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder))
+    throw InputError(path, "", "output folder \"" + folder.string() + "\" does not exist");
+  if (fs::is_directory(path)) throw InputError(path, "", "output is a folder");
+}
+
+std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
+  std::vector<NamedChannel> out = {
+      {"M", &image.M}, {"D", &image.D}, {"I", &image.I}, {"C", &image.C}, {"A", &image.A}};
+  if (image.hasSurfaces()) {
+    out.push_back({kSurfaceChannels[0], &image.surfaceW});
+    out.push_back({kSurfaceChannels[1], &image.surfaceT});
+    out.push_back({kSurfaceChannels[2], &image.surfaceR});
+    out.push_back({kSurfaceChannels[3], &image.surfaceG});
+    out.push_back({kSurfaceChannels[4], &image.surfaceB});
+  }
+  return out;
+}
+
+void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
+                const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
+  checkOutputPath(path);
+  const bool exr = isPropertyFormat(path);
+  const std::size_t n = std::size_t(w) * h;
+  const int channels = exr ? 3 + int(extra.size()) : 3;
+  OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  std::vector<float> floats;
+  std::vector<unsigned char> bytes;
+  if (exr) {
+    spec.channelnames = {"R", "G", "B"};
+    for (const NamedChannel& c : extra) spec.channelnames.push_back(c.name);
+    spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
+    spec.attribute("compression", "zip");
+    floats.resize(n * channels);
+    for (std::size_t i = 0; i < n; ++i) {
+      float* px = &floats[channels * i];
+      for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
+      for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
+    }
+  } else {
+    bytes.resize(n * 3);
+    for (std::size_t i = 0; i < n * 3; ++i)
+      bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
+  }
+  for (const auto& [key, value] : metadata) spec.attribute(key, value);
+
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw InputError(path, "", "cannot write this format: " + OIIO::geterror());
+  const fs::path target(path);
+  const fs::path temp = target.parent_path() /
+                        ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const bool ok = out->open(temp.string(), spec) &&
+                  out->write_image(exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8,
+                                   exr ? static_cast<const void*>(floats.data()) : bytes.data()) &&
+                  out->close();
+  if (!ok) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(temp, ec);
+    throw InputError(path, "", "cannot write image: " + why);
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw InputError(path, "", "cannot move the finished image into place: " + ec.message());
+  }
+}
+
+PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  int index[5];
+  for (int c = 0; c < 5; ++c) {
+    index[c] = spec.channelindex(kPropertyChannels[c]);
+    if (index[c] < 0)
+      throw InputError(path, "",
+                       std::string("not a property image: no channel ") + kPropertyChannels[c]);
+  }
+  if (spec.width <= 0 || spec.height <= 0 || double(spec.width) * spec.height > 64.0 * 1024 * 1024)
+    throw InputError(path, "", "image size out of range");
+  std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path, "", "cannot read pixels: " + in->geterror());
+  PropertyImage image(spec.width, spec.height);
+  std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
+  for (std::size_t i = 0; i < image.pixelCount(); ++i)
+    for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];
+  int surface[5];
+  bool haveSurfaces = true;
+  for (int c = 0; c < 5; ++c)
+    haveSurfaces &= (surface[c] = spec.channelindex(kSurfaceChannels[c])) >= 0;
+  if (haveSurfaces) {
+    image.addSurfaceChannels();
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+      const float* px = &pixels[i * spec.nchannels];
+      image.surfaceW[i] = px[surface[0]];
+      image.surfaceT[i] = px[surface[1]];
+      image.surfaceR[i] = px[surface[2]];
+      image.surfaceG[i] = px[surface[3]];
+      image.surfaceB[i] = px[surface[4]];
+    }
+  }
+  metadata.clear();
+  for (const auto& attr : spec.extra_attribs)
+    if (attr.type() == OIIO::TypeDesc::STRING)
+      metadata.emplace_back(attr.name().string(), attr.get_string());
+  return image;
+}
+
+}  // namespace fieldray

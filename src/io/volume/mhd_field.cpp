@@ -1,0 +1,133 @@
+// MetaImage (ITK's `.mhd` with a detached data file, `.mha` with the data after the header):
+// `key = value` text lines, then the raw samples, which the raw loader reads; with
+// CompressedData = True the samples are one zlib stream (as ITK writes them), inflated into
+// memory first, never past the size the header implies.
+#include <zlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+
+MhdData readMhdHeader(const FieldDesc& desc) {
+  const std::string path = desc.path + ".file";
+  auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
+  std::ifstream in(desc.file, std::ios::binary);
+  if (!in) throw fail("cannot open file");
+  std::map<std::string, std::string> header;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+      throw fail("expected \"Key = Value\", got \"" + line.substr(0, 40) + "\"");
+    auto trim = [](std::string s) {
+      s.erase(0, s.find_first_not_of(" \t\r"));
+      s.erase(s.find_last_not_of(" \t\r") + 1);
+      return s;
+    };
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    header[key] = value;
+    if (key == "ElementDataFile") break;  // the last key; LOCAL data starts on the next byte
+    if (header.size() > 200) throw fail("header too long");
+  }
+  auto get = [&](const std::string& key) {
+    auto it = header.find(key);
+    if (it == header.end()) throw fail("missing " + key);
+    return it->second;
+  };
+  if (get("NDims") != "3")
+    throw fail("NDims " + get("NDims") + ": fieldray reads 3D scalar volumes");
+  if (header.count("ElementNumberOfChannels") && header["ElementNumberOfChannels"] != "1")
+    throw fail("ElementNumberOfChannels must be 1");
+  const bool compressed = header.count("CompressedData") && header["CompressedData"] == "True";
+  if (header.count("BinaryData") && header["BinaryData"] != "True")
+    throw fail("BinaryData = " + header["BinaryData"] + " is not supported (binary data only)");
+  FieldDesc raw = desc;
+  raw.type = FieldDesc::Type::Raw;
+  std::istringstream dims(get("DimSize"));
+  for (auto& d : raw.dims)
+    if (!(dims >> d) || d < 2) throw fail("DimSize must give three sizes of at least 2");
+  if (header.count("ElementSpacing")) {
+    std::istringstream s(header["ElementSpacing"]);
+    for (int a = 0; a < 3; ++a)
+      if (!(s >> raw.spacing[a]) || !(raw.spacing[a] > 0))
+        throw fail("ElementSpacing must give three positive numbers");
+  }
+  const std::string offsetKey = header.count("Offset")   ? "Offset"
+                                : header.count("Origin") ? "Origin"
+                                                         : "";
+  if (!offsetKey.empty()) {
+    std::istringstream s(header[offsetKey]);
+    for (int a = 0; a < 3; ++a)
+      if (!(s >> raw.origin[a])) throw fail(offsetKey + " must give three numbers");
+  }
+  const std::map<std::string, SampleType> types = {
+      {"MET_UCHAR", SampleType::UInt8},   {"MET_SHORT", SampleType::Int16},
+      {"MET_USHORT", SampleType::UInt16}, {"MET_INT", SampleType::Int32},
+      {"MET_FLOAT", SampleType::Float32}, {"MET_DOUBLE", SampleType::Float64}};
+  const auto type = types.find(get("ElementType"));
+  if (type == types.end()) throw fail("unsupported ElementType " + get("ElementType"));
+  raw.sampleType = type->second;
+  const std::string order = header.count("BinaryDataByteOrderMSB")
+                                ? header["BinaryDataByteOrderMSB"]
+                            : header.count("ElementByteOrderMSB") ? header["ElementByteOrderMSB"]
+                                                                  : "False";
+  raw.bigEndian = order == "True";
+  const std::string data = get("ElementDataFile");
+  if (data == "LOCAL") {
+    raw.byteOffset = std::uintmax_t(in.tellg());
+  } else {
+    const std::filesystem::path p(data);
+    raw.file = (p.is_absolute() ? p : std::filesystem::path(desc.file).parent_path() / p).string();
+  }
+  return {raw, compressed};
+}
+
+GridField loadMhdField(const FieldDesc& desc) {
+  const auto [raw, compressed] = readMhdHeader(desc);
+  if (!compressed) return loadRawField(raw);
+  const std::string path = desc.path + ".file";
+  auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
+
+  // The compressed stream: the rest of the .mha, or the whole data file.
+  std::ifstream src(raw.file, std::ios::binary);
+  if (!src) throw InputError(raw.file, path, "cannot open file");
+  src.seekg(std::streamoff(raw.byteOffset));
+  const std::string packed((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  const std::size_t bytesPer =
+      raw.sampleType == SampleType::UInt8                                           ? 1
+      : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
+      : raw.sampleType == SampleType::Float64                                       ? 8
+                                                                                    : 4;
+  const double need = double(raw.dims[0]) * raw.dims[1] * raw.dims[2] * bytesPer;
+  if (need > kMaxGridSamples * 8) throw fail("DimSize exceeds the grid limit");
+  // zlib cannot expand data more than about 1032 times.
+  if (need > 1032.0 * double(packed.size()) + 1024)
+    throw fail("the compressed data (" + std::to_string(packed.size()) + " bytes) cannot hold " +
+               std::to_string(std::uintmax_t(need)) + " bytes of samples");
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(need));
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK)
+    throw fail("zlib initialisation failed");  // zlib or gzip header
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  z.avail_in = uInt(packed.size());
+  z.next_out = bytes.data();
+  z.avail_out = uInt(bytes.size());
+  const int status = inflate(&z, Z_FINISH);
+  const std::size_t produced = bytes.size() - z.avail_out;
+  inflateEnd(&z);
+  if (status != Z_STREAM_END)
+    throw fail(produced == bytes.size()
+                   ? "the compressed data holds more than DimSize × ElementType"
+                   : "the compressed data is truncated or corrupt (inflated " +
+                         std::to_string(produced) + " of " + std::to_string(bytes.size()) +
+                         " bytes)");
+  return rawFieldFromBytes(raw, bytes.data(), bytes.size());
+}
+
+}  // namespace fieldray

@@ -1,0 +1,167 @@
+// Post-stack 3D SEG-Y through libsegyio (Debian libsegyio-dev): inline- or crossline-sorted,
+// every sample format segyio converts (IBM and IEEE float, integers). Index axes: i =
+// crossline, j = inline, k = sample (time or depth); spacing 1 unless the scene gives one.
+// Signed amplitudes map to density by `value`: "raw" (the amplitude), or "abs" (|amplitude|,
+// so peaks and troughs both glow).
+#include <fftw3.h>
+#include <segyio/segy.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace {
+
+struct SegyCloser {
+  void operator()(segy_file* f) const { segy_close(f); }
+};
+
+/// Sample k of a trace in native byte order, as float.
+float sampleAt(int format, const char* trace, int k) {
+  auto as = [&](auto v) {
+    std::memcpy(&v, trace + std::size_t(k) * sizeof v, sizeof v);
+    return float(v);
+  };
+  switch (format) {
+    case SEGY_IBM_FLOAT_4_BYTE:
+    case SEGY_IEEE_FLOAT_4_BYTE:
+      return as(float());
+    case SEGY_SIGNED_INTEGER_4_BYTE:
+      return as(std::int32_t());
+    case SEGY_SIGNED_SHORT_2_BYTE:
+      return as(std::int16_t());
+    case SEGY_SIGNED_CHAR_1_BYTE:
+      return as(std::int8_t());
+    default:
+      return NAN;
+  }
+}
+
+bool supportedFormat(int format) {
+  return format == SEGY_IBM_FLOAT_4_BYTE || format == SEGY_IEEE_FLOAT_4_BYTE ||
+         format == SEGY_SIGNED_INTEGER_4_BYTE || format == SEGY_SIGNED_SHORT_2_BYTE ||
+         format == SEGY_SIGNED_CHAR_1_BYTE;
+}
+
+/// The envelope of a trace: the magnitude of its analytic signal x + i·H[x] (H the Hilbert
+/// transform), by FFT: keep the DC (and Nyquist) term, double the positive frequencies, drop
+/// the negative ones, transform back. FFTW (Debian libfftw3) does the transforms; its plans
+/// and buffers are owned here, made once per file.
+class TraceEnvelope {
+ public:
+  explicit TraceEnvelope(int n)
+      : n_(n),
+        real_(fftw_alloc_real(std::size_t(n))),
+        spectrum_(fftw_alloc_complex(std::size_t(n))),
+        analytic_(fftw_alloc_complex(std::size_t(n))) {
+    forward_ = fftw_plan_dft_r2c_1d(n, real_, spectrum_, FFTW_ESTIMATE);
+    backward_ = fftw_plan_dft_1d(n, spectrum_, analytic_, FFTW_BACKWARD, FFTW_ESTIMATE);
+  }
+  ~TraceEnvelope() {
+    fftw_destroy_plan(forward_);
+    fftw_destroy_plan(backward_);
+    fftw_free(real_);
+    fftw_free(spectrum_);
+    fftw_free(analytic_);
+  }
+  TraceEnvelope(const TraceEnvelope&) = delete;
+  TraceEnvelope& operator=(const TraceEnvelope&) = delete;
+
+  /// Replaces trace[0..n) by its envelope.
+  void apply(float* trace, std::ptrdiff_t stride) {
+    for (int k = 0; k < n_; ++k) real_[k] = trace[k * stride];
+    fftw_execute(forward_);  // spectrum_[0 .. n/2]
+    for (int k = 1; k < (n_ + 1) / 2; ++k) {
+      spectrum_[k][0] *= 2;
+      spectrum_[k][1] *= 2;
+    }
+    for (int k = n_ / 2 + 1; k < n_; ++k) spectrum_[k][0] = spectrum_[k][1] = 0;
+    fftw_execute(backward_);
+    for (int k = 0; k < n_; ++k)
+      trace[k * stride] = float(std::hypot(analytic_[k][0], analytic_[k][1]) / n_);
+  }
+
+ private:
+  int n_;
+  double* real_;
+  fftw_complex* spectrum_;
+  fftw_complex* analytic_;
+  fftw_plan forward_, backward_;
+};
+
+}  // namespace
+
+GridField loadSegyField(const FieldDesc& desc) {
+  const std::string path = desc.path + ".file";
+  auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
+  std::unique_ptr<segy_file, SegyCloser> fp(segy_open(desc.file.c_str(), "rb"));
+  if (!fp) throw fail("cannot open file");
+  char bin[SEGY_BINARY_HEADER_SIZE];
+  if (segy_binheader(fp.get(), bin) != SEGY_OK) throw fail("cannot read the SEG-Y binary header");
+  const int format = segy_format(bin), samples = segy_samples(bin);
+  const long trace0 = segy_trace0(bin);
+  const int bsize = segy_trsize(format, samples);
+  if (samples < 2)
+    throw fail("SEG-Y traces need at least 2 samples, the header says " + std::to_string(samples));
+  if (bsize <= 0 || !supportedFormat(format))
+    throw fail("unsupported SEG-Y sample format " + std::to_string(format));
+  // segyio reads whole 4-byte words unless told the sample size (it would drop the last
+  // sample of an odd-length int16 trace).
+  if (segy_set_format(fp.get(), format) != SEGY_OK)
+    throw fail("unsupported SEG-Y sample format " + std::to_string(format));
+  int traces = 0;
+  const int counted = segy_traces(fp.get(), &traces, trace0, bsize);
+  if (counted == SEGY_TRACE_SIZE_MISMATCH)
+    throw fail("file size is not a whole number of traces (truncated?)");
+  if (counted != SEGY_OK) throw fail("cannot count the SEG-Y traces");
+  int sorting = 0;
+  if (segy_sorting(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, SEGY_TR_OFFSET, &sorting, trace0,
+                   bsize) != SEGY_OK ||
+      (sorting != SEGY_INLINE_SORTING && sorting != SEGY_CROSSLINE_SORTING))
+    throw fail("cannot tell the inline/crossline sorting: not a regular post-stack 3D cube");
+  int offsets = 0;
+  if (segy_offsets(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, traces, &offsets, trace0, bsize) !=
+          SEGY_OK ||
+      offsets != 1)
+    throw fail("pre-stack SEG-Y (several offsets) is not a scalar volume");
+  int inlines = 0, crosslines = 0;
+  if (segy_lines_count(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, sorting, offsets, &inlines,
+                       &crosslines, trace0, bsize) != SEGY_OK ||
+      double(inlines) * crosslines != traces)
+    throw fail("inline x crossline count does not match the " + std::to_string(traces) + " traces");
+  if (inlines < 2 || crosslines < 2)
+    throw fail("the cube needs at least 2 inlines and 2 crosslines");
+  if (double(inlines) * crosslines * samples > kMaxGridSamples)
+    throw fail("cube exceeds the sample limit");
+
+  GridField field;
+  field.samples = DenseSamples(crosslines, inlines, samples);
+  std::vector<char> raw(static_cast<std::size_t>(bsize));
+  for (int t = 0; t < traces; ++t) {
+    if (segy_readtrace(fp.get(), t, raw.data(), trace0, bsize) != SEGY_OK)
+      throw fail("cannot read trace " + std::to_string(t));
+    segy_to_native(format, samples, raw.data());  // byte order (and IBM → IEEE), not the type
+    const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
+    const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;
+    for (int k = 0; k < samples; ++k) {
+      const float v = sampleAt(format, raw.data(), k);
+      field.samples.at(xl, il, k) = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
+    }
+  }
+  if (desc.segyValue == FieldDesc::SegyValue::Envelope) {
+    TraceEnvelope envelope(samples);
+    const std::ptrdiff_t stride = std::ptrdiff_t(crosslines) * inlines;  // k is the slowest axis
+    for (int il = 0; il < inlines; ++il)
+      for (int xl = 0; xl < crosslines; ++xl) envelope.apply(&field.samples.at(xl, il, 0), stride);
+  }
+  normalizeGridSamples(field, desc);
+  field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
+  field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
+  return field;
+}
+
+}  // namespace fieldray

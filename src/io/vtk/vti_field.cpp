@@ -1,0 +1,97 @@
+// VTK XML image data (`.vti`): WholeExtent, Origin, Spacing and the optional Direction matrix,
+// point data in one or more pieces (each covering its own Extent), arrays decoded by
+// vtk_xml.cpp (ascii, base64, zlib, appended). Index (i, j, k) of the whole extent sits at
+// Origin + Direction · (Spacing ∘ (i, j, k)), i from the extent's first value.
+#include <sstream>
+
+#include "fieldray/io/volume/field_loaders.h"
+#include "vtk_xml.h"
+
+namespace fieldray {
+namespace {
+
+template <std::size_t N>
+bool parseNumbers(const char* text, double (&out)[N]) {
+  std::istringstream in(text);
+  for (double& v : out)
+    if (!(in >> v)) return false;
+  return true;
+}
+
+}  // namespace
+
+GridField loadVtiField(const FieldDesc& desc) {
+  const vtk_xml::Document doc(desc.file, desc.path + ".file", "ImageData");
+  const pugi::xml_node image = doc.dataset();
+  double whole[6], origin[3] = {0, 0, 0}, spacing[3] = {1, 1, 1};
+  double direction[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (!parseNumbers(image.attribute("WholeExtent").as_string(), whole))
+    doc.fail("ImageData needs WholeExtent (6 integers)");
+  if (image.attribute("Origin") && !parseNumbers(image.attribute("Origin").as_string(), origin))
+    doc.fail("malformed Origin");
+  if (image.attribute("Spacing") && !parseNumbers(image.attribute("Spacing").as_string(), spacing))
+    doc.fail("malformed Spacing");
+  if (image.attribute("Direction") &&
+      !parseNumbers(image.attribute("Direction").as_string(), direction))
+    doc.fail("malformed Direction (9 numbers)");
+  long long dims[3];
+  for (int a = 0; a < 3; ++a) {
+    dims[a] = static_cast<long long>(whole[2 * a + 1] - whole[2 * a]) + 1;
+    if (dims[a] < 2) doc.fail("WholeExtent must span at least 2 points on every axis");
+    if (!(spacing[a] > 0)) doc.fail("Spacing must be > 0");
+  }
+  const double count = double(dims[0]) * dims[1] * dims[2];
+  if (count > kMaxGridSamples)
+    doc.fail("grid of " + std::to_string(count) + " samples exceeds the limit");
+
+  GridField field;
+  field.samples = DenseSamples(int(dims[0]), int(dims[1]), int(dims[2]));
+  float* out = field.samples.data();
+  double covered = 0;
+  for (pugi::xml_node piece : image.children("Piece")) {
+    double extent[6];
+    if (!parseNumbers(piece.attribute("Extent").as_string(), extent))
+      doc.fail("Piece needs Extent (6 integers)");
+    long long n[3], at[3];
+    for (int a = 0; a < 3; ++a) {
+      at[a] = static_cast<long long>(extent[2 * a] - whole[2 * a]);
+      n[a] = static_cast<long long>(extent[2 * a + 1] - extent[2 * a]) + 1;
+      if (at[a] < 0 || n[a] < 1 || at[a] + n[a] > dims[a])
+        doc.fail("a Piece's Extent lies outside the WholeExtent");
+    }
+    const pugi::xml_node points = piece.child("PointData");
+    const std::string wanted =
+        !desc.array.empty() ? desc.array : points.attribute("Scalars").as_string();
+    const pugi::xml_node array = vtk_xml::findArray(points, wanted);
+    if (!array) {
+      if (piece.child("CellData").child("DataArray") && !points.child("DataArray"))
+        doc.fail("only cell data: fieldray renders VTK image data from point data");
+      doc.fail(wanted.empty() ? "no point data array"
+                              : "no point data array named \"" + wanted + "\"");
+    }
+    if (array.attribute("NumberOfComponents").as_int(1) != 1)
+      doc.fail("array \"" + std::string(array.attribute("Name").as_string()) + "\" has " +
+               array.attribute("NumberOfComponents").as_string() +
+               " components; fieldray renders scalars");
+    const auto values = doc.values(array, std::size_t(n[0] * n[1] * n[2]), false);
+    std::size_t i = 0;
+    for (long long z = 0; z < n[2]; ++z)
+      for (long long y = 0; y < n[1]; ++y)
+        for (long long x = 0; x < n[0]; ++x)
+          out[((at[2] + z) * dims[1] + at[1] + y) * dims[0] + at[0] + x] = float(values[i++]);
+    covered += double(n[0]) * n[1] * n[2];
+  }
+  if (covered < count) doc.fail("the pieces do not cover the WholeExtent");
+  normalizeGridSamples(field, desc);
+  field.extentMax = Vec3d(double(dims[0] - 1), double(dims[1] - 1), double(dims[2] - 1));
+  Mat3d d(direction[0], direction[1], direction[2], direction[3], direction[4], direction[5],
+          direction[6], direction[7], direction[8]);
+  const Mat3d scale(spacing[0], 0.0, 0.0, 0.0, spacing[1], 0.0, 0.0, 0.0, spacing[2]);
+  field.worldFromIndex.linear = d * scale;
+  field.worldFromIndex.offset = Vec3d(origin[0], origin[1], origin[2]) +
+                                field.worldFromIndex.linear * Vec3d(whole[0], whole[2], whole[4]);
+  if (std::abs(field.worldFromIndex.linear.det()) < 1e-300) doc.fail("Direction is singular");
+  return field;
+}
+
+}  // namespace fieldray

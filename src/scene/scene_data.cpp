@@ -1,0 +1,110 @@
+#include "fieldray/scene/scene_data.h"
+
+#include <algorithm>
+
+#include "fieldray/io/mesh/mesh_io.h"
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace {
+
+Field loadField(const FieldDesc& desc) {
+  // One extension, two datasets: a legacy VTK file may hold an unstructured grid (a mesh).
+  const FieldDesc::Type type = desc.type == FieldDesc::Type::Vtk && isVtkUnstructured(desc.file)
+                                   ? FieldDesc::Type::Mesh
+                                   : desc.type;
+  if (type == FieldDesc::Type::Mesh) return loadMeshField(desc);
+  if (type == FieldDesc::Type::Charges) return makeChargesField(desc);
+  return loadGridField(desc);
+}
+
+/// Moves a field from its data's world into the fitted world.
+void fitField(Field& field, const Affine& fittedFromWorld, double scale) {
+  if (auto* grid = std::get_if<GridField>(&field)) {
+    grid->worldFromIndex = fittedFromWorld.after(grid->worldFromIndex);
+    grid->finalize();
+  } else if (auto* mesh = std::get_if<TetMeshField>(&field)) {
+    mesh->finalize(fittedFromWorld);
+  } else if (auto* charges = std::get_if<ChargesField>(&field)) {
+    for (auto& q : charges->charges) {
+      q.position = fittedFromWorld.apply(q.position);
+      q.charge /= scale;  // |x − p| shrinks by the scale, v must not change
+    }
+    charges->boxMin = fittedFromWorld.apply(charges->boxMin);
+    charges->boxMax = fittedFromWorld.apply(charges->boxMax);
+  }
+}
+
+}  // namespace
+
+ValueRange SceneData::valueRange() const {
+  return std::visit([](const auto& f) { return f.valueRange; }, field);
+}
+
+std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc) {
+  auto data = std::make_shared<SceneData>();
+  data->key = dataKey(desc);
+  // Load in the data's own world, then fit (docs/design.md §2).
+  data->field = loadField(desc.field);
+  Vec3d lo, hi;
+  std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, data->field);
+  if (desc.fit == Fit::Unit) {
+    const Vec3d size = hi - lo;
+    const double longest = std::max({size.x(), size.y(), size.z()});
+    data->fitScale = longest > 0 ? 1 / longest : 1;
+    data->fitCentre = 0.5 * (lo + hi);
+  }
+  const double s = data->fitScale;
+  data->fittedFromWorld = Affine::scaleTranslate(Vec3d(s, s, s), -data->fitCentre * s);
+  fitField(data->field, data->fittedFromWorld, s);
+
+  data->boundary = std::make_unique<BoundaryScene>();
+  TriangleMesh extent;
+  std::visit([&](const auto& f) { extent = f.extentMesh(); }, data->field);
+  meshBounds(extent, data->extentMin, data->extentMax);
+  data->boundary->addMesh(extent, BoundaryScene::Side::Inside);
+  data->surfaces.push_back({});
+  for (const BoundDesc& b : desc.bounds) {
+    TriangleMesh mesh = loadTriangleMesh(b.file, b.path + ".mesh");
+    Affine worldFromMesh;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) worldFromMesh.linear(r, c) = b.linear[3 * r + c];
+    worldFromMesh.offset = b.offset;
+    const Affine fittedFromMesh = data->fittedFromWorld.after(worldFromMesh);
+    for (Vec3d& v : mesh.vertices) v = fittedFromMesh.apply(v);
+    const MeshReport report = checkClosedMesh(mesh, b.file, b.path + ".mesh");
+    if (report.flipped)
+      data->warnings.push_back(b.file + ": " + b.path +
+                               ".mesh: the mesh faces inward; flipped it outward");
+    if (report.droppedDegenerate)
+      data->warnings.push_back(b.file + ": " + b.path + ".mesh: dropped " +
+                               std::to_string(report.droppedDegenerate) + " degenerate triangles");
+    data->boundary->addMesh(mesh,
+                            b.inside ? BoundaryScene::Side::Inside : BoundaryScene::Side::Outside);
+    data->surfaces.push_back({b.drawSurface, b.surfaceOpacity, b.surfaceColor});
+    data->drawsSurfaces |= b.drawSurface;
+  }
+  data->boundary->commit();
+  return data;
+}
+
+std::string dataKey(const SceneDesc& desc) {
+  if (!desc.source.is_object()) return "";
+  nlohmann::json key = nlohmann::json::object();
+  key["folder"] = desc.folder;
+  for (const char* name : {"field", "fit", "bounds"})
+    if (desc.source.contains(name)) key[name] = desc.source[name];
+  if (key.contains("field") && key["field"].is_object()) key["field"].erase("range");
+  return key.dump();
+}
+
+std::shared_ptr<const SceneData> SceneDataCache::get(const SceneDesc& desc, bool* loaded) {
+  const std::string key = dataKey(desc);
+  const bool reuse = data_ && !key.empty() && data_->key == key;
+  if (!reuse) data_ = loadSceneData(desc);
+  if (loaded) *loaded = !reuse;
+  return data_;
+}
+
+}  // namespace fieldray

@@ -1,0 +1,68 @@
+#include "fieldray/scene/view.h"
+
+#include <cmath>
+
+#include "fieldray/trace/camera.h"
+
+namespace fieldray {
+
+View makeView(const SceneData& data, const SceneDesc& desc) {
+  View view;
+  view.image = desc.image;
+  view.model = desc.model;
+  view.step = std::visit([&](const auto& f) { return f.latticeStep(desc.model.step); }, data.field);
+  view.normalization =
+      Normalization::over(desc.field.range ? *desc.field.range : data.valueRange());
+  view.phase = PhaseFunction(desc.model.phase, desc.lights, desc.model.ambient);
+  view.lights = desc.lights;
+  view.mode = desc.mode;
+  view.threshold = desc.threshold;
+  view.slices = desc.slices;
+  view.xray = desc.xray;
+  view.color = desc.color;
+  view.sceneJson = desc.source.dump();
+
+  const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
+  view.camera = desc.camera.given ? desc.camera : framingCamera(flo, fhi);
+  if (desc.orbitDegrees != 0) {
+    // Rodrigues' rotation about the animation axis through the target.
+    const Vec3d k = desc.animation.axis;
+    const double a = desc.orbitDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+    auto rotate = [&](const Vec3d& v) { return v * c + k.cross(v) * s + k * (k.dot(v) * (1 - c)); };
+    view.camera.eye = view.camera.target + rotate(view.camera.eye - view.camera.target);
+    view.camera.up = rotate(view.camera.up);
+  }
+
+  // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
+  for (const ClipDesc& c : desc.clips)
+    view.clips.push_back({data.fittedFromWorld.apply(c.point), c.normal});
+  if (desc.mode == Mode::Slice) {
+    for (const SlicePlane& p : desc.slices.planes) {
+      FittedPlane plane;
+      if (p.axis >= 0) {
+        plane.point = 0.5 * (flo + fhi);
+        plane.point[p.axis] = flo[p.axis] + p.at * (fhi[p.axis] - flo[p.axis]);
+        plane.normal = Vec3d(0, 0, 0);
+        plane.normal[p.axis] = 1;
+      } else {
+        plane = {data.fittedFromWorld.apply(p.point), p.normal};
+      }
+      view.slicePlanes.push_back(plane);
+      // With the emitter, S loses the eye's side of every plane: the field shows behind them.
+      if (desc.slices.emitter) {
+        const double side = (view.camera.eye - plane.point).dot(plane.normal);
+        view.clips.push_back({plane.point, side >= 0 ? plane.normal : -plane.normal});
+      }
+    }
+  }
+  return view;
+}
+
+std::unique_ptr<Scene> buildScene(const SceneDesc& desc) {
+  auto scene = std::make_unique<Scene>();
+  scene->data = loadSceneData(desc);
+  scene->view = makeView(*scene->data, desc);
+  return scene;
+}
+
+}  // namespace fieldray

@@ -1,0 +1,145 @@
+// The emitter (docs/design.md §1) as a tile integrator: camera ray → Embree intervals of S
+// → the field's spans → PropertyIntegrator, per pixel, on code specialised per field type.
+#include "fieldray/field/ray_march.h"
+#include "tile_loop.h"
+
+namespace fieldray {
+namespace {
+
+const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
+const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G",
+                                        "surface.B"};
+
+/// Per-thread state of one tile: Embree scratch, field traversal state, the integrator.
+template <class FieldT>
+struct EmitterTracer {
+  const SceneData& data;
+  const View& view;
+  const FieldT& field;
+  typename FieldT::ThreadState fieldState;
+  BoundaryScratch boundaryScratch;
+  std::vector<RayInterval> intervals;
+  PropertyIntegrator integrator;
+
+  EmitterTracer(const SceneData& d, const View& v, const FieldT& f)
+      : data(d),
+        view(v),
+        field(f),
+        fieldState(f.threadState()),
+        integrator(v.model.tau, v.model.gamma, v.phase.enabled()) {
+    integrator.recordRunEnds(d.drawsSurfaces);
+  }
+
+  PropertySet trace(const WorldRay& ray) {
+    integrator.reset();
+    data.boundary->intervals(ray, view.clips, boundaryScratch, intervals);
+    if (view.phase.enabled()) {
+      integrateEmitter<true>(field, ray, intervals, fieldState, view.step, view.normalization,
+                             view.phase, integrator);
+    } else {
+      integrateEmitter<false>(field, ray, intervals, fieldState, view.step, view.normalization,
+                              view.phase, integrator);
+    }
+    return intervals.empty() ? PropertySet{} : integrator.finish();
+  }
+
+  /// Front-to-back composite of the drawn surfaces the last ray crossed with the field's
+  /// light, which is spread along the ray as its intensity accumulates. Surfaces bound the
+  /// runs of S, so the intensity in front of a surface is the total at the last run end.
+  void compositeSurfaces(const WorldRay& ray, const PropertySet& p, float* const* surface,
+                         std::size_t i) const {
+    const auto& ends = integrator.runEnds();
+    std::size_t e = 0;
+    double T = 1, w = 0, before = 0, reached = 0;
+    Vec3d color(0, 0, 0);
+    for (const SurfaceCrossing& c : boundaryScratch.crossings) {
+      const SurfaceStyle& style = data.surfaces[c.mesh];
+      if (!style.draw || !unclipped(view.clips, ray(c.t))) continue;
+      while (e < ends.size() && ends[e].t <= c.t + 1e-9 * (1 + c.t)) reached = ends[e++].intensity;
+      if (p.I > 0) w += (reached - before) / p.I * T;
+      before = reached;
+      // A thin shaded layer: headlight shading shows the solid's shape from any side.
+      const double shade =
+          0.35 + 0.65 * std::abs(data.boundary->unitNormal(c.mesh, c.prim).dot(ray.dir()));
+      color += style.color * (T * style.opacity * shade);
+      T *= 1 - style.opacity;
+    }
+    w = p.I > 0 ? w + (p.I - before) / p.I * T : T;
+    surface[0][i] = float(w);
+    surface[1][i] = float(T);
+    for (int c = 0; c < 3; ++c) surface[2 + c][i] = float(color[c]);
+  }
+};
+
+}  // namespace
+
+PropertyImage propertiesFromFilm(Film& film) {
+  PropertyImage image;
+  image.width = film.width();
+  image.height = film.height();
+  std::vector<float>* properties[] = {&image.M, &image.D, &image.I, &image.C, &image.A};
+  for (int c = 0; c < 5; ++c) *properties[c] = film.take(kPropertyChannels[c]);
+  if (film.has(kSurfaceChannels[0])) {
+    std::vector<float>* surface[] = {&image.surfaceW, &image.surfaceT, &image.surfaceR,
+                                     &image.surfaceG, &image.surfaceB};
+    for (int c = 0; c < 5; ++c) *surface[c] = film.take(kSurfaceChannels[c]);
+  }
+  return image;
+}
+
+void EmitterIntegrator::addChannels(const RenderContext& context, Film& film) const {
+  for (const char* name : kPropertyChannels) film.add(name);
+  if (context.data.drawsSurfaces)
+    for (int c = 0; c < 5; ++c) film.add(kSurfaceChannels[c], c < 2 ? 1.f : 0.f);
+}
+
+unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
+                                                 const PixelTile& tile, Film& film) const {
+  float* property[5];
+  for (int c = 0; c < 5; ++c) property[c] = film[kPropertyChannels[c]].data();
+  float* surface[5] = {};
+  if (context.data.drawsSurfaces)
+    for (int c = 0; c < 5; ++c) surface[c] = film[kSurfaceChannels[c]].data();
+  return visitField(context.data, [&](const auto& field) {
+    EmitterTracer<std::decay_t<decltype(field)>> tracer(context.data, context.view, field);
+    forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
+      const PropertySet p = tracer.trace(ray);
+      const double values[5] = {p.M, p.D, p.I, p.C, p.A};
+      for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+      if (surface[0]) tracer.compositeSurfaces(ray, p, surface, i);
+    });
+    return tracer.integrator.samples();
+  });
+}
+
+std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film& film,
+                                             PropertyImage& properties, ColorRanges& ranges) const {
+  properties = propertiesFromFilm(film);
+  const View& view = context.view;
+  return colorize(view.color, view.mode, view.xray, properties, ranges);
+}
+
+void EmitterIntegrator::develop(const RenderContext& context, Film& film,
+                                RenderedImage& image) const {
+  PropertyImage properties;
+  ColorRanges ranges;
+  image.rgb = colour(context, film, properties, ranges);
+  addColorMetadata(image.metadata, context.view.sceneJson, ranges);
+  std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
+                                  &properties.C,        &properties.A,        &properties.surfaceW,
+                                  &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,
+                                  &properties.surfaceB};
+  const int count = properties.hasSurfaces() ? 10 : 5;
+  for (int c = 0; c < count; ++c)
+    image.channels.emplace_back(c < 5 ? kPropertyChannels[c] : kSurfaceChannels[c - 5],
+                                std::move(*values[c]));
+}
+
+PropertySet traceRay(const Scene& scene, const WorldRay& ray) {
+  return visitField(*scene.data, [&](const auto& field) {
+    EmitterTracer<std::decay_t<decltype(field)>> tracer(*scene.data, scene.view, field);
+    return tracer.trace(ray);
+  });
+}
+
+}  // namespace fieldray

@@ -1,0 +1,81 @@
+#include "fieldray/trace/render.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+
+#include "fieldray/color/colorize.h"
+#include "tile_loop.h"
+
+namespace fieldray {
+
+Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
+                const ProgressFn& progress, RenderStats* stats) {
+  const int width = view.image.width, height = view.image.height;
+  const RenderContext context{data, view, Camera(view.camera, width, height)};
+  Film film(width, height);
+  integrator.addChannels(context, film);
+  std::atomic<std::size_t> done{0};
+  std::atomic<unsigned long long> samples{0};
+  const double total = double(width) * height;
+  // 16×16 tiles; pixels are independent, so any schedule gives the same film.
+  tbb::parallel_for(
+      tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
+      [&](const tbb::blocked_range2d<int>& r) {
+        const PixelTile tile{r.cols().begin(), r.cols().end(), r.rows().begin(), r.rows().end()};
+        samples += integrator.renderTile(context, tile, film);
+        const std::size_t n = done += r.rows().size() * r.cols().size();
+        if (progress) progress(n / total);
+      });
+  if (stats) *stats = {std::size_t(width) * height, samples.load()};
+  return film;
+}
+
+RenderedImage renderImage(const SceneData& data, const View& view, const ProgressFn& progress,
+                          RenderStats* stats) {
+  const auto integrator = makeTileIntegrator(view);
+  Film film = renderFilm(data, view, *integrator, progress, stats);
+  RenderedImage image;
+  image.width = view.image.width;
+  image.height = view.image.height;
+  image.metadata = {
+      {"fieldray:field_range", rangeText(view.normalization.lo, view.normalization.hi())},
+      {"fieldray:model", "tau=" + std::to_string(view.model.tau) +
+                             " gamma=" + std::to_string(view.model.gamma) +
+                             " step=" + std::to_string(view.model.step)},
+  };
+  const RenderContext context{data, view, Camera(view.camera, image.width, image.height)};
+  integrator->develop(context, film, image);
+  return image;
+}
+
+std::unique_ptr<TileIntegrator> makeTileIntegrator(const View& view) {
+  switch (view.mode) {
+    case Mode::Emitter:
+    case Mode::Xray:  // the x-ray model is a colour mapping of the emitter's Λ, A
+      break;
+    case Mode::Threshold:
+      return std::make_unique<ThresholdIntegrator>();
+    case Mode::Slice:
+      if (view.slices.emitter) return std::make_unique<SliceOverEmitterIntegrator>();
+      return std::make_unique<SliceIntegrator>();
+  }
+  return std::make_unique<EmitterIntegrator>();
+}
+
+std::unique_ptr<TileIntegrator> makeEmitterIntegrator() {
+  return std::make_unique<EmitterIntegrator>();
+}
+
+Film renderFilm(const Scene& scene) {
+  return renderFilm(*scene.data, scene.view, *makeTileIntegrator(scene.view));
+}
+
+PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, RenderStats* stats) {
+  const EmitterIntegrator emitter;
+  Film film = renderFilm(*scene.data, scene.view, emitter, progress, stats);
+  return propertiesFromFilm(film);
+}
+
+}  // namespace fieldray

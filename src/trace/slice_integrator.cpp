@@ -1,0 +1,115 @@
+// Cross-sections (the paper's Figure 7) as a tile integrator: planes texture-mapped with the
+// field where they lie in S, alone or over the emitter of the half-space behind them.
+#include <cmath>
+#include <limits>
+
+#include "fieldray/color/color_map.h"
+#include "tile_loop.h"
+
+namespace fieldray {
+namespace {
+
+const char* const kSliceChannels[] = {"slice.V", "slice.Z", "slice.A"};
+const char* const kSliceOutputs[] = {"V", "Z", "A"};
+
+void developSlices(const RenderContext& context, Film& film, RenderedImage& image) {
+  image.rgb = std::move(film.rgb);
+  image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
+  for (int c = 0; c < 3; ++c)
+    image.channels.emplace_back(kSliceOutputs[c], film.take(kSliceChannels[c]));
+}
+
+}  // namespace
+
+void SliceIntegrator::addChannels(const RenderContext&, Film& film) const {
+  film.rgb.assign(3 * film.pixelCount(), 0);
+  for (const char* name : kSliceChannels) film.add(name);
+}
+
+unsigned long long SliceIntegrator::renderTile(const RenderContext& context, const PixelTile& tile,
+                                               Film& film) const {
+  const View& view = context.view;
+  const SliceDesc& desc = view.slices;
+  const double lo = desc.range ? desc.range->lo : view.normalization.lo;
+  const double hi = desc.range ? desc.range->hi : view.normalization.hi();
+  const double invSpan = hi > lo ? 1 / (hi - lo) : 0;
+  float* out[3];
+  for (int c = 0; c < 3; ++c) out[c] = film[kSliceChannels[c]].data();
+  return visitField(context.data, [&](const auto& field) {
+    BoundaryScratch scratch;
+    std::vector<RayInterval> intervals;
+    unsigned long long samples = 0;
+    forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
+      context.data.boundary->intervals(ray, view.clips, scratch, intervals);
+      // The nearest plane point that lies in S (extent ∩ bounds, clip planes applied).
+      double best = std::numeric_limits<double>::infinity();
+      const FittedPlane* bestPlane = nullptr;
+      for (const FittedPlane& p : view.slicePlanes) {
+        const double nd = p.normal.dot(ray.dir());
+        if (nd == 0) continue;
+        const double t = p.normal.dot(p.point - ray.eye()) / nd;
+        if (!(t >= 0 && t < best)) continue;
+        const double eps = 1e-9 * (1 + t);
+        for (const RayInterval& iv : intervals)
+          if (t >= iv.t0 - eps && t <= iv.t1 + eps) {
+            best = t;
+            bestPlane = &p;
+            break;
+          }
+      }
+      float* rgb = &film.rgb[3 * i];
+      if (!bestPlane) {
+        for (int c = 0; c < 3; ++c) rgb[c] = float(view.color.background[c]);
+        return;
+      }
+      double v = field.raySampler(ray).value(best);
+      if (std::isnan(v)) v = view.normalization.lo;  // outside every cell of a mesh (a crack)
+      ++samples;
+      const double shade =
+          0.65 + 0.35 * std::abs(bestPlane->normal.dot(ray.dir()));  // orientation cue
+      const double x01 = normalizeDensity(v, lo, invSpan);
+      if (desc.hue) {
+        hsvToRgb(240 * (1 - x01), 1, shade, rgb);
+      } else {
+        for (int c = 0; c < 3; ++c) rgb[c] = float(x01 * shade);
+      }
+      out[0][i] = float(v);
+      out[1][i] = float(best);
+      out[2][i] = 1;
+    });
+    return samples;
+  });
+}
+
+void SliceIntegrator::develop(const RenderContext& context, Film& film,
+                              RenderedImage& image) const {
+  developSlices(context, film, image);
+}
+
+void SliceOverEmitterIntegrator::addChannels(const RenderContext& context, Film& film) const {
+  emitter_.addChannels(context, film);
+  slices_.addChannels(context, film);
+}
+
+unsigned long long SliceOverEmitterIntegrator::renderTile(const RenderContext& context,
+                                                          const PixelTile& tile, Film& film) const {
+  return emitter_.renderTile(context, tile, film) + slices_.renderTile(context, tile, film);
+}
+
+void SliceOverEmitterIntegrator::develop(const RenderContext& context, Film& film,
+                                         RenderedImage& image) const {
+  // The planes, with their opacity, over the emitter's colour of the half-space behind them.
+  PropertyImage properties;
+  ColorRanges ranges;
+  const std::vector<float> behind = emitter_.colour(context, film, properties, ranges);
+  const std::vector<float>& hit = film[kSliceChannels[2]];
+  const double a = context.view.slices.opacity;
+  for (std::size_t i = 0; i < film.pixelCount(); ++i)
+    for (int c = 0; c < 3; ++c)
+      film.rgb[3 * i + c] = hit[i] > 0
+                                ? float(a * film.rgb[3 * i + c] + (1 - a) * behind[3 * i + c])
+                                : behind[3 * i + c];
+  developSlices(context, film, image);
+}
+
+}  // namespace fieldray

@@ -1,0 +1,73 @@
+// Private: the pixel loop inside one tile, shared by every integrator, and the concrete
+// integrators (so combined modes can hold the ones they combine).
+#pragma once
+
+#include <cstddef>
+
+#include "fieldray/color/colorize.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/trace/tile_integrator.h"
+
+namespace fieldray {
+
+/// Calls fn(i, ray) for every pixel of the tile (i = y·width + x), rows top to bottom.
+template <class PixelFn>
+void forEachPixel(const RenderContext& context, const PixelTile& tile, PixelFn&& fn) {
+  const std::size_t width = std::size_t(context.view.image.width);
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x)
+      fn(std::size_t(y) * width + x, context.camera.pixelRay(x, y));
+}
+
+/// Calls fn(field) with the concrete field type: the once-per-tile dispatch.
+template <class Fn>
+decltype(auto) visitField(const SceneData& data, Fn&& fn) {
+  return std::visit(std::forward<Fn>(fn), data.field);
+}
+
+/// The varying density emitter (docs/design.md §1): M, D, I, C, A, and the drawn surfaces'
+/// composite channels; develops into the HSV (or x-ray) colour mapping.
+class EmitterIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override;
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
+  /// The properties moved out of the film and their colour mapping (for combined modes).
+  std::vector<float> colour(const RenderContext& context, Film& film, PropertyImage& properties,
+                            ColorRanges& ranges) const;
+};
+
+/// Threshold surfaces (Figure 8): Z, A (hit), N.x, N.y, N.z and the shaded colour.
+class ThresholdIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override;
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
+};
+
+/// Cross-section planes (Figure 7): slice.V, slice.Z, slice.A and the planes' colour;
+/// written as V, Z, A.
+class SliceIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override;
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
+};
+
+/// Slices over the emitter of the half-space behind them (the view's clip planes cut S).
+class SliceOverEmitterIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override;
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
+
+ private:
+  EmitterIntegrator emitter_;
+  SliceIntegrator slices_;
+};
+
+}  // namespace fieldray

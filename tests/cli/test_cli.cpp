@@ -1,0 +1,250 @@
+// The command line end to end: render to EXR and read the values back, `color` re-mapping,
+// and one test per class of bad input (exit 2, one line naming file and JSON path, no output).
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+
+#include <cmath>
+
+#include "fieldray/color/color_map.h"
+#include "fieldray/io/image/image_io.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::runFieldray;
+using test::TempDir;
+using json = nlohmann::json;
+
+/// A constant field of 0.6 on a 4×4×4 grid of spacing 1, seen orthographically along −z.
+json constantScene() {
+  return json::parse(R"({
+    "field": {"type": "raw", "file": "c.raw", "dims": [4, 4, 4], "dtype": "float32", "range": [0, 1]},
+    "fit": "none",
+    "camera": {"projection": "orthographic", "eye": [1.5, 1.5, 10], "target": [1.5, 1.5, 0], "height": 4},
+    "image": {"width": 8, "height": 8},
+    "model": {"tau": 2, "gamma": 1},
+    "output": "out.png"
+  })");
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::writeRawFloat(dir.file("c.raw"), 4, 4, 4, [](int, int, int) { return 0.6; });
+    write(constantScene());
+  }
+  void write(const json& scene) { test::writeText(dir.file("s.json"), scene.dump()); }
+  /// Runs `render` and expects exit 2 and one error line mentioning every string in `mentions`.
+  void expectRejected(const std::string& args, const std::vector<std::string>& mentions) {
+    std::string err;
+    EXPECT_EQ(runFieldray(args, &err), 2) << args << "\n" << err;
+    EXPECT_EQ(err.rfind("fieldray: error: ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    for (const auto& m : mentions)
+      EXPECT_NE(err.find(m), std::string::npos) << "'" << m << "' not in: " << err;
+  }
+  TempDir dir;
+};
+
+TEST_F(CliTest, RenderWritesPropertiesThatReadBack) {
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr") + " -o " +
+                        dir.file("p.png")),
+            0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("p.exr"), meta);
+  ASSERT_EQ(img.width, 8);
+  // Pixel centres at x = 1.5 ± (k+0.5)·0.5: the box [0,3]² covers the middle 6×6 pixels.
+  const double A = 1 - std::exp(-2 * 0.6 * 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const std::size_t i = std::size_t(y) * 8 + x;
+      const bool inside = x >= 1 && x <= 6 && y >= 1 && y <= 6;
+      EXPECT_NEAR(img.A[i], inside ? A : 0, 1e-6);
+      EXPECT_NEAR(img.I[i], inside ? A / 2 : 0, 1e-6);
+      EXPECT_NEAR(img.C[i], inside ? 8.5 : 0, 1e-5);
+    }
+  bool haveScene = false;
+  for (const auto& [k, v] : meta) haveScene |= k == "fieldray:scene";
+  EXPECT_TRUE(haveScene);
+  EXPECT_TRUE(test::fs::exists(dir.file("p.png")));
+}
+
+TEST_F(CliTest, OutputFromSceneAndSetOverrides) {
+  ASSERT_EQ(
+      runFieldray("render " + dir.file("s.json") + " -q --set model.tau=4 --set output=o2.exr"), 0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("o2.exr"), meta);
+  EXPECT_NEAR(img.A[3 * 8 + 3], 1 - std::exp(-4 * 0.6 * 3), 1e-6);
+}
+
+TEST_F(CliTest, ColorRemapsWithoutTracingAndMatchesRender) {
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") +
+                        " -q --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        dir.file("direct.exr")),
+            0);
+  ASSERT_EQ(runFieldray("color " + dir.file("p.exr") +
+                        " --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        dir.file("remap.exr")),
+            0);
+
+  // Compare the colour channels through the same reader.
+  auto rgb = [](const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    std::vector<float> px(in->spec().image_pixels() * in->spec().nchannels);
+    in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data());
+    return px;
+  };
+  EXPECT_EQ(rgb(dir.file("direct.exr")), rgb(dir.file("remap.exr")));
+  EXPECT_NE(rgb(dir.file("p.exr")), rgb(dir.file("remap.exr")));
+}
+
+TEST_F(CliTest, UsageErrors) {
+  expectRejected("", {});
+  expectRejected("render", {"scene"});
+  expectRejected("render " + dir.file("s.json") + " --threads 0", {"threads"});
+  expectRejected("frobnicate", {});
+}
+
+TEST_F(CliTest, MissingAndMalformedSceneFiles) {
+  expectRejected("render " + dir.file("none.json"), {"none.json", "cannot open"});
+  test::writeText(dir.file("bad.json"), "{\"field\": ");
+  expectRejected("render " + dir.file("bad.json"), {"bad.json", "invalid JSON"});
+}
+
+TEST_F(CliTest, BadSceneValuesNameTheirPath) {
+  json s = constantScene();
+  s["model"]["gamma"] = "five";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"s.json", "model.gamma"});
+  s = constantScene();
+  s["camera"]["fov"] = 30;  // not a key of orthographic cameras
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"s.json", "camera.fov", "unknown key"});
+  write(constantScene());
+  expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
+}
+
+TEST_F(CliTest, BadDataFiles) {
+  json s = constantScene();
+  s["field"]["dims"] = {5, 4, 4};  // the file is 4×4×4 float32
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"c.raw", "field.dims", "256 bytes"});
+  s = constantScene();
+  s["field"]["file"] = "missing.raw";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"missing.raw", "field.file"});
+  test::writeText(dir.file("junk.vdb"), "not a vdb at all");
+  s = constantScene();
+  s["field"] = {{"type", "vdb"}, {"file", "junk.vdb"}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"junk.vdb", "field.file"});
+}
+
+TEST_F(CliTest, BadVdbGrids) {
+  openvdb::initialize();
+  auto vectors = openvdb::Vec3SGrid::create();
+  vectors->setName("velocity");
+  vectors->tree().setValue(openvdb::Coord(1, 2, 3), openvdb::Vec3s(1, 0, 0));
+  auto empty = openvdb::FloatGrid::create();
+  empty->setName("empty");
+  openvdb::io::File(dir.file("g.vdb")).write({vectors, empty});
+  json s = constantScene();
+  s["field"] = {{"type", "vdb"}, {"file", "g.vdb"}, {"grid", "nope"}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"),
+                 {"g.vdb", "field.grid", "no grid named \"nope\"", "velocity"});
+  s["field"]["grid"] = "velocity";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "not float"});
+  s["field"]["grid"] = "empty";
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"g.vdb", "field.grid", "no active voxels"});
+}
+
+TEST_F(CliTest, InfoDescribesScenesAndVdbFiles) {
+  std::string err;
+  EXPECT_EQ(runFieldray("info " + dir.file("s.json"), &err), 0) << err;
+  EXPECT_EQ(runFieldray("info " + dir.file("c.raw"), &err), 2);  // raw needs a scene for its dims
+  EXPECT_NE(err.find("unsupported format"), std::string::npos) << err;
+  EXPECT_EQ(runFieldray("info " + dir.file("nothing.vdb"), &err), 2);
+  test::writeText(
+      dir.file("t.nrrd"),
+      std::string("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n") +
+          std::string("\x01\x02\x03\x04\x05\x06\x07\x08"));
+  EXPECT_EQ(runFieldray("info " + dir.file("t.nrrd"), &err), 0) << err;
+}
+
+TEST_F(CliTest, BadOutputsLeaveNothingBehind) {
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("x.bmpx"),
+                 {"x.bmpx", "unsupported"});
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("nodir/x.png"), {"nodir"});
+  // An error during the render never touches an existing output.
+  test::writeText(dir.file("keep.png"), "precious");
+  json s = constantScene();
+  s["field"]["file"] = "missing.raw";
+  write(s);
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("keep.png"), {"missing.raw"});
+  std::ifstream in(dir.file("keep.png"));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious");
+  for (const auto& entry : test::fs::directory_iterator(dir.file("")))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST_F(CliTest, ColorRejectsNonPropertyImages) {
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.png")), 0);
+  std::string err;
+  EXPECT_EQ(runFieldray("color " + dir.file("p.png") + " -o " + dir.file("q.png"), &err), 2);
+  EXPECT_NE(err.find("not a property image"), std::string::npos) << err;
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  EXPECT_EQ(runFieldray("color " + dir.file("p.exr") + " --set model.tau=2 -o " + dir.file("q.png"),
+                        &err),
+            2);
+}
+
+TEST(RealData, SmokeVdbRendersAndInfoDescribesIt) {
+  const std::string smoke = test::sharedData("vdb/smoke.vdb");
+  if (smoke.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  json s = {{"field", {{"type", "vdb"}, {"file", smoke}, {"grid", "density"}}},
+            {"image", {{"width", 64}, {"height", 64}}},
+            {"model", {{"tau", 2}, {"gamma", 5}, {"step", 1}}}};
+  test::writeText(dir.file("s.json"), s.dump());
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("p.exr"), meta);
+  int covered = 0;
+  float maxM = 0;
+  for (std::size_t i = 0; i < img.pixelCount(); ++i) {
+    ASSERT_TRUE(std::isfinite(img.I[i]) && std::isfinite(img.C[i]));
+    covered += img.A[i] > 0;
+    maxM = std::max(maxM, img.M[i]);
+  }
+  EXPECT_GT(covered, 200);
+  EXPECT_GT(maxM, 0.5f);  // the smoke's dense core (values up to 5.71 of range [1e-5, 5.71])
+  std::string err;
+  EXPECT_EQ(runFieldray("info " + smoke, &err), 0) << err;
+}
+
+TEST(RealData, LevelSetSphereBecomesAFogVolume) {
+  const std::string sphere = test::sharedData("vdb/sphere.vdb");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  json s = {{"field", {{"type", "vdb"}, {"file", sphere}}},
+            {"camera", {{"projection", "orthographic"}, {"eye", {0, 0, 3}}, {"height", 1.2}}},
+            {"image", {{"width", 33}, {"height", 33}}},
+            {"model", {{"tau", 2}, {"gamma", 1}, {"step", 1}}}};
+  test::writeText(dir.file("s.json"), s.dump());
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("p.exr"), meta);
+  // The fog volume is 1 inside the sphere: the centre ray sees the peak, the corners nothing.
+  EXPECT_FLOAT_EQ(img.M[16 * 33 + 16], 1.0f);
+  EXPECT_EQ(img.M[0], 0.0f);
+  EXPECT_GT(img.A[16 * 33 + 16], img.A[16 * 33 + 4]);
+}
+
+}  // namespace
+}  // namespace fieldray

@@ -1,0 +1,658 @@
+// Volume readers (issue #5) against the same data written as raw by the test.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+
+#include "fem_util.h"
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/util/error.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::TempDir;
+
+float sampleValue(int i, int j, int k) { return float(100 * std::sin(0.3 * i) + 7 * j - 3 * k); }
+
+FieldDesc rawDesc(const std::string& file, int nx, int ny, int nz) {
+  FieldDesc d;
+  d.type = FieldDesc::Type::Raw;
+  d.file = file;
+  d.dims = {nx, ny, nz};
+  d.sampleType = SampleType::Float32;
+  return d;
+}
+
+FieldDesc nrrdDesc(const std::string& file) {
+  FieldDesc d;
+  d.type = FieldDesc::Type::Nrrd;
+  d.file = file;
+  return d;
+}
+
+void expectSameSamples(const GridField& a, const GridField& b) {
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  EXPECT_EQ(std::memcmp(a.samples.data(), b.samples.data(), a.samples.size() * sizeof(float)), 0);
+  EXPECT_EQ(a.extentMax, b.extentMax);
+  EXPECT_DOUBLE_EQ(a.valueRange.lo, b.valueRange.lo);
+  EXPECT_DOUBLE_EQ(a.valueRange.hi, b.valueRange.hi);
+}
+
+TEST(Nrrd, AttachedBigEndianInt16WithSpacings) {
+  TempDir dir;
+  const int nx = 5, ny = 4, nz = 3;
+  std::string bytes;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const auto v = std::int16_t(std::lround(sampleValue(i, j, k)));
+        bytes.push_back(char((v >> 8) & 0xff));
+        bytes.push_back(char(v & 0xff));
+      }
+  test::writeText(dir.file("a.nrrd"),
+                  "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nspacings: 0.5 2 1.25\n"
+                  "endian: big\nencoding: raw\n\n" +
+                      bytes);
+  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz,
+                      [](int i, int j, int k) { return std::lround(sampleValue(i, j, k)); });
+  const GridField nrrd = loadNrrdField(nrrdDesc(dir.file("a.nrrd")));
+  expectSameSamples(nrrd, loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz)));
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(1, 1), 2);
+  EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(2, 2), 1.25);
+}
+
+TEST(Nrrd, DetachedMultiFileAndGzipWithSpaceDirections) {
+  TempDir dir;
+  const int nx = 6, ny = 5, nz = 4;
+  for (int k = 0; k < nz; ++k)
+    test::writeRawFloat(dir.file("slice." + std::to_string(k + 1)), nx, ny, 1,
+                        [&](int i, int j, int) { return sampleValue(i, j, k); });
+  test::writeText(
+      dir.file("m.nhdr"),
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: raw\n"
+      "space: right-anterior-superior\nspace directions: (0,0.5,0) (1,0,0) (0,0,2)\n"
+      "space origin: (10,20,30)\ndata file: slice.%d 1 4 1\n");
+  test::writeRawFloat(dir.file("m.raw"), nx, ny, nz, sampleValue);
+  const GridField multi = loadNrrdField(nrrdDesc(dir.file("m.nhdr")));
+  expectSameSamples(multi, loadRawField(rawDesc(dir.file("m.raw"), nx, ny, nz)));
+  const Vec3d p = multi.worldFromIndex.apply(Vec3d(1, 2, 3));
+  EXPECT_EQ(p, Vec3d(10 + 2, 20 + 0.5, 30 + 6));
+
+  // The same data gzip-compressed in one detached file.
+  std::ifstream in(dir.file("m.raw"), std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), {});
+  gzFile gz = gzopen(dir.file("g.raw.gz").c_str(), "wb");
+  gzwrite(gz, raw.data(), unsigned(raw.size()));
+  gzclose(gz);
+  test::writeText(
+      dir.file("g.nhdr"),
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 6 5 4\nendian: little\nencoding: gzip\n"
+      "data file: g.raw.gz\n");
+  expectSameSamples(loadNrrdField(nrrdDesc(dir.file("g.nhdr"))), multi);
+}
+
+TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
+  TempDir dir;
+  auto expectError = [&](const std::string& name, const std::string& text,
+                         const std::string& mention) {
+    test::writeText(dir.file(name), text);
+    try {
+      loadNrrdField(nrrdDesc(dir.file(name)));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(mention), std::string::npos) << e.what();
+    }
+  };
+  expectError("huge.nrrd",
+              "NRRD0004\ntype: double\ndimension: 3\nsizes: 100000 100000 100000\nendian: "
+              "little\nencoding: raw\n\n",
+              "exceeds the limit");
+  expectError(
+      "short.nrrd",
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\nendian: little\nencoding: raw\n\n1234",
+      "claims 4000 bytes");
+  expectError("junk.nrrd", "this is no nrrd", "cannot read NRRD");
+  expectError("twod.nrrd",
+              "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: "
+              "raw\n\n0123456789abcdef",
+              "2 axes");
+  expectError("missing.nhdr",
+              "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: "
+              "raw\ndata file: nothere.raw\n",
+              "nothere");
+}
+
+TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {
+  const std::string head = test::sharedData("dense/headsq/quarter.nhdr");
+  if (head.empty()) GTEST_SKIP() << "../shared/data is absent";
+  const GridField f = loadNrrdField(nrrdDesc(head));
+  EXPECT_EQ(f.samples.nx(), 64);
+  EXPECT_EQ(f.samples.ny(), 64);
+  EXPECT_EQ(f.samples.nz(), 93);
+  EXPECT_DOUBLE_EQ(f.valueRange.lo, 0);
+  EXPECT_NEAR(f.valueRange.hi, 3700, 300);  // SOURCES.md: values 0..3700
+  EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(0, 0), 3.2);
+  EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(2, 2), 1.5);
+}
+
+/// A .vti of sampleValue over extent [2, 2+nx) × [0, ny) × [1, 1+nz), split in two pieces
+/// along z, Float32 point data "density" (plus a decoy array first), in the given encoding.
+std::string vti(int nx, int ny, int nz, const std::string& format, bool zlib) {
+  auto u32 = [](std::uint32_t x) { return std::string(reinterpret_cast<const char*>(&x), 4); };
+  std::string appended;
+  auto piece = [&](int z0, int z1) {
+    std::string bytes, ascii;
+    for (int k = z0; k < z1; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const float v = sampleValue(i, j, k);
+          bytes.append(reinterpret_cast<const char*>(&v), 4);
+          ascii += std::to_string(v) + " ";
+        }
+    std::string body;
+    if (format == "ascii") {
+      body = "format=\"ascii\">" + ascii + "</DataArray>";
+    } else if (format == "appended") {
+      body = "format=\"appended\" offset=\"" + std::to_string(appended.size()) + "\"/>";
+      appended += u32(std::uint32_t(bytes.size())) + bytes;
+    } else if (zlib) {
+      uLongf size = compressBound(uLong(bytes.size()));
+      std::string z(size, '\0');
+      compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+               uLong(bytes.size()));
+      z.resize(size);
+      body = "format=\"binary\">" +
+             test::base64(u32(1) + u32(std::uint32_t(bytes.size())) + u32(0) +
+                          u32(std::uint32_t(size))) +
+             test::base64(z) + "</DataArray>";
+    } else {
+      body = "format=\"binary\">" + test::base64(u32(std::uint32_t(bytes.size())) + bytes) +
+             "</DataArray>";
+    }
+    return "<Piece Extent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) + " " +
+           std::to_string(1 + z0) + " " + std::to_string(z1) +
+           "\"><PointData Scalars=\"density\"><DataArray type=\"Float32\" Name=\"other\" "
+           "format=\"ascii\">" +
+           std::string(std::size_t(nx * ny * (z1 - z0)), '1').replace(0, 0, "") +
+           "</DataArray>"
+           "<DataArray type=\"Float32\" Name=\"density\" " +
+           body + "</PointData></Piece>\n";
+  };
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt32\"";
+  if (zlib) out += " compressor=\"vtkZLibDataCompressor\"";
+  out += "><ImageData WholeExtent=\"2 " + std::to_string(1 + nx) + " 0 " + std::to_string(ny - 1) +
+         " 1 " + std::to_string(nz) + "\" Origin=\"10 20 30\" Spacing=\"0.5 2 1.25\">\n";
+  out += piece(0, nz / 2) + piece(nz / 2, nz) + "</ImageData>\n";
+  if (!appended.empty()) out += "<AppendedData encoding=\"raw\">_" + appended + "</AppendedData>\n";
+  return out + "</VTKFile>\n";
+}
+
+TEST(Vti, EveryEncodingReadsLikeRaw) {
+  TempDir dir;
+  const int nx = 6, ny = 4, nz = 5;
+  test::writeRawFloat(dir.file("a.raw"), nx, ny, nz, sampleValue);
+  const GridField raw = loadRawField(rawDesc(dir.file("a.raw"), nx, ny, nz));
+  for (const auto& [format, zlib] : std::vector<std::pair<std::string, bool>>{
+           {"binary", false}, {"binary", true}, {"appended", false}}) {
+    test::writeText(dir.file("a.vti"), vti(nx, ny, nz, format, zlib));
+    FieldDesc d;
+    d.type = FieldDesc::Type::Vti;
+    d.file = dir.file("a.vti");
+    const GridField f = loadVtiField(d);
+    expectSameSamples(f, raw);
+    // Index (0,0,0) is extent index (2, 0, 1): world origin + spacing ∘ (2, 0, 1).
+    EXPECT_EQ(f.worldFromIndex.offset, Vec3d(11, 20, 31.25)) << format;
+    EXPECT_DOUBLE_EQ(f.worldFromIndex.linear(1, 1), 2);
+  }
+  // ASCII (decimal text) matches to the printed precision.
+  test::writeText(dir.file("b.vti"), vti(nx, ny, nz, "ascii", false));
+  FieldDesc d;
+  d.file = dir.file("b.vti");
+  const GridField f = loadVtiField(d);
+  for (std::size_t i = 0; i < f.samples.size(); ++i)
+    EXPECT_NEAR(f.samples.data()[i], raw.samples.data()[i], 1e-4);
+  // Asking for a missing array, or a truncated file: InputError naming the file.
+  d.array = "missing";
+  EXPECT_THROW(loadVtiField(d), InputError);
+  const std::string whole = vti(nx, ny, nz, "binary", true);
+  test::writeText(dir.file("c.vti"), whole.substr(0, whole.size() - 200));
+  d.file = dir.file("c.vti");
+  d.array.clear();
+  EXPECT_THROW(loadVtiField(d), InputError);
+}
+
+}  // namespace
+}  // namespace fieldray
+
+#include <openvdb/openvdb.h>
+
+#include "fieldray/io/image/image_io.h"
+
+namespace fieldray {
+namespace {
+
+openvdb::FloatGrid::Ptr readDensity(const std::string& path) {
+  openvdb::initialize();
+  openvdb::io::File file(path);
+  file.open();
+  return openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+}
+
+TEST(Convert, RangeNormalizeAndVoxelSize) {
+  TempDir dir;
+  const int n = 9;
+  // v = 2 + x (x in voxels, spacing 0.5): normalised over --range 2,6 → (v − 2)/4.
+  test::writeRawFloat(dir.file("v.raw"), n, n, n, [](int i, int, int) { return 2.0 + i; });
+  const nlohmann::json js = {{"field",
+                              {{"type", "raw"},
+                               {"file", "v.raw"},
+                               {"dims", {n, n, n}},
+                               {"dtype", "float32"},
+                               {"spacing", 0.5}}}};
+  test::writeText(dir.file("v.json"), js.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("n.vdb") +
+                                  " --range 2,6 --normalize",
+                              &err),
+            0)
+      << err;
+  auto grid = readDensity(dir.file("n.vdb"));
+  auto acc = grid->getConstAccessor();
+  for (int i = 0; i < n; ++i)
+    EXPECT_FLOAT_EQ(acc.getValue(openvdb::Coord(i, 3, 4)), std::min(1.0f, float(i) / 4)) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec2d>("fieldray:value_range"), openvdb::Vec2d(0, 1));
+  // --range alone is recorded and becomes the default normalisation of the converted grid.
+  ASSERT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("r.vdb") + " --range 0,20", &err),
+            0)
+      << err;
+  grid = readDensity(dir.file("r.vdb"));
+  EXPECT_FLOAT_EQ(grid->getConstAccessor().getValue(openvdb::Coord(5, 0, 0)), 7.0f);  // unchanged
+  FieldDesc d;
+  d.file = dir.file("r.vdb");
+  const GridField f = loadVdbField(d);
+  EXPECT_DOUBLE_EQ(f.valueRange.lo, 0);
+  EXPECT_DOUBLE_EQ(f.valueRange.hi, 20);
+  // --voxel-size 0.25 (half the spacing): trilinear resampling of a linear field is exact.
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("v.json") + " " + dir.file("h.vdb") + " --voxel-size 0.25", &err),
+      0)
+      << err;
+  grid = readDensity(dir.file("h.vdb"));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.25, 0.25, 0.25));
+  acc = grid->getConstAccessor();
+  for (int i = 0; i <= 16; ++i)
+    EXPECT_NEAR(acc.getValue(openvdb::Coord(i, 8, 8)), 2.0 + i * 0.25 / 0.5, 1e-5) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec3i>("fieldray:extent_max"), openvdb::Vec3i(16, 16, 16));
+  // Bad ranges are refused before anything is written.
+  EXPECT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("bad.vdb") + " --range 5,1", &err),
+            2);
+  EXPECT_FALSE(test::fs::exists(dir.file("bad.vdb")));
+}
+
+TEST(Convert, MetaImageStreamsLikeRaw) {
+  // An uncompressed .mha takes the streaming route; a compressed one the dense route; both
+  // must store the same voxels.
+  TempDir dir;
+  const int nx = 10, ny = 7, nz = 12;
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz,
+                      [](int i, int j, int k) { return (i + j) % 3 ? 0.0 : 1.0 + i - 0.5 * k; });
+  std::ifstream in(dir.file("v.raw"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string header =
+      "NDims = 3\nDimSize = 10 7 12\nElementSpacing = 0.5 0.5 2\nElementType = MET_FLOAT\n";
+  test::writeText(dir.file("a.mha"), header + "ElementDataFile = LOCAL\n" + bytes);
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+           uLong(bytes.size()));
+  z.resize(size);
+  test::writeText(dir.file("b.mha"),
+                  header + "CompressedData = True\nElementDataFile = LOCAL\n" + z);
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("a.mha") + " " + dir.file("a.vdb"), &err), 0)
+      << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("b.mha") + " " + dir.file("b.vdb"), &err), 0)
+      << err;
+  const auto a = readDensity(dir.file("a.vdb")), b = readDensity(dir.file("b.vdb"));
+  EXPECT_EQ(a->activeVoxelCount(), b->activeVoxelCount());
+  auto ea = a->getConstAccessor(), eb = b->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const openvdb::Coord c(i, j, k);
+        ASSERT_EQ(ea.getValue(c), eb.getValue(c));
+        ASSERT_EQ(ea.isValueOn(c), eb.isValueOn(c));
+      }
+  EXPECT_EQ(a->voxelSize(), openvdb::Vec3d(0.5, 0.5, 2));
+  EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"),
+            b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
+}
+
+TEST(Convert, LevelSetsNeedFog) {
+  const std::string sphere = test::sharedData("vdb/sphere.vdb");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  std::string err;
+  EXPECT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb"), &err), 2);
+  EXPECT_NE(err.find("--fog"), std::string::npos) << err;
+  ASSERT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb") + " --fog", &err), 0)
+      << err;
+  const auto grid = readDensity(dir.file("s.vdb"));
+  EXPECT_EQ(grid->getGridClass(), openvdb::GRID_FOG_VOLUME);
+  float lo = 1e9f, hi = -1e9f;
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    lo = std::min(lo, *it);
+    hi = std::max(hi, *it);
+  }
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_FLOAT_EQ(hi, 1.0f);
+}
+
+TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
+  TempDir dir;
+  const int nx = 12, ny = 9, nz = 7;
+  // Zero (inactive after conversion) around a blob, so the active box is smaller than the extent.
+  auto f = [](int i, int j, int k) {
+    return (i > 2 && i < 9 && j > 1 && k > 1) ? 1.0 + 0.1 * i - 0.05 * j * k : 0.0;
+  };
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, f);
+  const nlohmann::json base = {{"field",
+                                {{"type", "raw"},
+                                 {"file", "v.raw"},
+                                 {"dims", {nx, ny, nz}},
+                                 {"dtype", "float32"},
+                                 {"spacing", {0.5, 0.5, 1}}}},
+                               {"image", {{"width", 24}, {"height", 20}}},
+                               {"camera", {{"eye", {0.8, 0.6, 1.7}}, {"fov", 40}}},
+                               {"model", {{"tau", 3}, {"gamma", 1.5}, {"step", 0.3}}}};
+  test::writeText(dir.file("raw.json"), base.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.vdb"), &err), 0)
+      << err;
+
+  openvdb::initialize();
+  openvdb::io::File file(dir.file("v.vdb"));
+  file.open();
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+  ASSERT_TRUE(grid);
+  auto acc = grid->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        ASSERT_EQ(acc.getValue(openvdb::Coord(i, j, k)), float(f(i, j, k))) << i << j << k;
+  EXPECT_LT(grid->activeVoxelCount(), openvdb::Index64(nx * ny * nz));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.5, 0.5, 1));
+
+  nlohmann::json vdb = base;
+  // The same normalisation for both, for a like-for-like comparison.
+  vdb["field"] = {{"type", "vdb"}, {"file", "v.vdb"}, {"range", {0.0, 1.8}}};
+  nlohmann::json raw = base;
+  raw["field"]["range"] = {0.0, 1.8};
+  test::writeText(dir.file("vdb.json"), vdb.dump());
+  test::writeText(dir.file("raw.json"), raw.dump());
+  ASSERT_EQ(test::runFieldray("render " + dir.file("raw.json") + " -q -o " + dir.file("a.exr")), 0);
+  ASSERT_EQ(test::runFieldray("render " + dir.file("vdb.json") + " -q -o " + dir.file("b.exr")), 0);
+  ImageMetadata m;
+  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m),
+                      b = readPropertyImage(dir.file("b.exr"), m);
+  int covered = 0;
+  for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+    covered += a.A[i] > 0;
+    EXPECT_NEAR(a.A[i], b.A[i], 1e-6) << i;
+    EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
+    EXPECT_NEAR(a.D[i], b.D[i], 1e-5) << i;
+    EXPECT_NEAR(a.C[i], b.C[i], 1e-5) << i;
+  }
+  EXPECT_GT(covered, 50);
+  // Never over the input; a bad output name leaves nothing.
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("v.vdb") + " " + dir.file("v.vdb"), &err), 2);
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err),
+            2);
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+std::string vtkHeader(const char* encoding, int nx, int ny, int nz, const std::string& arrays) {
+  return std::string("# vtk DataFile Version 3.0\ntest\n") + encoding +
+         "\nDATASET STRUCTURED_POINTS\nDIMENSIONS " + std::to_string(nx) + " " +
+         std::to_string(ny) + " " + std::to_string(nz) +
+         "\nSPACING 0.5 1 2\nORIGIN 1 2 3\nPOINT_DATA " + std::to_string(nx * ny * nz) + "\n" +
+         arrays;
+}
+
+TEST(Vtk, AsciiAndBinaryMatchRawByName) {
+  TempDir dir;
+  const int nx = 4, ny = 3, nz = 5;
+  std::string ascii, binary, skipped;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const float v = sampleValue(i, j, k);
+        ascii += std::to_string(v) + "\n";
+        unsigned char b[4];
+        std::memcpy(b, &v, 4);
+        for (int c = 3; c >= 0; --c) binary.push_back(char(b[c]));  // big-endian
+        skipped += "\x01\x02";
+      }
+  test::writeText(
+      dir.file("a.vtk"),
+      vtkHeader("ASCII", nx, ny, nz, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  test::writeText(dir.file("b.vtk"),
+                  vtkHeader("BINARY", nx, ny, nz,
+                            "SCALARS other short\nLOOKUP_TABLE default\n" + skipped +
+                                "\nSCALARS density float 1\nLOOKUP_TABLE default\n" + binary));
+  test::writeText(dir.file("a.txt"), ascii);
+  test::writeRawFloat(dir.file("r.raw"), nx, ny, nz, [](int i, int j, int k) {
+    return std::stof(std::to_string(sampleValue(i, j, k)));
+  });
+  FieldDesc d;
+  d.file = dir.file("a.vtk");
+  const GridField a = loadVtkField(d);
+  expectSameSamples(a, loadRawField(rawDesc(dir.file("r.raw"), nx, ny, nz)));
+  EXPECT_EQ(a.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
+  d.file = dir.file("b.vtk");
+  d.array = "density";
+  test::writeRawFloat(dir.file("r2.raw"), nx, ny, nz, sampleValue);
+  expectSameSamples(loadVtkField(d), loadRawField(rawDesc(dir.file("r2.raw"), nx, ny, nz)));
+  d.array = "nope";
+  EXPECT_THROW(loadVtkField(d), InputError);
+  // Truncated binary payload, wrong counts, not VTK.
+  test::writeText(dir.file("t.vtk"), vtkHeader("BINARY", nx, ny, nz,
+                                               "SCALARS density float\nLOOKUP_TABLE default\n" +
+                                                   binary.substr(0, 20)));
+  d.file = dir.file("t.vtk");
+  d.array.clear();
+  EXPECT_THROW(loadVtkField(d), InputError);
+  test::writeText(
+      dir.file("c.vtk"),
+      vtkHeader("ASCII", nx, ny, 9, "SCALARS density float\nLOOKUP_TABLE default\n" + ascii));
+  d.file = dir.file("c.vtk");
+  EXPECT_THROW(loadVtkField(d), InputError);
+  d.file = dir.file("a.txt");
+  EXPECT_THROW(loadVtkField(d), InputError);
+}
+
+TEST(RealData, IronProteinLoads) {
+  const std::string iron = test::sharedData("dense/ironProt.vtk");
+  if (iron.empty()) GTEST_SKIP() << "../shared/data is absent";
+  FieldDesc d;
+  d.file = iron;
+  const GridField f = loadVtkField(d);
+  EXPECT_EQ(f.samples.nx(), 68);
+  EXPECT_EQ(f.samples.nz(), 68);
+  EXPECT_GE(f.valueRange.lo, 0);
+  EXPECT_LE(f.valueRange.hi, 255);
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+void putBigEndian(std::string& buf, std::size_t offset, std::uint32_t v, int bytes) {
+  for (int b = 0; b < bytes; ++b) buf[offset + b] = char((v >> (8 * (bytes - 1 - b))) & 0xff);
+}
+
+/// A small IEEE-float, inline-sorted SEG-Y cube written from scratch.
+void writeSegy(const std::string& path, int inlines, int crosslines, int samples,
+               float (*value)(int, int, int)) {
+  std::string file = std::string(3200, ' ') + std::string(400, '\0');
+  putBigEndian(file, 3200 + 16, 4000, 2);     // sample interval (µs)
+  putBigEndian(file, 3200 + 20, samples, 2);  // samples per trace
+  putBigEndian(file, 3200 + 24, 5, 2);        // format 5: IEEE float
+  for (int il = 0; il < inlines; ++il)
+    for (int xl = 0; xl < crosslines; ++xl) {
+      std::string trace(240 + 4 * samples, '\0');
+      putBigEndian(trace, 188, 100 + il, 4);
+      putBigEndian(trace, 192, 500 + xl, 4);
+      putBigEndian(trace, 114, samples, 2);
+      for (int k = 0; k < samples; ++k) {
+        const float v = value(xl, il, k);
+        std::uint32_t bits;
+        std::memcpy(&bits, &v, 4);
+        putBigEndian(trace, 240 + 4 * k, bits, 4);
+      }
+      file += trace;
+    }
+  test::writeText(path, file);
+}
+
+TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
+  TempDir dir;
+  auto value = [](int xl, int il, int k) { return float(std::sin(0.7 * k) * (1 + xl) - 0.5 * il); };
+  writeSegy(dir.file("c.sgy"), 4, 3, 6, value);
+  test::writeRawFloat(dir.file("c.raw"), 3, 4, 6,
+                      [&](int i, int j, int k) { return value(i, j, k); });
+  FieldDesc d;
+  d.file = dir.file("c.sgy");
+  const GridField segy = loadSegyField(d);
+  expectSameSamples(segy, loadRawField(rawDesc(dir.file("c.raw"), 3, 4, 6)));
+  d.segyValue = FieldDesc::SegyValue::Abs;
+  const GridField abs = loadSegyField(d);
+  for (std::size_t i = 0; i < abs.samples.size(); ++i)
+    ASSERT_EQ(abs.samples.data()[i], std::abs(segy.samples.data()[i]));
+  // Truncated: not a whole number of traces.
+  std::ifstream in(dir.file("c.sgy"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  test::writeText(dir.file("t.sgy"), bytes.substr(0, bytes.size() - 7));
+  d.file = dir.file("t.sgy");
+  EXPECT_THROW(loadSegyField(d), InputError);
+  test::writeText(dir.file("j.sgy"), "junk");
+  d.file = dir.file("j.sgy");
+  EXPECT_THROW(loadSegyField(d), InputError);
+}
+
+TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
+  // A cosine with a whole number of periods per trace: its analytic signal is A·e^{iωk}, so
+  // the envelope is A at every sample, for odd and even trace lengths; a phase shift
+  // (a sine) does not change it.
+  TempDir dir;
+  for (int n : {48, 49}) {
+    static int samples;
+    samples = n;
+    auto value = [](int xl, int il, int k) {
+      const double a = 1 + xl + 2 * il, w = 2 * M_PI * 5 / samples;
+      return float(xl % 2 ? a * std::cos(w * k) : a * std::sin(w * k));
+    };
+    writeSegy(dir.file("e.sgy"), 3, 2, n, value);
+    FieldDesc d;
+    d.file = dir.file("e.sgy");
+    d.segyValue = FieldDesc::SegyValue::Envelope;
+    const GridField e = loadSegyField(d);
+    for (int il = 0; il < 3; ++il)
+      for (int xl = 0; xl < 2; ++xl)
+        for (int k = 0; k < n; ++k)
+          ASSERT_NEAR(e.samples.at(xl, il, k), 1 + xl + 2 * il, 1e-5) << n << " " << k;
+  }
+}
+
+TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
+  const std::string a = test::sharedData("seismic/f3.sgy"),
+                    b = test::sharedData("seismic/f3_Format5msb_ieeefloat.sgy");
+  if (a.empty() || b.empty()) GTEST_SKIP() << "../shared/data is absent";
+  FieldDesc d;
+  d.file = a;
+  const GridField fa = loadSegyField(d);
+  d.file = b;
+  const GridField fb = loadSegyField(d);
+  EXPECT_EQ(fa.samples.nx(), 18);  // crosslines 875-892
+  EXPECT_EQ(fa.samples.ny(), 23);  // inlines 111-133
+  EXPECT_EQ(fa.samples.nz(), 75);
+  expectSameSamples(fa, fb);
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+TEST(Mhd, DetachedAndLocalDataMatchRaw) {
+  TempDir dir;
+  const int nx = 5, ny = 3, nz = 4;
+  test::writeRawFloat(dir.file("d.raw"), nx, ny, nz, sampleValue);
+  test::writeText(dir.file("d.mhd"),
+                  "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementSpacing = 0.5 1 2\n"
+                  "Offset = 1 2 3\nElementType = MET_FLOAT\nBinaryData = True\n"
+                  "BinaryDataByteOrderMSB = False\nElementDataFile = d.raw\n");
+  FieldDesc d;
+  d.file = dir.file("d.mhd");
+  const GridField mhd = loadMhdField(d);
+  expectSameSamples(mhd, loadRawField(rawDesc(dir.file("d.raw"), nx, ny, nz)));
+  EXPECT_EQ(mhd.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
+  std::ifstream in(dir.file("d.raw"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string header =
+      "ObjectType = Image\nNDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nElementDataFile = "
+      "LOCAL\n";
+  test::writeText(dir.file("l.mha"), header + bytes);
+  d.file = dir.file("l.mha");
+  expectSameSamples(loadMhdField(d), mhd);
+  test::writeText(dir.file("t.mha"), header + bytes.substr(10));
+  d.file = dir.file("t.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);  // truncated payload
+  // CompressedData = True: one zlib stream, LOCAL and detached.
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+           uLong(bytes.size()));
+  z.resize(size);
+  const std::string zheader =
+      "NDims = 3\nDimSize = 5 3 4\nElementType = MET_FLOAT\nCompressedData = "
+      "True\nCompressedDataSize = " +
+      std::to_string(size) + "\n";
+  test::writeText(dir.file("z.mha"), zheader + "ElementDataFile = LOCAL\n" + z);
+  d.file = dir.file("z.mha");
+  expectSameSamples(loadMhdField(d), mhd);
+  test::writeText(dir.file("z.zraw"), z);
+  test::writeText(dir.file("z.mhd"), zheader + "ElementDataFile = z.zraw\n");
+  d.file = dir.file("z.mhd");
+  expectSameSamples(loadMhdField(d), mhd);
+  // Truncated, or claiming far more samples than the stream can hold: refused.
+  test::writeText(dir.file("zt.mha"),
+                  zheader + "ElementDataFile = LOCAL\n" + z.substr(0, z.size() / 2));
+  d.file = dir.file("zt.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);
+  test::writeText(dir.file("zb.mha"),
+                  "NDims = 3\nDimSize = 5000 3000 4000\nElementType = MET_FLOAT\nCompressedData = "
+                  "True\nElementDataFile = LOCAL\n" +
+                      z);
+  d.file = dir.file("zb.mha");
+  EXPECT_THROW(loadMhdField(d), InputError);
+}
+
+}  // namespace
+}  // namespace fieldray
