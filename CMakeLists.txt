@@ -20,6 +20,7 @@ add_library(fieldray_core STATIC
   src/field/grid_field.cpp
   src/field/tet_mesh.cpp
   src/field/tet_mesh_field.cpp
+  src/io/formats.cpp
   src/io/image/image_io.cpp
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "fieldray/io/formats.h"
 #include "fieldray/io/vdb/grid_to_vdb.h"
 #include "fieldray/io/vdb/mesh_to_vdb.h"
 #include "fieldray/io/volume/field_loaders.h"
@@ -23,12 +24,6 @@
 namespace fieldray::cli {
 namespace {
 namespace fs = std::filesystem;
-
-std::string lowerExtension(const std::string& file) {
-  std::string ext = fs::path(file).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 /// The input as a field description, read once: a scene's field, or the file by its
 /// extension. A legacy VTK file holding an unstructured grid is a mesh.
@@ -41,25 +36,12 @@ FieldDesc inputField(const std::string& input) {
     desc = parseScene(readJsonFile(input), input).field;
     if (desc.type == FieldDesc::Type::Charges)
       throw InputError(input, "field.type", "an analytic field has no samples to convert");
-  } else if (ext == ".vdb") {
-    desc.type = FieldDesc::Type::Vdb;
-  } else if (ext == ".nrrd" || ext == ".nhdr") {
-    desc.type = FieldDesc::Type::Nrrd;
-  } else if (ext == ".vtk") {
-    desc.type = FieldDesc::Type::Vtk;
-  } else if (ext == ".vti") {
-    desc.type = FieldDesc::Type::Vti;
-  } else if (ext == ".sgy" || ext == ".segy") {
-    desc.type = FieldDesc::Type::Segy;
-  } else if (ext == ".mhd" || ext == ".mha") {
-    desc.type = FieldDesc::Type::Mhd;
-  } else if (ext == ".vtu" || ext == ".msh") {
-    desc.type = FieldDesc::Type::Mesh;
+  } else if (const auto format = formatOfFile(input)) {
+    desc.type = format->fieldType;
   } else {
     throw InputError(input, "",
-                     "unsupported input format \"" + ext +
-                         "\" (use .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, .msh or "
-                         "a scene .json)");
+                     "unsupported input format \"" + ext + "\" (use " + knownExtensions() +
+                         " or a scene .json)");
   }
   if (desc.type == FieldDesc::Type::Vtk && isVtkUnstructured(desc.file))
     desc.type = FieldDesc::Type::Mesh;

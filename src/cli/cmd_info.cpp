@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "fieldray/io/formats.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -115,34 +116,44 @@ void printScene(const std::string& path) {
 
 int runInfo(const std::string& file) {
   if (!std::filesystem::is_regular_file(file)) throw InputError(file, "", "no such file");
-  const std::string ext = std::filesystem::path(file).extension().string();
-  if (ext == ".vdb") {
-    printVdb(file);
-    return 0;
-  }
+  const std::string ext = lowerExtension(file);
   if (ext == ".json") {
     printScene(file);
     return 0;
   }
+  const auto format = formatOfFile(file);
+  if (!format)
+    throw InputError(file, "",
+                     "unsupported format \"" + ext + "\" (info reads " + knownExtensions() +
+                         " and scene .json)");
   FieldDesc desc;
   desc.file = file;
-  if (ext == ".nrrd" || ext == ".nhdr") {
-    printGrid(file, "NRRD", loadNrrdField(desc));
-  } else if (ext == ".vtu" || ext == ".msh" || (ext == ".vtk" && isVtkUnstructured(file))) {
-    printMesh(file, desc);
-  } else if (ext == ".vtk") {
-    printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
-  } else if (ext == ".vti") {
-    printGrid(file, "VTK XML image data", loadVtiField(desc));
-  } else if (ext == ".mhd" || ext == ".mha") {
-    printGrid(file, "MetaImage", loadMhdField(desc));
-  } else if (ext == ".sgy" || ext == ".segy") {
-    printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
-  } else {
-    throw InputError(file, "",
-                     "unsupported format \"" + ext +
-                         "\" (info reads .vdb, .nrrd, .nhdr, .vtk, .vti, .sgy, .mhd, .mha, .vtu, "
-                         ".msh and scene .json)");
+  switch (format->format) {
+    case DataFormat::Vdb:
+      printVdb(file);
+      break;
+    case DataFormat::Nrrd:
+      printGrid(file, format->description, loadNrrdField(desc));
+      break;
+    case DataFormat::LegacyVtk:
+      if (isVtkUnstructured(file))
+        printMesh(file, desc);
+      else
+        printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
+      break;
+    case DataFormat::Vti:
+      printGrid(file, format->description, loadVtiField(desc));
+      break;
+    case DataFormat::MetaImage:
+      printGrid(file, format->description, loadMhdField(desc));
+      break;
+    case DataFormat::Segy:
+      printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
+      break;
+    case DataFormat::Vtu:
+    case DataFormat::Gmsh:
+      printMesh(file, desc);
+      break;
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "fieldray/io/formats.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -331,12 +332,13 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
 }
 
 UnstructuredCells readMeshCells(const std::string& file, const std::string& jsonPath) {
-  std::string ext = std::filesystem::path(file).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".vtu") return readVtu(file, jsonPath);
-  if (ext == ".msh") return readGmsh(file, jsonPath);
-  if (ext == ".vtk") return readVtkUnstructured(file, jsonPath);
-  throw InputError(file, jsonPath, "unknown mesh format \"" + ext + "\" (use .vtk, .vtu or .msh)");
+  if (const auto format = formatOfFile(file)) {
+    if (format->format == DataFormat::Vtu) return readVtu(file, jsonPath);
+    if (format->format == DataFormat::Gmsh) return readGmsh(file, jsonPath);
+    if (format->format == DataFormat::LegacyVtk) return readVtkUnstructured(file, jsonPath);
+  }
+  throw InputError(file, jsonPath,
+                   "unknown mesh format \"" + lowerExtension(file) + "\" (use .vtk, .vtu or .msh)");
 }
 
 TetMesh loadTetMesh(const std::string& file, const std::string& array,

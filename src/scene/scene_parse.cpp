@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "fieldray/io/formats.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -127,25 +128,11 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
-    std::string ext = fs::path(file.string()).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".vdb")
-      type = "vdb";
-    else if (ext == ".nrrd" || ext == ".nhdr")
-      type = "nrrd";
-    else if (ext == ".vtk")
-      type = "vtk";
-    else if (ext == ".vti")
-      type = "vti";
-    else if (ext == ".mhd" || ext == ".mha")
-      type = "mhd";
-    else if (ext == ".sgy" || ext == ".segy")
-      type = "segy";
-    else if (ext == ".vtu" || ext == ".msh")
-      type = "mesh";
-    else
-      file.fail("cannot tell the format of \"" + file.string() +
-                "\" from its extension; give field.type");
+    const auto format = formatOfFile(file.string());
+    if (!format)
+      file.fail("cannot tell the format of \"" + file.string() + "\" from its extension (" +
+                knownExtensions() + "); give field.type");
+    type = format->sceneType;
   }
   if (type == "segy") {
     f.type = FieldDesc::Type::Segy;
