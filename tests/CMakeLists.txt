@@ -5,6 +5,7 @@ add_executable(fieldray_tests
   field/test_mesh.cpp
   io/test_formats.cpp
   model/test_integrator.cpp
+  scene/test_scene_data.cpp
   scene/test_scene_parse.cpp
   trace/test_boundary.cpp
   trace/test_bounds.cpp

@@ -3,7 +3,10 @@
 #  1. whole-process time of `fieldray render` and of OpenVDB's `vdb_render` on smoke.vdb,
 #     512x512, step 1 voxel, the same perspective camera (Debian libopenvdb-tools);
 #  2. build/tests/fieldray_bench: in-process render time beside a bare dense loop, thread
-#     scaling, time against pixel count, and the paper's 64x64x400 workload.
+#     scaling, time against pixel count, and the paper's 64x64x400 workload;
+#  3. load once (issue #10): 20 animation frames and a 3x3 sweep of a 256^3 float32 raw field
+#     at 64^2 against one frame;
+#  4. convert of a 512^3 float32 volume.
 # Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -42,6 +45,23 @@ printf '  fieldray --version    %6.3f s   (process start: loading libOpenImageIO
 printf '  render minus start    %6.3f s   (vdb_render / that = %.1f)\n\n' "$(echo "$fr - $load" | bc -l)" \
   "$(echo "$vr / ($fr - $load)" | bc -l)"
 "$root/build/tests/fieldray_bench" "$data"
+
+# Issue #10: the data is loaded once for all frames of an animation and all tiles of a sweep.
+"$root/build/tests/fieldray_bench" --write-volume "$tmp/v256.raw" 256
+cat > "$tmp/v256.json" <<JSON
+{"field": {"type": "raw", "file": "v256.raw", "dims": [256, 256, 256], "dtype": "float32"},
+ "image": {"width": 64, "height": 64}, "model": {"tau": 2, "gamma": 2, "step": 1},
+ "animation": {"frames": 20, "orbit": {"axis": [0, 1, 0], "degrees": 90},
+               "keys": {"model.tau": [[0, 1], [19, 4]], "field.range": [[0, [0, 1]], [19, [0, 0.5]]]}}}
+JSON
+one=$(best "$root/build/fieldray" render "$tmp/v256.json" --frames 0 -q -o "$tmp/f.exr")
+all=$(best "$root/build/fieldray" render "$tmp/v256.json" -q -o "$tmp/f.exr")
+sweep=$(best "$root/build/fieldray" sweep "$tmp/v256.json" --set-grid model.tau=1,2,3 \
+  --set-grid model.gamma=1,2,5 -o "$tmp/sheet.png")
+printf '\nload once, 256^3 float32 raw (64 MiB) at 64^2 (best of 5):\n'
+printf '  one frame             %6.3f s\n' "$one"
+printf '  20 frames             %6.3f s   (%.2f x one frame)\n' "$all" "$(echo "$all / $one" | bc -l)"
+printf '  3x3 sweep             %6.3f s   (%.2f x one frame)\n' "$sweep" "$(echo "$sweep / $one" | bc -l)"
 
 # Issue #5: converting a 512^3 float32 volume (512 MiB) to VDB: input MB/s and peak memory.
 "$root/build/tests/fieldray_bench" --write-volume "$tmp/v512.raw" 512
