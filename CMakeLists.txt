@@ -77,3 +77,10 @@ if(FIELDRAY_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
+include(GNUInstallDirs)
+install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldray/scenes)
+install(FILES README.md docs/design.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR})

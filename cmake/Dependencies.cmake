@@ -1,4 +1,4 @@
-# Finds the stack of DESIGN §7, all from Debian 12 packages.
+# Finds the stack of docs/design.md §9, all from Debian 12 packages.
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
 find_package(OpenVDB REQUIRED)
 find_package(embree 3 REQUIRED)

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Installs the Debian packages fieldray needs (only those missing), then configures and
-# builds Release into build/. Extra CMake arguments: FIELDRAY_CMAKE_ARGS="-DFOO=ON".
+# Installs the Debian packages fieldray needs (only those missing), then configures Release
+# into build/ and builds the `fieldray` binary only; `cmake/bootstrap.sh --tests` builds
+# everything (the test suite and the benchmark too). Extra CMake arguments:
+# FIELDRAY_CMAKE_ARGS="-DFOO=ON".
 set -euo pipefail
+[[ $# -eq 0 || "$1" == "--tests" ]] || { echo "usage: cmake/bootstrap.sh [--tests]" >&2; exit 2; }
 cd "$(dirname "$0")/.."
 
 missing=()
@@ -20,4 +23,8 @@ fi
 
 # shellcheck disable=SC2086
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${FIELDRAY_CMAKE_ARGS:-} >/dev/null
-cmake --build build -j"$(nproc)"
+if [[ "${1:-}" == "--tests" ]]; then
+  cmake --build build -j"$(nproc)"
+else
+  cmake --build build -j"$(nproc)" --target fieldray
+fi

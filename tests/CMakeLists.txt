@@ -27,3 +27,8 @@ add_executable(fieldray_bench bench/bench_render.cpp)
 target_link_libraries(fieldray_bench PRIVATE fieldray_core)
 target_compile_definitions(fieldray_bench PRIVATE FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fieldray_target_options(fieldray_bench)
+
+# The install tree works on its own: install into the build folder, render an installed scene.
+add_test(NAME Install.InstalledBinaryRendersAnInstalledScene
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)

@@ -1,4 +1,4 @@
-// The fieldray sub-commands (DESIGN §4). Each returns the exit status; errors are thrown
+// The fieldray sub-commands (docs/design.md §4). Each returns the exit status; errors are thrown
 // (InputError → 2) and mapped once, in main().
 #pragma once
 

@@ -27,7 +27,8 @@ ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
   return {at(ch.range.lo), at(ch.range.hi)};
 }
 
-/// x̂ of DESIGN §3: the value normalised to [0, 1] by the channel's range, inverted on request.
+/// x̂ of docs/design.md §3: the value normalised to [0, 1] by the channel's range, inverted on
+/// request.
 double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
   double n;
   if (r.hi > r.lo) {

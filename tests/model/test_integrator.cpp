@@ -1,4 +1,4 @@
-// The integrator on hand-made segments, against the closed forms of DESIGN §1.
+// The integrator on hand-made segments, against the closed forms of docs/design.md §1.
 #include <gtest/gtest.h>
 
 #include <cmath>

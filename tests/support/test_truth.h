@@ -1,4 +1,4 @@
-// Closed forms the render tests compare against (DESIGN §1): chords through boxes and the
+// Closed forms the render tests compare against (docs/design.md §1): chords through boxes and the
 // properties of a ray through a linear field.
 #pragma once
 

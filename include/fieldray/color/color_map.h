@@ -1,8 +1,8 @@
-// The paper's second phase (DESIGN §3): properties → HSV → RGB. Each of H, S, V is driven by
-// one property (or a constant), normalised over the pixels with A > 0 by the property's min
-// and max in the image, a fixed range, or percentiles. H = lerp(hueLow, hueHigh, x̂) (default
-// 240° → 0°, blue low, red high), S = 1 − x̂ (depth as fog: near saturated, far grey),
-// V = x̂; `invert` flips x̂ first. Pixels with A = 0 get the background colour.
+// The paper's second phase (docs/design.md §3): properties → HSV → RGB. Each of H, S, V is driven
+// by one property (or a constant), normalised over the pixels with A > 0 by the property's min and
+// max in the image, a fixed range, or percentiles. H = lerp(hueLow, hueHigh, x̂) (default 240° → 0°,
+// blue low, red high), S = 1 − x̂ (depth as fog: near saturated, far grey), V = x̂; `invert` flips x̂
+// first. Pixels with A = 0 get the background colour.
 #pragma once
 
 #include <vector>

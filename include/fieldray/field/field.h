@@ -1,5 +1,5 @@
 // The field interface: what the tile loop and the integrators need of a field type, written
-// down once and checked at compile time (docs/design.md §5, "Adding a field type").
+// down once and checked at compile time (docs/design.md §7; adding one: §8).
 //
 // A field type F (GridField, ChargesField, TetMeshField) is a concrete class, held in the
 // Field variant of scene_data.h; the tile loop dispatches on it once per tile and runs code

@@ -1,4 +1,4 @@
-// The ray-property integrator of DESIGN §1: pure math, no Embree or OpenVDB.
+// The ray-property integrator of docs/design.md §1: pure math, no Embree or OpenVDB.
 //
 // Traversal hands it the density ρ at a sequence of ray parameters t, front to back, grouped
 // in runs (one run per interval of S). Between consecutive samples of a run ρ is taken to be
@@ -11,7 +11,7 @@
 //   Λ  ∫ ρ^γ dt                         A  1 − e^(−τΛ)
 //   I  ∫ e^(−τΛ(t)) ρ^γ j dt            C  ∫ t ρ dt / ∫ ρ dt
 //
-// With j ≡ 1 the intensity is I = A/τ exactly (DESIGN §1), so no transmittance is tracked.
+// With j ≡ 1 the intensity is I = A/τ exactly (docs/design.md §1), so no transmittance is tracked.
 // With a phase function, j is averaged over each segment: ∫_seg e^(−τΛ) ρ^γ j ≈ j̄ (T0 − T1)/τ.
 #pragma once
 

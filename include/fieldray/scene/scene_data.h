@@ -1,4 +1,4 @@
-// The loaded part of a scene (docs/design.md §3): the field, the Embree scene of the extent
+// The loaded part of a scene (docs/design.md §5): the field, the Embree scene of the extent
 // and bounding meshes, and the fit, built once from a scene's data-bearing keys (`field` but
 // its `range`, `fit`, `bounds`) and immutable afterwards, so any number of views (animation
 // frames, sweep tiles, a viewer's requests, Python calls) render from one load.

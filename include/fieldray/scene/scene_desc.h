@@ -1,4 +1,4 @@
-// SceneDesc: the plain-data description of a scene, as parsed from JSON (DESIGN §5).
+// SceneDesc: the plain-data description of a scene, as parsed from JSON (docs/design.md §5).
 // Nothing here opens a data file; `build` (scene.h) turns it into a renderable Scene.
 // Every user-facing value keeps the JSON path it came from, so build-time errors can name it.
 #pragma once
@@ -70,7 +70,7 @@ struct ModelDesc {
   double ambient = 0.1;  ///< "shaded" only
 };
 
-/// The ray properties of DESIGN §1 that a colour channel can be driven by.
+/// The ray properties of docs/design.md §1 that a colour channel can be driven by.
 enum class Property { M, D, I, C, A };
 const char* propertyName(Property p);
 

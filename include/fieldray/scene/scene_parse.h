@@ -1,5 +1,5 @@
 // JSON → SceneDesc. Validates every value and names its JSON path on error; never opens a
-// data file (DESIGN §6: parse, build and render are separate steps).
+// data file (docs/design.md §6: parse, build and render are separate steps).
 #pragma once
 
 #include <string>

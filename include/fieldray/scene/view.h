@@ -1,4 +1,4 @@
-// A view of loaded data (docs/design.md §3): everything one image needs beyond the data —
+// A view of loaded data (docs/design.md §5): everything one image needs beyond the data —
 // camera, image size, model, mode, lights, clip planes, colour, threshold, slices — resolved
 // against the loaded data's fitted world. Cheap to make; one per image.
 #pragma once

@@ -1,4 +1,4 @@
-// Pinhole and orthographic cameras of DESIGN §2, in the fitted world.
+// Pinhole and orthographic cameras of docs/design.md §2, in the fitted world.
 // Pixel (x, y), x right and y down, shoots through image-plane point ((x+0.5)/W, (y+0.5)/H).
 // Ray parameters t are world distances: from the eye (perspective) or from the plane through
 // the eye perpendicular to the view direction (orthographic).

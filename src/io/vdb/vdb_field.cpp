@@ -62,7 +62,7 @@ GridField loadVdbField(const FieldDesc& desc) {
     throw InputError(desc.file, desc.path + ".grid",
                      "grid \"" + grid->getName() + "\" has no active voxels");
 
-  // DESIGN §2: values at inactive voxels are the background.
+  // docs/design.md §2: values at inactive voxels are the background.
   const float background = grid->background();
   for (auto it = grid->tree().beginValueOff(); it; ++it) it.setValue(background);
 

@@ -19,8 +19,8 @@ GridField loadGridField(const FieldDesc& desc);
 /// The most lattice samples a grid field may hold (4 bytes each).
 constexpr double kMaxGridSamples = 1.5e9;
 
-/// Dense samples from a raw file (DESIGN §5 `raw`). Non-finite samples: NaN and −Inf read as
-/// the data's finite minimum, +Inf as its finite maximum.
+/// Dense samples from a raw file (docs/design.md §5 `raw`). Non-finite samples: NaN and −Inf read
+/// as the data's finite minimum, +Inf as its finite maximum.
 GridField loadRawField(const FieldDesc& desc);
 
 /// Dense samples of desc's dims and dtype decoded from memory (decompressed data); the
@@ -73,7 +73,7 @@ MhdData readMhdHeader(const FieldDesc& desc);
 /// (CompressedData = True).
 GridField loadMhdField(const FieldDesc& desc);
 
-/// A float grid from a .vdb file (DESIGN §2). Level sets become fog volumes. Non-finite
+/// A float grid from a .vdb file (docs/design.md §2). Level sets become fog volumes. Non-finite
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);
 

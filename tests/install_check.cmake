@@ -1,0 +1,21 @@
+# Installs BUILD into PREFIX, then renders the installed Figure 6 scene with the installed
+# binary and checks the image exists (run by ctest; see tests/CMakeLists.txt).
+file(REMOVE_RECURSE ${PREFIX})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX}
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed: ${rc}")
+endif()
+foreach(f bin/fieldray share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
+          share/doc/fieldray/design.md)
+  if(NOT EXISTS ${PREFIX}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${PREFIX}/bin/fieldray render ${PREFIX}/share/fieldray/scenes/two-charges.json
+                        -q --set image.width=32 --set image.height=32 -o ${PREFIX}/two-charges.png
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${PREFIX}/two-charges.png)
+  message(FATAL_ERROR "the installed binary did not render the installed scene: ${rc}")
+endif()
+file(REMOVE_RECURSE ${PREFIX})
