@@ -41,6 +41,7 @@ add_library(fieldray_core STATIC
   src/math/geometry.cpp
   src/scene/animation.cpp
   src/scene/json_reader.cpp
+  src/scene/parse_view.cpp
   src/scene/scene_data.cpp
   src/scene/scene_parse.cpp
   src/scene/view.cpp

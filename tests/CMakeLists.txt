@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
   field/test_mesh.cpp
+  io/test_convert.cpp
   io/test_formats.cpp
   model/test_integrator.cpp
   scene/test_scene_data.cpp

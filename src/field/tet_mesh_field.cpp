@@ -104,15 +104,7 @@ TriangleMesh TetMeshField::extentMesh() const {
   return out;
 }
 
-void TetMeshField::nodeBounds(Vec3d& lo, Vec3d& hi) const {
-  lo = Vec3d(1e300, 1e300, 1e300);
-  hi = -lo;
-  for (const Vec3d& p : mesh.nodes)
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p[a]);
-      hi[a] = std::max(hi[a], p[a]);
-    }
-}
+void TetMeshField::nodeBounds(Vec3d& lo, Vec3d& hi) const { pointBounds(mesh.nodes, lo, hi); }
 
 void TetMeshField::buildLocator() {
   Vec3d lo, hi;

@@ -20,9 +20,13 @@ TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi) {
 }
 
 void meshBounds(const TriangleMesh& mesh, Vec3d& lo, Vec3d& hi) {
+  pointBounds(mesh.vertices, lo, hi);
+}
+
+void pointBounds(const std::vector<Vec3d>& points, Vec3d& lo, Vec3d& hi) {
   lo = Vec3d(1e300, 1e300, 1e300);
   hi = -lo;
-  for (const Vec3d& v : mesh.vertices)
+  for (const Vec3d& v : points)
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], v[a]);
       hi[a] = std::max(hi[a], v[a]);

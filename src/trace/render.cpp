@@ -56,10 +56,9 @@ std::unique_ptr<TileIntegrator> makeTileIntegrator(const View& view) {
     case Mode::Xray:  // the x-ray model is a colour mapping of the emitter's Λ, A
       break;
     case Mode::Threshold:
-      return std::make_unique<ThresholdIntegrator>();
+      return makeThresholdIntegrator();
     case Mode::Slice:
-      if (view.slices.emitter) return std::make_unique<SliceOverEmitterIntegrator>();
-      return std::make_unique<SliceIntegrator>();
+      return makeSliceIntegrator(view.slices.emitter);
   }
   return std::make_unique<EmitterIntegrator>();
 }

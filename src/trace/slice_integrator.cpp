@@ -19,7 +19,34 @@ void developSlices(const RenderContext& context, Film& film, RenderedImage& imag
     image.channels.emplace_back(kSliceOutputs[c], film.take(kSliceChannels[c]));
 }
 
-}  // namespace
+/// The planes: slice.V, slice.Z, slice.A and their colour, written as V, Z, A.
+class SliceIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override;
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override {
+    developSlices(context, film, image);
+  }
+};
+
+/// The planes over the emitter of the half-space behind them (the view's clip planes cut S).
+class SliceOverEmitterIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext& context, Film& film) const override {
+    emitter_.addChannels(context, film);
+    slices_.addChannels(context, film);
+  }
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override {
+    return emitter_.renderTile(context, tile, film) + slices_.renderTile(context, tile, film);
+  }
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
+
+ private:
+  EmitterIntegrator emitter_;
+  SliceIntegrator slices_;
+};
 
 void SliceIntegrator::addChannels(const RenderContext&, Film& film) const {
   film.rgb.assign(3 * film.pixelCount(), 0);
@@ -81,21 +108,6 @@ unsigned long long SliceIntegrator::renderTile(const RenderContext& context, con
   });
 }
 
-void SliceIntegrator::develop(const RenderContext& context, Film& film,
-                              RenderedImage& image) const {
-  developSlices(context, film, image);
-}
-
-void SliceOverEmitterIntegrator::addChannels(const RenderContext& context, Film& film) const {
-  emitter_.addChannels(context, film);
-  slices_.addChannels(context, film);
-}
-
-unsigned long long SliceOverEmitterIntegrator::renderTile(const RenderContext& context,
-                                                          const PixelTile& tile, Film& film) const {
-  return emitter_.renderTile(context, tile, film) + slices_.renderTile(context, tile, film);
-}
-
 void SliceOverEmitterIntegrator::develop(const RenderContext& context, Film& film,
                                          RenderedImage& image) const {
   // The planes, with their opacity, over the emitter's colour of the half-space behind them.
@@ -110,6 +122,13 @@ void SliceOverEmitterIntegrator::develop(const RenderContext& context, Film& fil
                                 ? float(a * film.rgb[3 * i + c] + (1 - a) * behind[3 * i + c])
                                 : behind[3 * i + c];
   developSlices(context, film, image);
+}
+
+}  // namespace
+
+std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter) {
+  if (overEmitter) return std::make_unique<SliceOverEmitterIntegrator>();
+  return std::make_unique<SliceIntegrator>();
 }
 
 }  // namespace fieldray

@@ -73,12 +73,20 @@ class ThresholdSearch {
 
 const char* const kThresholdChannels[] = {"Z", "A", "N.x", "N.y", "N.z"};
 
-}  // namespace
-
-void ThresholdIntegrator::addChannels(const RenderContext&, Film& film) const {
-  film.rgb.assign(3 * film.pixelCount(), 0);
-  for (const char* name : kThresholdChannels) film.add(name);
-}
+class ThresholdIntegrator final : public TileIntegrator {
+ public:
+  void addChannels(const RenderContext&, Film& film) const override {
+    film.rgb.assign(3 * film.pixelCount(), 0);
+    for (const char* name : kThresholdChannels) film.add(name);
+  }
+  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
+                                Film& film) const override;
+  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override {
+    image.rgb = std::move(film.rgb);
+    image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
+    for (const char* name : kThresholdChannels) image.channels.emplace_back(name, film.take(name));
+  }
+};
 
 unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
                                                    const PixelTile& tile, Film& film) const {
@@ -137,11 +145,10 @@ unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
   });
 }
 
-void ThresholdIntegrator::develop(const RenderContext& context, Film& film,
-                                  RenderedImage& image) const {
-  image.rgb = std::move(film.rgb);
-  image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
-  for (const char* name : kThresholdChannels) image.channels.emplace_back(name, film.take(name));
+}  // namespace
+
+std::unique_ptr<TileIntegrator> makeThresholdIntegrator() {
+  return std::make_unique<ThresholdIntegrator>();
 }
 
 }  // namespace fieldray

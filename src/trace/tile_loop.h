@@ -1,5 +1,5 @@
 // Private: the pixel loop inside one tile, shared by every integrator, and the concrete
-// integrators (so combined modes can hold the ones they combine).
+// integrators' makers (the emitter's class too: combined modes hold it).
 #pragma once
 
 #include <cstddef>
@@ -39,35 +39,8 @@ class EmitterIntegrator final : public TileIntegrator {
 };
 
 /// Threshold surfaces (Figure 8): Z, A (hit), N.x, N.y, N.z and the shaded colour.
-class ThresholdIntegrator final : public TileIntegrator {
- public:
-  void addChannels(const RenderContext& context, Film& film) const override;
-  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
-                                Film& film) const override;
-  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
-};
-
-/// Cross-section planes (Figure 7): slice.V, slice.Z, slice.A and the planes' colour;
-/// written as V, Z, A.
-class SliceIntegrator final : public TileIntegrator {
- public:
-  void addChannels(const RenderContext& context, Film& film) const override;
-  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
-                                Film& film) const override;
-  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
-};
-
-/// Slices over the emitter of the half-space behind them (the view's clip planes cut S).
-class SliceOverEmitterIntegrator final : public TileIntegrator {
- public:
-  void addChannels(const RenderContext& context, Film& film) const override;
-  unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
-                                Film& film) const override;
-  void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
-
- private:
-  EmitterIntegrator emitter_;
-  SliceIntegrator slices_;
-};
+std::unique_ptr<TileIntegrator> makeThresholdIntegrator();
+/// Cross-section planes (Figure 7), alone or over the emitter of the half-space behind them.
+std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter);
 
 }  // namespace fieldray

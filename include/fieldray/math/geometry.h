@@ -38,6 +38,8 @@ struct TriangleMesh {
 /// The 12-triangle, outward-facing surface of an axis-aligned box.
 TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi);
 
+/// The axis-aligned bounding box of points (lo > hi when there are none).
+void pointBounds(const std::vector<Vec3d>& points, Vec3d& lo, Vec3d& hi);
 /// The axis-aligned bounding box of a mesh's vertices.
 void meshBounds(const TriangleMesh& mesh, Vec3d& lo, Vec3d& hi);
 

@@ -1,0 +1,199 @@
+// `fieldray convert`: ranges, normalisation, resampling, level sets, and converted grids that
+// render like their sources.
+#include <gtest/gtest.h>
+#include <zlib.h>
+#include <openvdb/openvdb.h>
+
+#include "fieldray/io/image/image_io.h"
+#include "fieldray/io/volume/field_loaders.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::TempDir;
+
+openvdb::FloatGrid::Ptr readDensity(const std::string& path) {
+  openvdb::initialize();
+  openvdb::io::File file(path);
+  file.open();
+  return openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+}
+
+TEST(Convert, RangeNormalizeAndVoxelSize) {
+  TempDir dir;
+  const int n = 9;
+  // v = 2 + x (x in voxels, spacing 0.5): normalised over --range 2,6 → (v − 2)/4.
+  test::writeRawFloat(dir.file("v.raw"), n, n, n, [](int i, int, int) { return 2.0 + i; });
+  const nlohmann::json js = {{"field",
+                              {{"type", "raw"},
+                               {"file", "v.raw"},
+                               {"dims", {n, n, n}},
+                               {"dtype", "float32"},
+                               {"spacing", 0.5}}}};
+  test::writeText(dir.file("v.json"), js.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("v.json") + " " + dir.file("n.vdb") +
+                                  " --range 2,6 --normalize",
+                              &err),
+            0)
+      << err;
+  auto grid = readDensity(dir.file("n.vdb"));
+  auto acc = grid->getConstAccessor();
+  for (int i = 0; i < n; ++i)
+    EXPECT_FLOAT_EQ(acc.getValue(openvdb::Coord(i, 3, 4)), std::min(1.0f, float(i) / 4)) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec2d>("fieldray:value_range"), openvdb::Vec2d(0, 1));
+  // --range alone is recorded and becomes the default normalisation of the converted grid.
+  ASSERT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("r.vdb") + " --range 0,20", &err),
+            0)
+      << err;
+  grid = readDensity(dir.file("r.vdb"));
+  EXPECT_FLOAT_EQ(grid->getConstAccessor().getValue(openvdb::Coord(5, 0, 0)), 7.0f);  // unchanged
+  FieldDesc d;
+  d.file = dir.file("r.vdb");
+  const GridField f = loadVdbField(d);
+  EXPECT_DOUBLE_EQ(f.valueRange.lo, 0);
+  EXPECT_DOUBLE_EQ(f.valueRange.hi, 20);
+  // --voxel-size 0.25 (half the spacing): trilinear resampling of a linear field is exact.
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("v.json") + " " + dir.file("h.vdb") + " --voxel-size 0.25", &err),
+      0)
+      << err;
+  grid = readDensity(dir.file("h.vdb"));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.25, 0.25, 0.25));
+  acc = grid->getConstAccessor();
+  for (int i = 0; i <= 16; ++i)
+    EXPECT_NEAR(acc.getValue(openvdb::Coord(i, 8, 8)), 2.0 + i * 0.25 / 0.5, 1e-5) << i;
+  EXPECT_EQ(grid->metaValue<openvdb::Vec3i>("fieldray:extent_max"), openvdb::Vec3i(16, 16, 16));
+  // Bad ranges are refused before anything is written.
+  EXPECT_EQ(test::runFieldray(
+                "convert " + dir.file("v.json") + " " + dir.file("bad.vdb") + " --range 5,1", &err),
+            2);
+  EXPECT_FALSE(test::fs::exists(dir.file("bad.vdb")));
+}
+
+TEST(Convert, MetaImageStreamsLikeRaw) {
+  // An uncompressed .mha takes the streaming route; a compressed one the dense route; both
+  // must store the same voxels.
+  TempDir dir;
+  const int nx = 10, ny = 7, nz = 12;
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz,
+                      [](int i, int j, int k) { return (i + j) % 3 ? 0.0 : 1.0 + i - 0.5 * k; });
+  std::ifstream in(dir.file("v.raw"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string header =
+      "NDims = 3\nDimSize = 10 7 12\nElementSpacing = 0.5 0.5 2\nElementType = MET_FLOAT\n";
+  test::writeText(dir.file("a.mha"), header + "ElementDataFile = LOCAL\n" + bytes);
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(bytes.data()),
+           uLong(bytes.size()));
+  z.resize(size);
+  test::writeText(dir.file("b.mha"),
+                  header + "CompressedData = True\nElementDataFile = LOCAL\n" + z);
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("a.mha") + " " + dir.file("a.vdb"), &err), 0)
+      << err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("b.mha") + " " + dir.file("b.vdb"), &err), 0)
+      << err;
+  const auto a = readDensity(dir.file("a.vdb")), b = readDensity(dir.file("b.vdb"));
+  EXPECT_EQ(a->activeVoxelCount(), b->activeVoxelCount());
+  auto ea = a->getConstAccessor(), eb = b->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const openvdb::Coord c(i, j, k);
+        ASSERT_EQ(ea.getValue(c), eb.getValue(c));
+        ASSERT_EQ(ea.isValueOn(c), eb.isValueOn(c));
+      }
+  EXPECT_EQ(a->voxelSize(), openvdb::Vec3d(0.5, 0.5, 2));
+  EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"),
+            b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
+}
+
+TEST(Convert, LevelSetsNeedFog) {
+  const std::string sphere = test::sharedData("vdb/sphere.vdb");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/data is absent";
+  TempDir dir;
+  std::string err;
+  EXPECT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb"), &err), 2);
+  EXPECT_NE(err.find("--fog"), std::string::npos) << err;
+  ASSERT_EQ(test::runFieldray("convert " + sphere + " " + dir.file("s.vdb") + " --fog", &err), 0)
+      << err;
+  const auto grid = readDensity(dir.file("s.vdb"));
+  EXPECT_EQ(grid->getGridClass(), openvdb::GRID_FOG_VOLUME);
+  float lo = 1e9f, hi = -1e9f;
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    lo = std::min(lo, *it);
+    hi = std::max(hi, *it);
+  }
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_FLOAT_EQ(hi, 1.0f);
+}
+
+TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
+  TempDir dir;
+  const int nx = 12, ny = 9, nz = 7;
+  // Zero (inactive after conversion) around a blob, so the active box is smaller than the extent.
+  auto f = [](int i, int j, int k) {
+    return (i > 2 && i < 9 && j > 1 && k > 1) ? 1.0 + 0.1 * i - 0.05 * j * k : 0.0;
+  };
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, f);
+  const nlohmann::json base = {{"field",
+                                {{"type", "raw"},
+                                 {"file", "v.raw"},
+                                 {"dims", {nx, ny, nz}},
+                                 {"dtype", "float32"},
+                                 {"spacing", {0.5, 0.5, 1}}}},
+                               {"image", {{"width", 24}, {"height", 20}}},
+                               {"camera", {{"eye", {0.8, 0.6, 1.7}}, {"fov", 40}}},
+                               {"model", {{"tau", 3}, {"gamma", 1.5}, {"step", 0.3}}}};
+  test::writeText(dir.file("raw.json"), base.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.vdb"), &err), 0)
+      << err;
+
+  openvdb::initialize();
+  openvdb::io::File file(dir.file("v.vdb"));
+  file.open();
+  auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("density"));
+  ASSERT_TRUE(grid);
+  auto acc = grid->getConstAccessor();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        ASSERT_EQ(acc.getValue(openvdb::Coord(i, j, k)), float(f(i, j, k))) << i << j << k;
+  EXPECT_LT(grid->activeVoxelCount(), openvdb::Index64(nx * ny * nz));
+  EXPECT_EQ(grid->voxelSize(), openvdb::Vec3d(0.5, 0.5, 1));
+
+  nlohmann::json vdb = base;
+  // The same normalisation for both, for a like-for-like comparison.
+  vdb["field"] = {{"type", "vdb"}, {"file", "v.vdb"}, {"range", {0.0, 1.8}}};
+  nlohmann::json raw = base;
+  raw["field"]["range"] = {0.0, 1.8};
+  test::writeText(dir.file("vdb.json"), vdb.dump());
+  test::writeText(dir.file("raw.json"), raw.dump());
+  ASSERT_EQ(test::runFieldray("render " + dir.file("raw.json") + " -q -o " + dir.file("a.exr")), 0);
+  ASSERT_EQ(test::runFieldray("render " + dir.file("vdb.json") + " -q -o " + dir.file("b.exr")), 0);
+  ImageMetadata m;
+  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m),
+                      b = readPropertyImage(dir.file("b.exr"), m);
+  int covered = 0;
+  for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+    covered += a.A[i] > 0;
+    EXPECT_NEAR(a.A[i], b.A[i], 1e-6) << i;
+    EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
+    EXPECT_NEAR(a.D[i], b.D[i], 1e-5) << i;
+    EXPECT_NEAR(a.C[i], b.C[i], 1e-5) << i;
+  }
+  EXPECT_GT(covered, 50);
+  // Never over the input; a bad output name leaves nothing.
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("v.vdb") + " " + dir.file("v.vdb"), &err), 2);
+  EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err),
+            2);
+}
+
+}  // namespace
+}  // namespace fieldray
