@@ -16,6 +16,7 @@ add_library(fieldray_core STATIC
   src/color/color_map.cpp
   src/color/colorize.cpp
   src/field/active_spans.cpp
+  src/field/brick_samples.cpp
   src/field/dense_samples.cpp
   src/field/grid_field.cpp
   src/field/tet_mesh.cpp
@@ -26,6 +27,7 @@ add_library(fieldray_core STATIC
   src/io/mesh/mesh_io.cpp
   src/io/vdb/grid_to_vdb.cpp
   src/io/vdb/mesh_to_vdb.cpp
+  src/io/vdb/vdb_check.cpp
   src/io/vdb/vdb_field.cpp
   src/io/volume/field_values.cpp
   src/io/volume/load_grid.cpp

@@ -5,6 +5,7 @@ add_executable(fieldray_tests
   field/test_mesh.cpp
   io/test_convert.cpp
   io/test_formats.cpp
+  io/test_sparse_vdb.cpp
   model/test_integrator.cpp
   scene/test_scene_data.cpp
   scene/test_scene_parse.cpp

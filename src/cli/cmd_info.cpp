@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "fieldray/io/formats.h"
+#include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -19,6 +20,7 @@ namespace {
 
 void printVdb(const std::string& path) {
   openvdb::initialize();
+  checkVdbFile(path, "");
   try {
     openvdb::io::File file(path);
     file.open(false);
@@ -38,12 +40,20 @@ void printVdb(const std::string& path) {
                 << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x "
                 << bbox.dim().z() << "\n"
                 << "  active voxels " << grid->activeVoxelCount() << "\n"
-                << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB\n";
+                << "  leaves        " << grid->baseTree().leafCount() << "\n"
+                << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB (tree)\n";
       if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
         if (floats->activeVoxelCount() > 0) {
           const auto mm = openvdb::tools::minMax(floats->tree());
           std::cout << "  value range   " << mm.min() << " " << mm.max() << "\n"
                     << "  background    " << floats->background() << "\n";
+          // What `render` allocates for it: the bricks of the sparse sampler.
+          FieldDesc desc;
+          desc.file = path;
+          desc.grid = grid->getName();
+          const SparseGridField field = loadSparseVdbField(desc);
+          std::cout << "  render memory " << field.samples.bytes() / (1024.0 * 1024.0) << " MiB ("
+                    << field.samples.brickCount() << " bricks of 9^3 floats, sparse)\n";
         }
       }
     }
@@ -98,6 +108,14 @@ void printScene(const std::string& path) {
               << " in the extent, " << grid->samples.size() * sizeof(float) / (1024.0 * 1024.0)
               << " MiB dense\n"
               << "  empty space   " << (grid->activeSpans ? "skipped by HDDA" : "marched") << "\n"
+              << "  step          " << view.step << " (fitted world units)\n";
+  } else if (const auto* sparse = std::get_if<SparseGridField>(&data.field)) {
+    const Vec3d n = sparse->extentMax - sparse->extentMin + Vec3d(1, 1, 1);
+    std::cout << "  field         sparse grid (" << desc.field.file << ")\n"
+              << "  extent        " << n.x() << " x " << n.y() << " x " << n.z() << " voxels\n"
+              << "  bricks        " << sparse->samples.brickCount() << " of 9^3 floats, "
+              << sparse->samples.bytes() / (1024.0 * 1024.0) << " MiB\n"
+              << "  empty space   " << (sparse->activeSpans ? "skipped by HDDA" : "marched") << "\n"
               << "  step          " << view.step << " (fitted world units)\n";
   } else if (const auto* mesh = std::get_if<TetMeshField>(&data.field)) {
     std::cout << "  field         mesh (" << desc.field.file << "), " << mesh->tets.size()

@@ -47,16 +47,25 @@ void ActiveSpans::Walker::spans(const Vec3d& o, const Vec3d& d, double t0, doubl
   }
 }
 
+openvdb::BoolGrid::Ptr dilatedTopology(const openvdb::FloatGrid& grid) {
+  auto dilated = openvdb::BoolGrid::create(false);
+  dilated->setTransform(grid.transform().copy());
+  dilated->tree().topologyUnion(grid.tree());
+  openvdb::tools::dilateActiveValues(dilated->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                     openvdb::tools::EXPAND_TILES);
+  return dilated;
+}
+
 std::unique_ptr<ActiveSpans> makeActiveSpans(const openvdb::FloatGrid& grid,
                                              const openvdb::Coord& localOrigin) {
-  if (!grid.hasUniformVoxels()) return nullptr;
+  return makeActiveSpans(dilatedTopology(grid), localOrigin);
+}
+
+std::unique_ptr<ActiveSpans> makeActiveSpans(openvdb::BoolGrid::Ptr dilated,
+                                             const openvdb::Coord& localOrigin) {
+  if (!dilated->hasUniformVoxels()) return nullptr;
   auto topology = std::make_shared<ActiveSpans::Topology>();
-  topology->dilated = openvdb::BoolGrid::create(false);
-  topology->dilated->setTransform(grid.transform().copy());
-  topology->dilated->tree().topologyUnion(grid.tree());
-  openvdb::tools::dilateActiveValues(topology->dilated->tree(), 1,
-                                     openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                     openvdb::tools::EXPAND_TILES);
+  topology->dilated = std::move(dilated);
   topology->master = std::make_unique<SpanIntersector>(*topology->dilated);
   topology->localOrigin = Vec3d(localOrigin.x(), localOrigin.y(), localOrigin.z());
   return std::make_unique<ActiveSpans>(std::move(topology));

@@ -13,4 +13,12 @@ namespace fieldray {
 std::unique_ptr<ActiveSpans> makeActiveSpans(const openvdb::FloatGrid& grid,
                                              const openvdb::Coord& localOrigin);
 
+/// The grid's active topology dilated by one voxel in all 26 directions: every point where
+/// trilinear interpolation reads an active voxel lies in one of its voxels' cells.
+openvdb::BoolGrid::Ptr dilatedTopology(const openvdb::FloatGrid& grid);
+
+/// As above, from a topology dilatedTopology() made (shared, not copied).
+std::unique_ptr<ActiveSpans> makeActiveSpans(openvdb::BoolGrid::Ptr dilated,
+                                             const openvdb::Coord& localOrigin);
+
 }  // namespace fieldray

@@ -4,7 +4,8 @@
 
 namespace fieldray {
 
-void GridField::finalize() {
+template <class Samples>
+void LatticeField<Samples>::finalize() {
   indexFromWorld = worldFromIndex.inverse();
   // ∇_world v = (∂idx/∂world)^T ∇_idx v
   worldGradientFromIndex = indexFromWorld.linear.transpose();
@@ -17,13 +18,17 @@ void GridField::finalize() {
   minSpacing_ = spacing;
 }
 
-TriangleMesh GridField::extentMesh() const {
-  TriangleMesh mesh = boxMesh(Vec3d(0, 0, 0), extentMax);
+template <class Samples>
+TriangleMesh LatticeField<Samples>::extentMesh() const {
+  TriangleMesh mesh = boxMesh(extentMin, extentMax);
   for (Vec3d& v : mesh.vertices) v = worldFromIndex.apply(v);
   // A mirroring transform (negative determinant) turns the box inside out: restore outward.
   if (worldFromIndex.linear.det() < 0)
     for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
   return mesh;
 }
+
+template class LatticeField<DenseSamples>;
+template class LatticeField<BrickSamples>;
 
 }  // namespace fieldray

@@ -16,14 +16,20 @@ Field loadField(const FieldDesc& desc) {
                                    : desc.type;
   if (type == FieldDesc::Type::Mesh) return loadMeshField(desc);
   if (type == FieldDesc::Type::Charges) return makeChargesField(desc);
+  if (type == FieldDesc::Type::Vdb && !desc.denseVdb) return loadSparseVdbField(desc);
   return loadGridField(desc);
 }
 
 /// Moves a field from its data's world into the fitted world.
 void fitField(Field& field, const Affine& fittedFromWorld, double scale) {
+  auto fitLattice = [&](auto& grid) {
+    grid.worldFromIndex = fittedFromWorld.after(grid.worldFromIndex);
+    grid.finalize();
+  };
   if (auto* grid = std::get_if<GridField>(&field)) {
-    grid->worldFromIndex = fittedFromWorld.after(grid->worldFromIndex);
-    grid->finalize();
+    fitLattice(*grid);
+  } else if (auto* sparse = std::get_if<SparseGridField>(&field)) {
+    fitLattice(*sparse);
   } else if (auto* mesh = std::get_if<TetMeshField>(&field)) {
     mesh->finalize(fittedFromWorld);
   } else if (auto* charges = std::get_if<ChargesField>(&field)) {

@@ -165,6 +165,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     f.type = FieldDesc::Type::Vdb;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto g = obj.get("grid")) f.grid = g->string();
+    if (auto s = obj.get("storage")) f.denseVdb = s->choice({"sparse", "dense"}) == "dense";
   } else if (type == "raw") {
     f.type = FieldDesc::Type::Raw;
     f.file = resolvePath(folder, obj.require("file").string());

@@ -166,15 +166,24 @@ int main(int argc, char** argv) {
       "image": {"width": 512, "height": 512},
       "model": {"tau": 2, "gamma": 5, "step": 1}})");
     js["field"]["file"] = fs::absolute(smoke).string();
-    const auto scene = sceneFrom(js, "bench.json");
+    const auto scene = sceneFrom(js, "bench.json");  // sparse bricks, the default
     RenderStats stats;
     const double render = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
     report("(a) smoke 512^2 step 1: fieldray render", render, stats);
+    nlohmann::json denseJs = js;
+    denseJs["field"]["storage"] = "dense";
+    const auto denseScene = sceneFrom(denseJs, "bench.json");
+    RenderStats denseStats;
+    const double dense =
+        bestSeconds(repeats, [&] { renderProperties(*denseScene, {}, &denseStats); });
+    report("    the same, storage dense", dense, denseStats);
+    std::printf("    sparse / dense = %.2f (target <= 1), bricks %.1f MiB\n", render / dense,
+                std::get<SparseGridField>(scene->data->field).samples.bytes() / 1048576.0);
 
     std::vector<float> sink;
     RenderStats bare{stats.rays, 0};
     const double limit = bestSeconds(repeats, [&] {
-      bare.samples = bareDenseLoop(*scene, std::get<GridField>(scene->data->field), sink);
+      bare.samples = bareDenseLoop(*denseScene, std::get<GridField>(denseScene->data->field), sink);
     });
     report("(b) same rays: bare dense trilinear loop", limit, bare);
     std::printf(

@@ -1,8 +1,8 @@
 // `fieldray convert`: ranges, normalisation, resampling, level sets, and converted grids that
 // render like their sources.
 #include <gtest/gtest.h>
-#include <zlib.h>
 #include <openvdb/openvdb.h>
+#include <zlib.h>
 
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/volume/field_loaders.h"

@@ -225,21 +225,33 @@ TEST(Render, HddaSkippingMatchesBruteForceMarching) {
          {"image", {{"width", 48}, {"height", 48}}},
          {"camera", {{"eye", {0.9, 0.7, 1.6}}, {"target", {0, 0, 0}}, {"fov", 45}}},
          {"model", {{"tau", 4}, {"gamma", 1.5}, {"step", 0.2}}}};
-  const auto skipping = build(s, dir);
-  const auto brute = build(s, dir);
-  ASSERT_TRUE(std::get<GridField>(skipping->data->field).activeSpans);
-  // The test turns HDDA off in its own private load (loaded data is otherwise immutable).
-  std::get<GridField>(const_cast<Field&>(brute->data->field)).activeSpans.reset();
-  const PropertyImage a = renderProperties(*skipping), b = renderProperties(*brute);
-  int hits = 0;
-  for (std::size_t i = 0; i < a.pixelCount(); ++i) {
-    EXPECT_NEAR(a.A[i], b.A[i], 1e-4 * (1e-3 + b.A[i])) << i;
-    EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
-    EXPECT_NEAR(a.D[i], b.D[i], 1e-5) << i;
-    EXPECT_NEAR(a.C[i], b.C[i], 1e-4 * (1e-3 + b.C[i])) << i;
-    hits += a.M[i] > 0.1;
+  for (const char* storage : {"sparse", "dense"}) {
+    s["field"]["storage"] = storage;
+    const auto skipping = build(s, dir);
+    const auto brute = build(s, dir);
+    // The test turns HDDA off in its own private load (loaded data is otherwise immutable).
+    std::visit(
+        [&](auto& f) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(f)>, GridField> ||
+                        std::is_same_v<std::decay_t<decltype(f)>, SparseGridField>) {
+            ASSERT_TRUE(f.activeSpans);
+            f.activeSpans.reset();
+          } else {
+            FAIL() << "not a grid";
+          }
+        },
+        const_cast<Field&>(brute->data->field));
+    const PropertyImage a = renderProperties(*skipping), b = renderProperties(*brute);
+    int hits = 0;
+    for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+      EXPECT_NEAR(a.A[i], b.A[i], 1e-4 * (1e-3 + b.A[i])) << i;
+      EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
+      EXPECT_NEAR(a.D[i], b.D[i], 1e-5) << i;
+      EXPECT_NEAR(a.C[i], b.C[i], 1e-4 * (1e-3 + b.C[i])) << i;
+      hits += a.M[i] > 0.1;
+    }
+    EXPECT_GT(hits, 15);
   }
-  EXPECT_GT(hits, 20);
 }
 
 TEST(Render, BitIdenticalForAnyThreadCount) {

@@ -25,6 +25,11 @@ class DenseSamples {
   float& at(int i, int j, int k) { return values_[index(i, j, k)]; }
   float at(int i, int j, int k) const { return values_[index(i, j, k)]; }
 
+  /// Nothing to remember between lookups (the sparse samples' Cache has).
+  struct Cache {};
+  double sample(const Vec3d& p, Cache&) const { return sample(p); }
+  double sample(const Vec3d& p, Vec3d& gradient, Cache&) const { return sample(p, gradient); }
+
   /// Trilinear interpolation at local index position p.
   double sample(const Vec3d& p) const {
     Cell c = locate(p);

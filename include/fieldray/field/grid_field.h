@@ -1,7 +1,9 @@
-// A field sampled on a grid (raw dense data or a VDB), held as a dense lattice over its
-// extent for leaf-free, branch-light trilinear sampling, plus (VDB only) the HDDA active-span
-// finder that skips empty space. Spaces: "local index" is the lattice's own index space
-// (0 … n−1 on each axis), "world" is the fitted world of docs/design.md §2 in which rays live.
+// A field sampled on a lattice of voxels, trilinear between them: GridField holds a dense
+// lattice over its extent (raw, NRRD, SEG-Y … and VDBs on request), SparseGridField holds a
+// VDB's leaves as bricks (brick_samples.h) with memory in proportion to the active voxels.
+// Both may carry the HDDA active-span finder that skips empty space. Spaces: "index" is the
+// samples' own index space (GridField: 0 … n−1 per axis; SparseGridField: the VDB's index
+// coordinates), "world" is the fitted world of docs/design.md §2 in which rays live.
 #pragma once
 
 #include <memory>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "fieldray/field/active_spans.h"
+#include "fieldray/field/brick_samples.h"
 #include "fieldray/field/dense_samples.h"
 #include "fieldray/field/field.h"
 #include "fieldray/field/ray_march.h"
@@ -17,11 +20,13 @@
 
 namespace fieldray {
 
-class GridField {
+template <class Samples>
+class LatticeField {
  public:
-  DenseSamples samples;
+  Samples samples;
   Affine worldFromIndex, indexFromWorld;
-  Vec3d extentMax{1, 1, 1};      ///< extent in local index space is [0, extentMax]
+  Vec3d extentMin{0, 0, 0};  ///< the extent in index space is [extentMin, extentMax]
+  Vec3d extentMax{1, 1, 1};
   ValueRange valueRange;         ///< the data's range: the default normalisation
   Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
   std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
@@ -46,14 +51,14 @@ class GridField {
   /// Reads the field along one ray: raw values v(t) and their world gradient.
   class RaySampler {
    public:
-    RaySampler(const GridField& f, const WorldRay& ray)
+    RaySampler(const LatticeField& f, const WorldRay& ray)
         : field_(&f),
           o_(f.indexFromWorld.apply(ray.eye())),
           d_(f.indexFromWorld.applyLinear(ray.dir())) {}
-    double value(double t) const { return field_->samples.sample(o_ + d_ * t); }
+    double value(double t) const { return field_->samples.sample(o_ + d_ * t, cache_); }
     double value(double t, Vec3d& worldGradient) const {
       Vec3d g;
-      const double v = field_->samples.sample(o_ + d_ * t, g);
+      const double v = field_->samples.sample(o_ + d_ * t, g, cache_);
       worldGradient = field_->worldGradientFromIndex * g;
       return v;
     }
@@ -61,8 +66,9 @@ class GridField {
     const Vec3d& indexDirection() const { return d_; }  ///< unnormalised: t stays world t
 
    private:
-    const GridField* field_;
+    const LatticeField* field_;
     Vec3d o_, d_;
+    mutable typename Samples::Cache cache_;
   };
   RaySampler raySampler(const WorldRay& ray) const { return RaySampler(*this, ray); }
 
@@ -88,5 +94,10 @@ class GridField {
  private:
   double minSpacing_ = 1;  ///< world units
 };
+
+using GridField = LatticeField<DenseSamples>;
+using SparseGridField = LatticeField<BrickSamples>;
+extern template class LatticeField<DenseSamples>;
+extern template class LatticeField<BrickSamples>;
 
 }  // namespace fieldray

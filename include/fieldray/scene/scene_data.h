@@ -19,8 +19,9 @@
 namespace fieldray {
 
 /// The closed set of field types; the tile loop dispatches on it once per tile.
-using Field = std::variant<GridField, ChargesField, TetMeshField>;
+using Field = std::variant<GridField, SparseGridField, ChargesField, TetMeshField>;
 FIELDRAY_CHECK_FIELD(GridField);
+FIELDRAY_CHECK_FIELD(SparseGridField);
 FIELDRAY_CHECK_FIELD(ChargesField);
 FIELDRAY_CHECK_FIELD(TetMeshField);
 

@@ -29,6 +29,7 @@ struct FieldDesc {
   std::string grid;                      ///< vdb: grid name; empty = first float grid
   std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
+  bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default sparse bricks)
   std::optional<ValueRange> range;
   // raw
   std::array<long long, 3> dims{0, 0, 0};

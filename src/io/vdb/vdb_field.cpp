@@ -1,12 +1,17 @@
-// VDB grids as GridField: the grid is copied to a dense lattice over its extent (the box of
-// its active voxel centres, plus one voxel of padding so every lattice cell is complete), and
-// its dilated active topology drives HDDA empty-space skipping (active_spans.cpp).
+// VDB grids as fields. SparseGridField (the default): the leaves of the grid's dilated
+// topology become bricks (brick_samples.h), memory in proportion to the active voxels.
+// GridField (`"storage": "dense"`, and convert): the grid copied to a dense lattice over its
+// extent. Either way the dilated topology drives HDDA empty-space skipping (active_spans.cpp)
+// and the extent is the trilinear field's support, the active box grown by one voxel.
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/LevelSetUtil.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 
 #include "field/active_spans_vdb.h"
+#include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 
@@ -15,6 +20,7 @@ namespace {
 
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
   openvdb::initialize();
+  checkVdbFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
     file.open(/*delayLoad=*/false);
@@ -47,79 +53,154 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
   }
 }
 
+/// A grid read and made ready for either sampler: level sets as fog, inactive values the
+/// background, the extent (its support, or the source's recorded one), the finite range.
+struct PreparedGrid {
+  openvdb::FloatGrid::Ptr grid;
+  openvdb::CoordBBox extent;  ///< index box of the samples the field spans
+  double lo, hi;              ///< finite min and max of the active values
+  ValueRange valueRange;      ///< the default normalisation
+  Affine worldFromIndex;      ///< of the VDB index space
+};
+
+PreparedGrid prepareGrid(const FieldDesc& desc) {
+  PreparedGrid p;
+  p.grid = readFloatGrid(desc);
+  openvdb::FloatGrid& grid = *p.grid;
+  if (!grid.transform().isLinear())
+    throw InputError(desc.file, desc.path + ".grid", "grid has a non-linear (frustum) transform");
+  if (grid.getGridClass() == openvdb::GRID_LEVEL_SET) {
+    // Level set → fog volume: inside = 1, outside = 0, a linear ramp across the interior
+    // half of the narrow band (OpenVDB's sdfToFogVolume); the exterior becomes inactive.
+    openvdb::tools::sdfToFogVolume(grid);
+  }
+  if (grid.activeVoxelCount() == 0)
+    throw InputError(desc.file, desc.path + ".grid",
+                     "grid \"" + grid.getName() + "\" has no active voxels");
+
+  // docs/design.md §2: values at inactive voxels (and inactive tiles) are the background.
+  const float background = grid.background();
+  for (auto it = grid.tree().beginValueOff(); it; ++it) it.setValue(background);
+
+  // The extent is the support of the trilinear field: the active voxels' box grown by one
+  // voxel on every side, where interpolation reaches the background. A grid written by
+  // `fieldray convert` records its source's extent instead.
+  p.extent = grid.evalActiveVoxelBoundingBox();
+  p.extent.expand(1);
+  const auto extentMin = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
+  const auto extentMax = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
+  if (extentMin && extentMax) {
+    p.extent =
+        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
+    if (p.extent.empty())
+      throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
+  }
+
+  p.lo = INFINITY;
+  p.hi = -INFINITY;
+  for (auto it = grid.tree().cbeginValueOn(); it; ++it) {
+    const float v = *it;
+    if (!std::isfinite(v)) continue;
+    p.lo = std::min(p.lo, double(v));
+    p.hi = std::max(p.hi, double(v));
+  }
+  if (!(p.lo <= p.hi))
+    throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
+  // A grid from `fieldray convert` records its source's range: the default normalisation then
+  // matches the source's (whose inactive zeros count towards its min).
+  p.valueRange = {p.lo, p.hi};
+  if (const auto recorded = grid.getMetadata<openvdb::Vec2DMetadata>("fieldray:value_range")) {
+    if (recorded->value()[1] > recorded->value()[0])
+      p.valueRange = {recorded->value()[0], recorded->value()[1]};
+  }
+
+  const openvdb::math::Mat4d m = grid.transform().baseMap()->getAffineMap()->getMat4();
+  for (int r = 0; r < 3; ++r)  // OpenVDB's Mat4 acts on row vectors: world = index · M
+    for (int c = 0; c < 3; ++c) p.worldFromIndex.linear(r, c) = m(c, r);
+  p.worldFromIndex.offset = Vec3d(m(3, 0), m(3, 1), m(3, 2));
+  return p;
+}
+
+Vec3d toVec3d(const openvdb::Coord& c) { return Vec3d(c.x(), c.y(), c.z()); }
+
 }  // namespace
 
 GridField loadVdbField(const FieldDesc& desc) {
-  openvdb::FloatGrid::Ptr grid = readFloatGrid(desc);
-  if (!grid->transform().isLinear())
-    throw InputError(desc.file, desc.path + ".grid", "grid has a non-linear (frustum) transform");
-  if (grid->getGridClass() == openvdb::GRID_LEVEL_SET) {
-    // Level set → fog volume: inside = 1, outside = 0, a linear ramp across the interior
-    // half of the narrow band (OpenVDB's sdfToFogVolume); the exterior becomes inactive.
-    openvdb::tools::sdfToFogVolume(*grid);
-  }
-  if (grid->activeVoxelCount() == 0)
-    throw InputError(desc.file, desc.path + ".grid",
-                     "grid \"" + grid->getName() + "\" has no active voxels");
-
-  // docs/design.md §2: values at inactive voxels are the background.
-  const float background = grid->background();
-  for (auto it = grid->tree().beginValueOff(); it; ++it) it.setValue(background);
-
-  // A grid written by `fieldray convert` records its source's extent; else the active voxels'.
-  openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
-  const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
-  const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
-  if (extentMin && extentMax) {
-    extent =
-        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
-    if (extent.empty())
-      throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
-  }
+  PreparedGrid p = prepareGrid(desc);
+  const openvdb::FloatGrid& grid = *p.grid;
+  const openvdb::CoordBBox& extent = p.extent;
   const openvdb::Coord size = extent.dim();  // voxel centres per axis
   const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
   if (count > kMaxGridSamples)
-    throw InputError(
-        desc.file, desc.path + ".grid",
-        "active extent of " + std::to_string(count) + " voxels is too large for the dense sampler");
+    throw InputError(desc.file, desc.path + ".grid",
+                     "extent of " + std::to_string(count) +
+                         " voxels is too large for the dense sampler (storage \"sparse\" has "
+                         "no such limit)");
 
   GridField field;
-  field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, background);
+  field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, grid.background());
   const openvdb::CoordBBox padded(extent.min(), extent.max().offsetBy(1));
   openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(padded, field.samples.data());
-  openvdb::tools::copyToDense(*grid, dense);
-
-  double lo = INFINITY, hi = -INFINITY;
-  for (auto it = grid->tree().cbeginValueOn(); it; ++it) {
-    const float v = *it;
-    if (!std::isfinite(v)) continue;
-    lo = std::min(lo, double(v));
-    hi = std::max(hi, double(v));
-  }
-  if (!(lo <= hi))
-    throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
-  replaceNonFinite(field.samples.data(), field.samples.size(), lo, hi);
-  // A grid from `fieldray convert` records its source's range: the default normalisation then
-  // matches the source's (whose inactive zeros count towards its min).
-  double rangeLo = lo, rangeHi = hi;
-  if (const auto recorded = grid->getMetadata<openvdb::Vec2DMetadata>("fieldray:value_range")) {
-    if (recorded->value()[1] > recorded->value()[0]) {
-      rangeLo = recorded->value()[0];
-      rangeHi = recorded->value()[1];
-    }
-  }
-  field.valueRange = {rangeLo, rangeHi};
+  openvdb::tools::copyToDense(grid, dense);
+  replaceNonFinite(field.samples.data(), field.samples.size(), p.lo, p.hi);
+  field.valueRange = p.valueRange;
   field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
+  // Local index 0 is the extent's minimum.
+  field.worldFromIndex =
+      p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
+  field.activeSpans = makeActiveSpans(grid, extent.min());
+  return field;
+}
 
-  // worldFromIndex of the grid, then shifted so local index 0 is the extent's minimum.
-  const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
-  Affine worldFromVdbIndex;  // OpenVDB's Mat4 acts on row vectors: world = index · M
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) worldFromVdbIndex.linear(r, c) = m(c, r);
-  worldFromVdbIndex.offset = Vec3d(m(3, 0), m(3, 1), m(3, 2));
-  const Vec3d origin(extent.min().x(), extent.min().y(), extent.min().z());
-  field.worldFromIndex = worldFromVdbIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), origin));
-  field.activeSpans = makeActiveSpans(*grid, extent.min());
+SparseGridField loadSparseVdbField(const FieldDesc& desc) {
+  PreparedGrid p = prepareGrid(desc);
+  openvdb::FloatGrid& grid = *p.grid;
+  for (int a = 0; a < 3; ++a)
+    if (!BrickSamples::representable(p.extent.min()[a]) ||
+        !BrickSamples::representable(p.extent.max()[a]))
+      throw InputError(desc.file, desc.path + ".grid",
+                       "grid index coordinates beyond ±8388608 are not supported");
+  // Active tiles become voxels, so every sampled cell lies in a leaf of the dilated topology.
+  grid.tree().voxelizeActiveTiles();
+  openvdb::BoolGrid::Ptr dilated = dilatedTopology(grid);
+  dilated->tree().voxelizeActiveTiles();
+
+  std::vector<openvdb::Coord> origins;
+  origins.reserve(dilated->tree().leafCount());
+  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf) origins.push_back(leaf->origin());
+  BrickSamples bricks(grid.background());
+  bricks.reserve(origins.size());
+  for (const openvdb::Coord& o : origins) bricks.addBrick(o.x(), o.y(), o.z());
+  // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
+  // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      auto accessor = grid.getConstAccessor();
+                      constexpr int n = BrickSamples::kSide;
+                      for (std::size_t b = r.begin(); b < r.end(); ++b) {
+                        const openvdb::Coord& o = origins[b];
+                        float* v = bricks.brick(b);
+                        const auto* leaf = grid.tree().probeConstLeaf(o);
+                        for (int k = 0; k < n; ++k)
+                          for (int j = 0; j < n; ++j)
+                            for (int i = 0; i < n; ++i) {
+                              float& out = v[(k * n + j) * n + i];
+                              if (leaf && i < 8 && j < 8 && k < 8)
+                                out = leaf->getValue((i << 6) | (j << 3) | k);
+                              else
+                                out = accessor.getValue(o.offsetBy(i, j, k));
+                            }
+                      }
+                    });
+  replaceNonFinite(bricks.values().data(), bricks.values().size(), p.lo, p.hi);
+
+  SparseGridField field;
+  field.samples = std::move(bricks);
+  field.valueRange = p.valueRange;
+  field.extentMin = toVec3d(p.extent.min());
+  field.extentMax = toVec3d(p.extent.max());
+  field.worldFromIndex = p.worldFromIndex;
+  field.activeSpans = makeActiveSpans(std::move(dilated), openvdb::Coord(0, 0, 0));
   return field;
 }
 

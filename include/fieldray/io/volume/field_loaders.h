@@ -77,6 +77,9 @@ GridField loadMhdField(const FieldDesc& desc);
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);
 
+/// The same grid as sparse bricks (brick_samples.h): memory in proportion to its active voxels.
+SparseGridField loadSparseVdbField(const FieldDesc& desc);
+
 /// A finite-element mesh (`.vtk` UNSTRUCTURED_GRID, `.vtu`, `.msh`) as linear tets with the
 /// point scalar desc.array (tet_mesh.h says how other cells and cell data are converted).
 TetMeshField loadMeshField(const FieldDesc& desc);

@@ -1,0 +1,206 @@
+// Sparse VDBs (issue #11): the brick sampler against the dense lattice, the extent as the
+// field's support, memory that follows the active voxels, truncated files refused.
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/trace/render.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using json = nlohmann::json;
+using test::TempDir;
+
+/// Blobs at negative and positive coordinates, one constant active tile (8³ voxels at a
+/// leaf-aligned origin, stored as a tile) and a stray inactive voxel holding a non-background
+/// value (which must read as the background).
+openvdb::FloatGrid::Ptr blobGrid() {
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName("density");
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(0.5));
+  auto acc = grid->getAccessor();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const openvdb::Coord centres[] = {{-13, 4, 2}, {10, -9, 6}, {3, 12, -11}};
+  for (const auto& c : centres)
+    for (int k = -6; k <= 6; ++k)
+      for (int j = -6; j <= 6; ++j)
+        for (int i = -6; i <= 6; ++i) {
+          const double r2 = i * i + j * j + k * k;
+          if (r2 > 36) continue;
+          acc.setValue(c.offsetBy(i, j, k), float(std::exp(-r2 / 12) * (0.8 + 0.4 * u(rng))));
+        }
+  grid->tree().addTile(/*level*/ 1, openvdb::Coord(16, 16, 16), 0.6f, true);
+  acc.setValueOff(openvdb::Coord(-30, -30, -30), 5.0f);
+  return grid;
+}
+
+std::string writeGrid(const TempDir& dir, const std::string& name, openvdb::FloatGrid::Ptr grid) {
+  const std::string path = dir.file(name);
+  openvdb::io::File(path).write({grid});
+  return path;
+}
+
+json vdbScene(const std::string& file) {
+  return json{{"field", {{"type", "vdb"}, {"file", file}}},
+              {"image", {{"width", 40}, {"height", 32}}},
+              {"camera", {{"eye", {0.8, 0.6, 1.7}}, {"target", {0, 0, 0}}, {"fov", 50}}},
+              {"model", {{"tau", 3}, {"gamma", 1.5}, {"step", 0.5}}}};
+}
+
+PropertyImage render(json s, const TempDir& dir) {
+  return renderProperties(*buildScene(parseScene(s, dir.file("scene.json"))));
+}
+
+TEST(SparseVdb, BricksEqualTheDenseLattice) {
+  TempDir dir;
+  writeGrid(dir, "blobs.vdb", blobGrid());
+  json s = vdbScene("blobs.vdb");
+  for (bool lit : {false, true}) {
+    if (lit) s["lights"] = {{{"direction", {0, 1, 1}}}};
+    json dense = s;
+    dense["field"]["storage"] = "dense";
+    const PropertyImage a = render(s, dir), b = render(dense, dir);
+    int hits = 0;
+    for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+      EXPECT_NEAR(a.A[i], b.A[i], 1e-6 * (1 + b.A[i])) << i;
+      EXPECT_NEAR(a.I[i], b.I[i], 1e-6 * (1 + b.I[i])) << i;
+      EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << i;
+      EXPECT_NEAR(a.C[i], b.C[i], 1e-5) << i;
+      hits += a.A[i] > 0.05;
+    }
+    EXPECT_GT(hits, 30);
+  }
+  // The loaded field is the sparse one, with one brick per leaf of the dilated topology.
+  const auto scene = buildScene(parseScene(s, dir.file("scene.json")));
+  const auto* sparse = std::get_if<SparseGridField>(&scene->data->field);
+  ASSERT_TRUE(sparse);
+  EXPECT_GT(sparse->samples.brickCount(), 8u);
+}
+
+TEST(SparseVdb, TheExtentIsTheSupportSoBackgroundVoxelsChangeNothing) {
+  TempDir dir;
+  auto grid = blobGrid();
+  writeGrid(dir, "a.vdb", grid);
+  // The same field with far-away voxels switched on that hold the background.
+  auto more = grid->deepCopy();
+  more->tree().setValueOn(openvdb::Coord(-40, 30, 25), 0.0f);
+  more->tree().setValueOn(openvdb::Coord(35, -28, -33), 0.0f);
+  writeGrid(dir, "b.vdb", more);
+  // Orthographic rays along −z in world units, a 1-voxel step: samples fall on voxel centres
+  // whichever extent the rays enter, and trilinear is linear between them along the ray.
+  json s = vdbScene("a.vdb");
+  s["fit"] = "none";
+  s["camera"] = {{"projection", "orthographic"},
+                 {"eye", {0.1, 0.3, 40}},
+                 {"target", {0.1, 0.3, 0}},
+                 {"height", 22.0}};
+  s["model"]["step"] = 1;
+  s["field"]["range"] = {0, 1};  // b's active values include 0: keep ρ the same
+  json t = s;
+  t["field"]["file"] = "b.vdb";
+  for (const char* storage : {"sparse", "dense"}) {
+    s["field"]["storage"] = t["field"]["storage"] = storage;
+    const PropertyImage a = render(s, dir), b = render(t, dir);
+    int hits = 0;
+    for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+      EXPECT_NEAR(a.A[i], b.A[i], 1e-6) << storage << " " << i;
+      EXPECT_NEAR(a.M[i], b.M[i], 1e-6) << storage << " " << i;
+      EXPECT_NEAR(a.C[i], b.C[i], 1e-4) << storage << " " << i;
+      hits += a.A[i] > 0.05;
+    }
+    EXPECT_GT(hits, 50) << storage;
+  }
+  // A blob whose active voxels end at the box edge keeps its rim: the extent is one voxel
+  // wider than the active box on every side.
+  const auto scene = buildScene(parseScene(s, dir.file("scene.json")));
+  const auto box = grid->evalActiveVoxelBoundingBox();
+  const auto& dense = std::get<GridField>(scene->data->field);
+  EXPECT_EQ(dense.extentMax.x(), box.dim().x() + 1);
+}
+
+/// `count` blobs of 4³ active voxels, each inside its own leaf (so with its one-voxel dilation
+/// it needs exactly one brick), at distinct random leaves of a box `side` voxels wide.
+openvdb::FloatGrid::Ptr scatteredBlobs(int count, int side) {
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  auto acc = grid->getAccessor();
+  std::mt19937 rng(11);
+  const int leaves = side / 8;
+  std::uniform_int_distribution<int> pick(0, leaves - 1);
+  std::set<std::tuple<int, int, int>> used;
+  while (int(used.size()) < count) {
+    const auto slot = std::make_tuple(pick(rng), pick(rng), pick(rng));
+    if (!used.insert(slot).second) continue;
+    const openvdb::Coord o(8 * std::get<0>(slot) + 2, 8 * std::get<1>(slot) + 2,
+                           8 * std::get<2>(slot) + 2);
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) acc.setValue(o.offsetBy(i, j, k), 1.0f);
+  }
+  return grid;
+}
+
+TEST(SparseVdb, MemoryFollowsTheActiveVoxelsNotTheBox) {
+  TempDir dir;
+  openvdb::initialize();
+  auto bricks = [&](int count, int side, double& sparsity) {
+    const auto grid = scatteredBlobs(count, side);
+    writeGrid(dir, "blobs.vdb", grid);
+    FieldDesc desc;
+    desc.file = dir.file("blobs.vdb");
+    const SparseGridField f = loadSparseVdbField(desc);
+    sparsity = double(grid->evalActiveVoxelBoundingBox().volume()) / grid->activeVoxelCount();
+    EXPECT_EQ(f.samples.brickCount(), std::size_t(count));
+    return double(f.samples.bytes());
+  };
+  double s0, s1, s2;
+  const double small = bricks(300, 512, s0), large = bricks(300, 2048, s1),
+               more = bricks(1200, 2048, s2);
+  EXPECT_GT(s0, 100);  // over 100× sparser than its box
+  EXPECT_GT(s1 / s0, 50);
+  // A box 64× larger holding the same active voxels costs the same; 4× the voxels, 4× the bytes.
+  EXPECT_NEAR(large / small, 1, 0.05);
+  EXPECT_NEAR(more / large, 4, 0.4);
+  // And about 3 KiB per brick, whatever the box.
+  EXPECT_LT(large / 300, 3600);
+}
+
+TEST(SparseVdb, TruncatedAndDamagedFilesExitTwo) {
+  TempDir dir;
+  const std::string whole = writeGrid(dir, "blobs.vdb", blobGrid());
+  const auto size = std::filesystem::file_size(whole);
+  std::string bytes(size, '\0');
+  {
+    std::ifstream in(whole, std::ios::binary);
+    in.read(bytes.data(), std::streamsize(size));
+  }
+  test::writeText(dir.file("scene.json"), vdbScene("cut.vdb").dump());
+  for (std::size_t keep : {size / 2, size - 1, std::size_t(300), std::size_t(12)}) {
+    test::writeText(dir.file("cut.vdb"), bytes.substr(0, keep));
+    for (const std::string& command :
+         {"render " + dir.file("scene.json") + " -o " + dir.file("out.png"),
+          "info " + dir.file("cut.vdb")}) {
+      std::string err;
+      EXPECT_EQ(test::runFieldray(command, &err), 2) << keep << " " << command << "\n" << err;
+      EXPECT_NE(err.find("cut.vdb"), std::string::npos) << err;
+      EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out.png")));
+  }
+  std::string err;
+  EXPECT_EQ(test::runFieldray("info " + whole, &err), 0) << err;
+}
+
+}  // namespace
+}  // namespace fieldray
