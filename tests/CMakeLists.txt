@@ -25,8 +25,8 @@ add_dependencies(fieldray_tests fieldray)
 gtest_discover_tests(fieldray_tests DISCOVERY_TIMEOUT 60)
 
 # The benchmark (not a test): build/tests/fieldray_bench; see README "Performance".
-add_executable(fieldray_bench bench/bench_render.cpp)
-target_link_libraries(fieldray_bench PRIVATE fieldray_core)
+add_executable(fieldray_bench bench/bench_render.cpp bench/bench_sparse.cpp)
+target_link_libraries(fieldray_bench PRIVATE fieldray_core OpenImageIO::OpenImageIO)
 target_compile_definitions(fieldray_bench PRIVATE FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fieldray_target_options(fieldray_bench)
 

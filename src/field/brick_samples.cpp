@@ -4,12 +4,16 @@
 
 namespace fieldray {
 
-std::size_t BrickSamples::addBrick(int ox, int oy, int oz) {
-  const std::size_t index = brickCount();
-  if (!index_.emplace(keyOf(ox, oy, oz), std::uint32_t(index)).second)
-    throw std::logic_error("a brick was added twice");
-  values_.resize(values_.size() + kValues, background_);
-  return index;
+void BrickSamples::allocate(const std::vector<std::array<int, 3>>& leafOrigins) {
+  index_.clear();
+  index_.reserve(leafOrigins.size());
+  for (std::size_t b = 0; b < leafOrigins.size(); ++b) {
+    const auto& o = leafOrigins[b];
+    if (!index_.emplace(keyOf(o[0], o[1], o[2]), std::uint32_t(b)).second)
+      throw std::logic_error("two bricks for one leaf");
+  }
+  count_ = leafOrigins.size();
+  values_.reset(new float[count_ * kValues]);  // uninitialised: the caller fills every value
 }
 
 }  // namespace fieldray

@@ -149,9 +149,17 @@ void benchBracket(int repeats) {
               crossings / 1e6, t, crossings / t / 1e6);
 }
 
+namespace fieldray::bench {
+int writeBlobs(const std::string& path);
+int compareAlpha(const std::string& a, const std::string& b);
+}  // namespace fieldray::bench
+
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--write-volume")
     return writeVolume(argv[2], std::atoi(argv[3]));
+  if (argc == 3 && std::string(argv[1]) == "--write-blobs") return bench::writeBlobs(argv[2]);
+  if (argc == 4 && std::string(argv[1]) == "--compare-alpha")
+    return bench::compareAlpha(argv[2], argv[3]);
   const std::string smoke =
       argc > 1 ? argv[1]
                : (fs::path(FIELDRAY_SOURCE_DIR) / "../shared/data/vdb/smoke.vdb").string();

@@ -10,8 +10,10 @@
 // samples along a ray mostly stay in one leaf, and then cost no hash lookup.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -33,24 +35,21 @@ class BrickSamples {
   BrickSamples() = default;
   explicit BrickSamples(float background) : background_(background) {}
 
-  /// Room for `bricks` bricks, so adding them does not reallocate.
-  void reserve(std::size_t bricks) {
-    values_.reserve(bricks * kValues);
-    index_.reserve(bricks);
-  }
-  /// Reserves a brick for the leaf whose origin is (ox, oy, oz) (multiples of 8; leaf
-  /// coordinates within ±2^20) and returns its index; fill it through brick(index).
-  std::size_t addBrick(int ox, int oy, int oz);
+  /// One brick per leaf origin (multiples of 8, leaf coordinates within ±2^20), in this
+  /// order; the values are left for the caller to fill through brick(index), every one of
+  /// them (they are not initialised: the filling threads touch their pages first).
+  void allocate(const std::vector<std::array<int, 3>>& leafOrigins);
   /// The kValues floats of a brick, x fastest.
-  float* brick(std::size_t index) { return values_.data() + index * kValues; }
+  float* brick(std::size_t index) { return values_.get() + index * kValues; }
   /// Every value of every brick (for replacing non-finite samples).
-  std::vector<float>& values() { return values_; }
+  float* data() { return values_.get(); }
+  std::size_t size() const { return count_ * kValues; }
 
   float background() const { return background_; }
-  std::size_t brickCount() const { return values_.size() / kValues; }
+  std::size_t brickCount() const { return count_; }
   /// Bytes held: the bricks and their index.
   std::size_t bytes() const {
-    return values_.capacity() * sizeof(float) + index_.size() * (sizeof(std::uint64_t) + 16) +
+    return size() * sizeof(float) + index_.size() * (sizeof(std::uint64_t) + 16) +
            index_.bucket_count() * sizeof(void*);
   }
   /// Whether a leaf coordinate fits the key (|leaf coordinate| < 2^20).
@@ -112,14 +111,15 @@ class BrickSamples {
       cache.key = key;
       const auto it = index_.find(key);
       cache.brick =
-          it == index_.end() ? nullptr : values_.data() + std::size_t(it->second) * kValues;
+          it == index_.end() ? nullptr : values_.get() + std::size_t(it->second) * kValues;
     }
     if (!cache.brick) return nullptr;
     return cache.brick + ((k & 7) * kSide + (j & 7)) * kSide + (i & 7);
   }
 
   float background_ = 0;
-  std::vector<float> values_;
+  std::size_t count_ = 0;
+  std::unique_ptr<float[]> values_;
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
 };
 

@@ -166,11 +166,15 @@ SparseGridField loadSparseVdbField(const FieldDesc& desc) {
   dilated->tree().voxelizeActiveTiles();
 
   std::vector<openvdb::Coord> origins;
+  std::vector<std::array<int, 3>> leafOrigins;
   origins.reserve(dilated->tree().leafCount());
-  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf) origins.push_back(leaf->origin());
+  leafOrigins.reserve(origins.capacity());
+  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf) {
+    origins.push_back(leaf->origin());
+    leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
+  }
   BrickSamples bricks(grid.background());
-  bricks.reserve(origins.size());
-  for (const openvdb::Coord& o : origins) bricks.addBrick(o.x(), o.y(), o.z());
+  bricks.allocate(leafOrigins);
   // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
   // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 64),
@@ -192,7 +196,7 @@ SparseGridField loadSparseVdbField(const FieldDesc& desc) {
                             }
                       }
                     });
-  replaceNonFinite(bricks.values().data(), bricks.values().size(), p.lo, p.hi);
+  replaceNonFinite(bricks.data(), bricks.size(), p.lo, p.hi);
 
   SparseGridField field;
   field.samples = std::move(bricks);
