@@ -1,5 +1,7 @@
 #include "fieldray/scene/animation.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 
@@ -53,7 +55,38 @@ SceneDesc frameScene(const nlohmann::json& json, const SceneDesc& desc, int fram
   }
   SceneDesc out = parseScene(framed, desc.file);
   out.orbitDegrees = desc.animation.degrees * frame / desc.animation.frames;
+  // A file sequence: frame k reads its own file, and its data key (the source's field.file)
+  // names that file, so the cache reloads exactly when the file changes.
+  const std::string file = sequenceFile(out.field.file, frame);
+  if (file != out.field.file) {
+    out.field.file = file;
+    out.source["field"]["file"] = file;
+  }
   return out;
+}
+
+std::string sequenceFile(const std::string& path, int frame) {
+  const std::filesystem::path p(path);
+  std::string name = p.filename().string();
+  std::string number = std::to_string(frame);
+  const auto hash = name.find('#');
+  if (hash != std::string::npos) {
+    const auto end = std::min(name.find_first_not_of('#', hash), name.size());
+    if (number.size() < end - hash) number.insert(0, end - hash - number.size(), '0');
+    name.replace(hash, end - hash, number);
+  } else {
+    // printf style: %d or %0Nd (N < 10).
+    const auto percent = name.find('%');
+    if (percent == std::string::npos) return path;
+    std::size_t i = percent + 1, width = 0;
+    if (i < name.size() && name[i] == '0') ++i;
+    if (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])))
+      width = name[i++] - '0';
+    if (i >= name.size() || name[i] != 'd') return path;
+    if (number.size() < width) number.insert(0, width - number.size(), '0');
+    name.replace(percent, i + 1 - percent, number);
+  }
+  return (p.parent_path() / name).string();
 }
 
 std::string frameFileName(const std::string& pattern, int frame, int frames) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fieldray/field/field.h"
+#include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/trace/tile_integrator.h"
@@ -164,6 +165,44 @@ TEST(SceneData, AnimationLoadsOncePerDataChange) {
   test::writeText(dir.file("b.json"), s.dump());
   ASSERT_EQ(test::runFieldray("render " + dir.file("b.json") + " --stats -q", &err), 0) << err;
   EXPECT_EQ(count("fieldray: load "), 4) << err;
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+TEST(SceneData, FileSequencesLoadFrameKsFile) {
+  EXPECT_EQ(sequenceFile("/a#b/smoke.####.vdb", 7), "/a#b/smoke.0007.vdb");
+  EXPECT_EQ(sequenceFile("f_%03d.raw", 12), "f_012.raw");
+  EXPECT_EQ(sequenceFile("f_%d.raw", 12345), "f_12345.raw");
+  EXPECT_EQ(sequenceFile("plain.vdb", 3), "plain.vdb");
+  EXPECT_EQ(sequenceFile("p%x.vdb", 3), "p%x.vdb");
+
+  TempDir dir;
+  json s = linearScene(dir);
+  for (int k = 0; k < 3; ++k)  // frame k: v = (k + 1)(i + 2j + 3k)
+    test::writeRawFloat(dir.file("seq." + std::to_string(k) + ".raw"), 6, 5, 4,
+                        [&](int i, int j, int l) { return (k + 1) * (i + 2.0 * j + 3.0 * l); });
+  s["field"]["file"] = "seq.%d.raw";
+  s["field"]["range"] = {0, 60};
+  s["animation"] = {{"frames", 3}};
+  const SceneDesc desc = parse(s, dir);
+  SceneDataCache cache;
+  for (int k = 0; k < 3; ++k) {
+    const SceneDesc frame = frameScene(s, desc, k);
+    bool loaded = false;
+    const auto data = cache.get(frame, &loaded);
+    EXPECT_TRUE(loaded) << k;
+    EXPECT_DOUBLE_EQ(data->valueRange().hi, (k + 1) * (5 + 8 + 9.0)) << k;
+    // The frame equals a plain scene naming frame k's file.
+    json plain = s;
+    plain.erase("animation");
+    plain["field"]["file"] = "seq." + std::to_string(k) + ".raw";
+    expectSameImage(renderProperties(Scene{data, makeView(*data, frame)}),
+                    renderProperties(*buildScene(parse(plain, dir))));
+  }
 }
 
 }  // namespace
