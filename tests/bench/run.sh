@@ -6,7 +6,8 @@
 #     scaling, time against pixel count, and the paper's 64x64x400 workload;
 #  3. load once (issue #10): 20 animation frames and a 3x3 sweep of a 256^3 float32 raw field
 #     at 64^2 against one frame;
-#  4. convert of a 512^3 float32 volume.
+#  4. a sparse 300-blob cloud against vdb_render (issue #11);
+#  5. convert of a 512^3 float32 volume.
 # Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -62,6 +63,28 @@ printf '\nload once, 256^3 float32 raw (64 MiB) at 64^2 (best of 5):\n'
 printf '  one frame             %6.3f s\n' "$one"
 printf '  20 frames             %6.3f s   (%.2f x one frame)\n' "$all" "$(echo "$all / $one" | bc -l)"
 printf '  3x3 sweep             %6.3f s   (%.2f x one frame)\n' "$sweep" "$(echo "$sweep / $one" | bc -l)"
+
+# Issue #11: a sparse cloud, 300 blobs of 32^3 scattered through [0, 2048)^3 (5.1 M active
+# voxels in a box of 8.5e9): whole-process time and peak memory against vdb_render on the
+# same view (absorption only, step 1 voxel, no cutoff), and the agreement of their alpha.
+"$root/build/tests/fieldray_bench" --write-blobs "$tmp/blobs.vdb"
+cat > "$tmp/blobs.json" <<JSON
+{"field": {"type": "vdb", "file": "blobs.vdb", "range": [0, 1]}, "fit": "none",
+ "camera": {"projection": "perspective", "eye": [1024, 1024, 4124], "target": [1024, 1024, 1024], "up": [0, 1, 0], "fov": 40},
+ "image": {"width": 512, "height": 512}, "model": {"tau": 0.1, "gamma": 1, "step": 1}}
+JSON
+peak() {  # "seconds peak-MiB" of one run of "$@"
+  /usr/bin/time -f '%e %M' -o "$tmp/peak.txt" "$@" >/dev/null 2>&1
+  awk '{printf "%.2f s, %.0f MiB", $1, $2 / 1024}' "$tmp/peak.txt"
+}
+printf '\nsparse cloud, 512^2 (one run each):\n'
+printf '  fieldray render       %s\n' "$(peak "$root/build/fieldray" render "$tmp/blobs.json" -o "$tmp/fr.exr")"
+printf '  vdb_render            %s\n' "$(peak vdb_render "$tmp/blobs.vdb" "$tmp/vr.exr" -res 512x512 \
+  -translate 1024,1024,4124 -lookat 1024,1024,1024 -fov 40 -step 1 -absorb 0.1,0.1,0.1 \
+  -scatter 0,0,0 -cutoff 0)"
+printf '  fieldray --version    %s   (process start)\n' "$(peak "$root/build/fieldray" --version)"
+"$root/build/fieldray" render "$tmp/blobs.json" -o "$tmp/fr.exr" --stats 2>&1 | sed 's/^/  /'
+"$root/build/tests/fieldray_bench" --compare-alpha "$tmp/fr.exr" "$tmp/vr.exr"
 
 # Issue #5: converting a 512^3 float32 volume (512 MiB) to VDB: input MB/s and peak memory.
 "$root/build/tests/fieldray_bench" --write-volume "$tmp/v512.raw" 512
