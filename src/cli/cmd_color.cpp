@@ -17,7 +17,7 @@ int runColor(const ColorOptions& options) {
     if (key != "fieldray:scene") continue;
     try {
       scene = nlohmann::json::parse(value);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {
       throw InputError(options.input, "", "metadata fieldray:scene is not valid JSON");
     }
   }

@@ -108,7 +108,9 @@ CameraDesc parseCamera(const JsonNode& node) {
     if (auto h = obj.get("height")) c.height = h->positive();
   }
   const Vec3d forward = c.target - c.eye;
-  if (forward.length() == 0) node.fail("eye and target coincide");
+  // OpenVDB's normalize() leaves vectors shorter than 1e-7 as they are: refuse well above that.
+  if (!(forward.length() > 1e-6 * (1 + c.eye.length())))
+    node.fail("eye and target (nearly) coincide");
   if (forward.cross(c.up).length() <= 1e-12 * forward.length() * c.up.length())
     node.fail("up is parallel to the view direction (or zero)");
   obj.finish();
@@ -232,7 +234,11 @@ AnimationDesc parseAnimation(const JsonNode& node) {
   if (auto keys = obj.get("keys")) {
     ObjectReader k(*keys);
     for (auto it = keys->json().begin(); it != keys->json().end(); ++it) {
-      const JsonNode list = *k.get(it.key());
+      const auto listNode = k.get(it.key());
+      if (!listNode)
+        throw InputError(keys->file(), keys->path() + "." + it.key(),
+                         "expected a list of [frame, value], got null");
+      const JsonNode list = *listNode;
       AnimationDesc::Key key;
       key.path = it.key();
       double last = -1e300;

@@ -1,6 +1,7 @@
 #include "fieldray/scene/scene_data.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "fieldray/io/mesh/mesh_io.h"
 #include "fieldray/io/volume/field_loaders.h"
@@ -42,6 +43,22 @@ void fitField(Field& field, const Affine& fittedFromWorld, double scale) {
   }
 }
 
+/// A grid whose index → world map is singular or not finite (a spacing of 0 or 1e308 in a
+/// file) is bad input, not an internal error of the inversion.
+void checkIndexMap(const Field& field, const FieldDesc& desc) {
+  auto check = [&](const Affine& worldFromIndex) {
+    const double det = worldFromIndex.linear.det();
+    bool finite = std::isfinite(det) && det != 0;
+    for (int a = 0; a < 3; ++a) finite &= std::isfinite(worldFromIndex.offset[a]);
+    if (!finite)
+      throw InputError(desc.file, desc.path + ".file",
+                       "degenerate voxel spacing or origin (the index → world map is singular or "
+                       "not finite)");
+  };
+  if (const auto* grid = std::get_if<GridField>(&field)) check(grid->worldFromIndex);
+  if (const auto* sparse = std::get_if<SparseGridField>(&field)) check(sparse->worldFromIndex);
+}
+
 }  // namespace
 
 ValueRange SceneData::valueRange() const {
@@ -53,8 +70,13 @@ std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc) {
   data->key = dataKey(desc);
   // Load in the data's own world, then fit (docs/design.md §2).
   data->field = loadField(desc.field);
+  checkIndexMap(data->field, desc.field);
   Vec3d lo, hi;
   std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, data->field);
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !std::isfinite(hi[a] - lo[a]))
+      throw InputError(desc.field.file, desc.field.path,
+                       "the field's extent is not finite in world units");
   if (desc.fit == Fit::Unit) {
     const Vec3d size = hi - lo;
     const double longest = std::max({size.x(), size.y(), size.z()});

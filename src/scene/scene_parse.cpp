@@ -42,8 +42,9 @@ nlohmann::json readJsonFile(const std::string& file) {
   buffer << in.rdbuf();
   try {
     return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at ..."
+    // (or out_of_range.406 for a number beyond a double's range)
     std::string what = e.what();
     const auto pos = what.find("] ");
     throw InputError(file, "",
@@ -61,6 +62,8 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
     value = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error&) {
     value = text;  // `--set output=out.png` reads as a string
+  } catch (const nlohmann::json::exception&) {
+    throw InputError("", key, "--set value \"" + text + "\" is out of range");
   }
   nlohmann::json* node = &scene;
   std::size_t pos = 0;

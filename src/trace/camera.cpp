@@ -7,10 +7,12 @@ namespace fieldray {
 Camera::Camera(const CameraDesc& desc, int width, int height)
     : width_(width), height_(height), orthographic_(desc.projection == Projection::Orthographic) {
   eye_ = desc.eye;
+  // Divided, not Vec3d::normalize(), which silently keeps vectors shorter than 1e-7 (the scene
+  // parser refuses cameras that degenerate).
   forward_ = desc.target - desc.eye;
-  forward_.normalize();
+  forward_ /= forward_.length();
   right_ = forward_.cross(desc.up);
-  right_.normalize();
+  right_ /= right_.length();
   up_ = right_.cross(forward_);
   const double aspect = double(width) / height;
   halfHeight_ = orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fovDegrees * M_PI / 180.0);

@@ -127,6 +127,34 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
 }
 
+// Inputs that crashed, hung or exited 1 before (issue #15): each is now exit 2 with one line.
+TEST_F(CliTest, HostileScenesExitTwo) {
+  json s = constantScene();
+  s["animation"] = {{"frames", 2}, {"keys", {{"model.tau", nullptr}}}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"s.json", "animation.keys.model.tau"});
+  // A number beyond a double's range, in the file and in --set.
+  test::writeText(
+      dir.file("s.json"),
+      constantScene().dump().replace(constantScene().dump().find("\"tau\":2"), 7, "\"tau\":1e309"));
+  expectRejected("render " + dir.file("s.json"), {"s.json", "invalid JSON"});
+  write(constantScene());
+  expectRejected("render " + dir.file("s.json") + " --set model.tau=1e309", {"model.tau"});
+  // An eye within 1e-8 of its target used to spin forever in the lattice march.
+  s = constantScene();
+  s["camera"]["eye"] = {1.5, 1.5, 1e-8};
+  s["camera"]["target"] = {1.5, 1.5, 0};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"s.json", "camera", "coincide"});
+  // A spacing whose extent overflows, and one that underflows to a singular map.
+  for (double spacing : {1e308, 1e-320}) {
+    s = constantScene();
+    s["field"]["spacing"] = spacing;
+    write(s);
+    expectRejected("render " + dir.file("s.json"), {"c.raw", "field"});
+  }
+}
+
 TEST_F(CliTest, BadDataFiles) {
   json s = constantScene();
   s["field"]["dims"] = {5, 4, 4};  // the file is 4×4×4 float32
