@@ -15,6 +15,7 @@ int runColor(const ColorOptions& options) {
   nlohmann::json scene = nlohmann::json::object();
   for (const auto& [key, value] : metadata) {
     if (key != "fieldray:scene") continue;
+    checkJsonNesting(value, options.input);
     try {
       scene = nlohmann::json::parse(value);
     } catch (const nlohmann::json::exception&) {

@@ -35,11 +35,35 @@ ColorDesc::ColorDesc() {
   value.property = Property::I;
 }
 
+void checkJsonNesting(const std::string& text, const std::string& file) {
+  int depth = 0;
+  bool inString = false, escaped = false;
+  for (const char c : text) {
+    if (inString) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(file, "",
+                         "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 nlohmann::json readJsonFile(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  checkJsonNesting(buffer.str(), file);
   try {
     return nlohmann::json::parse(buffer.str());
   } catch (const nlohmann::json::exception& e) {
@@ -58,6 +82,7 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
     throw InputError("", "", "--set expects KEY=VALUE, got \"" + assignment + "\"");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   nlohmann::json value;
+  checkJsonNesting(text, "");
   try {
     value = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error&) {

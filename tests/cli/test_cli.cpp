@@ -146,6 +146,11 @@ TEST_F(CliTest, HostileScenesExitTwo) {
   s["camera"]["target"] = {1.5, 1.5, 0};
   write(s);
   expectRejected("render " + dir.file("s.json"), {"s.json", "camera", "coincide"});
+  // 10,000 nested arrays (overflowed the stack inside nlohmann-json), in a file and in --set.
+  test::writeText(dir.file("deep.json"), std::string(10000, '[') + std::string(10000, ']'));
+  expectRejected("render " + dir.file("deep.json"), {"deep.json", "nested deeper"});
+  expectRejected("render " + dir.file("s.json") + " --set model.tau=" + std::string(5000, '['),
+                 {"nested deeper"});
   // A spacing whose extent overflows, and one that underflows to a singular map.
   for (double spacing : {1e308, 1e-320}) {
     s = constantScene();
