@@ -123,6 +123,12 @@ TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
               "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: "
               "raw\ndata file: nothere.raw\n",
               "nothere");
+  // Headers that crashed teem or fieldray's printf of the name format (issue #15).
+  const std::string head =
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n";
+  for (const char* format : {"s.%s", "s.%n", "s.%d%d", "s.%123d", "s.%"})
+    expectError("fmt.nhdr", head + "data file: " + format + " 1 2 1\n", "data file:");
+  expectError("long.nhdr", head + "content: " + std::string(1300, 'x') + "\n", "longer than");
 }
 
 TEST(RealData, HeadsqLoadsWithItsDimsAndRange) {

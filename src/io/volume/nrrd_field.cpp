@@ -3,9 +3,11 @@
 // than its files can hold is refused before anything is allocated.
 #include <teem/nrrd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "fieldray/io/volume/field_loaders.h"
@@ -60,11 +62,55 @@ std::uintmax_t dataBytes(const NrrdIoState& nio, const std::string& file) {
   return total;
 }
 
+/// A `data file:` name format teem (and dataBytes) hand to printf: exactly one %d, %i,
+/// %Nd or %0Nd (N < 100), no other conversion.
+bool safeNameFormat(const std::string& format) {
+  int conversions = 0;
+  for (std::size_t i = 0; i < format.size(); ++i) {
+    if (format[i] != '%') continue;
+    std::size_t j = i + 1;
+    if (j < format.size() && format[j] == '0') ++j;
+    std::size_t digits = 0;
+    while (j < format.size() && std::isdigit(static_cast<unsigned char>(format[j])) && digits < 3)
+      ++j, ++digits;
+    if (digits > 2 || j >= format.size() || (format[j] != 'd' && format[j] != 'i')) return false;
+    ++conversions;
+    i = j;
+  }
+  return conversions <= 1;
+}
+
+/// teem parses headers with fixed buffers and passes `data file:` formats to printf, so the
+/// header text is checked here first: lines of reasonable length, printf formats that are one
+/// integer conversion. (Header lines end at the first empty line, where attached data starts.)
+void checkNrrdHeaderText(const std::string& file, const std::string& path) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (int n = 1; n <= 10000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) return;
+    if (line.size() > 1000)
+      throw InputError(file, path,
+                       "NRRD header line " + std::to_string(n) + " is longer than 1000 characters");
+    const std::string key = "data file:";
+    if (line.compare(0, key.size(), key) == 0 || line.compare(0, 9, "datafile:") == 0) {
+      const std::string value = line.substr(line.find(':') + 1);
+      if (value.find('%') != std::string::npos &&
+          !safeNameFormat(value.substr(0, value.find(' ', value.find('%')))))
+        throw InputError(file, path,
+                         "NRRD \"data file:\" format must hold one %d (or %0Nd) and nothing "
+                         "else printf would read: " +
+                             value);
+    }
+  }
+}
+
 }  // namespace
 
 GridField loadNrrdField(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
   if (!fs::is_regular_file(desc.file)) throw InputError(desc.file, path, "cannot open file");
+  checkNrrdHeaderText(desc.file, path);
   {
     // Header only: check the claimed size against what the files can hold.
     NrrdPtr header(nrrdNew());
