@@ -399,7 +399,18 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
   const std::string zlib = test::vtu(good, test::VtuMode::Zlib);
   std::string badZlib = zlib;
   badZlib[badZlib.find("eJ") + 6] ^= 0x5;  // corrupts a compressed block
+  // Counts that overflow arithmetic (issue #15): a CELLS count whose triple wraps a 64-bit
+  // integer, a NumberOfPoints near 2^64.
+  std::string hugeCells = text;
+  const auto cellsAt = hugeCells.find("CELLS ");
+  hugeCells.replace(cellsAt, hugeCells.find(' ', cellsAt + 6) - cellsAt,
+                    "CELLS 6148914691236517206");
+  std::string hugePoints = test::vtu(good, test::VtuMode::Ascii);
+  const auto pointsAt = hugePoints.find("NumberOfPoints=\"") + 16;
+  hugePoints.replace(pointsAt, hugePoints.find('"', pointsAt) - pointsAt, "18446744073709551615");
   const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"hugecells.vtk", hugeCells, "exceeds the file"},
+      {"hugepoints.vtu", hugePoints, "impossible"},
       {"range.vtk", test::legacyVtk(outOfRange, false), "out of range"},
       {"degenerate.vtk", test::legacyVtk(degenerate, false), "degenerate"},
       {"inverted.msh", test::gmsh(inverted, false), "inverted"},

@@ -178,6 +178,10 @@ class LegacyReader {
     }
     if (used != t.size() || n < 0)
       throw fail("expected a count in " + where + ", got \"" + t + "\"");
+    // Every counted item takes at least a byte of the file: larger counts are lies, and
+    // refusing them keeps the products below (3·n, …) from overflowing.
+    if (double(n) > double(size_))
+      throw fail(where + " count " + t + " exceeds the file's " + std::to_string(size_) + " bytes");
     return n;
   }
 

@@ -182,7 +182,15 @@ std::vector<unsigned char> Document::payload(const pugi::xml_node& array,
     fail("DataArray \"" + name + "\": malformed compression header");
   std::vector<std::uint64_t> sizes(blocks);
   std::uint64_t compressed = 0;
-  for (std::uint64_t b = 0; b < blocks; ++b) compressed += sizes[b] = headerWord(3 + b);
+  const std::uint64_t available = std::uint64_t(end - begin);
+  for (std::uint64_t b = 0; b < blocks; ++b) {
+    sizes[b] = headerWord(3 + b);
+    // Checked one by one, so the sum cannot wrap past the bound.
+    if (sizes[b] > available || (compressed += sizes[b]) > available)
+      fail("DataArray \"" + name + "\": compressed payload truncated");
+  }
+  if (blockSize > 1100 * (available + 64) || lastSize > blockSize)
+    fail("DataArray \"" + name + "\": malformed compression header");
   const std::size_t head = (3 + blocks) * word;
   if (compressed > std::uint64_t(end - begin) || !src.require(head + compressed))
     fail("DataArray \"" + name + "\": compressed payload truncated");
@@ -214,6 +222,10 @@ std::vector<double> Document::values(const pugi::xml_node& array, std::size_t tu
   const int components = array.attribute("NumberOfComponents").as_int(1);
   if (components < 1 || components > 9)
     fail("DataArray \"" + name + "\" has " + std::to_string(components) + " components");
+  // No array can hold more values than the file has bytes: this also keeps the products below
+  // from wrapping (a NumberOfPoints near 2^64 once read past the buffer).
+  if (tuples > std::size_t(1) << 40)
+    fail("DataArray \"" + name + "\": " + std::to_string(tuples) + " tuples is impossible");
   const std::size_t count = tuples * std::size_t(components);
   std::vector<double> all;
   const std::string format = array.attribute("format").as_string("ascii");
