@@ -78,8 +78,7 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
 void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs) {
   std::vector<NamedChannel> channels;
   for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
-  for (const std::string& out : outputs)
-    writeImage(out, image.width, image.height, image.rgb, channels, image.metadata);
+  writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
 }
 
 nlohmann::json readSceneWithOverrides(const std::string& file,

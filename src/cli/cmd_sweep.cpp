@@ -104,8 +104,7 @@ int runSweep(const SweepOptions& options) {
   std::string grid;
   for (const std::string& g : options.grid) grid += (grid.empty() ? "" : " ") + g;
   metadata.emplace_back("fieldray:sweep", grid);
-  for (const std::string& out : options.outputs)
-    writeImage(out, sheet.spec().width, sheet.spec().height, rgb, {}, metadata);
+  writeImages(options.outputs, sheet.spec().width, sheet.spec().height, rgb, {}, metadata);
   return 0;
 }
 

@@ -9,9 +9,8 @@ void writeColored(const std::vector<std::string>& outputs, const PropertyImage& 
   ColorRanges ranges;
   const std::vector<float> rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges);
   addColorMetadata(metadata, desc.source.dump(), ranges);
-  for (const std::string& out : outputs)
-    writeImage(out, properties.width, properties.height, rgb, propertyChannels(properties),
-               metadata);
+  writeImages(outputs, properties.width, properties.height, rgb, propertyChannels(properties),
+              metadata);
 }
 
 }  // namespace fieldray::cli

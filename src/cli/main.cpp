@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -11,6 +12,9 @@
 
 int main(int argc, char** argv) {
   using namespace fieldray;
+  // Past a file-size limit a write should fail (EFBIG) and be reported, not kill the process
+  // with a half-written temporary file left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"fieldray: a ray tracer for 3D scalar fields (Sabella 1988)", "fieldray"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all");

@@ -59,6 +59,12 @@ void checkJsonNesting(const std::string& text, const std::string& file) {
 }
 
 nlohmann::json readJsonFile(const std::string& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(file, "", "is a directory, not a JSON file");
+  if (!fs::is_regular_file(file, ec)) throw InputError(file, "", "cannot open file");
+  // A scene is small; /dev/zero or a data file given as a scene must not fill the memory.
+  if (fs::file_size(file, ec) > (64u << 20))
+    throw InputError(file, "", "larger than 64 MiB: not a scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open file");
   std::stringstream buffer;

@@ -226,6 +226,50 @@ TEST_F(CliTest, BadOutputsLeaveNothingBehind) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
+// Writes are all or nothing, go through symbolic links, never replace a non-regular file, and
+// a write cut short by a file-size limit is an error (issue #15).
+TEST_F(CliTest, OutputsAreAllOrNothing) {
+  auto content = [&](const std::string& name) {
+    std::ifstream in(dir.file(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto noTemps = [&] {
+    for (const auto& entry : test::fs::directory_iterator(dir.file("")))
+      EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  };
+  // The second output cannot be written (a folder stands where the link points): the first,
+  // which could, is not replaced either.
+  test::writeText(dir.file("good.png"), "precious");
+  test::fs::create_directory(dir.file("folder.png"));
+  test::fs::create_symlink(dir.file("folder.png"), dir.file("link-to-folder.png"));
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("good.png") + " -o " +
+                     dir.file("link-to-folder.png"),
+                 {"link-to-folder.png"});
+  EXPECT_EQ(content("good.png"), "precious");
+  noTemps();
+  // A symbolic link is written through: the link stays, its target gets the image.
+  test::writeText(dir.file("real.png"), "old");
+  test::fs::create_symlink(dir.file("real.png"), dir.file("link.png"));
+  std::string err;
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -o " + dir.file("link.png"), &err), 0)
+      << err;
+  EXPECT_TRUE(test::fs::is_symlink(dir.file("link.png")));
+  EXPECT_EQ(content("real.png").substr(1, 3), "PNG");
+  // A file-size limit (ulimit -f, 4 KiB) below the EXR's size: exit 2, the old file kept.
+  test::writeText(dir.file("big.exr"), "old");
+  const std::string cmd = "bash -c 'ulimit -f 4; " + std::string(FIELDRAY_BINARY) + " render " +
+                          dir.file("s.json") + " --set image.width=256 --set image.height=256" +
+                          " -o " + dir.file("big.exr") + " 2>" + dir.file("err.txt") + "'";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2) << content("err.txt");
+  EXPECT_EQ(content("big.exr"), "old");
+  EXPECT_NE(content("err.txt").find("big.exr"), std::string::npos) << content("err.txt");
+  noTemps();
+  // A directory or /dev/zero given as the scene.
+  expectRejected("render " + dir.file("folder.png"), {"directory"});
+  expectRejected("render /dev/zero -o " + dir.file("z.png"), {"/dev/zero"});
+}
+
 TEST_F(CliTest, ColorRejectsNonPropertyImages) {
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.png")), 0);
   std::string err;

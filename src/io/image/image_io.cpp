@@ -38,6 +38,8 @@ void checkOutputPath(const std::string& path) {
   if (!folder.empty() && !fs::is_directory(folder))
     throw InputError(path, "", "output folder \"" + folder.string() + "\" does not exist");
   if (fs::is_directory(path)) throw InputError(path, "", "output is a folder");
+  if (::access(folder.empty() ? "." : folder.c_str(), W_OK) != 0)
+    throw InputError(path, "", "the output folder is not writable");
 }
 
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
@@ -53,53 +55,99 @@ std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
   return out;
 }
 
-void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
-                const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
-  checkOutputPath(path);
-  const bool exr = isPropertyFormat(path);
-  const std::size_t n = std::size_t(w) * h;
-  const int channels = exr ? 3 + int(extra.size()) : 3;
-  OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  std::vector<float> floats;
-  std::vector<unsigned char> bytes;
-  if (exr) {
-    spec.channelnames = {"R", "G", "B"};
-    for (const NamedChannel& c : extra) spec.channelnames.push_back(c.name);
-    spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
-    spec.attribute("compression", "zip");
-    floats.resize(n * channels);
-    for (std::size_t i = 0; i < n; ++i) {
-      float* px = &floats[channels * i];
-      for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
-      for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
-    }
-  } else {
-    bytes.resize(n * 3);
-    for (std::size_t i = 0; i < n * 3; ++i)
-      bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
-  }
-  for (const auto& [key, value] : metadata) spec.attribute(key, value);
+namespace {
 
+/// The file a path names: the target of a symbolic link (so the link survives), which must be
+/// a regular file if it exists (a device or a folder is never renamed over).
+fs::path writeTarget(const std::string& path) {
+  std::error_code ec;
+  fs::path target = fs::weakly_canonical(fs::path(path), ec);
+  if (ec) target = fs::path(path);
+  if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+    throw InputError(path, "", "the output exists and is not a regular file");
+  return target;
+}
+
+/// Writes one image to `temp` and reads it back whole: a write that failed silently (a full
+/// disk, a file-size limit) is caught here rather than renamed into place.
+void writeVerified(const fs::path& temp, const std::string& path, const OIIO::ImageSpec& spec,
+                   const void* pixels, OIIO::TypeDesc type) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw InputError(path, "", "cannot write this format: " + OIIO::geterror());
-  const fs::path target(path);
-  const fs::path temp = target.parent_path() /
-                        ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-  const bool ok = out->open(temp.string(), spec) &&
-                  out->write_image(exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8,
-                                   exr ? static_cast<const void*>(floats.data()) : bytes.data()) &&
-                  out->close();
-  if (!ok) {
-    const std::string why = out->geterror();
+  if (!(out->open(temp.string(), spec) && out->write_image(type, pixels) && out->close()))
+    throw InputError(path, "", "cannot write image: " + out->geterror());
+  auto in = OIIO::ImageInput::open(temp.string());
+  std::vector<float> back(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in || !in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, back.data()))
+    throw InputError(path, "",
+                     "the image did not read back whole (disk full or a file-size "
+                     "limit?): " +
+                         OIIO::geterror());
+}
+
+}  // namespace
+
+void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
+                const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
+  writeImages({path}, w, h, rgb, extra, metadata);
+}
+
+void writeImages(const std::vector<std::string>& paths, int w, int h, const std::vector<float>& rgb,
+                 const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
+  struct Staged {
+    fs::path temp, target;
+  };
+  std::vector<Staged> staged;
+  auto removeTemps = [&] {
     std::error_code ec;
-    fs::remove(temp, ec);
-    throw InputError(path, "", "cannot write image: " + why);
+    for (const Staged& s : staged) fs::remove(s.temp, ec);
+  };
+  try {
+    for (const std::string& path : paths) {
+      checkOutputPath(path);
+      const fs::path target = writeTarget(path);
+      staged.push_back({target.parent_path() / ("." + target.filename().string() + ".tmp" +
+                                                std::to_string(::getpid())),
+                        target});
+      const bool exr = isPropertyFormat(path);
+      const std::size_t n = std::size_t(w) * h;
+      const int channels = exr ? 3 + int(extra.size()) : 3;
+      OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+      std::vector<float> floats;
+      std::vector<unsigned char> bytes;
+      if (exr) {
+        spec.channelnames = {"R", "G", "B"};
+        for (const NamedChannel& c : extra) spec.channelnames.push_back(c.name);
+        spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
+        spec.attribute("compression", "zip");
+        floats.resize(n * channels);
+        for (std::size_t i = 0; i < n; ++i) {
+          float* px = &floats[channels * i];
+          for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
+          for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
+        }
+      } else {
+        bytes.resize(n * 3);
+        for (std::size_t i = 0; i < n * 3; ++i)
+          bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
+      }
+      for (const auto& [key, value] : metadata) spec.attribute(key, value);
+      writeVerified(staged.back().temp, path, spec,
+                    exr ? static_cast<const void*>(floats.data()) : bytes.data(),
+                    exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    }
+  } catch (...) {
+    removeTemps();  // all or nothing: no output replaced
+    throw;
   }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw InputError(path, "", "cannot move the finished image into place: " + ec.message());
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    std::error_code ec;
+    fs::rename(staged[i].temp, staged[i].target, ec);
+    if (ec) {
+      for (std::size_t j = i; j < staged.size(); ++j) fs::remove(staged[j].temp, ec);
+      throw InputError(staged[i].target.string(), "",
+                       "cannot move the finished image into place: " + ec.message());
+    }
   }
 }
 

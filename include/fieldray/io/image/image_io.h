@@ -31,6 +31,14 @@ struct NamedChannel {
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
 
 /// Writes `rgb` (interleaved, [0, 1]) and, for `.exr`, the named float channels after R,G,B.
+/// Every path gets the image (its format by extension): each is written to a temporary file
+/// beside its target and read back, and only when all succeeded are they renamed into place,
+/// so an error replaces no output. A symbolic link is written through to its target; an
+/// existing output that is not a regular file is refused.
+void writeImages(const std::vector<std::string>& paths, int width, int height,
+                 const std::vector<float>& rgb, const std::vector<NamedChannel>& channels,
+                 const ImageMetadata& metadata);
+
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgb,
                 const std::vector<NamedChannel>& channels, const ImageMetadata& metadata);
 
