@@ -466,6 +466,24 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
                       z);
   d.file = dir.file("zb.mha");
   EXPECT_THROW(loadMhdField(d), InputError);
+  // uint8 samples count as samples, not bytes: 1200³ passes the old byte check (1.7 GB of
+  // 12 GB) and, with 2 MB of stream, the zlib ratio check; it must be refused before both.
+  test::writeText(dir.file("u8.mha"),
+                  "NDims = 3\nDimSize = 1200 1200 1200\nElementType = MET_UCHAR\nCompressedData = "
+                  "True\nElementDataFile = LOCAL\n" +
+                      std::string(2 << 20, 'x'));
+  d.file = dir.file("u8.mha");
+  try {
+    loadMhdField(d);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid limit"), std::string::npos) << e.what();
+  }
+  // A stream inflated through the chunked loop still matches (and the end is found).
+  std::string zz = z + "trailing";
+  test::writeText(dir.file("zz.mha"), zheader + "ElementDataFile = LOCAL\n" + zz);
+  d.file = dir.file("zz.mha");
+  expectSameSamples(loadMhdField(d), mhd);
 }
 
 }  // namespace

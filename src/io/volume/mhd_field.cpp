@@ -4,6 +4,7 @@
 // memory first, never past the size the header implies.
 #include <zlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -94,6 +95,12 @@ GridField loadMhdField(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
 
+  // Samples, not bytes, against the grid limit (a uint8 volume holds 8× the samples of its
+  // float-sized byte count), before anything is read or allocated.
+  const double samples = double(raw.dims[0]) * raw.dims[1] * raw.dims[2];
+  if (samples > kMaxGridSamples)
+    throw fail("DimSize of " + std::to_string(std::uintmax_t(samples)) +
+               " samples exceeds the grid limit");
   // The compressed stream: the rest of the .mha, or the whole data file.
   std::ifstream src(raw.file, std::ios::binary);
   if (!src) throw InputError(raw.file, path, "cannot open file");
@@ -104,8 +111,7 @@ GridField loadMhdField(const FieldDesc& desc) {
       : raw.sampleType == SampleType::Int16 || raw.sampleType == SampleType::UInt16 ? 2
       : raw.sampleType == SampleType::Float64                                       ? 8
                                                                                     : 4;
-  const double need = double(raw.dims[0]) * raw.dims[1] * raw.dims[2] * bytesPer;
-  if (need > kMaxGridSamples * 8) throw fail("DimSize exceeds the grid limit");
+  const double need = samples * double(bytesPer);
   // zlib cannot expand data more than about 1032 times.
   if (need > 1032.0 * double(packed.size()) + 1024)
     throw fail("the compressed data (" + std::to_string(packed.size()) + " bytes) cannot hold " +
@@ -114,12 +120,32 @@ GridField loadMhdField(const FieldDesc& desc) {
   z_stream z{};
   if (inflateInit2(&z, 15 + 32) != Z_OK)
     throw fail("zlib initialisation failed");  // zlib or gzip header
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
-  z.avail_in = uInt(packed.size());
-  z.next_out = bytes.data();
-  z.avail_out = uInt(bytes.size());
-  const int status = inflate(&z, Z_FINISH);
-  const std::size_t produced = bytes.size() - z.avail_out;
+  // zlib counts in 32-bit uInt: feed and drain in chunks of at most 1 GiB, so streams past
+  // 4 GiB are neither truncated nor wrapped.
+  constexpr std::size_t kChunk = std::size_t(1) << 30;
+  std::size_t fed = 0, given = 0;
+  int status = Z_OK;
+  for (;;) {
+    if (z.avail_in == 0 && fed < packed.size()) {
+      const std::size_t n = std::min(kChunk, packed.size() - fed);
+      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data() + fed));
+      z.avail_in = uInt(n);
+      fed += n;
+    }
+    if (z.avail_out == 0 && given < bytes.size()) {
+      const std::size_t n = std::min(kChunk, bytes.size() - given);
+      z.next_out = bytes.data() + given;
+      z.avail_out = uInt(n);
+      given += n;
+    }
+    status = inflate(&z, Z_NO_FLUSH);
+    if (status == Z_STREAM_END) break;
+    const bool moreIn = z.avail_in == 0 && fed < packed.size();
+    const bool moreOut = z.avail_out == 0 && given < bytes.size();
+    if (status == Z_OK || (status == Z_BUF_ERROR && (moreIn || moreOut))) continue;
+    break;  // corrupt data, or no input or room left
+  }
+  const std::size_t produced = std::size_t(z.total_out);
   inflateEnd(&z);
   if (status != Z_STREAM_END)
     throw fail(produced == bytes.size()
