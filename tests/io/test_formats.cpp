@@ -414,6 +414,37 @@ TEST(RealData, F3CubeReadsIdenticallyFromInt16AndIeeeFloat) {
 namespace fieldray {
 namespace {
 
+// Headers claiming 1000³ samples in a few hundred bytes are refused before the lattice is
+// allocated (they reached 3.85 GB before: issue #15).
+TEST(Vtk, HeadersClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
+  TempDir dir;
+  test::writeText(dir.file("big.vtk"),
+                  "# vtk DataFile Version 3.0\nbig\nASCII\nDATASET STRUCTURED_POINTS\n"
+                  "DIMENSIONS 1000 1000 1000\nSPACING 1 1 1\nORIGIN 0 0 0\n"
+                  "POINT_DATA 1000000000\nSCALARS v float 1\nLOOKUP_TABLE default\n0 1 2\n");
+  FieldDesc d;
+  d.file = dir.file("big.vtk");
+  try {
+    loadVtkField(d);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ends before"), std::string::npos) << e.what();
+  }
+  test::writeText(dir.file("big.vti"),
+                  "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">"
+                  "<ImageData WholeExtent=\"0 999 0 999 0 999\" Origin=\"0 0 0\" "
+                  "Spacing=\"1 1 1\"><Piece Extent=\"0 999 0 999 0 999\"><PointData>"
+                  "<DataArray type=\"Float32\" Name=\"v\" format=\"ascii\">0 1</DataArray>"
+                  "</PointData></Piece></ImageData></VTKFile>\n");
+  d.file = dir.file("big.vti");
+  try {
+    loadVtiField(d);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot hold"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   TempDir dir;
   const int nx = 5, ny = 3, nz = 4;

@@ -2,6 +2,7 @@
 // point data in one or more pieces (each covering its own Extent), arrays decoded by
 // vtk_xml.cpp (ascii, base64, zlib, appended). Index (i, j, k) of the whole extent sits at
 // Origin + Direction · (Spacing ∘ (i, j, k)), i from the extent's first value.
+#include <filesystem>
 #include <sstream>
 
 #include "fieldray/io/volume/field_loaders.h"
@@ -43,6 +44,13 @@ GridField loadVtiField(const FieldDesc& desc) {
   const double count = double(dims[0]) * dims[1] * dims[2];
   if (count > kMaxGridSamples)
     doc.fail("grid of " + std::to_string(count) + " samples exceeds the limit");
+  // However encoded (zlib expands at most ~1032:1), the file must be able to hold the
+  // samples: checked before the lattice is allocated.
+  std::error_code ec;
+  const double fileBytes = double(std::filesystem::file_size(desc.file, ec));
+  if (count > 1100 * fileBytes + 4096)
+    doc.fail("a file of " + std::to_string(std::uintmax_t(fileBytes)) + " bytes cannot hold " +
+             std::to_string(std::uintmax_t(count)) + " samples");
 
   GridField field;
   field.samples = DenseSamples(int(dims[0]), int(dims[1]), int(dims[2]));

@@ -79,6 +79,10 @@ GridField loadVtkField(const FieldDesc& desc) {
       if (binary && double(fileSize) - double(in.tellg()) < bytes)
         throw fail("SCALARS " + name + " needs " + std::to_string(std::uintmax_t(bytes)) +
                    " bytes, the file ends before");
+      // ASCII values take at least two bytes each ("0 "): checked before allocating.
+      if (!binary && double(fileSize) - double(in.tellg()) + 1 < 2 * count)
+        throw fail("SCALARS " + name + " needs " + std::to_string(std::uintmax_t(count)) +
+                   " values, the file ends before");
       if (!wanted) {
         // Skip this array's payload.
         if (binary) {
