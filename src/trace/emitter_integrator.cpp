@@ -6,10 +6,6 @@
 namespace fieldray {
 namespace {
 
-const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
-const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G",
-                                        "surface.B"};
-
 /// Per-thread state of one tile: Embree scratch, field traversal state, the integrator.
 template <class FieldT>
 struct EmitterTracer {

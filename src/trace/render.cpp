@@ -10,10 +10,12 @@
 
 namespace fieldray {
 
-Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
+namespace {
+
+/// The one tile loop: every tile of the context's image through the integrator.
+Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
                 const ProgressFn& progress, RenderStats* stats) {
-  const int width = view.image.width, height = view.image.height;
-  const RenderContext context{data, view, Camera(view.camera, width, height)};
+  const int width = context.view.image.width, height = context.view.image.height;
   Film film(width, height);
   integrator.addChannels(context, film);
   std::atomic<std::size_t> done{0};
@@ -32,10 +34,19 @@ Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& i
   return film;
 }
 
+}  // namespace
+
+Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
+                const ProgressFn& progress, RenderStats* stats) {
+  const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
+  return traceTiles(context, integrator, progress, stats);
+}
+
 RenderedImage renderImage(const SceneData& data, const View& view, const ProgressFn& progress,
                           RenderStats* stats) {
   const auto integrator = makeTileIntegrator(view);
-  Film film = renderFilm(data, view, *integrator, progress, stats);
+  const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
+  Film film = traceTiles(context, *integrator, progress, stats);
   RenderedImage image;
   image.width = view.image.width;
   image.height = view.image.height;
@@ -45,7 +56,6 @@ RenderedImage renderImage(const SceneData& data, const View& view, const Progres
                              " gamma=" + std::to_string(view.model.gamma) +
                              " step=" + std::to_string(view.model.step)},
   };
-  const RenderContext context{data, view, Camera(view.camera, image.width, image.height)};
   integrator->develop(context, film, image);
   return image;
 }

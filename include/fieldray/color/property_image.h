@@ -8,6 +8,12 @@
 
 namespace fieldray {
 
+/// The channel names of the properties and of the drawn surfaces' composite, in the order
+/// the film and the .exr hold them.
+inline constexpr const char* kPropertyChannels[5] = {"M", "D", "I", "C", "A"};
+inline constexpr const char* kSurfaceChannels[5] = {"surface.W", "surface.T", "surface.R",
+                                                    "surface.G", "surface.B"};
+
 struct PropertyImage {
   int width = 0, height = 0;
   std::vector<float> M, D, I, C, A;

@@ -20,10 +20,6 @@ std::string extensionOf(const std::string& path) {
   return ext;
 }
 
-const char* const kPropertyChannels[] = {"M", "D", "I", "C", "A"};
-const char* const kSurfaceChannels[] = {"surface.W", "surface.T", "surface.R", "surface.G",
-                                        "surface.B"};
-
 }  // namespace
 
 bool isPropertyFormat(const std::string& path) { return extensionOf(path) == ".exr"; }
@@ -43,8 +39,11 @@ void checkOutputPath(const std::string& path) {
 }
 
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
-  std::vector<NamedChannel> out = {
-      {"M", &image.M}, {"D", &image.D}, {"I", &image.I}, {"C", &image.C}, {"A", &image.A}};
+  std::vector<NamedChannel> out = {{kPropertyChannels[0], &image.M},
+                                   {kPropertyChannels[1], &image.D},
+                                   {kPropertyChannels[2], &image.I},
+                                   {kPropertyChannels[3], &image.C},
+                                   {kPropertyChannels[4], &image.A}};
   if (image.hasSurfaces()) {
     out.push_back({kSurfaceChannels[0], &image.surfaceW});
     out.push_back({kSurfaceChannels[1], &image.surfaceT});

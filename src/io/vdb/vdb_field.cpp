@@ -165,24 +165,21 @@ SparseGridField loadSparseVdbField(const FieldDesc& desc) {
   openvdb::BoolGrid::Ptr dilated = dilatedTopology(grid);
   dilated->tree().voxelizeActiveTiles();
 
-  std::vector<openvdb::Coord> origins;
   std::vector<std::array<int, 3>> leafOrigins;
-  origins.reserve(dilated->tree().leafCount());
-  leafOrigins.reserve(origins.capacity());
-  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf) {
-    origins.push_back(leaf->origin());
+  leafOrigins.reserve(dilated->tree().leafCount());
+  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf)
     leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
-  }
   BrickSamples bricks(grid.background());
   bricks.allocate(leafOrigins);
   // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
   // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 64),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       auto accessor = grid.getConstAccessor();
                       constexpr int n = BrickSamples::kSide;
                       for (std::size_t b = r.begin(); b < r.end(); ++b) {
-                        const openvdb::Coord& o = origins[b];
+                        const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1],
+                                               leafOrigins[b][2]);
                         float* v = bricks.brick(b);
                         const auto* leaf = grid.tree().probeConstLeaf(o);
                         for (int k = 0; k < n; ++k)
