@@ -15,6 +15,7 @@ include(cmake/Warnings.cmake)
 add_library(fieldray_core STATIC
   src/color/color_map.cpp
   src/color/colorize.cpp
+  src/color/recolor.cpp
   src/field/active_spans.cpp
   src/field/brick_samples.cpp
   src/field/dense_samples.cpp
@@ -31,6 +32,7 @@ add_library(fieldray_core STATIC
   src/io/vdb/vdb_field.cpp
   src/io/volume/field_values.cpp
   src/io/volume/load_grid.cpp
+  src/io/volume/memory_field.cpp
   src/io/volume/mhd_field.cpp
   src/io/volume/nrrd_field.cpp
   src/io/volume/raw_field.cpp
@@ -61,6 +63,8 @@ target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
   PRIVATE OpenImageIO::OpenImageIO assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY})
 fieldray_target_options(fieldray_core)
+# Linked into the Python module too, which is a shared object.
+set_target_properties(fieldray_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(fieldray
   src/cli/main.cpp
@@ -69,11 +73,47 @@ add_executable(fieldray
   src/cli/cmd_convert.cpp
   src/cli/cmd_info.cpp
   src/cli/cmd_sweep.cpp
-  src/cli/color_output.cpp
 )
 target_link_libraries(fieldray PRIVATE fieldray_core CLI11::CLI11 OpenImageIO::OpenImageIO)
+target_compile_definitions(fieldray PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
 set_target_properties(fieldray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray)
+
+# The Python module (docs/design.md §10): `fieldray._core` and the pure-Python package, built
+# into build/python/fieldray, so `PYTHONPATH=build/python python3 -c "import fieldray"`.
+# Debian's interpreter by default, whose numpy and pytest come from Debian packages.
+option(FIELDRAY_PYTHON "Build the Python module" ON)
+if(FIELDRAY_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  # NO_EXTRAS: no link-time optimisation of the whole core (minutes on 2 cores).
+  pybind11_add_module(fieldray_python MODULE NO_EXTRAS src/python/module.cpp src/python/rendered.cpp)
+  set(FIELDRAY_PYTHON_PACKAGE ${CMAKE_BINARY_DIR}/python/fieldray)
+  set_target_properties(fieldray_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${FIELDRAY_PYTHON_PACKAGE})
+  target_link_libraries(fieldray_python PRIVATE fieldray_core)
+  target_compile_definitions(fieldray_python PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
+  target_include_directories(fieldray_python PRIVATE src)
+  fieldray_target_options(fieldray_python)
+  set(FIELDRAY_PYTHON_FILES __init__.py _core.pyi py.typed)
+  foreach(f ${FIELDRAY_PYTHON_FILES})
+    add_custom_command(TARGET fieldray_python POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/src/python/fieldray/${f}
+              ${FIELDRAY_PYTHON_PACKAGE}/${f})
+  endforeach()
+  # Into the interpreter's own search path under the prefix (Debian: PREFIX/lib/python3.X/
+  # dist-packages, which /usr/bin/python3 reads for PREFIX=/usr/local).
+  execute_process(COMMAND ${Python_EXECUTABLE} -c
+    "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
+    OUTPUT_VARIABLE FIELDRAY_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(FIELDRAY_PYTHON_DIR
+      "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${FIELDRAY_PYTHON_SITE}"
+      CACHE STRING "Where `cmake --install` puts the fieldray package, relative to the prefix")
+endif()
 
 option(FIELDRAY_TESTS "Build the tests" ON)
 if(FIELDRAY_TESTS)
@@ -84,6 +124,11 @@ endif()
 # `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
 include(GNUInstallDirs)
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(FIELDRAY_PYTHON)
+  install(TARGETS fieldray_python LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
+  list(TRANSFORM FIELDRAY_PYTHON_FILES PREPEND src/python/fieldray/ OUTPUT_VARIABLE files)
+  install(FILES ${files} DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
+endif()
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldray/scenes)
 install(FILES README.md docs/design.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR})

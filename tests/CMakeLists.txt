@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
+  field/test_memory_field.cpp
   field/test_mesh.cpp
   io/test_convert.cpp
   io/test_formats.cpp
@@ -33,4 +34,14 @@ fieldray_target_options(fieldray_bench)
 # The install tree works on its own: install into the build folder, render an installed scene.
 add_test(NAME Install.InstalledBinaryRendersAnInstalledScene
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
+          "-DPYTHON=$<$<BOOL:${FIELDRAY_PYTHON}>:${Python_EXECUTABLE}>" "-DPYDIR=${FIELDRAY_PYTHON_DIR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+
+# The Python module, imported from the build tree by Debian's interpreter and pytest.
+if(FIELDRAY_PYTHON)
+  add_test(NAME Python.Module
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 600)
+endif()

@@ -1,5 +1,7 @@
 # Installs BUILD into PREFIX, then renders the installed Figure 6 scene with the installed
-# binary and checks the image exists (run by ctest; see tests/CMakeLists.txt).
+# binary and checks the image exists; with PYTHON and PYDIR (the package's folder under the
+# prefix), imports the installed module and renders with it (run by ctest; see
+# tests/CMakeLists.txt).
 file(REMOVE_RECURSE ${PREFIX})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX}
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -17,5 +19,18 @@ execute_process(COMMAND ${PREFIX}/bin/fieldray render ${PREFIX}/share/fieldray/s
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${PREFIX}/two-charges.png)
   message(FATAL_ERROR "the installed binary did not render the installed scene: ${rc}")
+endif()
+if(PYTHON)
+  foreach(f __init__.py _core.pyi py.typed)
+    if(NOT EXISTS ${PREFIX}/${PYDIR}/fieldray/${f})
+      message(FATAL_ERROR "not installed: ${PYDIR}/fieldray/${f}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYDIR} ${PYTHON} -c
+    "import fieldray; p = fieldray.Scene('${PREFIX}/share/fieldray/scenes/two-charges.json').render(image={'width': 16, 'height': 16}); assert fieldray.__file__.startswith('${PREFIX}') and p.A.max() > 0"
+    RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed Python module did not render: ${rc}")
+  endif()
 endif()
 file(REMOVE_RECURSE ${PREFIX})

@@ -1,5 +1,7 @@
-#include "color_output.h"
+// `fieldray color`: a saved property image re-mapped into colour and written (the colour
+// phase itself is the library's color/recolor.h, shared with every render and with Python).
 #include "commands.h"
+#include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
 
@@ -10,33 +12,17 @@ int runColor(const ColorOptions& options) {
     checkOutputPath(out);
     if (out == options.input) throw InputError(out, "", "output would overwrite the input");
   }
-  ImageMetadata metadata;
-  const PropertyImage properties = readPropertyImage(options.input, metadata);
-  nlohmann::json scene = nlohmann::json::object();
-  for (const auto& [key, value] : metadata) {
-    if (key != "fieldray:scene") continue;
-    checkJsonNesting(value, options.input);
-    try {
-      scene = nlohmann::json::parse(value);
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(options.input, "", "metadata fieldray:scene is not valid JSON");
-    }
-  }
-  if (!scene.is_object())
-    throw InputError(options.input, "", "metadata fieldray:scene is not a JSON object");
-  if (!scene.contains("color")) scene["color"] = nlohmann::json::object();
+  SavedProperties saved = readSavedProperties(options.input);
   for (const std::string& assignment : options.overrides) {
     if (assignment.rfind("color.", 0) != 0)
       throw InputError(
           "", "", "--set: fieldray color only changes color.* keys, got \"" + assignment + "\"");
-    applyOverride(scene, assignment);
+    applyOverride(saved.scene, assignment);
   }
-  // The stored scene names the mode and the mapping; parsing opens no data file.
-  const SceneDesc desc = parseScene(scene, options.input);
-  ImageMetadata kept;
-  for (const auto& [key, value] : metadata)
-    if (key == "fieldray:field_range" || key == "fieldray:model") kept.emplace_back(key, value);
-  writeColored(options.outputs, properties, desc, kept);
+  const ColoredImage colored =
+      recolor(saved.properties, saved.scene, options.input, std::move(saved.kept));
+  writeImages(options.outputs, saved.properties.width, saved.properties.height, colored.rgb,
+              propertyChannels(saved.properties), colored.metadata);
   return 0;
 }
 

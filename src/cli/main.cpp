@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fieldray: a ray tracer for 3D scalar fields (Sabella 1988)", "fieldray"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all");
-  app.set_version_flag("--version", "fieldray 0.1.0");
+  app.set_version_flag("--version", "fieldray " FIELDRAY_VERSION);
   int threads = 0;
 
   cli::RenderOptions render;

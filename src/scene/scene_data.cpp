@@ -66,10 +66,14 @@ ValueRange SceneData::valueRange() const {
 }
 
 std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc) {
+  return buildSceneData(desc, loadField(desc.field));
+}
+
+std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field) {
   auto data = std::make_shared<SceneData>();
   data->key = dataKey(desc);
-  // Load in the data's own world, then fit (docs/design.md §2).
-  data->field = loadField(desc.field);
+  // Loaded in the data's own world, then fitted (docs/design.md §2).
+  data->field = std::move(field);
   checkIndexMap(data->field, desc.field);
   Vec3d lo, hi;
   std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, data->field);

@@ -29,6 +29,20 @@ const char* propertyName(Property p) {
   return "?";
 }
 
+const char* modeName(Mode mode) {
+  switch (mode) {
+    case Mode::Threshold:
+      return "threshold";
+    case Mode::Slice:
+      return "slice";
+    case Mode::Xray:
+      return "xray";
+    case Mode::Emitter:
+      break;
+  }
+  return "emitter";
+}
+
 ColorDesc::ColorDesc() {
   hue.property = Property::M;
   saturation.property = Property::D;

@@ -2,10 +2,12 @@
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <atomic>
 
 #include "fieldray/color/colorize.h"
+#include "fieldray/util/float_environment.h"
 #include "tile_loop.h"
 
 namespace fieldray {
@@ -21,7 +23,12 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
   std::atomic<std::size_t> done{0};
   std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
-  // 16×16 tiles; pixels are independent, so any schedule gives the same film.
+  // 16×16 tiles; pixels are independent, so any schedule gives the same film. The workers
+  // take the floating-point settings the context captures here.
+  const DefaultFloatEnvironment environment;  // nests: a no-op under renderImage's
+  tbb::task_group_context tbbContext(
+      tbb::task_group_context::isolated,
+      tbb::task_group_context::default_traits | tbb::task_group_context::fp_settings);
   tbb::parallel_for(
       tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
       [&](const tbb::blocked_range2d<int>& r) {
@@ -29,7 +36,8 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
         samples += integrator.renderTile(context, tile, film);
         const std::size_t n = done += r.rows().size() * r.cols().size();
         if (progress) progress(n / total);
-      });
+      },
+      tbb::auto_partitioner(), tbbContext);
   if (stats) *stats = {std::size_t(width) * height, samples.load()};
   return film;
 }
@@ -44,6 +52,7 @@ Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& i
 
 RenderedImage renderImage(const SceneData& data, const View& view, const ProgressFn& progress,
                           RenderStats* stats) {
+  const DefaultFloatEnvironment environment;  // the colour phase too
   const auto integrator = makeTileIntegrator(view);
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
   Film film = traceTiles(context, *integrator, progress, stats);

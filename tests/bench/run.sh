@@ -7,7 +7,8 @@
 #  3. load once (issue #10): 20 animation frames and a 3x3 sweep of a 256^3 float32 raw field
 #     at 64^2 against one frame;
 #  4. a sparse 300-blob cloud against vdb_render (issue #11);
-#  5. convert of a 512^3 float32 volume.
+#  5. convert of a 512^3 float32 volume;
+#  6. 20 renders of one loaded 256^3 field from Python against 20 CLI processes (issue #14).
 # Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -96,3 +97,7 @@ read -r secs kib < "$tmp/time.txt"
 printf '\nconvert 512^3 float32 (512 MiB): %.2f s, %.0f MB/s of input, peak memory %.0f MiB\n' "$secs" \
   "$(echo "512 * 1.048576 / $secs" | bc -l)" "$(echo "$kib / 1024" | bc -l)"
 cat "$tmp/convert.txt"
+
+# Issue #14: one loaded field rendered 20 times from Python against 20 CLI processes.
+printf '\n'
+PYTHONPATH="$root/build/python" /usr/bin/python3 "$root/tests/bench/python_bench.py" "$root/build/fieldray"

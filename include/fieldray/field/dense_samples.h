@@ -1,9 +1,13 @@
 // A dense, vertex-centred lattice of float samples in local index space, x fastest, with
 // trilinear interpolation (and its exact gradient). Sampling clamps positions to the lattice,
 // so a position a rounding error outside the extent reads the boundary value.
+// The samples are owned (readers fill them through data()) or borrowed read-only from memory
+// someone else keeps alive (a numpy array handed over by the Python module, docs/design.md §10),
+// so a caller's volume is rendered without a copy.
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "fieldray/math/geometry.h"
@@ -15,14 +19,24 @@ class DenseSamples {
   DenseSamples() = default;
   /// Every dimension >= 2.
   DenseSamples(int nx, int ny, int nz, float fill = 0);
+  /// Borrows nx·ny·nz samples, x fastest, that `owner` keeps alive; they are never written.
+  static DenseSamples borrow(int nx, int ny, int nz, const float* values,
+                             std::shared_ptr<const void> owner);
+
+  DenseSamples(const DenseSamples& other) { *this = other; }
+  DenseSamples& operator=(const DenseSamples& other);
+  DenseSamples(DenseSamples&&) noexcept = default;  // a moved vector keeps its buffer
+  DenseSamples& operator=(DenseSamples&&) noexcept = default;
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   int nz() const { return nz_; }
-  std::size_t size() const { return values_.size(); }
-  float* data() { return values_.data(); }
-  const float* data() const { return values_.data(); }
-  float& at(int i, int j, int k) { return values_[index(i, j, k)]; }
+  std::size_t size() const { return sliceSize_ * std::size_t(nz_); }
+  bool borrowed() const { return owner_ != nullptr; }
+  /// Writable samples; only for owned samples (std::logic_error when borrowed).
+  float* data();
+  const float* data() const { return values_; }
+  float& at(int i, int j, int k) { return data()[index(i, j, k)]; }
   float at(int i, int j, int k) const { return values_[index(i, j, k)]; }
 
   /// Nothing to remember between lookups (the sparse samples' Cache has).
@@ -33,7 +47,7 @@ class DenseSamples {
   /// Trilinear interpolation at local index position p.
   double sample(const Vec3d& p) const {
     Cell c = locate(p);
-    const float* v = values_.data() + c.base;
+    const float* v = values_ + c.base;
     const double x00 = v[0] + c.fx * (v[1] - v[0]);
     const double x10 = v[nx_] + c.fx * (v[nx_ + 1] - v[nx_]);
     const double x01 = v[sliceSize_] + c.fx * (v[sliceSize_ + 1] - v[sliceSize_]);
@@ -45,7 +59,7 @@ class DenseSamples {
   /// Trilinear value and its gradient with respect to the local index position.
   double sample(const Vec3d& p, Vec3d& gradient) const {
     Cell c = locate(p);
-    const float* v = values_.data() + c.base;
+    const float* v = values_ + c.base;
     const double c000 = v[0], c100 = v[1], c010 = v[nx_], c110 = v[nx_ + 1];
     const double c001 = v[sliceSize_], c101 = v[sliceSize_ + 1];
     const double c011 = v[sliceSize_ + nx_], c111 = v[sliceSize_ + nx_ + 1];
@@ -83,7 +97,9 @@ class DenseSamples {
 
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::size_t sliceSize_ = 0;
-  std::vector<float> values_;
+  std::vector<float> owned_;
+  std::shared_ptr<const void> owner_;  ///< keeps borrowed samples alive; null when owned
+  const float* values_ = nullptr;      ///< owned_.data() or the borrowed samples
 };
 
 }  // namespace fieldray

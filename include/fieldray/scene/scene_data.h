@@ -51,6 +51,10 @@ struct SceneData {
 /// Opens the data files of desc and builds the loaded part.
 std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc);
 
+/// The loaded part of desc around a field that is already in memory (in its data's own world,
+/// not yet fitted): the Python module's arrays. desc.field only names it in errors.
+std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field);
+
 /// The data-bearing keys of a parsed scene as one string (the scene folder, `field` without
 /// `range`, `fit`, `bounds`); two descriptions with equal keys share a load. Empty when the
 /// description carries no source JSON (never shared).

@@ -113,6 +113,8 @@ struct ClipDesc {
 };
 
 enum class Mode { Emitter, Threshold, Slice, Xray };
+/// The scene file's name of a mode ("emitter", "threshold", "slice", "xray").
+const char* modeName(Mode mode);
 
 /// Threshold rendering (Figure 8): the surface where v crosses `value`, or either bound of
 /// a window [lo, hi] (Figure 3a). Values in the field's raw units.

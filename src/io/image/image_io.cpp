@@ -1,5 +1,6 @@
 #include "fieldray/io/image/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -86,6 +87,25 @@ void writeVerified(const fs::path& temp, const std::string& path, const OIIO::Im
 
 }  // namespace
 
+std::vector<unsigned char> toEightBit(const std::vector<float>& rgb) {
+  std::vector<unsigned char> bytes(rgb.size());
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
+  return bytes;
+}
+
+std::vector<unsigned char> encodePng(int w, int h, const std::vector<float>& rgb) {
+  std::vector<unsigned char> file;
+  OIIO::Filesystem::IOVecOutput proxy(file);
+  auto out = OIIO::ImageOutput::create("png", &proxy);
+  const std::vector<unsigned char> bytes = toEightBit(rgb);
+  const OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
+  if (!out || !(out->open("memory.png", spec) &&
+                out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) && out->close()))
+    throw std::runtime_error("cannot encode a PNG in memory: " + OIIO::geterror());
+  return file;
+}
+
 void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
                 const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
   writeImages({path}, w, h, rgb, extra, metadata);
@@ -126,9 +146,7 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
           for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
         }
       } else {
-        bytes.resize(n * 3);
-        for (std::size_t i = 0; i < n * 3; ++i)
-          bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255));
+        bytes = toEightBit(rgb);
       }
       for (const auto& [key, value] : metadata) spec.attribute(key, value);
       writeVerified(staged.back().temp, path, spec,

@@ -42,6 +42,12 @@ void writeImages(const std::vector<std::string>& paths, int width, int height,
 void writeImage(const std::string& path, int width, int height, const std::vector<float>& rgb,
                 const std::vector<NamedChannel>& channels, const ImageMetadata& metadata);
 
+/// Colour in [0, 1] as the 8-bit formats store it: round(clamp(x) · 255).
+std::vector<unsigned char> toEightBit(const std::vector<float>& rgb);
+
+/// An interleaved RGB image as the bytes of a PNG file (a notebook's inline image).
+std::vector<unsigned char> encodePng(int width, int height, const std::vector<float>& rgb);
+
 /// Reads the M,D,I,C,A channels and the metadata of an `.exr` written by writeImage.
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata);
 

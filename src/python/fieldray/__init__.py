@@ -1,0 +1,235 @@
+"""fieldray from Python: Sabella's varying-density emitter for 3-D scalar fields.
+
+A :class:`Scene` is loaded once and rendered any number of times; each render returns
+:class:`Properties`, the per-pixel ray properties (peak M, its distance D, intensity I,
+centroid C, opacity A, or the channels of the threshold and slice modes) as numpy arrays,
+with the colour image the scene's ``color`` block maps them to.
+
+    import numpy as np, fieldray
+    x, y, z = np.mgrid[-1:1:64j, -1:1:64j, -1:1:64j]
+    scene = fieldray.Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), axes="xyz",
+                                      image={"width": 256, "height": 256})
+    props = scene.render(model={"tau": 2})
+    props.M.max(), props.colorize(hue={"property": "D"})
+
+Scenes use the JSON format of ``fieldray render`` (see the README), as a dict or a file, and
+raise ``ValueError`` (``FileNotFoundError`` for a missing file) with the command line's
+message, which names the file and the JSON path. Rendering releases the GIL; its threads are
+TBB's, so renders from several Python threads run side by side.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings
+from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+
+from . import _core
+
+__all__ = ["Scene", "Properties", "open_image"]
+__version__ = _core.__version__
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _to_json(value: Any) -> str:
+    """JSON text of a scene value; numpy scalars and arrays become numbers and lists."""
+
+    def plain(o: Any) -> Any:
+        if hasattr(o, "tolist"):
+            return o.tolist()
+        if isinstance(o, os.PathLike):
+            return os.fspath(o)
+        raise TypeError(f"{type(o).__name__} is not a scene value")
+
+    return json.dumps(value, default=plain, allow_nan=False)
+
+
+def _folder(folder: Optional[PathLike]) -> str:
+    return "" if folder is None else os.fspath(folder)
+
+
+class Properties:
+    """The result of one render: property channels and their colour image.
+
+    Channels are read-only float32 arrays of shape (height, width), row 0 at the top, that
+    share memory with the image (no copy): ``M``, ``D``, ``I``, ``C``, ``A`` in the emitter and
+    x-ray modes (``D`` and ``C`` in world units, ``M`` normalised density), and the mode's own
+    channels otherwise (``props["Z"]``, ``props["N.x"]``; see ``channels``).
+    """
+
+    def __init__(self, rendered: "_core.Rendered") -> None:
+        self._r = rendered
+
+    @property
+    def width(self) -> int:
+        return self._r.width
+
+    @property
+    def height(self) -> int:
+        return self._r.height
+
+    @property
+    def mode(self) -> str:
+        """"emitter", "xray", "threshold" or "slice"."""
+        return self._r.mode
+
+    @property
+    def channels(self) -> Tuple[str, ...]:
+        """The channel names, in the order an ``.exr`` holds them after R, G, B."""
+        return tuple(self._r.channel_names)
+
+    @property
+    def scene(self) -> Dict[str, Any]:
+        """The scene as rendered (overrides applied): ``fieldray render`` of it reproduces it."""
+        return json.loads(self._r.scene_json)
+
+    @property
+    def metadata(self) -> Dict[str, str]:
+        """The metadata an ``.exr`` of this image carries (scene, ranges, model)."""
+        return dict(self._r.metadata)
+
+    def __getitem__(self, name: str):
+        return self._r.channel(name)
+
+    @property
+    def M(self):
+        return self._r.channel("M")
+
+    @property
+    def D(self):
+        return self._r.channel("D")
+
+    @property
+    def I(self):  # noqa: E743 (the paper's name)
+        return self._r.channel("I")
+
+    @property
+    def C(self):
+        return self._r.channel("C")
+
+    @property
+    def A(self):
+        return self._r.channel("A")
+
+    @property
+    def rgb(self):
+        """The colour image as rendered: float32 (height, width, 3) in [0, 1]."""
+        return self._r.rgb()
+
+    def recolor(self, **color: Any) -> "Properties":
+        """The same properties under a changed ``color`` block, without re-tracing.
+
+        Keyword arguments are merged into the block (``hue={"property": "D"}``,
+        ``value={"range": "percentile", "percentiles": [1, 99]}``, ``legend=True``; a value of
+        None removes a key), exactly as ``fieldray color --set color.KEY=...`` does.
+        Emitter and x-ray images only.
+        """
+        return Properties(self._r.recolor(_to_json(color)))
+
+    def colorize(self, **color: Any):
+        """The colour image as uint8 (height, width, 3), as a PNG of it holds it.
+
+        With keyword arguments, under a changed ``color`` block (see :meth:`recolor`).
+        """
+        return (self.recolor(**color) if color else self)._r.rgb8()
+
+    def save(self, path: PathLike, *more: PathLike, **color: Any) -> None:
+        """Writes the image as ``fieldray render -o`` does: ``.exr`` (colour and every channel,
+        with metadata), ``.png``, ``.tif``, ``.jpg``. All paths or none are written. Keyword
+        arguments recolour first (see :meth:`recolor`)."""
+        target = self.recolor(**color) if color else self
+        target._r.save([os.fspath(p) for p in (path, *more)])
+
+    def _repr_png_(self) -> bytes:
+        return self._r.png()
+
+    def __repr__(self) -> str:
+        return (f"<fieldray.Properties {self.mode} {self.width}x{self.height} "
+                f"channels={','.join(self.channels)}>")
+
+
+class Scene:
+    """A scene loaded once and rendered many times.
+
+    ``Scene("scenes/smoke.json")`` reads a scene file; ``Scene({...})`` takes the same format
+    as a dict, whose relative paths resolve against ``folder`` (default: the current
+    directory at load). Errors are raised here, as ``fieldray render`` would report them.
+    """
+
+    def __init__(self, scene: Union[PathLike, Dict[str, Any]], *,
+                 folder: Optional[PathLike] = None) -> None:
+        if isinstance(scene, dict):
+            self._h = _core.SceneHandle.from_json(_to_json(scene), _folder(folder))
+        elif isinstance(scene, (str, os.PathLike)):
+            if folder is not None:
+                raise TypeError("folder applies to dict scenes only")
+            self._h = _core.SceneHandle.from_file(os.fspath(scene))
+        else:
+            raise TypeError("a scene is a dict or the path of a scene file")
+
+    @classmethod
+    def _wrap(cls, handle: "_core.SceneHandle") -> "Scene":
+        scene = cls.__new__(cls)
+        scene._h = handle
+        return scene
+
+    @classmethod
+    def from_array(cls, array, *, spacing: Union[float, Sequence[float]] = 1.0,
+                   origin: Sequence[float] = (0.0, 0.0, 0.0), axes: str = "xyz",
+                   folder: Optional[PathLike] = None, **scene: Any) -> "Scene":
+        """A scene of a 3-D numpy array sampled on a lattice (trilinear between samples).
+
+        ``axes="xyz"``: ``array[i, j, k]`` is the sample at x = origin + i·spacing (and j, k
+        along y, z), as yt, PyVista and VTK hold volumes; ``axes="zyx"``: ``array[k, j, i]``,
+        as ``np.fromfile(raw).reshape(nz, ny, nx)`` gives. Any real dtype. The array is used
+        in place, without a copy, when it already is float32 with x varying fastest in memory
+        (``axes="xyz"`` and Fortran order, or ``axes="zyx"`` and C order) and every sample is
+        finite; then later changes to it show in later renders, while the default
+        normalisation keeps the range it had here. Otherwise one float32 copy is made, with
+        NaN and -inf read as the finite minimum and +inf as the maximum, as raw files are.
+        Other keyword arguments are scene blocks (``image=``, ``camera=``, ``model=``,
+        ``field={"range": [lo, hi]}`` …).
+        """
+        h = (spacing,) * 3 if isinstance(spacing, (int, float)) else tuple(spacing)
+        return cls._wrap(_core.SceneHandle.from_array(
+            array, axes, [float(v) for v in h], [float(v) for v in origin], _to_json(scene),
+            _folder(folder)))
+
+    @classmethod
+    def from_mesh(cls, points, tets, values, *, folder: Optional[PathLike] = None,
+                  **scene: Any) -> "Scene":
+        """A scene of a linear tetrahedral mesh: ``points`` (N, 3) node coordinates, ``tets``
+        (M, 4) node indices (either orientation), ``values`` (N,) one scalar per node. The
+        field is exact on every tet, as for mesh files. Keyword arguments as for
+        :meth:`from_array`."""
+        return cls._wrap(_core.SceneHandle.from_mesh(points, tets, values, _to_json(scene),
+                                                     _folder(folder)))
+
+    @property
+    def scene(self) -> Dict[str, Any]:
+        """The scene as given (for arrays, the field block describes them as a raw file)."""
+        return json.loads(self._h.scene_json())
+
+    def render(self, *assignments: str, **overrides: Any) -> Properties:
+        """Renders the scene once.
+
+        ``overrides`` are merged into the scene's blocks (JSON merge patch: ``model={"tau":
+        2}`` changes only τ; None removes a key); ``assignments`` are ``--set`` strings
+        (``"camera.orbit.degrees=30"``). A change of a data-bearing key (``field`` but its
+        range, ``fit``, ``bounds``) reloads; any other reuses the loaded data.
+        """
+        rendered, loaded_warnings = self._h.render(_to_json(overrides), list(assignments))
+        for w in loaded_warnings:
+            warnings.warn(w, RuntimeWarning, stacklevel=2)
+        return Properties(rendered)
+
+    def __repr__(self) -> str:
+        return f"<fieldray.Scene {self._h.file()}>"
+
+
+def open_image(path: PathLike) -> Properties:
+    """A property image written by ``fieldray render`` (an ``.exr``), for re-mapping its
+    colour without re-tracing (:meth:`Properties.recolor`), as ``fieldray color`` does."""
+    return Properties(_core.Rendered.read(os.fspath(path)))

@@ -1,0 +1,295 @@
+// `fieldray._core`: the compiled half of the Python module (docs/design.md §10). The pure
+// Python package `fieldray` (src/python/fieldray/__init__.py) wraps it: it turns dicts into
+// JSON text and keyword arguments into merge patches, so this file sees only strings, numbers
+// and numpy buffers. Loaded data and views split as in the CLI (scene/scene_data.h,
+// scene/view.h): a Scene loads once and renders every call from that load, reloading only when
+// an override changes a data-bearing key. The GIL is released while loading and rendering;
+// the threads are TBB's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+#include <variant>
+
+#include "fieldray/io/volume/memory_field.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/util/error.h"
+#include "rendered.h"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace fieldray::python {
+namespace {
+
+/// Scenes from dicts and arrays are named like this in errors ("<scene>: model.tau: …"); a
+/// name in angle brackets is never taken for a missing file.
+constexpr const char* kDictScene = "<scene>";
+constexpr const char* kArrayFile = "<numpy array>";
+constexpr const char* kMeshFile = "<mesh arrays>";
+
+nlohmann::json parseJsonText(const std::string& text, const std::string& what) {
+  checkJsonNesting(text, what);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(what, "", std::string("invalid JSON: ") + e.what());
+  }
+}
+
+/// A field handed over in memory, kept unfitted so that every load fits a copy (copies of a
+/// grid share its borrowed samples). Sparse grids are never handed over, so Field itself,
+/// which holds move-only bricks, is not needed here.
+using GivenField = std::variant<std::monostate, GridField, TetMeshField>;
+
+/// A scene: its JSON, and the data loaded from it (or the field handed over in memory).
+class SceneHandle {
+ public:
+  SceneHandle(nlohmann::json scene, std::string file, GivenField given = {})
+      : scene_(std::move(scene)), file_(std::move(file)), given_(std::move(given)) {
+    if (!scene_.is_object()) throw InputError(file_, "", "a scene is a JSON object");
+    parseScene(scene_, file_);  // validate now: errors belong to the constructor
+  }
+
+  const nlohmann::json& scene() const { return scene_; }
+  const std::string& file() const { return file_; }
+  /// The first sample of a lattice handed over in memory (0 otherwise), and whether it is
+  /// borrowed rather than copied: the Python tests check that no copy was made.
+  std::uintptr_t samplesAddress() const {
+    const GridField* grid = std::get_if<GridField>(&given_);
+    return grid ? std::uintptr_t(grid->samples.data()) : 0;
+  }
+  bool samplesBorrowed() const {
+    const GridField* grid = std::get_if<GridField>(&given_);
+    return grid && grid->samples.borrowed();
+  }
+
+  /// The scene with a merge patch (RFC 7386) and `--set` assignments applied.
+  nlohmann::json withOverrides(const std::string& patchText,
+                               const std::vector<std::string>& assignments) const {
+    nlohmann::json json = scene_;
+    json.merge_patch(parseJsonText(patchText, file_));
+    for (const std::string& assignment : assignments) {
+      try {
+        applyOverride(json, assignment);
+      } catch (const InputError& e) {
+        throw InputError(file_, e.jsonPath(), e.message());
+      }
+    }
+    if (hasGivenField()) {
+      // The field came from memory: only its view key (range) may change.
+      auto dataOf = [](nlohmann::json field) {
+        if (field.is_object()) field.erase("range");
+        return field;
+      };
+      if (dataOf(json.value("field", nlohmann::json())) != dataOf(scene_["field"]))
+        throw InputError(file_, "field",
+                         "a scene made from arrays keeps its field; only field.range may change");
+    }
+    return json;
+  }
+
+  /// Renders the scene with overrides; `warnings` receives the load's warnings when this call
+  /// loaded. Thread-safe: the data cache is locked, the render runs on immutable data.
+  std::shared_ptr<Rendered> render(const nlohmann::json& json, std::vector<std::string>& warnings) {
+    const SceneDesc desc = parseScene(json, file_);
+    std::shared_ptr<const SceneData> data;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!data_ || data_->key != dataKey(desc)) {
+        data_ = hasGivenField() ? buildSceneData(desc, givenCopy()) : loadSceneData(desc);
+        warnings = data_->warnings;
+      }
+      data = data_;
+    }
+    const View view = makeView(*data, desc);
+    auto image = std::make_shared<RenderedImage>(renderImage(*data, view));
+    return std::make_shared<Rendered>(std::move(image), json, file_, desc.mode);
+  }
+
+ private:
+  bool hasGivenField() const { return given_.index() != 0; }
+  Field givenCopy() const {
+    if (const auto* grid = std::get_if<GridField>(&given_)) return *grid;
+    return std::get<TetMeshField>(given_);
+  }
+
+  nlohmann::json scene_;
+  std::string file_;
+  GivenField given_;
+  std::mutex mutex_;
+  std::shared_ptr<const SceneData> data_;
+};
+
+/// Keeps a Python object alive from C++ (borrowed samples); the GIL is taken to let it go,
+/// since the last owner may be dropped on a thread that released it.
+std::shared_ptr<const void> holdPython(py::object object) {
+  return std::shared_ptr<const void>(new py::object(std::move(object)), [](const void* p) {
+    py::gil_scoped_acquire gil;
+    delete static_cast<const py::object*>(p);
+  });
+}
+
+nlohmann::json sceneOf(const std::string& text, const std::string& file) {
+  return text.empty() ? nlohmann::json::object() : parseJsonText(text, file);
+}
+
+std::string sceneFileIn(const std::string& folder) {
+  return folder.empty() ? kDictScene : (fs::path(folder) / kDictScene).string();
+}
+
+/// The raw-file description of an array's samples, so that the scene as rendered says what
+/// `a.astype("<f4").tofile(...)` in x-fastest order would give `fieldray render`.
+nlohmann::json arrayFieldBlock(const nlohmann::json& given, int nx, int ny, int nz,
+                               const Vec3d& spacing, const Vec3d& origin) {
+  nlohmann::json field = {{"type", "raw"},
+                          {"file", kArrayFile},
+                          {"dims", {nx, ny, nz}},
+                          {"dtype", "float32"},
+                          {"spacing", {spacing.x(), spacing.y(), spacing.z()}},
+                          {"origin", {origin.x(), origin.y(), origin.z()}}};
+  if (given.is_object())
+    for (const auto& [key, value] : given.items())
+      if (key != "range")
+        throw InputError(kArrayFile, "field." + key,
+                         "from_array sets the field; give only field.range");
+  if (given.is_object() && given.contains("range")) field["range"] = given["range"];
+  return field;
+}
+
+SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array<double, 3> h,
+                            std::array<double, 3> o, const std::string& sceneText,
+                            const std::string& folder) {
+  if (axes != "xyz" && axes != "zyx")
+    throw InputError(kArrayFile, "axes",
+                     "axes must be \"xyz\" (a[x, y, z]) or \"zyx\" (a[z, y, x])");
+  if (array.ndim() != 3)
+    throw InputError(kArrayFile, "",
+                     "expected a 3-D array, got " + std::to_string(array.ndim()) + "-D");
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw InputError(
+        kArrayFile, "",
+        std::string("expected a real dtype (float, int, uint), got kind '") + kind + "'");
+  const bool xyz = axes == "xyz";
+  // numpy's own conversion to float32 in x-fastest order: a no-op (same buffer) when the
+  // array already is that, else one converted copy.
+  py::array_t<float> samples =
+      xyz ? py::array_t<float>(
+                py::array_t<float, py::array::f_style | py::array::forcecast>::ensure(array))
+          : py::array_t<float>(
+                py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array));
+  if (!samples) throw py::error_already_set();
+  auto dim = [&](int axis) {
+    const py::ssize_t n = samples.shape(xyz ? axis : 2 - axis);
+    if (n > (1 << 20)) throw InputError(kArrayFile, "", "an axis longer than 2^20 samples");
+    return int(n);
+  };
+  const int nx = dim(0), ny = dim(1), nz = dim(2);
+  const Vec3d spacing(h[0], h[1], h[2]), origin(o[0], o[1], o[2]);
+  nlohmann::json scene = sceneOf(sceneText, kArrayFile);
+  if (!scene.is_object()) throw InputError(kArrayFile, "", "the scene is a JSON object");
+  scene["field"] =
+      arrayFieldBlock(scene.value("field", nlohmann::json()), nx, ny, nz, spacing, origin);
+  const std::string file = sceneFileIn(folder);
+  FieldDesc desc;
+  desc.file = kArrayFile;
+  const float* data = samples.data();
+  GridField field =
+      gridFieldFromMemory(nx, ny, nz, data, holdPython(samples), spacing, origin, desc);
+  return new SceneHandle(std::move(scene), file, GivenField(std::move(field)));
+}
+
+SceneHandle* sceneFromMesh(
+    py::array_t<double, py::array::c_style | py::array::forcecast> points,
+    py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> tets,
+    py::array_t<double, py::array::c_style | py::array::forcecast> values,
+    const std::string& sceneText, const std::string& folder) {
+  if (points.ndim() != 2 || points.shape(1) != 3)
+    throw InputError(kMeshFile, "points", "expected an (N, 3) array of node coordinates");
+  if (tets.ndim() != 2 || tets.shape(1) != 4)
+    throw InputError(kMeshFile, "tets", "expected an (M, 4) array of node indices");
+  if (values.ndim() != 1 || values.shape(0) != points.shape(0))
+    throw InputError(kMeshFile, "values",
+                     "expected one value per node (" + std::to_string(points.shape(0)) + ")");
+  nlohmann::json scene = sceneOf(sceneText, kMeshFile);
+  if (!scene.is_object()) throw InputError(kMeshFile, "", "the scene is a JSON object");
+  nlohmann::json given = scene.value("field", nlohmann::json());
+  nlohmann::json field = {{"type", "mesh"}, {"file", kMeshFile}};
+  if (given.is_object())
+    for (const auto& [key, value] : given.items()) {
+      if (key != "range")
+        throw InputError(kMeshFile, "field." + key,
+                         "from_mesh sets the field; give only field.range");
+      field["range"] = value;
+    }
+  scene["field"] = field;
+  FieldDesc desc;
+  desc.file = kMeshFile;
+  TetMeshField mesh = [&] {
+    py::gil_scoped_release release;
+    return tetMeshFieldFromMemory(points.data(), std::size_t(points.shape(0)), tets.data(),
+                                  std::size_t(tets.shape(0)), values.data(), desc);
+  }();
+  return new SceneHandle(std::move(scene), sceneFileIn(folder), GivenField(std::move(mesh)));
+}
+
+/// InputError → FileNotFoundError when it names a file that does not exist, else ValueError;
+/// the message is the CLI's line without "fieldray: error: ".
+void translateInputError(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const InputError& e) {
+    std::error_code ec;
+    const bool missing = !e.file().empty() && e.file().front() != '<' &&
+                         e.file().find("/<") == std::string::npos && !fs::exists(e.file(), ec);
+    PyErr_SetString(missing ? PyExc_FileNotFoundError : PyExc_ValueError, e.what());
+  }
+}
+
+}  // namespace
+}  // namespace fieldray::python
+
+PYBIND11_MODULE(_core, m) {
+  using namespace fieldray;
+  using namespace fieldray::python;
+  m.doc() = "fieldray's compiled core; use the `fieldray` package, not this module.";
+  m.attr("__version__") = FIELDRAY_VERSION;
+  py::register_exception_translator(&translateInputError);
+
+  py::class_<SceneHandle>(m, "SceneHandle")
+      .def_static(
+          "from_file",
+          [](const std::string& path) { return new SceneHandle(readJsonFile(path), path); },
+          py::call_guard<py::gil_scoped_release>())
+      .def_static(
+          "from_json",
+          [](const std::string& text, const std::string& folder) {
+            const std::string file = sceneFileIn(folder);
+            return new SceneHandle(parseJsonText(text, file), file);
+          },
+          py::call_guard<py::gil_scoped_release>())
+      .def_static("from_array", &sceneFromArray)
+      .def_static("from_mesh", &sceneFromMesh)
+      .def("scene_json", [](const SceneHandle& s) { return s.scene().dump(); })
+      .def("file", &SceneHandle::file)
+      .def("render",
+           [](SceneHandle& s, const std::string& patch, const std::vector<std::string>& sets) {
+             std::vector<std::string> warnings;
+             std::shared_ptr<Rendered> out;
+             {
+               py::gil_scoped_release release;
+               out = s.render(s.withOverrides(patch, sets), warnings);
+             }
+             return py::make_tuple(out, warnings);
+           })
+      .def("samples_address", &SceneHandle::samplesAddress)
+      .def("samples_borrowed", &SceneHandle::samplesBorrowed);
+
+  bindRendered(m);
+}

@@ -1,0 +1,268 @@
+"""The Python module against the command line (run by ctest: tests/CMakeLists.txt).
+
+The truth for every render is `fieldray render` of the same data written as a file by the
+test itself: the module must give the same channels bit for bit. FIELDRAY_BINARY names the
+CLI, FIELDRAY_SOURCE_DIR the repository (for ../shared/data and scenes/).
+"""
+
+import json
+import os
+import subprocess
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fieldray
+
+BINARY = os.environ["FIELDRAY_BINARY"]
+SOURCE = Path(os.environ["FIELDRAY_SOURCE_DIR"])
+SHARED = SOURCE.parent / "shared" / "data"
+CHANNELS = ("M", "D", "I", "C", "A")
+
+
+def blobs(nx=40, ny=32, nz=24):
+    """Two Gaussian blobs, a[i, j, k] at (x, y, z) = (i, j, k) · 0.1."""
+    x, y, z = np.meshgrid(np.arange(nx) * 0.1, np.arange(ny) * 0.1, np.arange(nz) * 0.1,
+                          indexing="ij")
+    a = np.exp(-((x - 1.5) ** 2 + (y - 1.6) ** 2 + (z - 1.2) ** 2) / 0.3)
+    a += 0.6 * np.exp(-((x - 2.6) ** 2 + (y - 1.0) ** 2 + (z - 1.0) ** 2) / 0.1)
+    return a  # float64, C order
+
+
+VIEW = {"image": {"width": 48, "height": 40},
+        "color": {"hue": "M", "saturation": "D", "value": "I"}}
+
+
+def run_cli(*args, check=True):
+    done = subprocess.run([BINARY, *map(str, args)], capture_output=True, text=True,
+                          timeout=120)
+    if check:
+        assert done.returncode == 0, done.stderr
+    return done
+
+
+def cli_render(tmp_path, scene, *extra, name="cli"):
+    """`fieldray render` of a scene dict; the property image read back."""
+    scene_file = tmp_path / f"{name}.json"
+    scene_file.write_text(json.dumps(scene))
+    out = tmp_path / f"{name}.exr"
+    run_cli("render", scene_file, "-o", out, "-q", *extra)
+    return fieldray.open_image(out)
+
+
+def as_raw_file(props, tmp_path, array_xyz):
+    """The scene a render of an array used, with the array written as the raw file its field
+    block describes (float32, x fastest)."""
+    raw = tmp_path / "field.raw"
+    np.ascontiguousarray(array_xyz.transpose(2, 1, 0), dtype="<f4").tofile(raw)
+    scene = props.scene
+    assert scene["field"]["type"] == "raw" and scene["field"]["file"] == "<numpy array>"
+    scene["field"]["file"] = str(raw)
+    return scene
+
+
+def assert_same_channels(a, b, names=CHANNELS):
+    for c in names:
+        assert np.array_equal(a[c], b[c]), c
+    assert np.array_equal(a.rgb, b.rgb)
+
+
+def test_numpy_field_equals_cli_render_of_the_same_raw_file(tmp_path):
+    a = blobs()
+    props = fieldray.Scene.from_array(a, spacing=0.1, **VIEW).render()
+    assert props.channels == CHANNELS and props.M.shape == (40, 48)
+    assert props.A.max() > 0.1, "the blobs are in view"
+    assert_same_channels(props, cli_render(tmp_path, as_raw_file(props, tmp_path, a)))
+
+
+def test_both_axis_orders_and_any_dtype_give_the_same_render():
+    a = blobs()
+    base = fieldray.Scene.from_array(a.astype(np.float32), spacing=0.1, **VIEW).render()
+    zyx = fieldray.Scene.from_array(np.ascontiguousarray(a.transpose(2, 1, 0)), axes="zyx",
+                                    spacing=0.1, **VIEW).render()
+    fortran = fieldray.Scene.from_array(np.asfortranarray(a, dtype=np.float32), spacing=0.1,
+                                        **VIEW).render()
+    assert_same_channels(base, zyx)
+    assert_same_channels(base, fortran)
+    u8 = (a / a.max() * 255).astype(np.uint8)
+    as_u8 = fieldray.Scene.from_array(u8, spacing=0.1, **VIEW).render()
+    as_f32 = fieldray.Scene.from_array(u8.astype(np.float32), spacing=0.1, **VIEW).render()
+    assert_same_channels(as_u8, as_f32)
+
+
+def test_the_array_is_not_copied():
+    a = np.asfortranarray(blobs(256, 256, 128), dtype=np.float32)  # 32 MiB, x fastest
+
+    def rss():
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+    before = rss()
+    scene = fieldray.Scene.from_array(a, spacing=0.01, image={"width": 16, "height": 16})
+    scene.render()
+    assert scene._h.samples_borrowed()
+    assert scene._h.samples_address() == a.ctypes.data
+    assert rss() - before < a.nbytes / 4, "the scene holds no second copy"
+    # C order with axes="xyz" is y/z fastest: one converted copy, same render.
+    c_order = np.ascontiguousarray(a)
+    copied = fieldray.Scene.from_array(c_order, spacing=0.01, image={"width": 16, "height": 16})
+    assert copied._h.samples_address() != c_order.ctypes.data
+    assert_same_channels(scene.render(), copied.render())
+
+
+def test_non_finite_samples_are_read_as_a_raw_file_reads_them_and_the_array_is_kept(tmp_path):
+    a = np.asfortranarray(blobs(), dtype=np.float32)
+    a[3, 4, 5] = np.nan
+    a[10, 10, 10] = np.inf
+    scene = fieldray.Scene.from_array(a, spacing=0.1, **VIEW)
+    assert not scene._h.samples_borrowed(), "copied to replace the non-finite samples"
+    assert np.isnan(a[3, 4, 5]) and np.isinf(a[10, 10, 10]), "the caller's array is unchanged"
+    props = scene.render()
+    assert_same_channels(props, cli_render(tmp_path, as_raw_file(props, tmp_path, a)))
+
+
+def test_overrides_equal_set(tmp_path):
+    a = blobs()
+    scene = fieldray.Scene.from_array(a, spacing=0.1, **VIEW)
+    camera = {"eye": [0.4, 0.3, 1.6], "target": [0, 0, 0], "fov": 35}
+    props = scene.render(model={"tau": 3, "gamma": 2}, camera=camera)
+    sets = ["model.tau=3", "model.gamma=2", "camera=" + json.dumps(camera)]
+    truth = cli_render(tmp_path, as_raw_file(scene.render(), tmp_path, a),
+                       *[arg for s in sets for arg in ("--set", s)])
+    assert_same_channels(props, truth)
+    assert_same_channels(scene.render(*sets), truth)
+    assert not np.array_equal(props.I, scene.render().I)
+    assert props.scene["model"] == {"tau": 3, "gamma": 2}
+
+
+def test_a_scene_file_on_real_data_equals_the_cli(tmp_path):
+    smoke = SOURCE / "scenes" / "smoke.json"
+    if not (SHARED / "vdb" / "smoke.vdb").exists():
+        pytest.skip("../shared/data not present")
+    scene = fieldray.Scene(smoke)
+    small = {"image": {"width": 64, "height": 64}}
+    props = scene.render(**small)
+    out = tmp_path / "smoke.exr"
+    run_cli("render", smoke, "-o", out, "-q", "--set", "image.width=64", "--set",
+            "image.height=64")
+    assert_same_channels(props, fieldray.open_image(out))
+    assert props.M.max() > 0.5 and props.A.max() > 0.1
+
+
+def test_a_mesh_from_arrays_equals_the_cli_render_of_the_mesh_file(tmp_path):
+    # The unit cube as 6 tets around its diagonal, v = x + 2y - z at the nodes; half of the
+    # tets given in negative orientation (from_mesh turns them).
+    corners = np.array([[i, j, k] for k in (0, 1) for j in (0, 1) for i in (0, 1)], float)
+    values = corners @ np.array([1.0, 2.0, -1.0]) + 1
+    tets = np.array([[0, 1, 3, 7], [0, 3, 2, 7], [0, 2, 6, 7], [0, 6, 4, 7], [0, 4, 5, 7],
+                     [0, 5, 1, 7]])
+    signed = [np.linalg.det(corners[t[1:]] - corners[t[0]]) for t in tets]
+    positive = np.array([t if s > 0 else t[[0, 1, 3, 2]] for t, s in zip(tets, signed)])
+    given = positive.copy()
+    given[::2] = given[::2][:, [0, 1, 3, 2]]  # every other tet inverted
+    view = {"image": {"width": 40, "height": 40}, "model": {"tau": 1.5},
+            "color": {"hue": "M", "saturation": "D", "value": "I"}}
+    props = fieldray.Scene.from_mesh(corners, given, values, **view).render()
+    vtk = tmp_path / "cube.vtk"
+    lines = ["# vtk DataFile Version 3.0", "cube", "ASCII", "DATASET UNSTRUCTURED_GRID",
+             f"POINTS {len(corners)} double"]
+    lines += [" ".join(map(str, p)) for p in corners]
+    lines += [f"CELLS {len(positive)} {5 * len(positive)}"]
+    lines += ["4 " + " ".join(map(str, t)) for t in positive]
+    lines += [f"CELL_TYPES {len(positive)}"] + ["10"] * len(positive)
+    lines += [f"POINT_DATA {len(corners)}", "SCALARS v double 1", "LOOKUP_TABLE default"]
+    lines += [repr(v) for v in values]
+    vtk.write_text("\n".join(lines) + "\n")
+    truth = cli_render(tmp_path, {**view, "field": {"type": "mesh", "file": str(vtk)}})
+    assert_same_channels(props, truth)
+    assert props.A.max() > 0.3
+
+
+def test_bad_input_raises_the_cli_message_and_writes_nothing(tmp_path):
+    a = blobs()
+    scene_file = tmp_path / "scene.json"
+    scene = fieldray.Scene.from_array(a, spacing=0.1, **VIEW)
+    scene_file.write_text(json.dumps(as_raw_file(scene.render(), tmp_path, a)))
+    from_file = fieldray.Scene(scene_file)
+    with pytest.raises(ValueError) as raised:
+        from_file.render(model={"tau": -1})
+    cli = run_cli("render", scene_file, "-o", tmp_path / "x.png", "--set", "model.tau=-1",
+                  check=False)
+    assert cli.returncode == 2
+    assert cli.stderr.strip() == "fieldray: error: " + str(raised.value)
+    assert "model.tau" in str(raised.value) and str(scene_file) in str(raised.value)
+    with pytest.raises(ValueError, match=r"<scene>: image.width"):
+        fieldray.Scene({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+                        "image": {"width": 0}})
+    with pytest.raises(FileNotFoundError, match="no-such.vdb"):
+        fieldray.Scene({"field": {"type": "vdb", "file": str(tmp_path / "no-such.vdb")}}).render()
+    with pytest.raises(FileNotFoundError):
+        fieldray.Scene(tmp_path / "no-such.json")
+    with pytest.raises(ValueError, match="3-D array"):
+        fieldray.Scene.from_array(np.zeros((4, 4)))
+    with pytest.raises(ValueError, match="real dtype"):
+        fieldray.Scene.from_array(np.zeros((4, 4, 4), complex))
+    with pytest.raises(ValueError, match="only field.range"):
+        scene.render(field={"type": "vdb"})
+    props = scene.render()
+    good = tmp_path / "good.png"
+    with pytest.raises(OSError, match="does not exist"):
+        props.save(good, tmp_path / "missing" / "bad.png")
+    assert not good.exists(), "all outputs or none"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["field.raw", "scene.json"]
+
+
+def test_rendering_from_two_threads_at_once():
+    scene = fieldray.Scene.from_array(blobs(), spacing=0.1, image={"width": 96, "height": 80})
+    taus = [0.5, 4.0]
+    expected = [scene.render(model={"tau": t}) for t in taus]
+    got = [None, None]
+
+    def work(i):
+        for _ in range(3):
+            got[i] = scene.render(model={"tau": taus[i]})
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for e, g in zip(expected, got):
+        assert_same_channels(e, g)
+    assert not np.array_equal(expected[0].I, expected[1].I)
+
+
+def test_recolor_equals_fieldray_color_and_colorize_is_the_png_quantisation(tmp_path):
+    props = fieldray.Scene.from_array(blobs(), spacing=0.1, **VIEW).render()
+    saved = tmp_path / "p.exr"
+    props.save(saved)
+    recolored = props.recolor(hue={"property": "C"}, legend=True)
+    out = tmp_path / "c.exr"
+    run_cli("color", saved, "-o", out, "--set", 'color.hue={"property": "C"}', "--set",
+            "color.legend=true")
+    assert np.array_equal(recolored.rgb, fieldray.open_image(out).rgb)
+    assert not np.array_equal(recolored.rgb, props.rgb)
+    assert np.array_equal(recolored.M, props.M), "channels are shared, not re-traced"
+    rgb8 = props.colorize()
+    assert rgb8.dtype == np.uint8 and rgb8.shape == (40, 48, 3)
+    assert np.array_equal(rgb8, np.round(np.clip(props.rgb, 0, 1) * 255).astype(np.uint8))
+    png = props._repr_png_()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert int.from_bytes(png[16:20], "big") == 48 and int.from_bytes(png[20:24], "big") == 40
+
+
+def test_channels_are_read_only_views():
+    props = fieldray.Scene.from_array(blobs(), spacing=0.1, **VIEW).render()
+    m = props.M
+    with pytest.raises(ValueError):
+        m[0, 0] = 1
+    assert props["M"].ctypes.data == m.ctypes.data, "no copy per access"
+    with pytest.raises(KeyError):
+        props["Z"]
+    threshold = fieldray.Scene.from_array(blobs(), spacing=0.1, **VIEW).render(
+        mode="threshold", threshold={"value": 0.5})
+    assert "Z" in threshold.channels and threshold["Z"].shape == (40, 48)
+    with pytest.raises(ValueError, match="re-map"):
+        threshold.recolor(hue="D")
