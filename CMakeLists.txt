@@ -15,6 +15,7 @@ include(cmake/Warnings.cmake)
 add_library(fieldray_core STATIC
   src/color/color_map.cpp
   src/color/colorize.cpp
+  src/color/named_maps.cpp
   src/color/recolor.cpp
   src/field/active_spans.cpp
   src/field/brick_samples.cpp
@@ -43,6 +44,7 @@ add_library(fieldray_core STATIC
   src/io/vtk/vtk_field.cpp
   src/io/vtk/vtk_xml.cpp
   src/math/geometry.cpp
+  src/math/normalization.cpp
   src/scene/animation.cpp
   src/scene/json_reader.cpp
   src/scene/parse_view.cpp

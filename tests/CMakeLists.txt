@@ -2,12 +2,14 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
+  color/test_color.cpp
   field/test_memory_field.cpp
   field/test_mesh.cpp
   io/test_convert.cpp
   io/test_formats.cpp
   io/test_sparse_vdb.cpp
   model/test_integrator.cpp
+  model/test_transfer.cpp
   scene/test_scene_data.cpp
   scene/test_scene_parse.cpp
   trace/test_boundary.cpp

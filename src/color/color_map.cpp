@@ -12,13 +12,13 @@ ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
   const std::vector<float>& values = image.channel(ch.property);
   std::vector<float> covered;
   for (std::size_t i = 0; i < values.size(); ++i)
-    if (image.A[i] > 0) covered.push_back(values[i]);
-  if (covered.empty()) return {0, 1};
+    if (image.A[i] > 0 && (!ch.logScale || values[i] > 0)) covered.push_back(values[i]);
+  if (covered.empty()) return {ch.logScale ? 1.0 : 0.0, ch.logScale ? 10.0 : 1.0};
   if (ch.rangeMode == ChannelDesc::RangeMode::Image) {
     const auto [mn, mx] = std::minmax_element(covered.begin(), covered.end());
     return {*mn, *mx};
   }
-  // Nearest-rank percentiles.
+  // Nearest-rank percentiles (of the positive values on a log scale).
   std::sort(covered.begin(), covered.end());
   auto at = [&](double pct) {
     const double rank = pct / 100 * double(covered.size() - 1);
@@ -31,7 +31,12 @@ ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
 /// request.
 double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
   double n;
-  if (r.hi > r.lo) {
+  if (ch.logScale) {
+    // log x between log lo and log hi; the range is positive (parse and resolveChannel).
+    n = r.hi > r.lo ? (x > 0 ? std::log(x / r.lo) / std::log(r.hi / r.lo) : 0)
+                    : (x >= r.lo ? 1 : 0);
+    n = n > 0 ? (n < 1 ? n : 1) : 0;
+  } else if (r.hi > r.lo) {
     n = (x - r.lo) / (r.hi - r.lo);
     n = n > 0 ? (n < 1 ? n : 1) : 0;
   } else {
@@ -73,6 +78,15 @@ void hsvToRgb(double h, double s, double v, float rgb[3]) {
   rgb[2] = float(b + m);
 }
 
+void mapToRgb(NamedMap map, double x, double s, double v, float rgb[3]) {
+  float base[3];
+  sampleNamedMap(map, x, base);
+  // Saturation fades the colour towards its own luminance (Rec. 709 weights), as HSV's S
+  // fades a hue towards grey; value scales it, as HSV's V does.
+  const double grey = 0.2126 * base[0] + 0.7152 * base[1] + 0.0722 * base[2];
+  for (int c = 0; c < 3; ++c) rgb[c] = float(v * (grey + s * (base[c] - grey)));
+}
+
 ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& image) {
   return {resolveChannel(color.hue, image), resolveChannel(color.saturation, image),
           resolveChannel(color.value, image)};
@@ -90,17 +104,24 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
       for (int c = 0; c < 3; ++c) out[c] = float(color.background[c]);
       continue;
     }
-    const double h = color.hue.source == ChannelDesc::Source::Constant
-                         ? color.hue.constant
-                         : color.hueLow + (color.hueHigh - color.hueLow) *
-                                              channelValue(color.hue, ranges.hue, i);
     const double s = color.saturation.source == ChannelDesc::Source::Constant
                          ? color.saturation.constant
                          : 1 - channelValue(color.saturation, ranges.saturation, i);
     const double v = color.value.source == ChannelDesc::Source::Constant
                          ? color.value.constant
                          : channelValue(color.value, ranges.value, i);
-    hsvToRgb(h, s, v, out);
+    if (color.map == NamedMap::Hsv) {
+      const double h = color.hue.source == ChannelDesc::Source::Constant
+                           ? color.hue.constant
+                           : color.hueLow + (color.hueHigh - color.hueLow) *
+                                                channelValue(color.hue, ranges.hue, i);
+      hsvToRgb(h, s, v, out);
+    } else {
+      const double x = color.hue.source == ChannelDesc::Source::Constant
+                           ? color.hue.constant / 360
+                           : channelValue(color.hue, ranges.hue, i);
+      mapToRgb(color.map, x, s, v, out);
+    }
   }
   if (image.hasSurfaces()) {
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {

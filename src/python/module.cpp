@@ -82,14 +82,16 @@ class SceneHandle {
       }
     }
     if (hasGivenField()) {
-      // The field came from memory: only its view key (range) may change.
+      // The field came from memory: only its view keys (range, transfer) may change.
       auto dataOf = [](nlohmann::json field) {
-        if (field.is_object()) field.erase("range");
+        if (field.is_object())
+          for (const char* viewKey : kFieldViewKeys) field.erase(viewKey);
         return field;
       };
       if (dataOf(json.value("field", nlohmann::json())) != dataOf(scene_["field"]))
         throw InputError(file_, "field",
-                         "a scene made from arrays keeps its field; only field.range may change");
+                         "a scene made from arrays keeps its field; only field.range and "
+                         "field.transfer may change");
     }
     return json;
   }
@@ -143,6 +145,20 @@ std::string sceneFileIn(const std::string& folder) {
   return folder.empty() ? kDictScene : (fs::path(folder) / kDictScene).string();
 }
 
+/// Copies the view keys of a `field` block given with arrays (range, transfer) into the field
+/// block the arrays make; any other key is an error, since the arrays are the field.
+void addFieldViewKeys(const nlohmann::json& given, nlohmann::json& field, const char* file) {
+  if (!given.is_object()) return;
+  for (const auto& [key, value] : given.items()) {
+    bool viewKey = false;
+    for (const char* name : kFieldViewKeys) viewKey |= key == name;
+    if (!viewKey)
+      throw InputError(file, "field." + key,
+                       "the arrays are the field; give only field.range or field.transfer");
+    field[key] = value;
+  }
+}
+
 /// The raw-file description of an array's samples, so that the scene as rendered says what
 /// `a.astype("<f4").tofile(...)` in x-fastest order would give `fieldray render`.
 nlohmann::json arrayFieldBlock(const nlohmann::json& given, int nx, int ny, int nz,
@@ -153,12 +169,7 @@ nlohmann::json arrayFieldBlock(const nlohmann::json& given, int nx, int ny, int 
                           {"dtype", "float32"},
                           {"spacing", {spacing.x(), spacing.y(), spacing.z()}},
                           {"origin", {origin.x(), origin.y(), origin.z()}}};
-  if (given.is_object())
-    for (const auto& [key, value] : given.items())
-      if (key != "range")
-        throw InputError(kArrayFile, "field." + key,
-                         "from_array sets the field; give only field.range");
-  if (given.is_object() && given.contains("range")) field["range"] = given["range"];
+  addFieldViewKeys(given, field, kArrayFile);
   return field;
 }
 
@@ -221,13 +232,7 @@ SceneHandle* sceneFromMesh(
   if (!scene.is_object()) throw InputError(kMeshFile, "", "the scene is a JSON object");
   nlohmann::json given = scene.value("field", nlohmann::json());
   nlohmann::json field = {{"type", "mesh"}, {"file", kMeshFile}};
-  if (given.is_object())
-    for (const auto& [key, value] : given.items()) {
-      if (key != "range")
-        throw InputError(kMeshFile, "field." + key,
-                         "from_mesh sets the field; give only field.range");
-      field["range"] = value;
-    }
+  addFieldViewKeys(given, field, kMeshFile);
   scene["field"] = field;
   FieldDesc desc;
   desc.file = kMeshFile;

@@ -34,7 +34,8 @@ Property parseProperty(const JsonNode& node) {
                     : Property::A;
 }
 
-void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue) {
+void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logScale) {
+  ch.logScale = logScale;
   const double maxConstant = isHue ? 360 : 1;
   if (node.isString()) {
     ch.source = ChannelDesc::Source::Property;
@@ -69,6 +70,9 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue) {
       ch.range = {v[0], v[1]};
     }
     if (auto inv = obj.get("invert")) ch.invert = inv->boolean();
+    if (auto scale = obj.get("scale")) ch.logScale = scale->choice({"linear", "log"}) == "log";
+    if (ch.logScale && ch.rangeMode == ChannelDesc::RangeMode::Fixed && !(ch.range.lo > 0))
+      range->fail("a log scale needs a range with lo > 0");
   }
   obj.finish();
 }
@@ -274,9 +278,17 @@ ColorDesc parseColor(const JsonNode& node) {
   ObjectReader obj(node);
   ColorDesc c;
   using scene_blocks::parseChannel;
-  if (auto h = obj.get("hue")) parseChannel(*h, c.hue, true);
-  if (auto s = obj.get("saturation")) parseChannel(*s, c.saturation, false);
-  if (auto v = obj.get("value")) parseChannel(*v, c.value, false);
+  bool logScale = false;  // the default of every channel; a channel's own "scale" wins
+  if (auto scale = obj.get("scale")) logScale = scale->choice({"linear", "log"}) == "log";
+  c.hue.logScale = c.saturation.logScale = c.value.logScale = logScale;
+  if (auto h = obj.get("hue")) parseChannel(*h, c.hue, true, logScale);
+  if (auto s = obj.get("saturation")) parseChannel(*s, c.saturation, false, logScale);
+  if (auto v = obj.get("value")) parseChannel(*v, c.value, false, logScale);
+  if (auto m = obj.get("map")) {
+    const auto map = namedMapFromName(m->string());
+    if (!map) m->fail("unknown colour map \"" + m->string() + "\" (" + namedMapList() + ")");
+    c.map = *map;
+  }
   if (auto hd = obj.get("hue_degrees")) {
     const auto v = hd->numbers(2);
     for (int i = 0; i < 2; ++i)

@@ -127,7 +127,8 @@ std::string dataKey(const SceneDesc& desc) {
   key["folder"] = desc.folder;
   for (const char* name : {"field", "fit", "bounds"})
     if (desc.source.contains(name)) key[name] = desc.source[name];
-  if (key.contains("field") && key["field"].is_object()) key["field"].erase("range");
+  if (key.contains("field") && key["field"].is_object())
+    for (const char* viewKey : kFieldViewKeys) key["field"].erase(viewKey);
   return key.dump();
 }
 

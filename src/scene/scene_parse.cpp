@@ -158,6 +158,20 @@ std::optional<ValueRange> parseRange(ObjectReader& obj) {
   return ValueRange{v[0], v[1]};
 }
 
+/// `field.transfer`: knots [[v0, ρ0], [v1, ρ1], …], values strictly increasing, ρ in [0, 1].
+std::vector<std::pair<double, double>> parseTransfer(const JsonNode& node) {
+  std::vector<std::pair<double, double>> knots;
+  for (const JsonNode& item : node.items()) {
+    const auto knot = item.numbers(2);
+    if (!(knot[1] >= 0 && knot[1] <= 1)) item.fail("a knot's density must lie in [0, 1]");
+    if (!knots.empty() && !(knot[0] > knots.back().first))
+      item.fail("knot values must increase strictly");
+    knots.emplace_back(knot[0], knot[1]);
+  }
+  if (knots.size() < 2) node.fail("a transfer function needs at least two knots [[v, rho], ...]");
+  return knots;
+}
+
 SampleType parseSampleType(const JsonNode& node) {
   const std::string s = node.choice({"uint8", "int16", "uint16", "int32", "float32", "float64"});
   if (s == "uint8") return SampleType::UInt8;
@@ -256,6 +270,10 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
     }
   }
   f.range = parseRange(obj);
+  if (auto t = obj.get("transfer")) {
+    if (f.range) t->fail("give either \"range\" or \"transfer\", not both");
+    f.transfer = parseTransfer(*t);
+  }
   obj.finish();
   return f;
 }

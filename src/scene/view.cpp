@@ -12,7 +12,9 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   view.model = desc.model;
   view.step = std::visit([&](const auto& f) { return f.latticeStep(desc.model.step); }, data.field);
   view.normalization =
-      Normalization::over(desc.field.range ? *desc.field.range : data.valueRange());
+      !desc.field.transfer.empty()
+          ? Normalization::transfer(desc.field.transfer)
+          : Normalization::over(desc.field.range ? *desc.field.range : data.valueRange());
   view.phase = PhaseFunction(desc.model.phase, desc.lights, desc.model.ambient);
   view.lights = desc.lights;
   view.mode = desc.mode;

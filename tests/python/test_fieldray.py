@@ -204,7 +204,7 @@ def test_bad_input_raises_the_cli_message_and_writes_nothing(tmp_path):
         fieldray.Scene.from_array(np.zeros((4, 4)))
     with pytest.raises(ValueError, match="real dtype"):
         fieldray.Scene.from_array(np.zeros((4, 4, 4), complex))
-    with pytest.raises(ValueError, match="only field.range"):
+    with pytest.raises(ValueError, match="only field.range and field.transfer"):
         scene.render(field={"type": "vdb"})
     props = scene.render()
     good = tmp_path / "good.png"

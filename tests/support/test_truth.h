@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fieldray/color/property_image.h"
 #include "fieldray/model/integrator.h"
@@ -48,6 +50,32 @@ inline PropertySet linearTruth(const LinearField& f, double lo, double hi, const
   p.C = tRhoInt / rhoInt;
   p.M = std::max(r0, r1);
   p.D = r0 >= r1 ? t0 : t1;
+  return p;
+}
+
+/// Closed-form properties of a density that is piecewise linear along the ray through the
+/// points (t_i, ρ_i), t increasing: each piece is integrated exactly.
+inline PropertySet piecewiseLinearTruth(const std::vector<std::pair<double, double>>& points,
+                                        double tau, double gamma) {
+  PropertySet p;
+  for (const auto& [t, rho] : points)
+    if (rho > p.M) p.M = rho, p.D = t;
+  double rhoInt = 0, tRhoInt = 0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const auto [t0, r0] = points[i];
+    const auto [t1, r1] = points[i + 1];
+    const double b = (r1 - r0) / (t1 - t0), a = r0 - b * t0;
+    // ∫ρ^γ = L (r1^(γ+1) − r0^(γ+1)) / ((γ+1)(r1 − r0)); for r1 ≈ r0 that cancels, and the
+    // mean value form is exact to rounding instead.
+    p.Lambda += std::abs(r1 - r0) > 1e-6 * (r0 + r1)
+                    ? (std::pow(r1, gamma + 1) - std::pow(r0, gamma + 1)) / ((gamma + 1) * b)
+                    : (t1 - t0) * std::pow(0.5 * (r0 + r1), gamma);
+    rhoInt += a * (t1 - t0) + b * (t1 * t1 - t0 * t0) / 2;
+    tRhoInt += a * (t1 * t1 - t0 * t0) / 2 + b * (t1 * t1 * t1 - t0 * t0 * t0) / 3;
+  }
+  p.A = 1 - std::exp(-tau * p.Lambda);
+  p.I = p.A / tau;
+  p.C = rhoInt > 0 ? tRhoInt / rhoInt : 0;
   return p;
 }
 

@@ -2,7 +2,9 @@
 // by one property (or a constant), normalised over the pixels with A > 0 by the property's min and
 // max in the image, a fixed range, or percentiles. H = lerp(hueLow, hueHigh, x̂) (default 240° → 0°,
 // blue low, red high), S = 1 − x̂ (depth as fog: near saturated, far grey), V = x̂; `invert` flips x̂
-// first. Pixels with A = 0 get the background colour.
+// first. Pixels with A = 0 get the background colour. With `color.map` (named_maps.h) the hue
+// channel's x̂ picks the map's colour instead of a hue, which S and V then fade and scale; a
+// channel's `scale: "log"` takes x̂ from log x.
 #pragma once
 
 #include <vector>
@@ -25,5 +27,9 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
 
 /// HSV (h in degrees, s and v in [0, 1]) to RGB in [0, 1].
 void hsvToRgb(double h, double s, double v, float rgb[3]);
+
+/// A named map's colour at x ∈ [0, 1] in the roles of HSV's S and V: s fades it towards its
+/// luminance, v scales it (s = v = 1: the map's own colour).
+void mapToRgb(NamedMap map, double x, double s, double v, float rgb[3]);
 
 }  // namespace fieldray

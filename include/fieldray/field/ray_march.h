@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "fieldray/field/field.h"
@@ -14,7 +15,8 @@
 namespace fieldray {
 
 /// Feeds `integrator` the samples of span [a, b] ⊂ interval (t0 = start of the interval,
-/// lattice step h). `density(t, j)` returns ρ at t and sets the phase value j.
+/// lattice step h). `density(t, j)` returns the sample at t (ρ, or the raw value for a
+/// BendSplitter) and sets the phase value j.
 template <class DensityFn, class Sink = PropertyIntegrator>
 inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density,
                       Sink& integrator) {
@@ -39,6 +41,45 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
   }
 }
 
+/// Between the samples of a lattice march the field is taken to be linear in t, so ρ(v(t))
+/// bends where v crosses a bend of the density map (normalization.h): this sink takes raw
+/// values, inserts a sample at every such crossing and hands densities on, so that ρ is
+/// linear on every piece the integrator sees (exact on linear data; docs/design.md §1).
+template <class DensityMap, class Sink>
+class BendSplitter {
+ public:
+  BendSplitter(const DensityMap& norm, Sink& sink) : norm_(norm), sink_(sink) {}
+  bool inRun() const { return sink_.inRun(); }
+  double lastT() const { return sink_.lastT(); }
+  bool done() const { return sink_.done(); }
+  void begin(double t, double v, double j) {
+    t_ = t, v_ = v, j_ = j, piece_ = norm_.piece(v);
+    sink_.begin(t, norm_.density(v), j);
+  }
+  void extend(double t, double v, double j) {
+    const int piece = norm_.piece(v);
+    if (piece != piece_) [[unlikely]]
+      splitAtBends(t, v, j);
+    t_ = t, v_ = v, j_ = j, piece_ = piece;
+    sink_.extend(t, norm_.density(v), j);
+  }
+
+ private:
+  // Out of line, so that the common path keeps the one inlined call of the sink's extend
+  // (inlining a second call made the whole march 20% slower).
+  [[gnu::noinline]] void splitAtBends(double t, double v, double j) {
+    norm_.forEachBend(v_, v, [&](double u) {
+      const double f = (u - v_) / (v - v_);
+      sink_.extend(t_ + f * (t - t_), norm_.density(u), j_ + f * (j - j_));
+    });
+  }
+
+  DensityMap norm_;
+  Sink& sink_;
+  double t_ = 0, v_ = 0, j_ = 1;
+  int piece_ = 0;
+};
+
 /// The emitter model over every interval of S: traversal by the field, integration by
 /// `integrator`, on the lattice of step h (world units); or, for a field with exact cells,
 /// the field's own exact path (field.h). Dispatched per tile on the concrete field type.
@@ -51,22 +92,24 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray,
     field.template integrateExact<kPhase>(ray, intervals, state, norm, phase, integrator);
   } else {
     const auto sampler = field.raySampler(ray);
-    auto density = [&](double t, double& j) {
-      if constexpr (kPhase) {
-        Vec3d g;
-        const double v = sampler.value(t, g);
-        j = phase(g * norm.invSpan);
-        return norm.density(v);
-      } else {
-        return norm.density(sampler.value(t));
+    norm.visit([&](const auto& map) {
+      auto value = [&](double t, double& j) {
+        if constexpr (kPhase) {
+          Vec3d g;
+          const double v = sampler.value(t, g);
+          j = phase(g * map.slope(v));
+          return v;
+        } else {
+          return sampler.value(t);
+        }
+      };
+      BendSplitter<std::decay_t<decltype(map)>, PropertyIntegrator> splitter(map, integrator);
+      for (const RayInterval& iv : intervals) {
+        field.forEachSpan(sampler, iv, state,
+                          [&](double a, double b) { marchSpan(iv.t0, h, a, b, value, splitter); });
+        integrator.endRun();
       }
-    };
-    for (const RayInterval& iv : intervals) {
-      field.forEachSpan(sampler, iv, state, [&](double a, double b) {
-        marchSpan(iv.t0, h, a, b, density, integrator);
-      });
-      integrator.endRun();
-    }
+    });
   }
 }
 

@@ -207,44 +207,40 @@ class TetMeshField {
   void forCandidates(const Vec3d& x, Fn&& fn) const;
 };
 
-/// The emitter over a tet mesh: each tet segment is one exact linear segment; with a phase
-/// function j is the tet's own (the gradient is constant in a tet), and the normalisation's
-/// clamp at 0 and 1 splits a segment where it bends, so every property stays exact.
+/// The emitter over a tet mesh: v is linear along each tet segment, so the segment is split
+/// where v crosses a bend of the density map (the range's 0 and 1, or the transfer function's
+/// knots) and every piece is one exact linear segment of ρ. With a phase function j is the
+/// piece's own: the gradient is constant in a tet and dρ/dv constant on a piece.
 template <bool kPhase, class PhaseT>
 void TetMeshField::integrateExact(const WorldRay& ray, const std::vector<RayInterval>& intervals,
                                   ThreadState&, const Normalization& norm, const PhaseT& phase,
                                   PropertyIntegrator& integrator) const {
   const TetMeshField& field = *this;
   const Vec3d o = ray.eye(), d = ray.dir();
-  for (const RayInterval& iv : intervals) {
-    field.walk(o, d, iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
-      const TetMeshField::Tet& tet = field.tets[k];
-      // r(t) = α + β t, the unclamped normalised density along the segment.
-      const double beta = tet.gradient.dot(d) * norm.invSpan;
-      const double alpha = (tet.constant + tet.gradient.dot(o) - norm.lo) * norm.invSpan;
-      auto rho = [&](double t) {
-        const double r = alpha + beta * t;
-        return r > 0 ? (r < 1 ? r : 1) : 0;
-      };
-      double j = 1;
-      if constexpr (kPhase) j = phase(tet.gradient * norm.invSpan);
-      if (!integrator.inRun()) {
-        integrator.begin(a, rho(a), j);
-      } else if constexpr (kPhase) {
-        integrator.extend(a, rho(a), j);  // zero length: this tet's j from here on
-      }
-      const double ra = alpha + beta * a, rb = alpha + beta * b;
-      if (!(ra >= 0 && ra <= 1 && rb >= 0 && rb <= 1) && beta != 0) {
-        // Where r crosses 0 or 1 inside the segment, ρ bends: add a sample there.
-        double cut[2] = {-alpha / beta, (1 - alpha) / beta};
-        if (cut[0] > cut[1]) std::swap(cut[0], cut[1]);
-        for (double tc : cut)
-          if (tc > a && tc < b) integrator.extend(tc, rho(tc), j);
-      }
-      integrator.extend(b, rho(b), j);
-    });
-    integrator.endRun();
-  }
+  norm.visit([&](const auto& map) {
+    for (const RayInterval& iv : intervals) {
+      field.walk(o, d, iv.t0, iv.t1, iv.entryPrim, [&](std::int32_t k, double a, double b) {
+        const TetMeshField::Tet& tet = field.tets[k];
+        // v(t) = v0 + dv·t, the raw value along the segment.
+        const double v0 = tet.constant + tet.gradient.dot(o), dv = tet.gradient.dot(d);
+        const double va = v0 + dv * a, vb = v0 + dv * b;
+        if (!integrator.inRun()) integrator.begin(a, map.density(va), 1);
+        double tPrev = a, vPrev = va;
+        auto piece = [&](double t1, double v1) {
+          double j = 1;
+          if constexpr (kPhase) {
+            j = phase(tet.gradient * map.slope(0.5 * (vPrev + v1)));
+            integrator.extend(tPrev, map.density(vPrev), j);  // zero length: the piece's j
+          }
+          integrator.extend(t1, map.density(v1), j);
+          tPrev = t1, vPrev = v1;
+        };
+        map.forEachBend(va, vb, [&](double u) { piece((u - v0) / dv, u); });
+        piece(b, vb);
+      });
+      integrator.endRun();
+    }
+  });
 }
 
 }  // namespace fieldray

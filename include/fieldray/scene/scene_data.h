@@ -55,8 +55,11 @@ std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc);
 /// not yet fitted): the Python module's arrays. desc.field only names it in errors.
 std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field);
 
+/// The keys of the `field` block that are view keys: they change ρ, not the loaded data.
+inline constexpr const char* kFieldViewKeys[] = {"range", "transfer"};
+
 /// The data-bearing keys of a parsed scene as one string (the scene folder, `field` without
-/// `range`, `fit`, `bounds`); two descriptions with equal keys share a load. Empty when the
+/// its view keys, `fit`, `bounds`); two descriptions with equal keys share a load. Empty when the
 /// description carries no source JSON (never shared).
 std::string dataKey(const SceneDesc& desc);
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fieldray/color/named_maps.h"
 #include "fieldray/math/geometry.h"
 
 namespace fieldray {
@@ -31,6 +32,8 @@ struct FieldDesc {
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
   bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default sparse bricks)
   std::optional<ValueRange> range;
+  /// Knots (v, ρ) of a piecewise-linear transfer function; replaces the range when given.
+  std::vector<std::pair<double, double>> transfer;
   // raw
   std::array<long long, 3> dims{0, 0, 0};
   SampleType sampleType = SampleType::Float32;
@@ -84,10 +87,12 @@ struct ChannelDesc {
   RangeMode rangeMode = RangeMode::Image;
   ValueRange range;  ///< Fixed: property values; Percentile: percentiles in [0, 100]
   bool invert = false;
+  bool logScale = false;  ///< x̂ from log x over the range (values <= 0 map to 0)
 };
 
 struct ColorDesc {
   ChannelDesc hue, saturation, value;
+  NamedMap map = NamedMap::Hsv;  ///< the hue channel's colours: the hue ramp, or a table
   double hueLow = 240, hueHigh = 0;  ///< degrees for normalised 0 and 1
   Vec3d background{0, 0, 0};
   bool legend = false;  ///< draw a hue scale with the hue property's range on the image

@@ -1,0 +1,127 @@
+// Named colour maps against their published tables, the log scale on a known ramp, and the
+// legend (docs/design.md §3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fieldray/color/color_map.h"
+#include "fieldray/color/colorize.h"
+#include "fieldray/scene/json_reader.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace {
+
+using json = nlohmann::json;
+
+ColorDesc color(const json& block) {
+  const json doc = {{"color", block}};
+  return parseColor(JsonNode(doc["color"], "color", "test.json"));
+}
+
+void expectColor(NamedMap map, double x, double r, double g, double b) {
+  float rgb[3];
+  sampleNamedMap(map, x, rgb);
+  EXPECT_NEAR(rgb[0], r, 1e-6) << namedMapName(map) << " at " << x;
+  EXPECT_NEAR(rgb[1], g, 1e-6) << namedMapName(map) << " at " << x;
+  EXPECT_NEAR(rgb[2], b, 1e-6) << namedMapName(map) << " at " << x;
+}
+
+TEST(ColorMaps, KnotsEqualThePublishedTables) {
+  // Spot values typed from the published tables (matplotlib's _cm_listed.py and Moreland's
+  // CoolWarmFloat33.csv), independently of the transcribed tables.
+  expectColor(NamedMap::Viridis, 0, 0.267004, 0.004874, 0.329415);
+  expectColor(NamedMap::Viridis, 128 / 255.0, 0.127568, 0.566949, 0.550556);
+  expectColor(NamedMap::Viridis, 1, 0.993248, 0.906157, 0.143936);
+  expectColor(NamedMap::Magma, 0, 0.001462, 0.000466, 0.013866);
+  expectColor(NamedMap::Magma, 1, 0.987053, 0.991438, 0.749504);
+  expectColor(NamedMap::Inferno, 1, 0.988362, 0.998364, 0.644924);
+  expectColor(NamedMap::Cividis, 0, 0.0, 0.135112, 0.304751);
+  expectColor(NamedMap::Cividis, 1, 0.995737, 0.909344, 0.217772);
+  expectColor(NamedMap::Turbo, 0, 0.18995, 0.07176, 0.23217);
+  expectColor(NamedMap::Turbo, 1, 0.4796, 0.01583, 0.01055);
+  expectColor(NamedMap::Coolwarm, 0, 0.2298057, 0.298717966, 0.753683153);
+  expectColor(NamedMap::Coolwarm, 0.5, 0.865395197, 0.86541021, 0.865395561);
+  expectColor(NamedMap::Coolwarm, 1, 0.705673158, 0.01555616, 0.150232812);
+  expectColor(NamedMap::Grey, 0.25, 0.25, 0.25, 0.25);
+  for (NamedMap map : {NamedMap::Viridis, NamedMap::Magma, NamedMap::Inferno, NamedMap::Cividis,
+                       NamedMap::Turbo, NamedMap::Coolwarm}) {
+    const MapTable table = mapTable(map);
+    EXPECT_EQ(table.count, map == NamedMap::Coolwarm ? 33 : 256);
+    for (int i = 0; i < table.count; ++i) {
+      float rgb[3];
+      sampleNamedMap(map, i / double(table.count - 1), rgb);  // at a knot: the knot exactly
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(rgb[c], table.rgb[i][c], 1e-7) << i;
+    }
+    // Half way between two knots: their mean.
+    float mid[3];
+    sampleNamedMap(map, 10.5 / (table.count - 1), mid);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(mid[c], 0.5 * (table.rgb[10][c] + table.rgb[11][c]), 1e-7);
+  }
+}
+
+TEST(ColorMaps, NamesAndErrors) {
+  EXPECT_EQ(color({{"map", "viridis"}}).map, NamedMap::Viridis);
+  EXPECT_EQ(color(json::object()).map, NamedMap::Hsv);
+  try {
+    color({{"map", "jet"}});
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("color.map: unknown colour map \"jet\" (hsv, viridis"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(color({{"hue", {{"property", "M"}, {"range", {0, 1}}, {"scale", "log"}}}}),
+               InputError);  // a log range must be positive
+}
+
+PropertyImage ramp(int width) {
+  PropertyImage img(width, 1);
+  for (int x = 0; x < width; ++x) {
+    img.M[x] = float(std::pow(10.0, 3.0 * x / (width - 1)));  // 1 … 1000
+    img.D[x] = img.I[x] = img.C[x] = 1;
+    img.A[x] = 1;
+  }
+  return img;
+}
+
+TEST(ColorMaps, ALogScaleOfADecadeRampIsLinearInTheExponent) {
+  const PropertyImage img = ramp(31);
+  for (const json& block :
+       {json{{"map", "grey"}, {"scale", "log"}, {"hue", "M"}, {"saturation", 1}, {"value", 1}},
+        json{{"map", "grey"},
+             {"hue", {{"property", "M"}, {"scale", "log"}, {"range", {1, 1000}}}},
+             {"saturation", 1},
+             {"value", 1}}}) {
+    ColorRanges ranges;
+    const std::vector<float> rgb = colorize(color(block), Mode::Emitter, {}, img, ranges);
+    EXPECT_NEAR(ranges.hue.lo, 1, 1e-6);
+    EXPECT_NEAR(ranges.hue.hi, 1000, 1e-3);
+    for (int x = 0; x < 31; ++x)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(rgb[3 * x + c], x / 30.0, 2e-6) << x;
+  }
+  // Linear: the same ramp is bunched at the top.
+  ColorRanges ranges;
+  const std::vector<float> linear =
+      colorize(color({{"map", "grey"}, {"hue", "M"}, {"saturation", 1}, {"value", 1}}),
+               Mode::Emitter, {}, img, ranges);
+  EXPECT_NEAR(linear[3 * 10], (10 - 1) / 999.0, 1e-6);
+}
+
+TEST(ColorMaps, SaturationAndValueFadeAndScaleAMapsColour) {
+  float full[3], faded[3], dark[3];
+  sampleNamedMap(NamedMap::Turbo, 0.7, full);
+  mapToRgb(NamedMap::Turbo, 0.7, 0, 1, faded);
+  mapToRgb(NamedMap::Turbo, 0.7, 1, 0.5, dark);
+  const double grey = 0.2126 * full[0] + 0.7152 * full[1] + 0.0722 * full[2];
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(faded[c], grey, 1e-6);
+    EXPECT_NEAR(dark[c], 0.5 * full[c], 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace fieldray
