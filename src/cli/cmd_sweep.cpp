@@ -81,14 +81,15 @@ int runSweep(const SweepOptions& options) {
     }
     scene.erase("animation");
     const RenderedImage tile = renderImage(parseScene(scene, options.scene), quiet, cache);
+    const int tileRows = int(tile.rgb.size() / (3 * std::size_t(tile.width)));  // legend too
     if (index == 0) {
       tileW = tile.width;
-      tileH = tile.height;
+      tileH = tileRows;
       sheet.reset(OIIO::ImageSpec(int(columns) * (tileW + pad) + pad,
                                   int(rows) * (tileH + pad) + pad, 3, OIIO::TypeDesc::FLOAT));
       OIIO::ImageBufAlgo::zero(sheet);
     }
-    OIIO::ImageBuf image(OIIO::ImageSpec(tile.width, tile.height, 3, OIIO::TypeDesc::FLOAT),
+    OIIO::ImageBuf image(OIIO::ImageSpec(tile.width, tileRows, 3, OIIO::TypeDesc::FLOAT),
                          const_cast<float*>(tile.rgb.data()));
     const int x = pad + int(index % columns) * (tileW + pad),
               y = pad + int(index / columns) * (tileH + pad);

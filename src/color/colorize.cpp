@@ -3,6 +3,8 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -23,15 +25,18 @@ std::string labelFont() {
   return std::filesystem::exists(dejavu) ? dejavu : "";
 }
 
-std::string rangeText(double lo, double hi) {
+std::string numberText(double v) {
   std::ostringstream s;
   s.precision(9);
-  s << lo << " " << hi;
+  s << v;
   return s.str();
 }
 
+std::string rangeText(double lo, double hi) { return numberText(lo) + " " + numberText(hi); }
+
 std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& xray,
-                            const PropertyImage& properties, ColorRanges& ranges) {
+                            const PropertyImage& properties, ColorRanges& ranges,
+                            const LegendUnits& units) {
   ranges = resolveColorRanges(color, properties);
   if (mode == Mode::Xray) {
     // The attenuated line integral as grey: e^(−τΛ) = 1 − A (dark where dense).
@@ -43,34 +48,143 @@ std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& x
     return rgb;
   }
   std::vector<float> rgb = applyColorMap(color, ranges, properties);
-  if (color.legend) drawLegend(rgb, properties.width, properties.height, color, ranges);
+  if (color.legend) drawLegend(rgb, properties.width, properties.height, color, ranges, units);
   return rgb;
 }
 
+int legendRows(int, int height) { return std::clamp(height / 6, 40, 120); }
+
+namespace {
+
+/// The colour channel the legend explains: the first of hue, value, saturation that a
+/// property drives (a constant channel explains nothing).
+struct LegendChannel {
+  const ChannelDesc* channel = nullptr;
+  const ValueRange* range = nullptr;
+  enum class Role { Hue, Value, Saturation } role = Role::Hue;
+};
+
+LegendChannel varyingChannel(const ColorDesc& color, const ColorRanges& ranges) {
+  using Role = LegendChannel::Role;
+  if (color.hue.source == ChannelDesc::Source::Property)
+    return {&color.hue, &ranges.hue, Role::Hue};
+  if (color.value.source == ChannelDesc::Source::Property)
+    return {&color.value, &ranges.value, Role::Value};
+  if (color.saturation.source == ChannelDesc::Source::Property)
+    return {&color.saturation, &ranges.saturation, Role::Saturation};
+  return {};
+}
+
+/// The bar's colour at x̂ for the channel's role, the other channels at their constants (1
+/// where they are properties).
+void barColor(const ColorDesc& color, LegendChannel::Role role, double x, float rgb[3]) {
+  using Role = LegendChannel::Role;
+  auto constant = [](const ChannelDesc& c, double fallback) {
+    return c.source == ChannelDesc::Source::Constant ? c.constant : fallback;
+  };
+  const double s = role == Role::Saturation ? 1 - x : constant(color.saturation, 1);
+  const double v = role == Role::Value ? x : constant(color.value, 1);
+  if (color.map == NamedMap::Hsv) {
+    const double h = role == Role::Hue ? color.hueLow + (color.hueHigh - color.hueLow) * x
+                                       : constant(color.hue, 0);
+    hsvToRgb(h, s, v, rgb);
+  } else {
+    mapToRgb(color.map, role == Role::Hue ? x : constant(color.hue, 0) / 360, s, v, rgb);
+  }
+}
+
+/// The property value at x̂ of a channel (its scale and inversion undone), in data units.
+double dataValue(const ChannelDesc& ch, const ValueRange& r, double x, const LegendUnits& units) {
+  if (ch.invert) x = 1 - x;
+  const double p =
+      ch.logScale && r.lo > 0 ? r.lo * std::pow(r.hi / r.lo, x) : r.lo + x * (r.hi - r.lo);
+  switch (ch.property) {
+    case Property::M:
+      return units.transfer ? p : units.fieldLo + p * (units.fieldHi - units.fieldLo);
+    case Property::D:
+    case Property::C:
+      return p * units.worldPerFitted;
+    case Property::I:
+    case Property::A:
+      break;
+  }
+  return p;
+}
+
+std::string caption(const ChannelDesc& ch, const LegendUnits& units) {
+  switch (ch.property) {
+    case Property::M:
+      return units.transfer ? "M: peak density (transfer function)" : "M: peak value (data units)";
+    case Property::D:
+      return "D: distance of the peak (world units)";
+    case Property::C:
+      return "C: centroid distance (world units)";
+    case Property::I:
+      return "I: intensity";
+    case Property::A:
+      break;
+  }
+  return "A: opacity";
+}
+
+}  // namespace
+
+LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
+                        int ticks) {
+  LegendScale scale;
+  const LegendChannel varying = varyingChannel(color, ranges);
+  if (!varying.channel) {
+    scale.caption = "constant colour";
+    return scale;
+  }
+  scale.channel = varying.role == LegendChannel::Role::Hue     ? "hue"
+                  : varying.role == LegendChannel::Role::Value ? "value"
+                                                               : "saturation";
+  for (int k = 0; k < ticks; ++k) {
+    const double f = k / double(ticks - 1);
+    scale.ticks.emplace_back(f, dataValue(*varying.channel, *varying.range, f, units));
+  }
+  scale.caption = caption(*varying.channel, units);
+  if (varying.channel->logScale) scale.caption += ", log scale";
+  return scale;
+}
+
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
-                const ColorRanges& ranges) {
-  const int barHeight = std::max(6, height / 40), margin = std::max(4, height / 50);
-  const int x0 = width / 5, x1 = width - width / 5,
-            y1 = height - margin - std::max(12, height / 20), y0 = y1 - barHeight;
-  if (x1 <= x0 || y0 < 0) return;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const double f = double(x - x0) / std::max(1, x1 - x0 - 1);
-      hsvToRgb(color.hueLow + (color.hueHigh - color.hueLow) * f, 1, 1,
-               &rgb[3 * (std::size_t(y) * width + x)]);
-    }
-  if (color.hue.source != ChannelDesc::Source::Property) return;
-  // Labels: OpenImageIO's text rendering, with DejaVu Sans when installed (else its default).
-  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb.data());
+                const ColorRanges& ranges, const LegendUnits& units) {
+  const int rows = legendRows(width, height);
+  rgb.resize(3 * std::size_t(width) * (height + rows));
+  for (std::size_t i = 3 * std::size_t(width) * height; i < rgb.size(); i += 3)
+    for (int c = 0; c < 3; ++c) rgb[i + c] = float(color.background[c]);
+  const LegendScale scale = legendScale(color, ranges, units, width >= 480 ? 5 : 3);
+  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height + rows, 3, OIIO::TypeDesc::FLOAT), rgb.data());
   const std::string font = labelFont();
-  const int size = std::max(10, height / 32);
+  const int size = std::max(9, rows / 5);
   const float white[3] = {1, 1, 1};
-  const std::string name = propertyName(color.hue.property);
-  // A failure to find a font only loses the labels.
-  OIIO::ImageBufAlgo::render_text(buf, x0, y1 + size + 2, name + " " + shortNumber(ranges.hue.lo),
-                                  size, font, white);
-  OIIO::ImageBufAlgo::render_text(buf, x1, y1 + size + 2, shortNumber(ranges.hue.hi), size, font,
-                                  white, OIIO::ImageBufAlgo::TextAlignX::Right);
+  const int x0 = width / 10, x1 = width - width / 10;
+  if (scale.ticks.empty()) {
+    OIIO::ImageBufAlgo::render_text(buf, x0, height + rows / 2, scale.caption, size, font, white);
+    return;
+  }
+  const LegendChannel::Role role = varyingChannel(color, ranges).role;
+  const int barTop = height + rows / 8, barBottom = barTop + rows / 4;
+  for (int y = barTop; y < barBottom; ++y)
+    for (int x = x0; x < x1; ++x)
+      barColor(color, role, double(x - x0) / std::max(1, x1 - x0 - 1),
+               &rgb[3 * (std::size_t(y) * width + x)]);
+  for (std::size_t k = 0; k < scale.ticks.size(); ++k) {
+    const auto [f, value] = scale.ticks[k];
+    const int x = std::min(x1 - 1, x0 + int(std::lround(f * (x1 - x0 - 1))));
+    for (int y = barBottom; y < barBottom + std::max(2, rows / 16); ++y)
+      for (int c = 0; c < 3; ++c) rgb[3 * (std::size_t(y) * width + x) + c] = 1;
+    using Align = OIIO::ImageBufAlgo::TextAlignX;
+    const Align align = k == 0                        ? Align::Left
+                        : k + 1 == scale.ticks.size() ? Align::Right
+                                                      : Align::Center;
+    OIIO::ImageBufAlgo::render_text(buf, x, barBottom + rows / 16 + size, shortNumber(value), size,
+                                    font, white, align);
+  }
+  OIIO::ImageBufAlgo::render_text(buf, width / 2, height + rows - rows / 10, scale.caption, size,
+                                  font, white, OIIO::ImageBufAlgo::TextAlignX::Center);
 }
 
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,

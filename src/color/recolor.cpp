@@ -1,5 +1,8 @@
 #include "fieldray/color/recolor.h"
 
+#include <cmath>
+#include <sstream>
+
 #include "fieldray/color/colorize.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
@@ -7,10 +10,31 @@
 
 namespace fieldray {
 
+namespace {
+
+/// The legend's units as the render recorded them (images from before they were recorded:
+/// the raw range only, fitted lengths).
+LegendUnits legendUnits(const ImageMetadata& metadata, const SceneDesc& desc) {
+  LegendUnits units;
+  for (const auto& [key, value] : metadata) {
+    std::istringstream in(value);
+    if (key == "fieldray:field_range") in >> units.fieldLo >> units.fieldHi;
+    if (key == "fieldray:world_per_fitted") in >> units.worldPerFitted;
+  }
+  if (!std::isfinite(units.fieldLo) || !std::isfinite(units.fieldHi)) units = LegendUnits{};
+  if (!(units.worldPerFitted > 0) || !std::isfinite(units.worldPerFitted)) units.worldPerFitted = 1;
+  units.transfer = !desc.field.transfer.empty();
+  return units;
+}
+
+}  // namespace
+
 ImageMetadata colorIndependentMetadata(const ImageMetadata& metadata) {
   ImageMetadata kept;
   for (const auto& [key, value] : metadata)
-    if (key == "fieldray:field_range" || key == "fieldray:model") kept.emplace_back(key, value);
+    if (key == "fieldray:field_range" || key == "fieldray:model" ||
+        key == "fieldray:world_per_fitted")
+      kept.emplace_back(key, value);
   return kept;
 }
 
@@ -41,7 +65,7 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
   const SceneDesc desc = parseScene(scene, file);
   ColoredImage out;
   ColorRanges ranges;
-  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges);
+  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, legendUnits(kept, desc));
   out.metadata = std::move(kept);
   addColorMetadata(out.metadata, desc.source.dump(), ranges);
   return out;

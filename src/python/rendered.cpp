@@ -87,15 +87,15 @@ py::array Rendered::channel(const std::string& name) const {
   return viewOf(image_, values->data(), {height(), width()});
 }
 
-py::array Rendered::rgb() const { return viewOf(rgb_, rgb_->data(), {height(), width(), 3}); }
+py::array Rendered::rgb() const { return viewOf(rgb_, rgb_->data(), {colorRows(), width(), 3}); }
 
 py::array Rendered::rgb8() const {
   auto bytes = std::make_shared<const std::vector<unsigned char>>(toEightBit(*rgb_));
-  return viewOf(bytes, bytes->data(), {height(), width(), 3});
+  return viewOf(bytes, bytes->data(), {colorRows(), width(), 3});
 }
 
 py::bytes Rendered::png() const {
-  const std::vector<unsigned char> file = encodePng(width(), height(), *rgb_);
+  const std::vector<unsigned char> file = encodePng(width(), colorRows(), *rgb_);
   return py::bytes(reinterpret_cast<const char*>(file.data()), file.size());
 }
 

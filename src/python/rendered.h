@@ -25,12 +25,14 @@ class Rendered {
 
   int width() const { return image_->width; }
   int height() const { return image_->height; }
+  /// Rows of the colour image: height(), plus the legend's when it has one.
+  int colorRows() const { return int(rgb_->size() / (3 * std::size_t(width()))); }
   Mode mode() const { return mode_; }
   const nlohmann::json& scene() const { return scene_; }
   const ImageMetadata& metadata() const { return metadata_; }
   std::vector<std::string> channelNames() const;
   pybind11::array channel(const std::string& name) const;
-  pybind11::array rgb() const;   ///< float32 (height, width, 3)
+  pybind11::array rgb() const;   ///< float32 (colorRows, width, 3)
   pybind11::array rgb8() const;  ///< uint8, as the 8-bit image files hold it
   pybind11::bytes png() const;
   /// The same properties under the colour block patched with `colorPatch` (JSON merge patch).

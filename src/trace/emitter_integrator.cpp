@@ -112,7 +112,12 @@ std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film&
                                              PropertyImage& properties, ColorRanges& ranges) const {
   properties = propertiesFromFilm(film);
   const View& view = context.view;
-  return colorize(view.color, view.mode, view.xray, properties, ranges);
+  LegendUnits units;
+  units.fieldLo = view.normalization.lo;
+  units.fieldHi = view.normalization.hi();
+  units.transfer = view.normalization.isTransfer();
+  units.worldPerFitted = 1 / context.data.fitScale;
+  return colorize(view.color, view.mode, view.xray, properties, ranges, units);
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,

@@ -64,6 +64,7 @@ RenderedImage renderImage(const SceneData& data, const View& view, const Progres
       {"fieldray:model", "tau=" + std::to_string(view.model.tau) +
                              " gamma=" + std::to_string(view.model.gamma) +
                              " step=" + std::to_string(view.model.step)},
+      {"fieldray:world_per_fitted", numberText(1 / data.fitScale)},
   };
   integrator->develop(context, film, image);
   return image;

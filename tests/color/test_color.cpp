@@ -2,6 +2,7 @@
 // legend (docs/design.md §3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -121,6 +122,67 @@ TEST(ColorMaps, SaturationAndValueFadeAndScaleAMapsColour) {
     EXPECT_NEAR(faded[c], grey, 1e-6);
     EXPECT_NEAR(dark[c], 0.5 * full[c], 1e-6);
   }
+}
+
+TEST(Legend, TicksAreInDataUnits) {
+  ColorRanges ranges;
+  ranges.hue = {0.2, 0.8};    // M: normalised peak density
+  ranges.value = {1, 100};    // I
+  ranges.saturation = {1, 2};  // D
+  LegendUnits units;
+  units.fieldLo = 10;
+  units.fieldHi = 20;
+  units.worldPerFitted = 50;
+  const LegendScale m = legendScale(color({{"hue", "M"}}), ranges, units, 5);
+  EXPECT_EQ(m.channel, "hue");
+  ASSERT_EQ(m.ticks.size(), 5u);
+  const double rawM[] = {12, 13.5, 15, 16.5, 18};  // lo + ρ (hi − lo)
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(m.ticks[k].first, k / 4.0);
+    EXPECT_NEAR(m.ticks[k].second, rawM[k], 1e-12);
+  }
+  EXPECT_EQ(m.caption, "M: peak value (data units)");
+  ranges.hue = {1, 2};
+  const LegendScale d = legendScale(color({{"hue", {{"property", "D"}, {"invert", true}}}}),
+                                    ranges, units, 3);
+  EXPECT_NEAR(d.ticks[0].second, 100, 1e-12);  // inverted: the bar's left end is the far end
+  EXPECT_NEAR(d.ticks[2].second, 50, 1e-12);
+  EXPECT_EQ(d.caption, "D: distance of the peak (world units)");
+  // Hue fixed: the legend explains what varies, here the value channel's I on a log scale.
+  const LegendScale v =
+      legendScale(color({{"hue", 30}, {"value", {{"property", "I"}, {"scale", "log"}}}}), ranges,
+                  units, 3);
+  EXPECT_EQ(v.channel, "value");
+  EXPECT_NEAR(v.ticks[1].second, 10, 1e-9);  // the geometric middle of 1 … 100
+  EXPECT_EQ(v.caption, "I: intensity, log scale");
+  units.transfer = true;
+  ranges.hue = {0.2, 0.8};
+  EXPECT_NEAR(legendScale(color({{"hue", "M"}}), ranges, units, 3).ticks[2].second, 0.8, 1e-12);
+  const LegendScale none = legendScale(
+      color({{"hue", 30}, {"saturation", 0.5}, {"value", 1}}), ranges, units, 3);
+  EXPECT_TRUE(none.ticks.empty());
+}
+
+TEST(Legend, IsDrawnBelowTheDataNeverOverIt) {
+  PropertyImage img = ramp(64);
+  img = PropertyImage(64, 48);
+  for (std::size_t i = 0; i < img.pixelCount(); ++i) {
+    img.M[i] = float(i % 64) / 63;
+    img.D[i] = img.C[i] = 1 + float(i / 64) / 47;
+    img.I[i] = img.A[i] = 0.5f;
+  }
+  ColorRanges plainRanges, legendRanges;
+  const std::vector<float> plain =
+      colorize(color({{"hue", "M"}}), Mode::Emitter, {}, img, plainRanges);
+  const std::vector<float> withLegend =
+      colorize(color({{"hue", "M"}, {"legend", true}}), Mode::Emitter, {}, img, legendRanges);
+  ASSERT_EQ(withLegend.size(), plain.size() + 3 * 64 * std::size_t(legendRows(64, 48)));
+  EXPECT_TRUE(std::equal(plain.begin(), plain.end(), withLegend.begin()));
+  // The strip holds the bar: some saturated colour below the data.
+  float maxRed = 0;
+  for (std::size_t i = plain.size(); i < withLegend.size(); i += 3)
+    maxRed = std::max(maxRed, withLegend[i]);
+  EXPECT_GT(maxRed, 0.9f);
 }
 
 }  // namespace

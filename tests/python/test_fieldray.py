@@ -266,3 +266,22 @@ def test_channels_are_read_only_views():
     assert "Z" in threshold.channels and threshold["Z"].shape == (40, 48)
     with pytest.raises(ValueError, match="re-map"):
         threshold.recolor(hue="D")
+
+
+def test_a_legend_sits_below_the_data_and_survives_a_recolour(tmp_path):
+    scene = fieldray.Scene.from_array(blobs(), spacing=0.1, **VIEW)
+    plain = scene.render()
+    legend = scene.render(color={"legend": True, "map": "viridis"})
+    assert legend.M.shape == (40, 48), "the channels hold the data only"
+    rows = legend.rgb.shape[0]
+    assert rows > 40
+    no_legend = scene.render(color={"map": "viridis"})
+    assert np.array_equal(legend.rgb[:40], no_legend.rgb), "never drawn over the data"
+    saved = tmp_path / "l.exr"
+    legend.save(saved)
+    back = fieldray.open_image(saved)
+    assert back.M.shape == (40, 48) and np.array_equal(back.M, legend.M)
+    out = tmp_path / "again.exr"
+    run_cli("color", saved, "-o", out)
+    assert np.array_equal(fieldray.open_image(out).rgb, legend.rgb)
+    assert np.array_equal(plain.M, legend.M)

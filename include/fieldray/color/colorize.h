@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fieldray/color/color_map.h"
@@ -12,24 +13,50 @@
 
 namespace fieldray {
 
+/// What the legend needs to label a property in data units: M as the field's raw value,
+/// D and C in the data's world units (docs/design.md §2), I and A as they are.
+struct LegendUnits {
+  double fieldLo = 0, fieldHi = 1;  ///< the raw values that ρ = 0 and ρ = 1 stand for
+  bool transfer = false;            ///< ρ is a transfer function of v: M is labelled as ρ
+  double worldPerFitted = 1;        ///< data world length of one fitted unit (1 / fit scale)
+};
+
 /// The colour image of a property image under a mode (emitter HSV, or x-ray grey) and colour
-/// block; `ranges` receives the ranges used.
+/// block; `ranges` receives the ranges used. With `color.legend` the image gets legendRows()
+/// more rows below the data, holding the legend (never drawn over the data).
 std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& xray,
-                            const PropertyImage& properties, ColorRanges& ranges);
+                            const PropertyImage& properties, ColorRanges& ranges,
+                            const LegendUnits& units = {});
 
 /// The scene and the colour ranges used, as image metadata.
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,
                       const ColorRanges& ranges);
 
+/// The rows of the legend strip below an image of this size.
+int legendRows(int width, int height);
+
 /// DejaVu Sans when installed, else "" (OpenImageIO's default font search).
 std::string labelFont();
 
-/// "lo hi" with 9 significant digits, for image metadata.
+/// A number with 9 significant digits, and "lo hi", for image metadata.
+std::string numberText(double v);
 std::string rangeText(double lo, double hi);
 
-/// Draws a hue scale with the hue property's range (labels when a font is found) into the
-/// bottom of an interleaved RGB image.
+/// What the legend shows: the channel it explains ("hue", "value", "saturation"; empty when
+/// every channel is constant), ticks at bar positions f ∈ [0, 1] with the property's value
+/// there in data units (LegendUnits), and a caption naming the property and its unit.
+struct LegendScale {
+  std::string channel, caption;
+  std::vector<std::pair<double, double>> ticks;
+};
+LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
+                        int ticks);
+
+/// Draws the legend into the strip of legendRows() rows below the width × height image in
+/// `rgb`: a bar of the colours the varying channel takes (the hue channel, or the value or
+/// saturation channel when hue is constant), ticks labelled in data units and a caption
+/// (labels when a font is found).
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
-                const ColorRanges& ranges);
+                const ColorRanges& ranges, const LegendUnits& units);
 
 }  // namespace fieldray

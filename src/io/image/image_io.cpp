@@ -129,9 +129,12 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
                                                 std::to_string(::getpid())),
                         target});
       const bool exr = isPropertyFormat(path);
-      const std::size_t n = std::size_t(w) * h;
+      // A legend adds rows below the data to the colour image only; the channels read 0 there.
+      const int rows = int(rgb.size() / (3 * std::size_t(w)));
+      const std::size_t n = std::size_t(w) * rows, data = std::size_t(w) * h;
       const int channels = exr ? 3 + int(extra.size()) : 3;
-      OIIO::ImageSpec spec(w, h, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+      OIIO::ImageSpec spec(w, rows, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+      if (rows > h) spec.attribute(kLegendRowsKey, rows - h);
       std::vector<float> floats;
       std::vector<unsigned char> bytes;
       if (exr) {
@@ -143,7 +146,8 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
         for (std::size_t i = 0; i < n; ++i) {
           float* px = &floats[channels * i];
           for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
-          for (std::size_t c = 0; c < extra.size(); ++c) px[3 + c] = (*extra[c].values)[i];
+          for (std::size_t c = 0; c < extra.size(); ++c)
+            px[3 + c] = i < data ? (*extra[c].values)[i] : 0.0f;
         }
       } else {
         bytes = toEightBit(rgb);
@@ -181,10 +185,13 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   }
   if (spec.width <= 0 || spec.height <= 0 || double(spec.width) * spec.height > 64.0 * 1024 * 1024)
     throw InputError(path, "", "image size out of range");
+  const int legendRows = spec.get_int_attribute(kLegendRowsKey, 0);
+  if (legendRows < 0 || legendRows >= spec.height)
+    throw InputError(path, "", std::string(kLegendRowsKey) + " out of range");
   std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
     throw InputError(path, "", "cannot read pixels: " + in->geterror());
-  PropertyImage image(spec.width, spec.height);
+  PropertyImage image(spec.width, spec.height - legendRows);  // the legend's rows hold no data
   std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
     for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];

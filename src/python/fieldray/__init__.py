@@ -115,7 +115,8 @@ class Properties:
 
     @property
     def rgb(self):
-        """The colour image as rendered: float32 (height, width, 3) in [0, 1]."""
+        """The colour image as rendered: float32 (height, width, 3) in [0, 1]; with
+        ``color={"legend": True}`` it has the legend's rows below the data."""
         return self._r.rgb()
 
     def recolor(self, **color: Any) -> "Properties":

@@ -30,7 +30,12 @@ struct NamedChannel {
 /// The channels of a property image: M, D, I, C, A, and surface.W/T/R/G/B when drawn.
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
 
+/// The image attribute that counts the legend's rows below the data (when there is one).
+inline constexpr const char* kLegendRowsKey = "fieldray:legend_rows";
+
 /// Writes `rgb` (interleaved, [0, 1]) and, for `.exr`, the named float channels after R,G,B.
+/// `rgb` may have more rows than the width × height channels: a legend below the data, whose
+/// rows the channels read as 0 and kLegendRowsKey counts.
 /// Every path gets the image (its format by extension): each is written to a temporary file
 /// beside its target and read back, and only when all succeeded are they renamed into place,
 /// so an error replaces no output. A symbolic link is written through to its target; an
