@@ -95,7 +95,9 @@ unsigned long long SliceIntegrator::renderTile(const RenderContext& context, con
       const double shade =
           0.65 + 0.35 * std::abs(bestPlane->normal.dot(ray.dir()));  // orientation cue
       const double x01 = normalizeDensity(v, lo, invSpan);
-      if (desc.hue) {
+      if (view.color.map != NamedMap::Hsv) {
+        mapToRgb(view.color.map, x01, 1, shade, rgb);  // color.map colours the planes too
+      } else if (desc.hue) {
         hsvToRgb(240 * (1 - x01), 1, shade, rgb);
       } else {
         for (int c = 0; c < 3; ++c) rgb[c] = float(x01 * shade);
