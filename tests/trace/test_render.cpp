@@ -301,3 +301,33 @@ TEST(Render, ChargesPeakAtTheChargeAndStayFinite) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+// Every bundled scene parses, and renders at 24×24 to an image that is neither black nor
+// blank (those whose data sets are absent are skipped).
+TEST(BundledScenes, EveryScenePassesAndShowsSomething) {
+  int rendered = 0;
+  for (const auto& entry :
+       test::fs::directory_iterator(test::fs::path(FIELDRAY_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string file = entry.path().string();
+    json scene = readJsonFile(file);
+    applyOverride(scene, "image.width=24");
+    applyOverride(scene, "image.height=24");
+    const SceneDesc desc = parseScene(scene, file);
+    if (!desc.field.file.empty() && !test::fs::exists(desc.field.file)) continue;
+    const auto built = buildScene(desc);
+    const RenderedImage image = renderImage(*built->data, built->view);
+    const auto [lo, hi] = std::minmax_element(image.rgb.begin(), image.rgb.end());
+    EXPECT_GT(*hi - *lo, 0.2f) << file;
+    ++rendered;
+  }
+  const bool haveData =
+      test::fs::exists(test::fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data");
+  EXPECT_GE(rendered, haveData ? 17 : 2);
+}
+
+}  // namespace
+}  // namespace fieldray
