@@ -3,9 +3,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include "commands.h"
+#include "fieldray/io/formats.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -42,6 +45,25 @@ class ProgressReporter {
 };
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// The scene as rendered, pretty-printed; written beside the target and renamed, so a failed
+/// write leaves no partial file.
+void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
+  if (lowerExtension(path) != ".json")
+    throw InputError(path, "", "--save-scene writes a .json file");
+  const std::filesystem::path target(path), temp = target.string() + ".tmp";
+  {
+    std::ofstream out(temp);
+    out << scene.dump(2) << "\n";
+    if (!out.flush()) throw InputError(path, "", "cannot write the scene file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, target, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    throw InputError(path, "", "cannot write the scene file");
+  }
+}
 
 }  // namespace
 
@@ -94,20 +116,69 @@ nlohmann::json readSceneWithOverrides(const std::string& file,
   return json;
 }
 
+namespace {
+
+/// The scene of a quick look at a field file: the field by its extension, a framing camera,
+/// everything else at its defaults. The path is made absolute so that a saved scene renders
+/// from anywhere.
+nlohmann::json quickLookScene(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file, "", "is a directory, not a scene or field file");
+  const std::string absolute = std::filesystem::absolute(file, ec).lexically_normal().string();
+  return {{"description", "quick look at " + file + " (fieldray render FILE)"},
+          {"field", {{"type", "auto"}, {"file", ec ? file : absolute}}},
+          {"camera", {{"view", "auto"}}}};
+}
+
+/// --size WxH, --view V: shorthands for --set image.* and camera.view.
+void applyShorthands(nlohmann::json& json, const RenderOptions& options) {
+  if (!options.size.empty()) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(options.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 ||
+        (x != 'x' && x != 'X'))
+      throw InputError("", "--size", "expected WxH, e.g. 800x600, got \"" + options.size + "\"");
+    json["image"]["width"] = w;
+    json["image"]["height"] = h;
+  }
+  if (!options.view.empty()) {
+    if (!json.contains("camera") || !json["camera"].is_object() || json["camera"].contains("eye"))
+      json["camera"] = nlohmann::json::object();  // the view replaces a placed camera
+    json["camera"]["view"] = options.view;
+  }
+}
+
+}  // namespace
+
 int runRender(const RenderOptions& options) {
-  const nlohmann::json json = readSceneWithOverrides(options.scene, options.overrides);
+  const bool quickLook = lowerExtension(options.scene) != ".json" && formatOfFile(options.scene);
+  nlohmann::json json =
+      quickLook ? quickLookScene(options.scene) : readSceneWithOverrides(options.scene, {});
+  applyShorthands(json, options);
+  for (const std::string& assignment : options.overrides) {
+    try {
+      applyOverride(json, assignment);
+    } catch (const InputError& e) {
+      throw InputError(options.scene, e.jsonPath(), e.message());
+    }
+  }
   const SceneDesc desc = parseScene(json, options.scene);
   std::vector<std::string> outputs = options.outputs;
   if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
   if (outputs.empty())
     throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
   for (const std::string& out : outputs) checkOutputPath(out);
+  if (!options.saveScene.empty()) writeSceneFile(options.saveScene, json);
 
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
     SceneDataCache cache;
     writeRendered(renderImage(desc, options, cache), outputs);
+    if (!options.quiet)
+      for (const std::string& out : outputs)
+        std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
     return 0;
   }
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
@@ -118,7 +189,7 @@ int runRender(const RenderOptions& options) {
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
     writeRendered(renderImage(frame, options, cache), named);
-    if (!options.quiet && ::isatty(STDERR_FILENO))
+    if (!options.quiet)
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames,
                    named.front().c_str());
   }

@@ -15,8 +15,11 @@ struct RenderOptions {
   std::vector<std::string> outputs;
   std::vector<std::string> overrides;
   bool quiet = false;
-  bool stats = false;  ///< print phase timings and throughput on stderr
-  std::string frames;  ///< animation sub-range "A:B" or "A" (inclusive); empty: all
+  bool stats = false;     ///< print phase timings and throughput on stderr
+  std::string frames;     ///< animation sub-range "A:B" or "A" (inclusive); empty: all
+  std::string size;       ///< "WxH": image.width and image.height
+  std::string view;       ///< camera.view of a framing camera
+  std::string saveScene;  ///< write the scene as rendered here
 };
 
 struct ColorOptions {

@@ -22,8 +22,9 @@ int main(int argc, char** argv) {
   int threads = 0;
 
   cli::RenderOptions render;
-  auto* renderCmd = app.add_subcommand("render", "render a scene file");
-  renderCmd->add_option("scene", render.scene, "scene JSON file")->required();
+  auto* renderCmd = app.add_subcommand(
+      "render", "render a scene file, or take a quick look at a field file (.vdb, .nrrd, …)");
+  renderCmd->add_option("scene", render.scene, "scene JSON file, or a field file")->required();
   renderCmd
       ->add_option("-o,--output", render.outputs,
                    "output image (.exr, .png, .tif, .jpg); repeatable")
@@ -38,6 +39,12 @@ int main(int argc, char** argv) {
   renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
   renderCmd->add_option("--frames", render.frames,
                         "animation frames to render: A:B (inclusive) or A");
+  renderCmd->add_option("--size", render.size, "image size WxH (sets image.width, image.height)");
+  renderCmd->add_option("--view", render.view,
+                        "frame the field from front, back, left, right, top, bottom, iso or "
+                        "auto (sets camera.view)");
+  renderCmd->add_option("--save-scene", render.saveScene,
+                        "also write the scene as rendered (overrides applied) to this JSON file");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");

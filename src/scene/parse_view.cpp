@@ -98,11 +98,25 @@ SlicePlane parseSlicePlane(const JsonNode& node) {
 CameraDesc parseCamera(const JsonNode& node) {
   ObjectReader obj(node);
   CameraDesc c;
-  c.given = true;
   if (auto p = obj.get("projection"))
     c.projection = p->choice({"perspective", "orthographic"}) == "perspective"
                        ? Projection::Perspective
                        : Projection::Orthographic;
+  if (auto v = obj.get("view")) {
+    // A framing camera from a named direction: eye, target and up follow from the extent.
+    for (const char* key : {"eye", "target", "up"})
+      if (obj.has(key)) v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
+    const std::string view =
+        v->choice({"auto", "front", "back", "left", "right", "top", "bottom", "iso"});
+    const char* names[] = {"auto", "front", "back", "left", "right", "top", "bottom", "iso"};
+    for (int i = 0; i < 8; ++i)
+      if (view == names[i]) c.view = CameraView(i);
+    if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
+    obj.get("height");  // orthographic framing sets the height from the extent
+    obj.finish();
+    return c;
+  }
+  c.given = true;
   c.eye = obj.require("eye").vec3();
   if (auto t = obj.get("target")) c.target = t->vec3();
   if (auto u = obj.get("up")) c.up = u->vec3();

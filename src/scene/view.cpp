@@ -25,7 +25,9 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   view.sceneJson = desc.source.dump();
 
   const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
-  view.camera = desc.camera.given ? desc.camera : framingCamera(flo, fhi);
+  view.camera = desc.camera.given ? desc.camera
+                                  : framingCamera(flo, fhi, desc.camera, desc.image.width,
+                                                  desc.image.height);
   if (desc.orbitDegrees != 0) {
     // Rodrigues' rotation about the animation axis through the target.
     const Vec3d k = desc.animation.axis;

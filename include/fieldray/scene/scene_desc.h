@@ -48,8 +48,12 @@ struct FieldDesc {
 enum class Fit { Unit, None };
 enum class Projection { Perspective, Orthographic };
 
+/// Where a framing camera looks from: `auto` faces the extent's broadest side.
+enum class CameraView { Auto, Front, Back, Left, Right, Top, Bottom, Iso };
+
 struct CameraDesc {
   bool given = false;  ///< false: frame the extent (build chooses eye and target)
+  CameraView view = CameraView::Auto;  ///< the framing camera's direction (when not given)
   Projection projection = Projection::Perspective;
   Vec3d eye{0, 0, 2}, target{0, 0, 0}, up{0, 1, 0};
   double fovDegrees = 40;  ///< perspective: vertical field of view

@@ -33,7 +33,11 @@ class Camera {
   bool orthographic_;
 };
 
-/// A camera that frames a box: perspective, 30° field of view, looking down −z at its centre.
-CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax);
+/// A camera that looks at the box [boxMin, boxMax] from `request.view` (auto: along the box's
+/// shortest axis, i.e. at its broadest side, +y up unless that is the view axis), with
+/// request's projection and fov, and fits the box's projected corners into a width × height
+/// image with a 5% margin.
+CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraDesc& request,
+                         int width, int height);
 
 }  // namespace fieldray
