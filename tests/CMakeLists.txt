@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
-  cli/test_quick_look.cpp
+  cli/test_first_hour.cpp
   color/test_color.cpp
   field/test_memory_field.cpp
   field/test_mesh.cpp

@@ -8,7 +8,9 @@
 #include <iostream>
 
 #include "commands.h"
+#include "fieldray/color/recolor.h"
 #include "fieldray/io/formats.h"
+#include "fieldray/io/mesh/mesh_io.h"
 #include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
@@ -130,20 +132,69 @@ void printScene(const std::string& path) {
             << "  camera eye    " << view.camera.eye << " target " << view.camera.target << "\n";
 }
 
+/// A surface mesh (a bounding solid): what `bounds` would make of it.
+void printSurfaceMesh(const std::string& file) {
+  TriangleMesh mesh = loadTriangleMesh(file, "");
+  const std::size_t vertices = mesh.vertices.size(), triangles = mesh.triangles.size();
+  Vec3d lo, hi;
+  meshBounds(mesh, lo, hi);
+  std::cout << file << ": surface mesh (assimp)\n"
+            << "  vertices      " << vertices << "\n"
+            << "  triangles     " << triangles << "\n"
+            << "  bounds        " << lo << " - " << hi << " (file coordinates)\n";
+  try {
+    const MeshReport report = checkClosedMesh(mesh, file, "");
+    std::cout << "  closed        yes: usable as a bounding solid, volume " << report.volume
+              << (report.flipped ? " (faces inward: bounds flips it)" : "") << "\n";
+    if (report.weldedVertices || report.droppedDegenerate)
+      std::cout << "  repairs       " << report.weldedVertices << " vertices welded, "
+                << report.droppedDegenerate << " degenerate triangles dropped\n";
+  } catch (const InputError& e) {
+    std::cout << "  closed        no: " << e.message() << "\n";
+  }
+}
+
+/// A property image written by render: channels, ranges and the settings it recorded.
+void printPropertyImage(const std::string& file) {
+  const SavedProperties saved = readSavedProperties(file);
+  const PropertyImage& p = saved.properties;
+  std::cout << file << ": fieldray property image, " << p.width << " x " << p.height << "\n";
+  for (const NamedChannel& c : propertyChannels(p)) {
+    const auto [mn, mx] = std::minmax_element(c.values->begin(), c.values->end());
+    std::cout << "  channel " << c.name
+              << std::string(c.name.size() < 10 ? 10 - c.name.size() : 1, ' ') << *mn << " " << *mx
+              << "\n";
+  }
+  for (const auto& [key, value] : saved.kept) std::cout << "  " << key << "  " << value << "\n";
+  std::cout << "  mode          " << saved.scene.value("mode", "emitter") << "\n"
+            << "  color         " << saved.scene["color"].dump() << "\n";
+}
+
 }  // namespace
 
 int runInfo(const std::string& file) {
+  if (std::filesystem::is_directory(file)) throw InputError(file, "", "is a directory");
   if (!std::filesystem::is_regular_file(file)) throw InputError(file, "", "no such file");
   const std::string ext = lowerExtension(file);
   if (ext == ".json") {
     printScene(file);
     return 0;
   }
+  if (ext == ".exr") {
+    printPropertyImage(file);
+    return 0;
+  }
+  if (ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".gltf" || ext == ".glb" ||
+      ext == ".off") {
+    printSurfaceMesh(file);
+    return 0;
+  }
   const auto format = formatOfFile(file);
   if (!format)
     throw InputError(file, "",
                      "unsupported format \"" + ext + "\" (info reads " + knownExtensions() +
-                         " and scene .json)");
+                         ", scene .json, property images .exr and surface meshes .obj, .ply, "
+                         ".stl, .gltf, .glb, .off)");
   FieldDesc desc;
   desc.file = file;
   switch (format->format) {

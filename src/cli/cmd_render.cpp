@@ -1,6 +1,7 @@
 // `fieldray render`: one scene, or every frame of its animation, in the scene's mode.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -76,6 +77,8 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
     for (const std::string& w : data->warnings)
       std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   const View view = makeView(*data, desc);
+  for (const std::string& w : view.warnings)
+    std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   const auto t1 = Clock::now();
   RenderStats stats;
   RenderedImage out;
@@ -85,6 +88,14 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
         *data, view, [&](double f) { reporter(f); }, &stats);
   }
   const auto t2 = Clock::now();
+  const bool emitterLike = view.mode == Mode::Emitter || view.mode == Mode::Xray;
+  for (const auto& [name, values] : out.channels)
+    if (emitterLike && name == "A" &&
+        std::none_of(values.begin(), values.end(), [](float a) { return a > 0; }))
+      std::fprintf(stderr,
+                   "fieldray: warning: %s: no pixel sees any density (check field.range, the "
+                   "camera, clip planes and bounds)\n",
+                   desc.file.c_str());
   if (options.stats) {
     const double render = seconds(t2 - t1);
     std::fprintf(stderr, "fieldray: %s %.3f s, render and colour %.3f s",

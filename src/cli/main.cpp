@@ -3,12 +3,36 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "fieldray/util/error.h"
+
+namespace {
+
+/// Levenshtein distance of two short words (command names), by the textbook recurrence; too
+/// small a job for a library.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fieldray;
@@ -102,6 +126,22 @@ int main(int argc, char** argv) {
   infoCmd->add_option("file", infoFile, "data file")->required();
 
   try {
+    if (argc > 1 && argv[1][0] != '-') {
+      // An unknown command: say which one was meant (CLI11 would only say one is required).
+      const std::string given = argv[1];
+      std::string nearest;
+      std::size_t best = std::string::npos;
+      for (const CLI::App* sub : app.get_subcommands({})) {
+        const std::size_t d = editDistance(given, sub->get_name());
+        if (d == 0) best = 0;
+        if (d < best) best = d, nearest = sub->get_name();
+      }
+      if (best != 0)
+        throw InputError("", "",
+                         "unknown command \"" + given + "\"" +
+                             (best <= 2 ? " (did you mean \"" + nearest + "\"?)" : "") +
+                             "; commands: render, color, sweep, convert, info");
+    }
     app.parse(argc, argv);
     std::unique_ptr<tbb::global_control> parallelism;
     if (threads > 0)

@@ -22,7 +22,11 @@ FrameRange parseFrameRange(const std::string& text, int frames) {
   } else {
     throw InputError("", "", "--frames expects A:B or A, got \"" + text + "\"");
   }
-  if (r.first < 0 || r.last >= frames || r.first > r.last)
+  if (r.first > r.last)
+    throw InputError("", "",
+                     "--frames " + text + ": the first frame comes after the last (write " +
+                         std::to_string(r.last) + ":" + std::to_string(r.first) + ")");
+  if (r.first < 0 || r.last >= frames)
     throw InputError(
         "", "",
         "--frames " + text + " is outside the animation's frames 0:" + std::to_string(frames - 1));

@@ -106,6 +106,16 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
     const Affine fittedFromMesh = data->fittedFromWorld.after(worldFromMesh);
     for (Vec3d& v : mesh.vertices) v = fittedFromMesh.apply(v);
     const MeshReport report = checkClosedMesh(mesh, b.file, b.path + ".mesh");
+    Vec3d meshLo, meshHi;
+    meshBounds(mesh, meshLo, meshHi);
+    bool overlaps = true;
+    for (int a = 0; a < 3; ++a)
+      overlaps &= meshLo[a] <= data->extentMax[a] && meshHi[a] >= data->extentMin[a];
+    if (!overlaps && b.inside)
+      data->warnings.push_back(b.file + ": " + b.path +
+                               ".mesh: the mesh does not overlap the field's extent, so nothing "
+                               "is inside both (bounding meshes are in the field's data "
+                               "coordinates; see its transform)");
     if (report.flipped)
       data->warnings.push_back(b.file + ": " + b.path +
                                ".mesh: the mesh faces inward; flipped it outward");

@@ -25,9 +25,9 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   view.sceneJson = desc.source.dump();
 
   const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
-  view.camera = desc.camera.given ? desc.camera
-                                  : framingCamera(flo, fhi, desc.camera, desc.image.width,
-                                                  desc.image.height);
+  view.camera = desc.camera.given
+                    ? desc.camera
+                    : framingCamera(flo, fhi, desc.camera, desc.image.width, desc.image.height);
   if (desc.orbitDegrees != 0) {
     // Rodrigues' rotation about the animation axis through the target.
     const Vec3d k = desc.animation.axis;
@@ -38,8 +38,20 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   }
 
   // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
-  for (const ClipDesc& c : desc.clips)
+  for (std::size_t i = 0; i < desc.clips.size(); ++i) {
+    const ClipDesc& c = desc.clips[i];
     view.clips.push_back({data.fittedFromWorld.apply(c.point), c.normal});
+    bool keepsSome = false;  // a corner of the extent's box survives the plane
+    for (int k = 0; k < 8; ++k) {
+      const Vec3d corner(k & 1 ? fhi.x() : flo.x(), k & 2 ? fhi.y() : flo.y(),
+                         k & 4 ? fhi.z() : flo.z());
+      keepsSome |= unclipped({view.clips.back()}, corner);
+    }
+    if (!keepsSome)
+      view.warnings.push_back(desc.file + ": clip[" + std::to_string(i) +
+                              "]: the plane removes the whole extent (clip points are in the "
+                              "field's data coordinates)");
+  }
   if (desc.mode == Mode::Slice) {
     for (const SlicePlane& p : desc.slices.planes) {
       FittedPlane plane;

@@ -33,6 +33,7 @@ struct View {
   XrayDesc xray;
   ColorDesc color;
   std::string sceneJson;  ///< the scene as rendered, for image metadata
+  std::vector<std::string> warnings;  ///< settings that make an empty image likely, for the user
 };
 
 /// The view keys of desc resolved against data (which must be loaded from desc's data keys).

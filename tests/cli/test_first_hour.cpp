@@ -1,0 +1,190 @@
+// The first hour of a new user (issue #16): `fieldray render FILE` (a quick look at a field
+// file, the framing camera, --size, --view, --save-scene), warnings, messages and info.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fieldray/io/image/image_io.h"
+#include "mesh_util.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::runFieldray;
+using test::TempDir;
+
+/// A legacy VTK STRUCTURED_POINTS file of nx × ny × nz samples of v(i, j, k), ASCII.
+template <class Fn>
+void writeVtkGrid(const std::string& path, int nx, int ny, int nz, Fn v) {
+  std::ostringstream s;
+  s << "# vtk DataFile Version 3.0\nthin\nASCII\nDATASET STRUCTURED_POINTS\n"
+    << "DIMENSIONS " << nx << " " << ny << " " << nz << "\nORIGIN 0 0 0\nSPACING 1 1 1\n"
+    << "POINT_DATA " << nx * ny * nz << "\nSCALARS v float 1\nLOOKUP_TABLE default\n";
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) s << v(i, j, k) << "\n";
+  test::writeText(path, s.str());
+}
+
+double coveredShare(const std::string& exr) {
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(exr, meta);
+  std::size_t covered = 0;
+  for (float a : img.A) covered += a > 0;
+  return double(covered) / img.pixelCount();
+}
+
+TEST(QuickLook, AFieldFileRendersFramedOnItsBroadestSide) {
+  TempDir dir;
+  // 9 × 5 × 41: long along z, thin along y. Seen end-on (the old default, down −z) it filled
+  // a few per cent of the image; framed on its broadest side (x–z) it spans the height.
+  writeVtkGrid(dir.file("thin.vtk"), 9, 5, 41,
+               [](int i, int, int k) { return 1 + 0.01 * (i + k); });
+  std::string err;
+  ASSERT_EQ(runFieldray("render " + dir.file("thin.vtk") + " -o " + dir.file("q.exr") +
+                            " --size 64x64 --save-scene " + dir.file("q.json"),
+                        &err),
+            0)
+      << err;
+  EXPECT_NE(err.find("fieldray: wrote " + dir.file("q.exr")), std::string::npos) << err;
+  const double share = coveredShare(dir.file("q.exr"));
+  EXPECT_GT(share, 0.15) << "9/41 of the width, 95% of the height";
+  // The saved scene is the whole scene: rendering it gives the same image.
+  ASSERT_EQ(runFieldray("render " + dir.file("q.json") + " -q -o " + dir.file("again.exr")), 0);
+  ImageMetadata m1, m2;
+  const PropertyImage a = readPropertyImage(dir.file("q.exr"), m1);
+  const PropertyImage b = readPropertyImage(dir.file("again.exr"), m2);
+  EXPECT_EQ(a.width, 64);
+  EXPECT_EQ(a.A, b.A);
+  EXPECT_EQ(a.M, b.M);
+  // Every named view frames the field too.
+  for (const char* view : {"front", "back", "left", "right", "top", "bottom", "iso"}) {
+    ASSERT_EQ(runFieldray("render " + dir.file("thin.vtk") + " -q -o " + dir.file("v.exr") +
+                          " --size 48x32 --view " + view),
+              0)
+        << view;
+    EXPECT_GT(coveredShare(dir.file("v.exr")), 0.02) << view;
+  }
+  EXPECT_GT(coveredShare(dir.file("v.exr")), 0.1) << "iso";
+}
+
+TEST(QuickLook, BadShorthandsAreOneLineErrors) {
+  TempDir dir;
+  writeVtkGrid(dir.file("g.vtk"), 3, 3, 3, [](int i, int, int) { return double(i); });
+  std::string err;
+  EXPECT_EQ(
+      runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") + " --size 64", &err),
+      2);
+  EXPECT_NE(err.find("--size: expected WxH"), std::string::npos) << err;
+  EXPECT_EQ(
+      runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") + " --view sideways",
+                  &err),
+      2);
+  EXPECT_NE(err.find("camera.view"), std::string::npos) << err;
+  EXPECT_EQ(runFieldray("render " + dir.file("") + " -o " + dir.file("x.png"), &err), 2);
+  EXPECT_FALSE(test::fs::exists(dir.file("x.png")));
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+// Settings that leave the image empty are reported on stderr (exit still 0).
+TEST(Warnings, ClipPlanesBoundsAndEmptyImagesAreReported) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("c.raw"), 4, 4, 4, [](int, int, int) { return 0.6; });
+  nlohmann::json scene = {{"field",
+                           {{"type", "raw"},
+                            {"file", "c.raw"},
+                            {"dims", {4, 4, 4}},
+                            {"dtype", "float32"},
+                            {"range", {0, 1}}}},
+                          {"image", {{"width", 16}, {"height", 16}}}};
+  auto run = [&](const nlohmann::json& s) {
+    test::writeText(dir.file("s.json"), s.dump());
+    std::string err;
+    EXPECT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("o.png"), &err), 0)
+        << err;
+    return err;
+  };
+  EXPECT_EQ(run(scene), "") << "a good scene warns of nothing";
+  nlohmann::json clipped = scene;
+  // The clip point is in data coordinates (0 … 3); this one keeps x < -5 only.
+  clipped["clip"] = {{{"point", {-5, 0, 0}}, {"normal", {1, 0, 0}}}};
+  std::string err = run(clipped);
+  EXPECT_NE(err.find("fieldray: warning: " + dir.file("s.json") +
+                     ": clip[0]: the plane removes the whole extent"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("no pixel sees any density"), std::string::npos) << err;
+  nlohmann::json bounded = scene;
+  test::writeObj(dir.file("far.obj"), test::icosphere(Vec3d(100, 100, 100), 1, 1));
+  bounded["bounds"] = {{{"mesh", "far.obj"}}};
+  err = run(bounded);
+  EXPECT_NE(err.find("bounds[0].mesh: the mesh does not overlap the field's extent"),
+            std::string::npos)
+      << err;
+}
+
+}  // namespace
+}  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+std::string errorOf(const std::string& args) {
+  std::string err;
+  EXPECT_EQ(runFieldray(args, &err), 2) << args;
+  EXPECT_EQ(err.rfind("fieldray: error: ", 0), 0u) << err;
+  return err;
+}
+
+TEST(Messages, UnknownCommandsAndReversedFramesSayWhatWasMeant) {
+  EXPECT_NE(errorOf("rendr x.json").find("unknown command \"rendr\" (did you mean \"render\"?)"),
+            std::string::npos);
+  EXPECT_NE(errorOf("colour x.exr").find("did you mean \"color\"?"), std::string::npos);
+  EXPECT_EQ(errorOf("frobnicate").find("did you mean"), std::string::npos);
+  TempDir dir;
+  test::writeText(dir.file("a.json"),
+                  R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+                      "image": {"width": 8, "height": 8}, "animation": {"frames": 6}})");
+  EXPECT_NE(errorOf("render " + dir.file("a.json") + " --frames 5:3 -o " + dir.file("f.png"))
+                .find("--frames 5:3: the first frame comes after the last (write 3:5)"),
+            std::string::npos);
+}
+
+TEST(Info, SurfaceMeshesPropertyImagesAndFolders) {
+  TempDir dir;
+  test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(1, 2, 3), 0.5, 2));
+  const std::string out = dir.file("info.txt");
+  ASSERT_EQ(
+      std::system(
+          (std::string(FIELDRAY_BINARY) + " info " + dir.file("ball.obj") + " > " + out).c_str()),
+      0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("triangles     320"), std::string::npos) << text;
+  EXPECT_NE(text.find("closed        yes"), std::string::npos) << text;
+  test::writeText(dir.file("a.json"),
+                  R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+                      "image": {"width": 8, "height": 8}})");
+  ASSERT_EQ(runFieldray("render " + dir.file("a.json") + " -q -o " + dir.file("p.exr")), 0);
+  ASSERT_EQ(
+      std::system(
+          (std::string(FIELDRAY_BINARY) + " info " + dir.file("p.exr") + " > " + out).c_str()),
+      0);
+  std::ifstream in2(out);
+  const std::string exr((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  EXPECT_NE(exr.find("property image, 8 x 8"), std::string::npos) << exr;
+  EXPECT_NE(exr.find("channel M"), std::string::npos) << exr;
+  EXPECT_NE(exr.find("fieldray:field_range"), std::string::npos) << exr;
+  EXPECT_NE(errorOf("info " + dir.file("")).find("is a directory"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fieldray
