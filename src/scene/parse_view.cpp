@@ -177,6 +177,8 @@ std::vector<ClipDesc> parseClips(const JsonNode& node) {
   return listOf<ClipDesc>(node, [](ObjectReader& obj, ClipDesc& c) {
     c.point = obj.require("point").vec3();
     c.normal = obj.require("normal").unitVec3();
+    if (auto space = obj.get("space"))
+      c.space = space->choice({"data", "fitted"}) == "data" ? Space::Data : Space::Fitted;
   });
 }
 

@@ -103,7 +103,9 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) worldFromMesh.linear(r, c) = b.linear[3 * r + c];
     worldFromMesh.offset = b.offset;
-    const Affine fittedFromMesh = data->fittedFromWorld.after(worldFromMesh);
+    // The transform places the mesh in data coordinates (then fitted), or in the fitted world.
+    const Affine fittedFromMesh =
+        b.space == Space::Data ? data->fittedFromWorld.after(worldFromMesh) : worldFromMesh;
     for (Vec3d& v : mesh.vertices) v = fittedFromMesh.apply(v);
     const MeshReport report = checkClosedMesh(mesh, b.file, b.path + ".mesh");
     Vec3d meshLo, meshHi;

@@ -343,6 +343,8 @@ std::vector<BoundDesc> parseBounds(const JsonNode& node, const std::string& fold
     b.file = resolvePath(folder, obj.require("mesh").string());
     if (auto side = obj.get("side")) b.inside = side->choice({"inside", "outside"}) == "inside";
     if (auto t = obj.get("transform")) parseTransform(*t, b);
+    if (auto space = obj.get("space"))
+      b.space = space->choice({"data", "fitted"}) == "data" ? Space::Data : Space::Fitted;
     if (auto surface = obj.get("surface")) {
       if (surface->json().is_boolean()) {
         b.drawSurface = surface->boolean();

@@ -40,7 +40,8 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
   for (std::size_t i = 0; i < desc.clips.size(); ++i) {
     const ClipDesc& c = desc.clips[i];
-    view.clips.push_back({data.fittedFromWorld.apply(c.point), c.normal});
+    view.clips.push_back(
+        {c.space == Space::Data ? data.fittedFromWorld.apply(c.point) : c.point, c.normal});
     bool keepsSome = false;  // a corner of the extent's box survives the plane
     for (int k = 0; k < 8; ++k) {
       const Vec3d corner(k & 1 ? fhi.x() : flo.x(), k & 2 ? fhi.y() : flo.y(),
@@ -48,9 +49,10 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
       keepsSome |= unclipped({view.clips.back()}, corner);
     }
     if (!keepsSome)
-      view.warnings.push_back(desc.file + ": clip[" + std::to_string(i) +
-                              "]: the plane removes the whole extent (clip points are in the "
-                              "field's data coordinates)");
+      view.warnings.push_back(
+          desc.file + ": clip[" + std::to_string(i) +
+          "]: the plane removes the whole extent (its point is in " +
+          (c.space == Space::Data ? "the field's data coordinates" : "the fitted world") + ")");
   }
   if (desc.mode == Mode::Slice) {
     for (const SlicePlane& p : desc.slices.planes) {

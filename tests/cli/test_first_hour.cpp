@@ -188,3 +188,46 @@ TEST(Info, SurfaceMeshesPropertyImagesAndFolders) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+// Clip planes and bounding meshes in either space: the same geometry given in data
+// coordinates or in the fitted world renders the same image.
+TEST(Spaces, ClipPlanesAndBoundsInDataOrFittedCoordinatesAgree) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("c.raw"), 4, 4, 4,
+                      [](int i, int j, int k) { return 0.2 * (i + j + k); });
+  test::writeObj(dir.file("data.obj"), test::icosphere(Vec3d(1.5, 1.5, 1.5), 1.2, 2));
+  test::writeObj(dir.file("fitted.obj"), test::icosphere(Vec3d(0, 0, 0), 0.4, 2));
+  // The extent [0, 3]³ fits to [-0.5, 0.5]³: fitted = (data − 1.5) / 3.
+  auto scene = [&](const char* space, const Vec3d& clipPoint, const char* mesh) {
+    return nlohmann::json{
+        {"field", {{"type", "raw"}, {"file", "c.raw"}, {"dims", {4, 4, 4}}, {"dtype", "float32"}}},
+        {"image", {{"width", 24}, {"height", 24}}},
+        {"camera", {{"view", "iso"}}},
+        {"clip",
+         {{{"point", {clipPoint.x(), clipPoint.y(), clipPoint.z()}},
+           {"normal", {1, 0, 0}},
+           {"space", space}}}},
+        {"bounds", {{{"mesh", mesh}, {"space", space}}}}};
+  };
+  auto render = [&](const nlohmann::json& s, const std::string& name) {
+    test::writeText(dir.file(name + ".json"), s.dump());
+    EXPECT_EQ(
+        runFieldray("render " + dir.file(name + ".json") + " -q -o " + dir.file(name + ".exr")), 0);
+    ImageMetadata meta;
+    return readPropertyImage(dir.file(name + ".exr"), meta);
+  };
+  const PropertyImage data = render(scene("data", Vec3d(2, 0, 0), "data.obj"), "d");
+  const PropertyImage fitted = render(scene("fitted", Vec3d(0.5 / 3, 0, 0), "fitted.obj"), "f");
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < data.pixelCount(); ++i) {
+    EXPECT_NEAR(data.A[i], fitted.A[i], 1e-5) << i;
+    covered += data.A[i] > 0;
+  }
+  EXPECT_GT(covered, 50u);
+}
+
+}  // namespace
+}  // namespace fieldray

@@ -103,6 +103,10 @@ struct ColorDesc {
   ColorDesc();
 };
 
+/// The space a position is given in (docs/design.md §2): the field's own data coordinates
+/// (the default for clip planes and bounding meshes), or the fitted world the camera lives in.
+enum class Space { Data, Fitted };
+
 /// A closed triangle mesh bounding S (issue #3), in the field's own world coordinates.
 struct BoundDesc {
   std::string path;    ///< JSON path of the entry, for errors
@@ -111,6 +115,7 @@ struct BoundDesc {
   /// world ← mesh file coordinates: p' = linear · p + offset (scale, then rotate, then translate)
   std::array<double, 9> linear{1, 0, 0, 0, 1, 0, 0, 0, 1};
   Vec3d offset{0, 0, 0};
+  Space space = Space::Data;  ///< the space the transformed mesh is in
   bool drawSurface = false;
   double surfaceOpacity = 0.15;
   Vec3d surfaceColor{0.8, 0.8, 0.8};
@@ -119,6 +124,7 @@ struct BoundDesc {
 /// A cut-away plane: removes the half-space the normal points into.
 struct ClipDesc {
   Vec3d point{0, 0, 0}, normal{0, 0, 1};
+  Space space = Space::Data;
 };
 
 enum class Mode { Emitter, Threshold, Slice, Xray };
