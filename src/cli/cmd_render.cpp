@@ -21,31 +21,39 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Percent done on stderr, only on a terminal and only once a render takes longer than 0.5 s.
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// Percent done, time spent (the load included) and an estimate of the time left, on stderr,
+/// only on a terminal and only once a render takes longer than 0.5 s.
 class ProgressReporter {
  public:
-  explicit ProgressReporter(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
+  ProgressReporter(bool enabled, Clock::time_point loadStart)
+      : enabled_(enabled), loadStart_(loadStart), start_(Clock::now()) {}
   ~ProgressReporter() {
-    if (shown_) std::fprintf(stderr, "\rfieldray: rendering 100%%\n");
+    if (shown_)
+      std::fprintf(stderr, "\rfieldray: rendering 100%%, %.1f s%30s\n",
+                   seconds(Clock::now() - loadStart_), "");
   }
   void operator()(double fraction) {
     if (!enabled_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const int percent = int(fraction * 100);
-    if (percent == lastPercent_ || Clock::now() - start_ < std::chrono::milliseconds(500)) return;
+    const auto now = Clock::now();
+    if (percent == lastPercent_ || now - start_ < std::chrono::milliseconds(500)) return;
     lastPercent_ = percent;
     shown_ = true;
-    std::fprintf(stderr, "\rfieldray: rendering %3d%%", percent);
+    const double rendering = seconds(now - start_);
+    const double left = fraction > 0 ? rendering * (1 - fraction) / fraction : 0;
+    std::fprintf(stderr, "\rfieldray: rendering %3d%%, %.1f s, about %.1f s left   ", percent,
+                 seconds(now - loadStart_), left);
   }
 
  private:
   bool enabled_, shown_ = false;
   int lastPercent_ = -1;
-  Clock::time_point start_;
+  Clock::time_point loadStart_, start_;
   std::mutex mutex_;
 };
-
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 /// The scene as rendered, pretty-printed; written beside the target and renamed, so a failed
 /// write leaves no partial file.
@@ -72,7 +80,10 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
                           SceneDataCache& cache) {
   const auto t0 = Clock::now();
   bool loaded = false;
+  const bool terminal = !options.quiet && ::isatty(STDERR_FILENO);
+  if (terminal) std::fprintf(stderr, "\rfieldray: loading %s", desc.field.file.c_str());
   const std::shared_ptr<const SceneData> data = cache.get(desc, &loaded);
+  if (terminal) std::fprintf(stderr, "\r\033[K");  // the line is the progress's from here
   if (loaded)
     for (const std::string& w : data->warnings)
       std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
@@ -83,7 +94,7 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
   RenderStats stats;
   RenderedImage out;
   {
-    ProgressReporter reporter(!options.quiet && ::isatty(STDERR_FILENO));
+    ProgressReporter reporter(terminal, t0);
     out = fieldray::renderImage(
         *data, view, [&](double f) { reporter(f); }, &stats);
   }
