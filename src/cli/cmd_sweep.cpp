@@ -23,17 +23,42 @@ GridAxis parseGridAxis(const std::string& spec) {
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
     throw InputError("", "", "--set-grid expects KEY=V1,V2,..., got \"" + spec + "\"");
   GridAxis axis{spec.substr(0, eq), {}};
-  std::string rest = spec.substr(eq + 1);
-  for (std::size_t pos = 0; pos <= rest.size();) {
-    const auto comma = rest.find(',', pos);
-    const std::string v =
-        rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    if (v.empty())
+  const std::string rest = spec.substr(eq + 1);
+  // Values are separated by the commas outside brackets, braces and strings, so arrays and
+  // objects sweep too: --set-grid 'field.range=[0,1],[0,2]'.
+  int depth = 0;
+  bool inString = false, escaped = false;
+  std::string value;
+  auto finish = [&] {
+    if (value.empty())
       throw InputError("", "", "--set-grid " + axis.key + ": empty value in \"" + rest + "\"");
-    axis.values.push_back(v);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
+    axis.values.push_back(value);
+    value.clear();
+  };
+  for (char ch : rest) {
+    if (inString) {
+      if (escaped)
+        escaped = false;
+      else if (ch == '\\')
+        escaped = true;
+      else if (ch == '"')
+        inString = false;
+    } else if (ch == '"') {
+      inString = true;
+    } else if (ch == '[' || ch == '{') {
+      ++depth;
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    } else if (ch == ',' && depth == 0) {
+      finish();
+      continue;
+    }
+    value += ch;
   }
+  if (depth != 0 || inString)
+    throw InputError(
+        "", "", "--set-grid " + axis.key + ": unbalanced brackets or quotes in \"" + rest + "\"");
+  finish();
   return axis;
 }
 

@@ -231,3 +231,36 @@ TEST(Spaces, ClipPlanesAndBoundsInDataOrFittedCoordinatesAgree) {
 
 }  // namespace
 }  // namespace fieldray
+
+namespace fieldray {
+namespace {
+
+// --set-grid splits values at the commas outside brackets, braces and strings: arrays sweep.
+TEST(Messages, SweepValuesMayBeArrays) {
+  TempDir dir;
+  test::writeText(dir.file("s.json"),
+                  R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+                      "mode": "xray", "image": {"width": 10, "height": 8}})");
+  std::string err;
+  ASSERT_EQ(runFieldray("sweep " + dir.file("s.json") +
+                            " --set-grid 'field.range=[0,20],[0,5],[1,\"x,y\"]' -o " +
+                            dir.file("sheet.png"),
+                        &err),
+            2)
+      << "the third value is not a range";
+  EXPECT_NE(err.find("field.range"), std::string::npos) << err;
+  ASSERT_EQ(
+      runFieldray("sweep " + dir.file("s.json") +
+                      " --set-grid 'field.range=[0,20],[0,5]' --set-grid model.tau=1,2,4 -o " +
+                      dir.file("sheet.png"),
+                  &err),
+      0)
+      << err;
+  EXPECT_EQ(errorOf("sweep " + dir.file("s.json") + " --set-grid 'field.range=[0,20' -o " +
+                    dir.file("x.png"))
+                .find("unbalanced brackets"),
+            std::string("fieldray: error: --set-grid field.range: ").size());
+}
+
+}  // namespace
+}  // namespace fieldray
