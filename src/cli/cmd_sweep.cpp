@@ -26,8 +26,7 @@ GridAxis parseGridAxis(const std::string& spec) {
   const std::string rest = spec.substr(eq + 1);
   // Values are separated by the commas outside brackets, braces and strings, so arrays and
   // objects sweep too: --set-grid 'field.range=[0,1],[0,2]'.
-  int depth = 0;
-  bool inString = false, escaped = false;
+  JsonScanner scanner;
   std::string value;
   auto finish = [&] {
     if (value.empty())
@@ -36,26 +35,13 @@ GridAxis parseGridAxis(const std::string& spec) {
     value.clear();
   };
   for (char ch : rest) {
-    if (inString) {
-      if (escaped)
-        escaped = false;
-      else if (ch == '\\')
-        escaped = true;
-      else if (ch == '"')
-        inString = false;
-    } else if (ch == '"') {
-      inString = true;
-    } else if (ch == '[' || ch == '{') {
-      ++depth;
-    } else if (ch == ']' || ch == '}') {
-      --depth;
-    } else if (ch == ',' && depth == 0) {
+    if (scanner.next(ch) && ch == ',' && scanner.depth() == 0) {
       finish();
       continue;
     }
     value += ch;
   }
-  if (depth != 0 || inString)
+  if (!scanner.balanced())
     throw InputError(
         "", "", "--set-grid " + axis.key + ": unbalanced brackets or quotes in \"" + rest + "\"");
   finish();

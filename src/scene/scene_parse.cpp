@@ -50,26 +50,11 @@ ColorDesc::ColorDesc() {
 }
 
 void checkJsonNesting(const std::string& text, const std::string& file) {
-  int depth = 0;
-  bool inString = false, escaped = false;
-  for (const char c : text) {
-    if (inString) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
-        throw InputError(file, "",
-                         "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
+  JsonScanner scanner;
+  for (const char c : text)
+    if (scanner.next(c) && scanner.depth() > kMaxJsonDepth)
+      throw InputError(file, "",
+                       "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
 }
 
 nlohmann::json readJsonFile(const std::string& file) {

@@ -13,6 +13,34 @@ namespace fieldray {
 /// Reads and parses a JSON file; errors name `file`.
 nlohmann::json readJsonFile(const std::string& file);
 
+/// Follows JSON text a character at a time: whether it is inside a string, and how deep in
+/// arrays and objects it is (for checks made before nlohmann-json parses anything).
+class JsonScanner {
+ public:
+  /// Takes the next character; true when it is structural (outside every string).
+  bool next(char c) {
+    if (inString_) {
+      if (escaped_)
+        escaped_ = false;
+      else if (c == '\\')
+        escaped_ = true;
+      else if (c == '"')
+        inString_ = false;
+      return false;
+    }
+    if (c == '"') inString_ = true;
+    if (c == '[' || c == '{') ++depth_;
+    if (c == ']' || c == '}') --depth_;
+    return c != '"';
+  }
+  int depth() const { return depth_; }
+  bool balanced() const { return depth_ == 0 && !inString_; }
+
+ private:
+  int depth_ = 0;
+  bool inString_ = false, escaped_ = false;
+};
+
 /// The deepest nesting of arrays and objects any JSON input may have.
 constexpr int kMaxJsonDepth = 256;
 /// InputError naming `file` when `text` nests deeper than kMaxJsonDepth: nlohmann-json
