@@ -68,15 +68,38 @@ fieldray_target_options(fieldray_core)
 # Linked into the Python module too, which is a shared object.
 set_target_properties(fieldray_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's
+# cpp-httplib) and the page's assets, compiled in from src/viewer/web.
+set(FIELDRAY_WEB_FILES
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/index.html
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/viewer.css
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/viewer.js
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/colour.js)
+set(FIELDRAY_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/viewer_assets.cpp)
+add_custom_command(OUTPUT ${FIELDRAY_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${PROJECT_SOURCE_DIR}/src/viewer/web -DOUTPUT=${FIELDRAY_ASSETS_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${FIELDRAY_WEB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding the viewer's page")
+add_library(fieldray_viewer STATIC
+  src/viewer/view_session.cpp
+  src/viewer/viewer_server.cpp
+  ${FIELDRAY_ASSETS_CPP})
+target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${HTTPLIB_INCLUDE_DIRS})
+target_compile_options(fieldray_viewer PRIVATE ${HTTPLIB_CFLAGS_OTHER})
+target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${HTTPLIB_LINK_LIBRARIES} OpenImageIO::OpenImageIO)
+fieldray_target_options(fieldray_viewer)
+
 add_executable(fieldray
   src/cli/main.cpp
+  src/cli/cmd_view.cpp
   src/cli/cmd_render.cpp
   src/cli/cmd_color.cpp
   src/cli/cmd_convert.cpp
   src/cli/cmd_info.cpp
   src/cli/cmd_sweep.cpp
 )
-target_link_libraries(fieldray PRIVATE fieldray_core CLI11::CLI11 OpenImageIO::OpenImageIO)
+target_link_libraries(fieldray PRIVATE fieldray_viewer fieldray_core CLI11::CLI11 OpenImageIO::OpenImageIO)
 target_compile_definitions(fieldray PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
 set_target_properties(fieldray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray)

@@ -21,6 +21,12 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# The browser tests' one npm package (playwright-core, pinned by its lock file; it drives
+# Debian's Chromium and downloads no browser).
+if [[ "${1:-}" == "--tests" && ! -d tests/browser/node_modules/playwright-core ]]; then
+  npm ci --prefix tests/browser --no-audit --no-fund >/dev/null
+fi
+
 # shellcheck disable=SC2086
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${FIELDRAY_CMAKE_ARGS:-} >/dev/null
 if [[ "${1:-}" == "--tests" ]]; then

@@ -17,10 +17,11 @@ add_executable(fieldray_tests
   trace/test_bounds.cpp
   trace/test_modes.cpp
   trace/test_render.cpp
+  viewer/test_view_session.cpp
 )
 find_package(ZLIB REQUIRED)
 target_include_directories(fieldray_tests PRIVATE support)
-target_link_libraries(fieldray_tests PRIVATE fieldray_core OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
+target_link_libraries(fieldray_tests PRIVATE fieldray_viewer fieldray_core OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
   FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -47,4 +48,18 @@ if(FIELDRAY_PYTHON)
   set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     TIMEOUT 600)
+endif()
+
+# The viewer in a real browser: Debian's Chromium, headless, driven by playwright-core from
+# tests/browser/node_modules (`cmake/bootstrap.sh --tests` runs `npm ci` there). Its figures
+# (round trips, colour re-map time) land in build/tests/browser/figures.json.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/node_modules/playwright-core)
+  add_test(NAME Browser.Viewer
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.mjs
+            $<TARGET_FILE:fieldray> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/browser)
+  set_tests_properties(Browser.Viewer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+else()
+  message(WARNING "Browser.Viewer not registered: needs node, /usr/bin/chromium and "
+                  "tests/browser/node_modules (run cmake/bootstrap.sh --tests)")
 endif()

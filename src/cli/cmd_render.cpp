@@ -138,8 +138,6 @@ nlohmann::json readSceneWithOverrides(const std::string& file,
   return json;
 }
 
-namespace {
-
 /// The scene of a quick look at a field file: the field by its extension, a framing camera,
 /// everything else at its defaults. The path is made absolute so that a saved scene renders
 /// from anywhere.
@@ -152,6 +150,8 @@ nlohmann::json quickLookScene(const std::string& file) {
           {"field", {{"type", "auto"}, {"file", ec ? file : absolute}}},
           {"camera", {{"view", "auto"}}}};
 }
+
+namespace {
 
 /// --size WxH, --view V: shorthands for --set image.* and camera.view.
 void applyShorthands(nlohmann::json& json, const RenderOptions& options) {

@@ -46,10 +46,19 @@ struct ConvertOptions {
   bool fog = false;  ///< level sets: convert to a fog volume
 };
 
+struct ViewOptions {
+  std::string file;  ///< scene .json, field file, or property image .exr
+  std::string bind = "127.0.0.1";
+  int port = 8765;
+  bool open = false;
+  bool quiet = false;
+};
+
 int runRender(const RenderOptions& options);
 int runConvert(const ConvertOptions& options);
 int runSweep(const SweepOptions& options);
 int runColor(const ColorOptions& options);
 int runInfo(const std::string& file);
+int runView(const ViewOptions& options);
 
 }  // namespace fieldray::cli

@@ -125,6 +125,20 @@ int main(int argc, char** argv) {
   auto* infoCmd = app.add_subcommand("info", "describe a data file");
   infoCmd->add_option("file", infoFile, "data file")->required();
 
+  cli::ViewOptions view;
+  auto* viewCmd = app.add_subcommand(
+      "view", "explore a scene in the browser: camera, model and colour live (local web page)");
+  viewCmd->add_option("file", view.file, "scene JSON file, field file, or property image .exr")
+      ->required();
+  viewCmd->add_option("--port", view.port, "TCP port (default 8765; 0: any free port)")
+      ->check(CLI::Range(0, 65535));
+  viewCmd->add_option("--bind", view.bind,
+                      "address to listen on (default 127.0.0.1; another exposes the page)");
+  viewCmd->add_flag("--open", view.open, "open the page in the desktop's browser");
+  viewCmd->add_flag("-q,--quiet", view.quiet, "no request log on stderr");
+  viewCmd->add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+
   try {
     if (argc > 1 && argv[1][0] != '-') {
       // An unknown command: say which one was meant (CLI11 would only say one is required).
@@ -140,7 +154,7 @@ int main(int argc, char** argv) {
         throw InputError("", "",
                          "unknown command \"" + given + "\"" +
                              (best <= 2 ? " (did you mean \"" + nearest + "\"?)" : "") +
-                             "; commands: render, color, sweep, convert, info");
+                             "; commands: render, view, color, sweep, convert, info");
     }
     app.parse(argc, argv);
     std::unique_ptr<tbb::global_control> parallelism;
@@ -158,6 +172,7 @@ int main(int argc, char** argv) {
       return cli::runConvert(convert);
     }
     if (*infoCmd) return cli::runInfo(infoFile);
+    if (*viewCmd) return cli::runView(view);
     return 0;
   } catch (const CLI::Success& e) {
     return app.exit(e);

@@ -22,4 +22,8 @@ void writeRendered(const RenderedImage& image, const std::vector<std::string>& o
 nlohmann::json readSceneWithOverrides(const std::string& file,
                                       const std::vector<std::string>& overrides);
 
+/// The scene of a quick look at a field file: the field by its extension, a framing camera,
+/// everything else at its defaults (`fieldray render FILE`, `fieldray view FILE`).
+nlohmann::json quickLookScene(const std::string& file);
+
 }  // namespace fieldray::cli

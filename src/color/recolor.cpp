@@ -10,11 +10,7 @@
 
 namespace fieldray {
 
-namespace {
-
-/// The legend's units as the render recorded them (images from before they were recorded:
-/// the raw range only, fitted lengths).
-LegendUnits legendUnits(const ImageMetadata& metadata, const SceneDesc& desc) {
+LegendUnits legendUnitsOf(const ImageMetadata& metadata, const SceneDesc& desc) {
   LegendUnits units;
   for (const auto& [key, value] : metadata) {
     std::istringstream in(value);
@@ -26,8 +22,6 @@ LegendUnits legendUnits(const ImageMetadata& metadata, const SceneDesc& desc) {
   units.transfer = !desc.field.transfer.empty();
   return units;
 }
-
-}  // namespace
 
 ImageMetadata colorIndependentMetadata(const ImageMetadata& metadata) {
   ImageMetadata kept;
@@ -65,7 +59,8 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
   const SceneDesc desc = parseScene(scene, file);
   ColoredImage out;
   ColorRanges ranges;
-  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, legendUnits(kept, desc));
+  out.rgb =
+      colorize(desc.color, desc.mode, desc.xray, properties, ranges, legendUnitsOf(kept, desc));
   out.metadata = std::move(kept);
   addColorMetadata(out.metadata, desc.source.dump(), ranges);
   return out;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fieldray/color/colorize.h"
 #include "fieldray/color/property_image.h"
 #include "fieldray/io/image/image_io.h"
 
@@ -25,6 +26,10 @@ SavedProperties readSavedProperties(const std::string& path);
 
 /// The metadata of `metadata` that stays when only the colour changes (range, model).
 ImageMetadata colorIndependentMetadata(const ImageMetadata& metadata);
+
+/// The legend's units as a render recorded them in `metadata` (images from before they were
+/// recorded: the raw range only, fitted lengths).
+LegendUnits legendUnitsOf(const ImageMetadata& metadata, const SceneDesc& desc);
 
 struct ColoredImage {
   std::vector<float> rgb;  ///< interleaved, [0, 1]

@@ -1,0 +1,71 @@
+// What `fieldray view` serves (docs/design.md §11), apart from HTTP: a scene loaded once (or a
+// saved property image), and the views a browser asks for. A request carries a merge patch
+// (RFC 7386) against the scene as opened; only view keys may appear in it (the browser never
+// names a file), and the patched scene goes through the CLI's own parser, so a view here is
+// exactly the view `fieldray render` makes of the exported scene.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fieldray/color/recolor.h"
+#include "fieldray/scene/scene_data.h"
+
+namespace fieldray {
+
+/// A render dropped because a newer request arrived (the viewer maps it to 409).
+struct RenderSuperseded {};
+
+/// One frame for the page: a JSON header and float32 channels, planar, row-major, y down.
+struct ViewFrame {
+  nlohmann::json header;  ///< width, height, channels (names, in order), mode, camera, units
+  std::vector<const std::vector<float>*> channels;
+  std::vector<std::vector<float>> owned;  ///< storage behind `channels`
+  /// The wire format: "FRF1", u32 header length (little endian), the header's JSON padded
+  /// with spaces to a multiple of 4 bytes, then each channel's floats.
+  std::string encode() const;
+};
+
+class ViewSession {
+ public:
+  /// A scene file (or a field file, as `fieldray render FILE` looks at it), loaded now.
+  static std::unique_ptr<ViewSession> openScene(const nlohmann::json& scene,
+                                                const std::string& file);
+  /// A property image written by a render: colour only, no camera or model.
+  static std::unique_ptr<ViewSession> openProperties(const std::string& exrFile);
+
+  /// What the page needs to start: kind ("scene" | "properties"), the scene as opened, its
+  /// resolved camera and colour block, the field's range and extent, the colour maps' tables.
+  nlohmann::json info() const;
+
+  /// The opened scene with `patch` applied; refuses patches that touch anything but view
+  /// keys (InputError naming the key), and scenes the parser refuses.
+  nlohmann::json patchedScene(const nlohmann::json& patch) const;
+
+  /// The scene to save: patchedScene with its data files made absolute and no `output`, so
+  /// `fieldray render saved.json -o F` reproduces the view from any folder.
+  nlohmann::json exportScene(const nlohmann::json& patch) const;
+
+  /// The frame of the view `patch` asks for. `superseded` is polled per tile; when it turns
+  /// true the render stops with RenderSuperseded.
+  ViewFrame render(const nlohmann::json& patch, const std::function<bool()>& superseded = {}) const;
+
+  /// The bytes of the image `fieldray render` writes for this view: format "png" or "exr".
+  std::string exportImage(const nlohmann::json& patch, const std::string& format) const;
+
+  bool propertiesOnly() const { return saved_ != nullptr; }
+  const std::string& file() const { return file_; }
+
+ private:
+  ViewSession() = default;
+  nlohmann::json scene_;  ///< as opened
+  std::string file_;
+  std::shared_ptr<const SceneData> data_;   ///< scene sessions
+  std::unique_ptr<SavedProperties> saved_;  ///< property sessions
+};
+
+}  // namespace fieldray

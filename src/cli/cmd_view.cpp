@@ -1,0 +1,31 @@
+// `fieldray view`: a scene (or a field file, or a saved property image) served to a browser
+// page on a loopback address (docs/design.md §11).
+#include "commands.h"
+#include "fieldray/io/formats.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/viewer/view_session.h"
+#include "render_image.h"
+#include "viewer/viewer_server.h"
+
+namespace fieldray::cli {
+
+int runView(const ViewOptions& options) {
+  viewer::StopSignals signals;  // first: the load's threads inherit the blocked signals
+  const std::string ext = lowerExtension(options.file);
+  std::unique_ptr<ViewSession> session;
+  if (ext == ".exr") {
+    session = ViewSession::openProperties(options.file);
+  } else {
+    const bool quickLook = ext != ".json" && formatOfFile(options.file);
+    session = ViewSession::openScene(
+        quickLook ? quickLookScene(options.file) : readJsonFile(options.file), options.file);
+  }
+  viewer::ServerOptions server;
+  server.bind = options.bind;
+  server.port = options.port;
+  server.open = options.open;
+  server.quiet = options.quiet;
+  return viewer::serve(*session, server, signals);
+}
+
+}  // namespace fieldray::cli

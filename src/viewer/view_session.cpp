@@ -1,0 +1,328 @@
+#include "fieldray/viewer/view_session.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fieldray/color/named_maps.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// The top-level keys a page may patch: everything that makes a view, nothing that names a
+/// file or changes what is loaded (docs/design.md §5). `field` is checked key by key.
+constexpr const char* kPatchableKeys[] = {"camera", "image", "model", "mode",   "threshold",
+                                          "slices", "xray",  "clip",  "lights", "color"};
+/// The largest image a page may ask for (pixels), so a request cannot exhaust memory.
+constexpr double kMaxPixels = 4096.0 * 4096.0;
+
+void checkPatch(const json& patch, const std::string& file, bool colorOnly) {
+  if (!patch.is_object()) throw InputError(file, "", "a view patch is a JSON object");
+  for (const auto& [key, value] : patch.items()) {
+    if (colorOnly) {
+      if (key != "color")
+        throw InputError(file, key, "a property image changes only its \"color\" block here");
+      continue;
+    }
+    if (key == "field") {
+      if (!value.is_object())
+        throw InputError(file, "field", "only field.range and field.transfer change here");
+      for (const auto& [fieldKey, unused] : value.items())
+        if (std::none_of(std::begin(kFieldViewKeys), std::end(kFieldViewKeys),
+                         [&](const char* k) { return fieldKey == k; }))
+          throw InputError(file, "field." + fieldKey,
+                           "a data-bearing key: the viewer changes view keys only");
+      continue;
+    }
+    if (std::none_of(std::begin(kPatchableKeys), std::end(kPatchableKeys),
+                     [&](const char* k) { return key == k; }))
+      throw InputError(file, key, "not a view key: the viewer changes view keys only");
+  }
+}
+
+json vec(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json cameraJson(const CameraDesc& c) {
+  json out = {
+      {"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
+      {"eye", vec(c.eye)},
+      {"target", vec(c.target)},
+      {"up", vec(c.up)}};
+  if (c.projection == Projection::Perspective)
+    out["fov"] = c.fovDegrees;
+  else
+    out["height"] = c.height;
+  return out;
+}
+
+json channelJson(const ChannelDesc& ch) {
+  if (ch.source == ChannelDesc::Source::Constant) return {{"constant", ch.constant}};
+  json out = {{"property", propertyName(ch.property)},
+              {"invert", ch.invert},
+              {"scale", ch.logScale ? "log" : "linear"}};
+  if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) out["range"] = {ch.range.lo, ch.range.hi};
+  if (ch.rangeMode == ChannelDesc::RangeMode::Percentile)
+    out["percentile"] = {ch.range.lo, ch.range.hi};
+  return out;
+}
+
+/// A colour block in the scene file's own keys, every default spelled out: the page edits it
+/// and sends it back whole.
+json colorJson(const ColorDesc& c) {
+  return {{"hue", channelJson(c.hue)},
+          {"saturation", channelJson(c.saturation)},
+          {"value", channelJson(c.value)},
+          {"map", namedMapName(c.map)},
+          {"hue_degrees", {c.hueLow, c.hueHigh}},
+          {"background", vec(c.background)},
+          {"legend", c.legend}};
+}
+
+json mapTables() {
+  json maps = json::object();
+  for (int i = 0;; ++i) {
+    const NamedMap map = NamedMap(i);
+    const char* name = namedMapName(map);
+    if (!name || !namedMapFromName(name) || int(*namedMapFromName(name)) != i) break;
+    if (map == NamedMap::Hsv) {
+      maps[name] = nullptr;  // the hue ramp, not a table
+      continue;
+    }
+    const MapTable table = mapTable(map);
+    json knots = json::array();
+    for (int k = 0; k < table.count; ++k)
+      knots.push_back({table.rgb[k][0], table.rgb[k][1], table.rgb[k][2]});
+    maps[name] = std::move(knots);
+  }
+  return maps;
+}
+
+json unitsJson(const LegendUnits& u) {
+  return {{"fieldLo", u.fieldLo},
+          {"fieldHi", u.fieldHi},
+          {"transfer", u.transfer},
+          {"worldPerFitted", u.worldPerFitted}};
+}
+
+/// A file under the system's temporary folder, removed when this goes out of scope.
+class TempFile {
+ public:
+  explicit TempFile(const std::string& extension) {
+    static_assert(sizeof(pid_t) <= sizeof(long));
+    path_ = fs::temp_directory_path() /
+            ("fieldray-view-" + std::to_string(long(::getpid())) + "-" +
+             std::to_string(reinterpret_cast<std::uintptr_t>(this)) + extension);
+  }
+  ~TempFile() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  std::string path() const { return path_.string(); }
+  std::string read() const {
+    std::ifstream in(path_, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    return bytes.str();
+  }
+
+ private:
+  fs::path path_;
+};
+
+void checkImageSize(const SceneDesc& desc, const std::string& file) {
+  if (double(desc.image.width) * desc.image.height > kMaxPixels)
+    throw InputError(file, "image", "at most 4096 × 4096 pixels in the viewer");
+}
+
+}  // namespace
+
+std::string ViewFrame::encode() const {
+  std::string text = header.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');
+  std::size_t floats = 0;
+  for (const auto* c : channels) floats += c->size();
+  std::string out;
+  out.reserve(8 + text.size() + 4 * floats);
+  out += "FRF1";
+  const std::uint32_t n = std::uint32_t(text.size());
+  const unsigned char length[4] = {
+      static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8),
+      static_cast<unsigned char>(n >> 16), static_cast<unsigned char>(n >> 24)};
+  out.append(reinterpret_cast<const char*>(length), 4);
+  out += text;
+  // The page reads Float32Arrays in the host's order; x86 and every browser host are little
+  // endian.
+  for (const auto* c : channels)
+    out.append(reinterpret_cast<const char*>(c->data()), c->size() * sizeof(float));
+  return out;
+}
+
+std::unique_ptr<ViewSession> ViewSession::openScene(const json& scene, const std::string& file) {
+  std::unique_ptr<ViewSession> s(new ViewSession);
+  s->scene_ = scene;
+  s->file_ = file;
+  const SceneDesc desc = parseScene(scene, file);
+  checkImageSize(desc, file);
+  s->data_ = loadSceneData(desc);
+  return s;
+}
+
+std::unique_ptr<ViewSession> ViewSession::openProperties(const std::string& exrFile) {
+  std::unique_ptr<ViewSession> s(new ViewSession);
+  s->saved_ = std::make_unique<SavedProperties>(readSavedProperties(exrFile));
+  s->scene_ = s->saved_->scene;
+  s->file_ = exrFile;
+  return s;
+}
+
+json ViewSession::patchedScene(const json& patch) const {
+  checkPatch(patch, file_, propertiesOnly());
+  json scene = scene_;
+  scene.merge_patch(patch);
+  if (!propertiesOnly()) {
+    const SceneDesc desc = parseScene(scene, file_);
+    checkImageSize(desc, file_);
+  } else {
+    recolor(saved_->properties, scene, file_, {});  // parses the colour block
+  }
+  return scene;
+}
+
+json ViewSession::exportScene(const json& patch) const {
+  json scene = patchedScene(patch);
+  scene.erase("output");
+  if (propertiesOnly()) return scene;
+  const SceneDesc desc = parseScene(scene, file_);
+  scene["field"]["file"] = fs::absolute(desc.field.file).lexically_normal().string();
+  for (std::size_t i = 0; i < desc.bounds.size(); ++i)
+    scene["bounds"][i]["mesh"] = fs::absolute(desc.bounds[i].file).lexically_normal().string();
+  return scene;
+}
+
+json ViewSession::info() const {
+  json out = {{"kind", propertiesOnly() ? "properties" : "scene"},
+              {"file", file_},
+              {"scene", scene_},
+              {"maps", mapTables()}};
+  const SceneDesc desc = parseScene(scene_, file_);
+  out["mode"] = modeName(desc.mode);
+  out["model"] = {{"tau", desc.model.tau}, {"gamma", desc.model.gamma}, {"step", desc.model.step}};
+  if (propertiesOnly()) {
+    out["color"] = colorJson(desc.color);
+    out["units"] = unitsJson(legendUnitsOf(saved_->kept, desc));
+    out["width"] = saved_->properties.width;
+    out["height"] = saved_->properties.height;
+    return out;
+  }
+  const View view = makeView(*data_, desc);
+  out["camera"] = cameraJson(view.camera);
+  out["color"] = colorJson(view.color);
+  out["width"] = view.image.width;
+  out["height"] = view.image.height;
+  out["range"] = {view.normalization.lo, view.normalization.hi()};
+  const double s = data_->fitScale;
+  out["extent"] = {{"fitted", {vec(data_->extentMin), vec(data_->extentMax)}},
+                   {"data",
+                    {vec(data_->extentMin / s + data_->fitCentre),
+                     vec(data_->extentMax / s + data_->fitCentre)}}};
+  return out;
+}
+
+ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& superseded) const {
+  const json scene = patchedScene(patch);
+  const SceneDesc desc = parseScene(scene, file_);
+  ViewFrame frame;
+  json names = json::array();
+  if (propertiesOnly()) {
+    const PropertyImage& p = saved_->properties;
+    const std::vector<float>* channels[] = {&p.M, &p.D, &p.I, &p.C, &p.A};
+    for (int c = 0; c < 5; ++c) {
+      names.push_back(kPropertyChannels[c]);
+      frame.channels.push_back(channels[c]);
+    }
+    if (p.hasSurfaces()) {
+      const std::vector<float>* surface[] = {&p.surfaceW, &p.surfaceT, &p.surfaceR, &p.surfaceG,
+                                             &p.surfaceB};
+      for (int c = 0; c < 5; ++c) {
+        names.push_back(kSurfaceChannels[c]);
+        frame.channels.push_back(surface[c]);
+      }
+    }
+    frame.header = {{"width", p.width},
+                    {"height", p.height},
+                    {"mode", modeName(desc.mode)},
+                    {"units", unitsJson(legendUnitsOf(saved_->kept, desc))}};
+  } else {
+    View view = makeView(*data_, desc);
+    view.color.legend = false;  // the page draws its own legend beside the canvas
+    ProgressFn progress;
+    if (superseded)
+      progress = [&](double) {
+        if (superseded()) throw RenderSuperseded{};  // TBB cancels the other tiles
+      };
+    RenderedImage image = fieldray::renderImage(*data_, view, progress);
+    for (auto& [name, values] : image.channels) {
+      names.push_back(name);
+      frame.owned.push_back(std::move(values));
+    }
+    // Threshold and slice images are shaded by the server; the page shows their RGB as is.
+    const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
+    if (serverColour) {
+      const std::size_t n = std::size_t(image.width) * image.height;
+      for (int c = 0; c < 3; ++c) {
+        std::vector<float> plane(n);
+        for (std::size_t i = 0; i < n; ++i) plane[i] = image.rgb[3 * i + c];
+        names.push_back(std::string(1, "RGB"[c]));
+        frame.owned.push_back(std::move(plane));
+      }
+    }
+    for (const auto& values : frame.owned) frame.channels.push_back(&values);
+    LegendUnits units;
+    units.fieldLo = view.normalization.lo;
+    units.fieldHi = view.normalization.hi();
+    units.transfer = view.normalization.isTransfer();
+    units.worldPerFitted = 1 / data_->fitScale;
+    frame.header = {{"width", image.width},        {"height", image.height},
+                    {"mode", modeName(view.mode)}, {"camera", cameraJson(view.camera)},
+                    {"units", unitsJson(units)},   {"warnings", view.warnings}};
+  }
+  frame.header["channels"] = names;
+  return frame;
+}
+
+std::string ViewSession::exportImage(const json& patch, const std::string& format) const {
+  if (format != "png" && format != "exr")
+    throw InputError(file_, "", "export format is png or exr, not \"" + format + "\"");
+  TempFile out("." + format);
+  if (propertiesOnly()) {
+    const json scene = patchedScene(patch);
+    ColoredImage colored = recolor(saved_->properties, scene, file_, saved_->kept);
+    const PropertyImage& p = saved_->properties;
+    writeImages({out.path()}, p.width, p.height, colored.rgb, propertyChannels(p),
+                colored.metadata);
+  } else {
+    const SceneDesc desc = parseScene(exportScene(patch), file_);
+    const View view = makeView(*data_, desc);
+    const RenderedImage image = fieldray::renderImage(*data_, view);
+    std::vector<NamedChannel> channels;
+    for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
+    writeImages({out.path()}, image.width, image.height, image.rgb, channels, image.metadata);
+  }
+  return out.read();
+}
+
+}  // namespace fieldray

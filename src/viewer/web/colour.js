@@ -1,0 +1,104 @@
+// The paper's colour phase on the page (docs/design.md §3, §11), written to match
+// src/color/color_map.cpp step for step: the ranges here feed the WebGL shader in viewer.js,
+// and the CPU mapping below draws the legend. A colour block is the scene file's own
+// (`color`), every key spelled out by the server (view_session.cpp colorJson).
+'use strict';
+(function () {
+  const PROPS = ['M', 'D', 'I', 'C', 'A'];
+
+  /// The covered values (A > 0; positive ones on a log scale) of a property, sorted once per
+  /// frame, so a slider that moves a percentile costs two array reads.
+  function covered(frame, property, log) {
+    const key = property + (log ? ':log' : '');
+    frame.sorted = frame.sorted || {};
+    if (!frame.sorted[key]) {
+      const values = frame.channel[property], a = frame.channel.A;
+      const out = [];
+      for (let i = 0; i < values.length; ++i)
+        if (a[i] > 0 && (!log || values[i] > 0)) out.push(values[i]);
+      frame.sorted[key] = Float32Array.from(out).sort();
+    }
+    return frame.sorted[key];
+  }
+
+  /// resolveChannel of color_map.cpp: constant, fixed, image min–max, or nearest-rank percentiles.
+  function resolveRange(ch, frame) {
+    if ('constant' in ch) return [ch.constant, ch.constant];
+    if (ch.range) return [ch.range[0], ch.range[1]];
+    const log = ch.scale === 'log';
+    const v = covered(frame, ch.property, log);
+    if (v.length === 0) return log ? [1, 10] : [0, 1];
+    if (!ch.percentile) return [v[0], v[v.length - 1]];
+    const at = (pct) => v[Math.round((pct / 100) * (v.length - 1))];
+    return [at(ch.percentile[0]), at(ch.percentile[1])];
+  }
+
+  function clamp01(n) { return n > 0 ? (n < 1 ? n : 1) : 0; }
+
+  /// x̂: the value normalised by the channel's range, inverted on request.
+  function normalized(ch, r, x) {
+    const [lo, hi] = r;
+    let n;
+    if (ch.scale === 'log') n = hi > lo ? clamp01(x > 0 ? Math.log(x / lo) / Math.log(hi / lo) : 0) : (x >= lo ? 1 : 0);
+    else if (hi > lo) n = clamp01((x - lo) / (hi - lo));
+    else n = x >= lo ? 1 : 0;
+    return ch.invert ? 1 - n : n;
+  }
+
+  function hsvToRgb(h, s, v) {
+    h = h % 360;
+    if (h < 0) h += 360;
+    const c = v * s, hp = h / 60, x = c * (1 - Math.abs((hp % 2) - 1)), m = v - c;
+    const sector = [[c, x, 0], [x, c, 0], [0, c, x], [0, x, c], [x, 0, c], [c, 0, x]];
+    const [r, g, b] = sector[Math.min(Math.floor(hp), 5)];
+    return [r + m, g + m, b + m];
+  }
+
+  /// A table map's colour at x, faded by s towards its luminance and scaled by v.
+  function mapColour(table, x, s, v) {
+    const position = clamp01(x) * (table.length - 1);
+    const i = Math.min(Math.floor(position), table.length - 2), f = position - i;
+    const base = [0, 1, 2].map((c) => table[i][c] + f * (table[i + 1][c] - table[i][c]));
+    const grey = 0.2126 * base[0] + 0.7152 * base[1] + 0.0722 * base[2];
+    return base.map((b) => v * (grey + s * (b - grey)));
+  }
+
+  /// What the legend explains: the first of hue, value, saturation that a property drives.
+  function legendScale(color, ranges, units, table) {
+    const roles = [['hue', color.hue], ['value', color.value], ['saturation', color.saturation]];
+    const found = roles.find(([, ch]) => !('constant' in ch));
+    if (!found) return null;
+    const [role, ch] = found;
+    const r = ranges[role];
+    const log = ch.scale === 'log';
+    const valueAt = (f) => {
+      const x = ch.invert ? 1 - f : f;
+      return log ? r[0] * Math.pow(r[1] / r[0], x) : r[0] + x * (r[1] - r[0]);
+    };
+    const inUnits = (v) => {
+      if (ch.property === 'M' && !units.transfer) return units.fieldLo + v * (units.fieldHi - units.fieldLo);
+      if (ch.property === 'D' || ch.property === 'C') return v * units.worldPerFitted;
+      return v;
+    };
+    const captions = {
+      M: units.transfer ? 'peak density ρ (M)' : 'peak value M (field units)',
+      D: 'depth of the peak D (data world units)', I: 'intensity I', C: 'centroid depth C (data world units)',
+      A: 'opacity A',
+    };
+    const constant = (c, fallback) => ('constant' in c ? c.constant : fallback);
+    const colourAt = (f) => {
+      if (role === 'hue') {
+        const s = constant(color.saturation, 1), v = constant(color.value, 1);
+        return table ? mapColour(table, f, s, v) : hsvToRgb(color.hue_degrees[0] + (color.hue_degrees[1] - color.hue_degrees[0]) * f, s, v);
+      }
+      const h = constant(color.hue, color.hue_degrees[1]);
+      const s = role === 'saturation' ? 1 - f : constant(color.saturation, 1);
+      const v = role === 'value' ? f : constant(color.value, 1);
+      return table ? mapColour(table, h / 360, s, v) : hsvToRgb(h, s, v);
+    };
+    const ticks = [0, 0.25, 0.5, 0.75, 1].map((f) => [f, inUnits(valueAt(f))]);
+    return { role, caption: captions[ch.property] + ' → ' + role, ticks, colourAt };
+  }
+
+  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, hsvToRgb, mapColour, legendScale };
+})();

@@ -1,0 +1,230 @@
+// Browser test of `fieldray view` (README "Explore in the browser"): Debian's Chromium, headless,
+// driven by playwright-core. It checks the canvas against `fieldray render` + `fieldray color`
+// (within 1/255), that a drag re-renders and a colour control does not, the downloads, the
+// refusals (400/404) and a clean stop on SIGINT, and measures the round trips it reports.
+// Usage: node viewer_test.mjs FIELDRAY_BINARY SOURCE_DIR OUT_DIR
+import { chromium } from 'playwright-core';
+import { spawn, execFileSync } from 'node:child_process';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import net from 'node:net';
+import path from 'node:path';
+
+const [binary, sourceDir, outDir] = process.argv.slice(2);
+if (!fs.existsSync(path.join(sourceDir, '../shared/data/vdb/smoke.vdb'))) {
+  console.log('viewer_test: skipped: ../shared/data/vdb/smoke.vdb is absent');
+  process.exit(77);  // ctest's SKIP_RETURN_CODE
+}
+fs.mkdirSync(outDir, { recursive: true });
+const log = (...a) => console.log('viewer_test:', ...a);
+const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
+
+/// Starts `fieldray view FILE --port 0` and resolves with the process and its URL.
+function startViewer(file) {
+  const child = spawn(binary, ['view', file, '--port', '0', '-q'], { cwd: sourceDir, stdio: ['ignore', 'ignore', 'pipe'] });
+  let stderr = '';
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error('viewer did not start: ' + stderr)), 60000);
+    child.stderr.on('data', (d) => {
+      stderr += d;
+      const m = stderr.match(/at (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1], stderr: () => stderr }); }
+    });
+    child.on('exit', (code) => reject(new Error(`viewer exited ${code}: ${stderr}`)));
+  });
+}
+function stopViewer(viewer) {
+  return new Promise((resolve) => {
+    const timer = setTimeout(() => { viewer.child.kill('SIGKILL'); resolve(-1); }, 5000);
+    viewer.child.removeAllListeners('exit');
+    viewer.child.on('exit', (code) => { clearTimeout(timer); resolve(code); });
+    viewer.child.kill('SIGINT');
+  });
+}
+function fieldray(...args) { execFileSync(binary, args, { cwd: outDir, stdio: ['ignore', 'ignore', 'inherit'] }); }
+
+/// RGB bytes, top row first, of an image file (converted by OpenImageIO's oiiotool).
+function readRgb(file) {
+  const ppm = path.join(outDir, 'reference.ppm');
+  execFileSync('oiiotool', [file, '--ch', 'R,G,B', '-d', 'uint8', '-o', ppm]);
+  const bytes = fs.readFileSync(ppm);
+  const header = bytes.toString('latin1', 0, 64).match(/^P6\s+(\d+)\s+(\d+)\s+255\s/);
+  return { width: Number(header[1]), height: Number(header[2]), rgb: bytes.subarray(header[0].length) };
+}
+/// The canvas as drawn (gl.readPixels: bottom row first), as RGB top row first.
+async function canvasRgb(page) {
+  const p = await page.evaluate(() => window.fieldrayViewer.pixels());
+  const rgb = new Uint8Array(3 * p.width * p.height);
+  for (let y = 0; y < p.height; ++y)
+    for (let x = 0; x < p.width; ++x)
+      for (let c = 0; c < 3; ++c) rgb[3 * (y * p.width + x) + c] = p.rgba[4 * ((p.height - 1 - y) * p.width + x) + c];
+  return { width: p.width, height: p.height, rgb };
+}
+function maxDifference(a, b) {
+  assert.equal(a.width, b.width);
+  let worst = 0;
+  for (let y = 0; y < a.height; ++y)  // b may have legend rows below the data
+    for (let i = 0; i < 3 * a.width; ++i) worst = Math.max(worst, Math.abs(a.rgb[3 * a.width * y + i] - b.rgb[3 * b.width * y + i]));
+  return worst;
+}
+function changedPixels(a, b) { let n = 0; for (let i = 0; i < a.rgb.length; ++i) n += a.rgb[i] !== b.rgb[i]; return n; }
+async function settle(page) {
+  await page.waitForFunction(() => window.fieldrayViewer.stats.fullFrames > 0 && window.fieldrayViewer.idle(), null, { timeout: 60000 });
+}
+/// Sets a control's value as a user would, with its input and change events.
+async function setControl(page, selector, value) {
+  await page.evaluate(([s, v]) => {
+    const e = document.querySelector(s);
+    e.value = v;
+    e.dispatchEvent(new Event('input', { bubbles: true }));
+    e.dispatchEvent(new Event('change', { bubbles: true }));
+  }, [selector, value]);
+}
+async function clickDownload(page, button, file) {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
+  await download.saveAs(path.join(outDir, file));
+  return path.join(outDir, file);
+}
+function rawGet(url, requestPath) {  // a request line exactly as given (fetch would normalise "..")
+  const { hostname, port } = new URL(url);
+  return new Promise((resolve, reject) => {
+    const socket = net.connect(Number(port), hostname, () => socket.write(`GET ${requestPath} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n`));
+    let data = '';
+    socket.on('data', (d) => { data += d; });
+    socket.on('end', () => resolve(Number(data.split(' ')[1])));
+    socket.on('error', reject);
+  });
+}
+
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+});
+const figures = {};
+let viewer = await startViewer('scenes/smoke.json');
+try {
+  const page = await browser.newPage({ acceptDownloads: true, viewport: { width: 1040, height: 900 } });
+  const renders = [];
+  page.on('request', (r) => { if (r.url().endsWith('/api/render')) renders.push(r.url()); });
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  await page.goto(viewer.url + '?width=256&height=256');
+  await page.evaluate(() => window.fieldrayViewer.ready);
+  await settle(page);
+
+  // 1. The canvas equals render + color for the same settings.
+  const sceneFile = await clickDownload(page, '#save-json', 'viewer-scene.json');
+  const scene = JSON.parse(fs.readFileSync(sceneFile, 'utf8'));
+  assert.equal(scene.image.width, 256);
+  assert.ok(path.isAbsolute(scene.field.file), 'the saved scene names its data by absolute path');
+  fieldray('render', sceneFile, '-q', '-o', 'props.exr');
+  fieldray('color', 'props.exr', '-o', 'reference.png');
+  let shown = await canvasRgb(page);
+  figures.initialMaxDifference = maxDifference(shown, readRgb(path.join(outDir, 'reference.png')));
+  assert.ok(figures.initialMaxDifference <= 1, `canvas vs render+color: ${figures.initialMaxDifference}/255`);
+  assert.ok(changedPixels(shown, { rgb: new Uint8Array(shown.rgb.length) }) > 1000, 'the canvas is not black');
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: path.join(outDir, 'viewer.png') });  // the README's picture
+
+  // 2. Colour controls re-map on the GPU: no render request, the same pixels as `fieldray color`.
+  const before = renders.length;
+  await setControl(page, '#channel-value .pct-hi', '90');
+  await setControl(page, '#map', 'viridis');
+  assert.equal(renders.length, before, 'a colour control made a render request');
+  const recoloured = await canvasRgb(page);
+  assert.ok(changedPixels(recoloured, shown) > 1000, 'the colour control changed the picture');
+  fieldray('color', 'props.exr', '--set', 'color.value.percentile=[0,90]', '--set', 'color.map="viridis"', '-o', 'reference-viridis.png');
+  figures.recolouredMaxDifference = maxDifference(recoloured, readRgb(path.join(outDir, 'reference-viridis.png')));
+  assert.ok(figures.recolouredMaxDifference <= 1, `recoloured canvas vs fieldray color: ${figures.recolouredMaxDifference}/255`);
+  const remap = await page.evaluate(() => {
+    const slider = document.querySelector('#channel-value .pct-hi'), times = [];
+    for (let k = 0; k < 30; ++k) {
+      const t0 = performance.now();
+      slider.value = String(80 + (k % 20));
+      slider.dispatchEvent(new Event('input', { bubbles: true }));
+      times.push(performance.now() - t0);
+    }
+    return times;
+  });
+  figures.remapMedianMs = median(remap);
+  assert.equal(renders.length, before, 'the slider sweep made a render request');
+
+  // 3. A drag orbits: the camera changes, the server renders, the picture changes.
+  const eye0 = (await page.evaluate(() => window.fieldrayViewer.patch())).camera.eye;
+  await page.locator('#image').scrollIntoViewIfNeeded();  // the download buttons scrolled the page
+  const box = await page.locator('#image').boundingBox();
+  const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  for (let k = 1; k <= 8; ++k) await page.mouse.move(cx + 8 * k, cy + 2 * k);
+  await page.mouse.up();
+  await settle(page);
+  const eye1 = (await page.evaluate(() => window.fieldrayViewer.patch())).camera.eye;
+  assert.ok(Math.hypot(eye1[0] - eye0[0], eye1[1] - eye0[1], eye1[2] - eye0[2]) > 0.1, 'the drag moved the camera');
+  assert.ok(renders.length > before, 'the drag made render requests');
+  const orbited = await canvasRgb(page);
+  assert.ok(changedPixels(orbited, recoloured) > 1000, 'the drag changed the picture');
+
+  // 4. Orbit round trips at 256²: full frames after each small drag, previews during it.
+  await page.evaluate(() => { window.fieldrayViewer.stats.roundTrips.length = 0; });
+  for (let k = 0; k < 12; ++k) {
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    for (let j = 1; j <= 4; ++j) await page.mouse.move(cx + 5 * j, cy);
+    await page.mouse.up();
+    await settle(page);
+  }
+  const trips = await page.evaluate(() => window.fieldrayViewer.stats.roundTrips);
+  figures.orbitFullMedianMs = median(trips.filter((t) => t.full).map((t) => t.ms));
+  figures.orbitPreviewMedianMs = median(trips.filter((t) => !t.full).map((t) => t.ms));
+  figures.orbitFullFrames = trips.filter((t) => t.full).length;
+  figures.orbitFullServerMedianMs = median(trips.filter((t) => t.full).map((t) => t.serverMs));
+  figures.orbitFullReceivedMedianMs = median(trips.filter((t) => t.full).map((t) => t.receivedMs));
+
+  // 5. Keep what you found: the saved scene renders to the saved EXR, bit for bit.
+  const savedScene = await clickDownload(page, '#save-json', 'orbited-scene.json');
+  const savedExr = await clickDownload(page, '#save-exr', 'orbited.exr');
+  const savedPng = await clickDownload(page, '#save-png', 'orbited.png');
+  fieldray('render', savedScene, '-q', '-o', 'orbited-render.exr');
+  execFileSync('idiff', ['-fail', '0', '-warn', '0', savedExr, path.join(outDir, 'orbited-render.exr')]);
+  assert.ok(maxDifference(await canvasRgb(page), readRgb(savedPng)) <= 1, 'the saved PNG is the canvas');
+
+  // 6. Refusals: malformed body, a data-bearing key, paths outside the assets; the server lives.
+  const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body }).then((r) => r.status);
+  assert.equal(await post('{"patch":'), 400);
+  assert.equal(await post('{"patch":{"field":{"file":"/etc/passwd"}}}'), 400);
+  assert.equal(await post('{"patch":{"output":"/tmp/x.png"}}'), 400);
+  assert.equal(await post('{"patch":{"image":{"width":100000,"height":100000}}}'), 400);
+  assert.equal(await post('[' .repeat(100000)), 400);
+  assert.ok([400, 404].includes(await rawGet(viewer.url, '/../../etc/passwd')), '.. path');
+  assert.ok([400, 404].includes(await rawGet(viewer.url, '/%2e%2e/%2e%2e/etc/passwd')), 'encoded .. path');
+  assert.equal(await rawGet(viewer.url, '/api/info'), 200, 'the server is alive');
+
+  assert.deepEqual(pageErrors, []);
+  assert.equal(await stopViewer(viewer), 0, 'SIGINT stops the server cleanly');
+
+  // 7. A saved property image: colour only, no camera.
+  viewer = await startViewer(path.join(outDir, 'props.exr'));
+  const props = await browser.newPage();
+  const propRenders = [];
+  props.on('request', (r) => { if (r.url().endsWith('/api/render')) propRenders.push(1); });
+  await props.goto(viewer.url);
+  await props.evaluate(() => window.fieldrayViewer.ready);
+  await settle(props);
+  assert.ok(await props.locator('#camera-controls').isHidden(), 'no camera for a property image');
+  const n = propRenders.length;
+  await setControl(props, '#map', 'magma');
+  assert.equal(propRenders.length, n);
+  fieldray('color', 'props.exr', '--set', 'color.map="magma"', '-o', 'reference-magma.png');
+  figures.propertiesMaxDifference = maxDifference(await canvasRgb(props), readRgb(path.join(outDir, 'reference-magma.png')));
+  assert.ok(figures.propertiesMaxDifference <= 1);
+  assert.equal(await stopViewer(viewer), 0);
+  viewer = null;
+} finally {
+  await browser.close();
+  if (viewer) viewer.child.kill('SIGKILL');
+}
+fs.writeFileSync(path.join(outDir, 'figures.json'), JSON.stringify(figures, null, 2) + '\n');
+log(JSON.stringify(figures));
+log('passed');

@@ -1,0 +1,187 @@
+// The viewer's session (issue #13) without HTTP: patches of view keys only, frames that are the
+// render of the patched scene bit for bit, saved scenes that reproduce the frame from another
+// folder, a render that stops when superseded, and property images re-mapped only.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/util/error.h"
+#include "fieldray/viewer/view_session.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using json = nlohmann::json;
+using test::TempDir;
+
+/// v = i + 2j + 3k on an 8×6×5 lattice, fitted into the unit box.
+json gridScene(TempDir& dir) {
+  test::writeRawFloat(dir.file("v.raw"), 8, 6, 5,
+                      [](int i, int j, int k) { return i + 2.0 * j + 3.0 * k; });
+  return json{
+      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {8, 6, 5}}, {"dtype", "float32"}}},
+      {"camera", {{"view", "iso"}}},
+      {"image", {{"width", 24}, {"height", 20}}},
+      {"model", {{"tau", 2.0}, {"gamma", 1.0}}},
+      {"output", "out.png"}};
+}
+
+/// The channels of a frame as the page reads them back from the wire.
+std::map<std::string, std::vector<float>> decode(const std::string& bytes, json& header) {
+  EXPECT_EQ(bytes.substr(0, 4), "FRF1");
+  std::uint32_t n = 0;
+  for (int b = 3; b >= 0; --b) n = n << 8 | static_cast<unsigned char>(bytes[4 + b]);
+  EXPECT_EQ(n % 4, 0u);
+  header = json::parse(bytes.substr(8, n));
+  const std::size_t pixels =
+      header["width"].get<std::size_t>() * header["height"].get<std::size_t>();
+  std::map<std::string, std::vector<float>> channels;
+  std::size_t offset = 8 + n;
+  for (const auto& name : header["channels"]) {
+    std::vector<float> values(pixels);
+    std::memcpy(values.data(), bytes.data() + offset, pixels * sizeof(float));
+    offset += pixels * sizeof(float);
+    channels[name.get<std::string>()] = std::move(values);
+  }
+  EXPECT_EQ(offset, bytes.size());
+  return channels;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ViewSession, PatchesChangeViewKeysOnly) {
+  TempDir dir;
+  const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
+  for (const char* bad : {R"({"field": {"file": "/etc/passwd"}})", R"({"field": {"type": "vdb"}})",
+                          R"({"bounds": []})", R"({"fit": "none"})", R"({"output": "/tmp/x.png"})",
+                          R"({"animation": {"frames": 2}})", R"([1, 2])"}) {
+    const std::string message = errorOf([&] { session->patchedScene(json::parse(bad)); });
+    EXPECT_NE(message.find("scene.json"), std::string::npos) << bad << ": " << message;
+  }
+  EXPECT_NE(errorOf([&] {
+              session->patchedScene(json::parse(R"({"field": {"grid": "x"}})"));
+            }).find("field.grid: a data-bearing key"),
+            std::string::npos);
+  // The parser still judges the values of view keys.
+  EXPECT_NE(errorOf([&] {
+              session->patchedScene(json::parse(R"({"model": {"tau": -1}})"));
+            }).find("model.tau"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              session->patchedScene(json::parse(R"({"image": {"width": 5000, "height": 5000}})"));
+            }).find("at most 4096"),
+            std::string::npos);
+  const json patched = session->patchedScene(
+      json::parse(R"({"field": {"range": [0, 10]}, "model": {"tau": 3}, "mode": "xray"})"));
+  EXPECT_EQ(patched["field"]["range"], json::parse("[0, 10]"));
+  EXPECT_EQ(patched["model"]["tau"], 3);
+  EXPECT_EQ(patched["model"]["gamma"], 1.0);  // a merge patch keeps what it does not name
+}
+
+TEST(ViewSession, AFrameIsTheRenderOfThePatchedScene) {
+  TempDir dir;
+  const json scene = gridScene(dir);
+  const auto session = ViewSession::openScene(scene, dir.file("scene.json"));
+  const json patch = json::parse(
+      R"({"camera": {"view": null, "eye": [1.2, 0.7, 1.5], "target": [0, 0, 0]},
+          "model": {"tau": 4, "gamma": 2}, "field": {"range": [0, 20]}})");
+  json header;
+  auto channels = decode(session->render(patch).encode(), header);
+  EXPECT_EQ(header["width"], 24);
+  EXPECT_EQ(header["mode"], "emitter");
+  EXPECT_EQ(header["camera"]["eye"], json::parse("[1.2, 0.7, 1.5]"));
+
+  json patched = scene;
+  patched.merge_patch(patch);
+  const SceneDesc desc = parseScene(patched, dir.file("scene.json"));
+  const RenderedImage truth =
+      renderImage(*loadSceneData(desc), makeView(*loadSceneData(desc), desc));
+  ASSERT_EQ(truth.channels.size(), channels.size());
+  std::size_t covered = 0;
+  for (const auto& [name, values] : truth.channels) {
+    ASSERT_EQ(channels.count(name), 1u) << name;
+    EXPECT_EQ(channels[name], values) << name;  // bit-identical
+  }
+  for (float a : channels["A"]) covered += a > 0;
+  EXPECT_GT(covered, 100u);
+}
+
+TEST(ViewSession, ShadedModesCarryTheirRgb) {
+  TempDir dir;
+  const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
+  json header;
+  auto channels = decode(
+      session->render(json::parse(R"({"mode": "threshold", "threshold": {"value": 12}})")).encode(),
+      header);
+  ASSERT_EQ(channels.count("R"), 1u);
+  float brightest = 0;
+  for (float r : channels["R"]) brightest = std::max(brightest, r);
+  EXPECT_GT(brightest, 0.2f);
+}
+
+TEST(ViewSession, ASavedSceneReproducesTheViewFromAnotherFolder) {
+  TempDir dir, elsewhere;
+  const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
+  const json patch = json::parse(R"({"model": {"tau": 5}, "color": {"map": "viridis"}})");
+  const json saved = session->exportScene(patch);
+  EXPECT_FALSE(saved.contains("output"));
+  EXPECT_TRUE(std::filesystem::path(saved["field"]["file"].get<std::string>()).is_absolute());
+  const std::string file = elsewhere.file("saved.json");
+  const SceneDesc desc = parseScene(saved, file);
+  const auto data = loadSceneData(desc);
+  const RenderedImage again = renderImage(*data, makeView(*data, desc));
+  json header;
+  auto channels = decode(session->render(patch).encode(), header);
+  for (const auto& [name, values] : again.channels) EXPECT_EQ(channels[name], values) << name;
+  // The exported PNG is what `fieldray render` writes (a PNG file's signature, non-empty).
+  const std::string png = session->exportImage(patch, "png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_NE(errorOf([&] { session->exportImage(patch, "bmp"); }), "");
+}
+
+TEST(ViewSession, ASupersededRenderStops) {
+  TempDir dir;
+  const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
+  EXPECT_THROW(session->render(json::object(), [] { return true; }), RenderSuperseded);
+  EXPECT_NO_THROW(session->render(json::object(), [] { return false; }));
+}
+
+TEST(ViewSession, APropertyImageChangesColourOnly) {
+  TempDir dir;
+  json scene = gridScene(dir);
+  const auto session = ViewSession::openScene(scene, dir.file("scene.json"));
+  const std::string exr = dir.file("props.exr");
+  {
+    std::ofstream out(exr, std::ios::binary);
+    out << session->exportImage(json::object(), "exr");
+  }
+  const auto properties = ViewSession::openProperties(exr);
+  EXPECT_TRUE(properties->propertiesOnly());
+  EXPECT_EQ(properties->info()["kind"], "properties");
+  EXPECT_NE(errorOf([&] {
+              properties->patchedScene(json::parse(R"({"model": {"tau": 2}})"));
+            }).find("changes only its \"color\""),
+            std::string::npos);
+  json a, b;
+  auto saved =
+      decode(properties->render(json::parse(R"({"color": {"map": "magma"}})")).encode(), a);
+  auto traced = decode(session->render(json::object()).encode(), b);
+  for (const char* c : {"M", "D", "I", "C", "A"}) EXPECT_EQ(saved[c], traced[c]) << c;
+}
+
+}  // namespace
+}  // namespace fieldray
