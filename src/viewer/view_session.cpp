@@ -13,6 +13,7 @@
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
+#include "fieldray/trace/tile_integrator.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -151,23 +152,48 @@ void checkImageSize(const SceneDesc& desc, const std::string& file) {
 }  // namespace
 
 std::string ViewFrame::encode() const {
-  std::string text = header.dump();
+  const std::size_t n = header["width"].get<std::size_t>() * header["height"].get<std::size_t>();
+  const json& names = header["channels"];
+  // The property channels, zero outside the mask by its definition.
+  std::vector<bool> sparse(channels.size());
+  for (std::size_t c = 0; c < channels.size(); ++c)
+    sparse[c] = std::find(std::begin(kPropertyChannels), std::end(kPropertyChannels),
+                          names[c].get<std::string>()) != std::end(kPropertyChannels);
+  std::vector<unsigned char> mask((n + 7) / 8 + (4 - (n + 7) / 8 % 4) % 4, 0);
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool any = false;
+    for (std::size_t c = 0; c < channels.size(); ++c)
+      any = any || (sparse[c] && (*channels[c])[i] != 0);
+    if (any) mask[i / 8] |= static_cast<unsigned char>(1u << (i % 8)), ++covered;
+  }
+  json full = header;
+  full["covered"] = covered;
+  full["sparse"] = json::array();
+  for (std::size_t c = 0; c < channels.size(); ++c)
+    if (sparse[c]) full["sparse"].push_back(names[c]);
+  std::string text = full.dump();
   text.append((4 - text.size() % 4) % 4, ' ');
-  std::size_t floats = 0;
-  for (const auto* c : channels) floats += c->size();
+
   std::string out;
-  out.reserve(8 + text.size() + 4 * floats);
+  out.reserve(8 + text.size() + mask.size() + 4 * n * channels.size());
   out += "FRF1";
-  const std::uint32_t n = std::uint32_t(text.size());
-  const unsigned char length[4] = {
-      static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8),
-      static_cast<unsigned char>(n >> 16), static_cast<unsigned char>(n >> 24)};
-  out.append(reinterpret_cast<const char*>(length), 4);
+  const std::uint32_t length = std::uint32_t(text.size());
+  for (int b = 0; b < 4; ++b) out += static_cast<char>(length >> (8 * b) & 0xff);
   out += text;
+  out.append(reinterpret_cast<const char*>(mask.data()), mask.size());
   // The page reads Float32Arrays in the host's order; x86 and every browser host are little
   // endian.
-  for (const auto* c : channels)
-    out.append(reinterpret_cast<const char*>(c->data()), c->size() * sizeof(float));
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    const std::vector<float>& values = *channels[c];
+    if (!sparse[c]) {
+      out.append(reinterpret_cast<const char*>(values.data()), n * sizeof(float));
+      continue;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (mask[i / 8] >> (i % 8) & 1)
+        out.append(reinterpret_cast<const char*>(&values[i]), sizeof(float));
+  }
   return out;
 }
 
@@ -274,13 +300,24 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& su
       progress = [&](double) {
         if (superseded()) throw RenderSuperseded{};  // TBB cancels the other tiles
       };
-    RenderedImage image = fieldray::renderImage(*data_, view, progress);
+    // Threshold and slice images are shaded by the server; the page shows their RGB as is.
+    // The emitter's and the x-ray's colour is the page's: their film is all it needs.
+    const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
+    RenderedImage image;
+    if (serverColour) {
+      image = fieldray::renderImage(*data_, view, progress);
+    } else {
+      Film film = renderFilm(*data_, view, *makeEmitterIntegrator(), progress);
+      const PropertyImage p = propertiesFromFilm(film);
+      image.width = p.width;
+      image.height = p.height;
+      for (const NamedChannel& c : propertyChannels(p))
+        image.channels.emplace_back(c.name, *c.values);
+    }
     for (auto& [name, values] : image.channels) {
       names.push_back(name);
       frame.owned.push_back(std::move(values));
     }
-    // Threshold and slice images are shaded by the server; the page shows their RGB as is.
-    const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
     if (serverColour) {
       const std::size_t n = std::size_t(image.width) * image.height;
       for (int c = 0; c < 3; ++c) {

@@ -69,7 +69,7 @@ function maxDifference(a, b) {
 }
 function changedPixels(a, b) { let n = 0; for (let i = 0; i < a.rgb.length; ++i) n += a.rgb[i] !== b.rgb[i]; return n; }
 async function settle(page) {
-  await page.waitForFunction(() => window.fieldrayViewer.stats.fullFrames > 0 && window.fieldrayViewer.idle(), null, { timeout: 60000 });
+  await page.waitForFunction(() => window.fieldrayViewer.stats.fullFrames > 0 && window.fieldrayViewer.idle(), null, { timeout: 60000, polling: 50 });
 }
 /// Sets a control's value as a user would, with its input and change events.
 async function setControl(page, selector, value) {
@@ -179,8 +179,10 @@ try {
   figures.orbitFullMedianMs = median(trips.filter((t) => t.full).map((t) => t.ms));
   figures.orbitPreviewMedianMs = median(trips.filter((t) => !t.full).map((t) => t.ms));
   figures.orbitFullFrames = trips.filter((t) => t.full).length;
-  figures.orbitFullServerMedianMs = median(trips.filter((t) => t.full).map((t) => t.serverMs));
-  figures.orbitFullReceivedMedianMs = median(trips.filter((t) => t.full).map((t) => t.receivedMs));
+  figures.orbitFull_serverMs = median(trips.filter((t) => t.full).map((t) => t.serverMs));
+  for (const key of ['receivedMs', 'decodeMs', 'showMs', 'colourMs'])
+    figures['orbitFull_' + key] = median(trips.filter((t) => t.full).map((t) => t[key]));
+  figures.coveredFraction = await page.evaluate(() => window.fieldrayViewer.covered());
 
   // 5. Keep what you found: the saved scene renders to the saved EXR, bit for bit.
   const savedScene = await clickDownload(page, '#save-json', 'orbited-scene.json');

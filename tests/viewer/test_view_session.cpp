@@ -3,6 +3,7 @@
 // folder, a render that stops when superseded, and property images re-mapped only.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -41,12 +42,18 @@ std::map<std::string, std::vector<float>> decode(const std::string& bytes, json&
   header = json::parse(bytes.substr(8, n));
   const std::size_t pixels =
       header["width"].get<std::size_t>() * header["height"].get<std::size_t>();
-  std::map<std::string, std::vector<float>> channels;
   std::size_t offset = 8 + n;
+  const unsigned char* mask = reinterpret_cast<const unsigned char*>(bytes.data() + offset);
+  offset += (pixels + 7) / 8 + (4 - (pixels + 7) / 8 % 4) % 4;
+  std::map<std::string, std::vector<float>> channels;
   for (const auto& name : header["channels"]) {
-    std::vector<float> values(pixels);
-    std::memcpy(values.data(), bytes.data() + offset, pixels * sizeof(float));
-    offset += pixels * sizeof(float);
+    std::vector<float> values(pixels, 0.0f);
+    const bool sparse = std::count(header["sparse"].begin(), header["sparse"].end(), name) > 0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+      if (sparse && !(mask[i / 8] >> (i % 8) & 1)) continue;
+      std::memcpy(&values[i], bytes.data() + offset, sizeof(float));
+      offset += sizeof(float);
+    }
     channels[name.get<std::string>()] = std::move(values);
   }
   EXPECT_EQ(offset, bytes.size());
@@ -117,6 +124,9 @@ TEST(ViewSession, AFrameIsTheRenderOfThePatchedScene) {
   }
   for (float a : channels["A"]) covered += a > 0;
   EXPECT_GT(covered, 100u);
+  // Sparse on the wire: fewer bytes than the dense channels when pixels see nothing.
+  EXPECT_LT(header["covered"].get<std::size_t>(), 24u * 20u);
+  EXPECT_GE(header["covered"].get<std::size_t>(), covered);
 }
 
 TEST(ViewSession, ShadedModesCarryTheirRgb) {

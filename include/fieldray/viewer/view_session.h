@@ -25,8 +25,12 @@ struct ViewFrame {
   nlohmann::json header;  ///< width, height, channels (names, in order), mode, camera, units
   std::vector<const std::vector<float>*> channels;
   std::vector<std::vector<float>> owned;  ///< storage behind `channels`
-  /// The wire format: "FRF1", u32 header length (little endian), the header's JSON padded
-  /// with spaces to a multiple of 4 bytes, then each channel's floats.
+  /// The wire format, lossless: "FRF1", u32 header length (little endian), the header's JSON
+  /// padded with spaces to a multiple of 4 bytes; then a mask of the pixels where any of
+  /// M, D, I, C, A is not 0 (one bit per pixel, least significant first, padded to 4 bytes);
+  /// then per channel its floats: only the masked pixels' for the property channels
+  /// (header "sparse"), every pixel's for the others. Most of a typical image sees no
+  /// density, so this sends a fraction of the bytes.
   std::string encode() const;
 };
 

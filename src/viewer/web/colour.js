@@ -21,14 +21,30 @@
     return frame.sorted[key];
   }
 
+  /// The min and max of the covered values, by one scan (cached per frame).
+  function extremes(frame, property, log) {
+    const key = property + (log ? ':log' : '');
+    frame.extremes = frame.extremes || {};
+    if (!frame.extremes[key]) {
+      const values = frame.channel[property], a = frame.channel.A;
+      let lo = Infinity, hi = -Infinity;
+      for (let i = 0; i < values.length; ++i) {
+        const x = values[i];
+        if (a[i] > 0 && (!log || x > 0)) { if (x < lo) lo = x; if (x > hi) hi = x; }
+      }
+      frame.extremes[key] = lo <= hi ? [lo, hi] : null;
+    }
+    return frame.extremes[key];
+  }
+
   /// resolveChannel of color_map.cpp: constant, fixed, image min–max, or nearest-rank percentiles.
   function resolveRange(ch, frame) {
     if ('constant' in ch) return [ch.constant, ch.constant];
     if (ch.range) return [ch.range[0], ch.range[1]];
     const log = ch.scale === 'log';
+    if (!ch.percentile) return extremes(frame, ch.property, log) || (log ? [1, 10] : [0, 1]);
     const v = covered(frame, ch.property, log);
     if (v.length === 0) return log ? [1, 10] : [0, 1];
-    if (!ch.percentile) return [v[0], v[v.length - 1]];
     const at = (pct) => v[Math.round((pct / 100) * (v.length - 1))];
     return [at(ch.percentile[0]), at(ch.percentile[1])];
   }

@@ -164,11 +164,14 @@
       const buffer = await response.arrayBuffer();
       const received = performance.now();
       const decoded = decodeFrame(buffer);
+      const unpacked = performance.now();
       if (inflight === mine) {
         showFrame(decoded);
         const roundTrip = performance.now() - sent;
         stats.roundTrips.push({ ms: roundTrip, full: want.full, width: decoded.width, height: decoded.height,
-                                serverMs: Number(response.headers.get('X-Render-Ms')), receivedMs: received - sent });
+                                serverMs: Number(response.headers.get('X-Render-Ms')), receivedMs: received - sent,
+                                decodeMs: unpacked - received, showMs: performance.now() - unpacked,
+                                colourMs: stats.remaps[stats.remaps.length - 1] });
         if (!want.full) previewScale = Math.min(1, Math.max(0.125, previewScale * (roundTrip > 80 ? 0.8 : roundTrip < 40 ? 1.15 : 1)));
         status(`${decoded.width}×${decoded.height} in ${roundTrip.toFixed(0)} ms` + (decoded.header.warnings || []).map((w) => ' · ' + w).join(''));
       }
@@ -184,8 +187,23 @@
     if (String.fromCharCode(...bytes.subarray(0, 4)) !== 'FRF1') throw new Error('not a frame');
     const headerLength = new DataView(buffer).getUint32(4, true);
     const header = JSON.parse(new TextDecoder().decode(bytes.subarray(8, 8 + headerLength)));
+    // The mask of pixels with any property not 0, then each channel: the masked pixels only
+    // for the property channels (header.sparse), every pixel for the others.
     const n = header.width * header.height, channel = {};
-    header.channels.forEach((name, k) => { channel[name] = new Float32Array(buffer, 8 + headerLength + 4 * n * k, n); });
+    const mask = bytes.subarray(8 + headerLength, 8 + headerLength + Math.ceil(n / 8));
+    let offset = 8 + headerLength + 4 * Math.ceil(Math.ceil(n / 8) / 4);
+    for (const name of header.channels) {
+      if (!header.sparse.includes(name)) {
+        channel[name] = new Float32Array(buffer.slice(offset, offset + 4 * n));
+        offset += 4 * n;
+        continue;
+      }
+      const packed = new Float32Array(buffer.slice(offset, offset + 4 * header.covered));
+      const values = new Float32Array(n);
+      for (let i = 0, k = 0; i < n; ++i) if (mask[i >> 3] >> (i & 7) & 1) values[i] = packed[k++];
+      channel[name] = values;
+      offset += 4 * header.covered;
+    }
     return { header, width: header.width, height: header.height, channel };
   }
 
@@ -195,7 +213,7 @@
   in vec2 corner; void main() { gl_Position = vec4(corner, 0.0, 1.0); }`;
   const FRAGMENT = `#version 300 es
   precision highp float; precision highp int; precision highp sampler2D;
-  uniform sampler2D props, aux, surf, mapTable;
+  uniform sampler2D M, D, I, C, A, surfaceW, surfaceT, R, G, B, mapTable;
   uniform int mapCount, mode; uniform bool xrayInvert, hasSurfaces;
   uniform vec2 canvasSize;
   uniform ivec4 source;    // per H, S, V: property index 0..4, or -1 for a constant
@@ -203,8 +221,8 @@
   uniform vec2 hueDegrees; uniform vec3 background;
   out vec4 colour;
   float property(ivec2 p, int k) {
-    vec4 a = texelFetch(props, p, 0);
-    return k == 0 ? a.r : k == 1 ? a.g : k == 2 ? a.b : k == 3 ? a.a : texelFetch(aux, p, 0).r;
+    return k == 0 ? texelFetch(M, p, 0).r : k == 1 ? texelFetch(D, p, 0).r : k == 2 ? texelFetch(I, p, 0).r
+         : k == 3 ? texelFetch(C, p, 0).r : texelFetch(A, p, 0).r;
   }
   float normalized(int c, float x) {
     float n, l = lo[c], h = hi[c];
@@ -231,13 +249,12 @@
     return v * (grey + s * (base - grey));
   }
   void main() {
-    ivec2 size = textureSize(props, 0);
+    ivec2 size = textureSize(A, 0);
     ivec2 p = ivec2(floor(gl_FragCoord.x * float(size.x) / canvasSize.x),
                     size.y - 1 - int(floor(gl_FragCoord.y * float(size.y) / canvasSize.y)));
-    vec4 s4 = texelFetch(surf, p, 0);
-    if (mode == 2) { colour = vec4(s4.rgb, 1.0); return; }       // shaded by the server
-    vec4 extra = texelFetch(aux, p, 0);
-    float a = extra.r;
+    vec3 s3 = vec3(texelFetch(R, p, 0).r, texelFetch(G, p, 0).r, texelFetch(B, p, 0).r);
+    if (mode == 2) { colour = vec4(s3, 1.0); return; }       // shaded by the server
+    float a = texelFetch(A, p, 0).r;
     if (mode == 1) { float g = xrayInvert ? a : 1.0 - a; colour = vec4(g, g, g, 1.0); return; }
     vec3 rgb;
     if (!(a > 0.0)) rgb = background;
@@ -252,7 +269,7 @@
         rgb = table(x, sat, val);
       }
     }
-    if (hasSurfaces) rgb = rgb * (a > 0.0 ? extra.g : extra.b) + s4.rgb;
+    if (hasSurfaces) rgb = rgb * (a > 0.0 ? texelFetch(surfaceW, p, 0).r : texelFetch(surfaceT, p, 0).r) + s3;
     colour = vec4(rgb, 1.0);
   }`;
   function compile(type, text) {
@@ -275,7 +292,9 @@
   gl.enableVertexAttribArray(corner);
   gl.vertexAttribPointer(corner, 2, gl.FLOAT, false, 0, 0);
   const u = (name) => gl.getUniformLocation(program, name);
-  const textures = ['props', 'aux', 'surf', 'mapTable'].map((name, unit) => {
+  // One R32F texture per channel (uploaded straight from the frame's arrays), and the map's.
+  const TEXTURES = ['M', 'D', 'I', 'C', 'A', 'surfaceW', 'surfaceT', 'R', 'G', 'B', 'mapTable'];
+  const textures = TEXTURES.map((name, unit) => {
     const t = gl.createTexture();
     gl.activeTexture(gl.TEXTURE0 + unit);
     gl.bindTexture(gl.TEXTURE_2D, t);
@@ -284,30 +303,28 @@
     gl.uniform1i(u(name), unit);
     return t;
   });
-  function upload(unit, width, height, planes) {  // four planes (or null) into one RGBA32F texture
-    const n = width * height, data = new Float32Array(4 * n);
-    planes.forEach((plane, c) => { if (plane) for (let i = 0; i < n; ++i) data[4 * i + c] = plane[i]; });
-    gl.activeTexture(gl.TEXTURE0 + unit);
-    gl.bindTexture(gl.TEXTURE_2D, textures[unit]);
+  function upload(name, width, height, values, format = gl.RED, internal = gl.R32F) {
+    gl.activeTexture(gl.TEXTURE0 + TEXTURES.indexOf(name));
+    gl.bindTexture(gl.TEXTURE_2D, textures[TEXTURES.indexOf(name)]);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
-    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, width, height, 0, gl.RGBA, gl.FLOAT, data);
+    gl.texImage2D(gl.TEXTURE_2D, 0, internal, width, height, 0, format, gl.FLOAT, values);
   }
   let uploadedMap = '';
   function uploadMap() {
     if (uploadedMap === color.map) return;
     uploadedMap = color.map;
     const t = info.maps[color.map];
-    upload(3, t ? t.length : 1, 1, t ? [0, 1, 2].map((c) => t.map((k) => k[c])) : [null]);
+    upload('mapTable', t ? t.length : 1, 1, new Float32Array(t ? t.flat() : [0, 0, 0]), gl.RGB, gl.RGB32F);
   }
 
   function showFrame(f) {
     frame = f;
     stats.frames++;
     if (f.width === view.width && f.height === view.height) stats.fullFrames++;
-    const ch = f.channel;
-    upload(0, f.width, f.height, [ch.M, ch.D, ch.I, ch.C]);
-    upload(1, f.width, f.height, [ch.A, ch['surface.W'], ch['surface.T'], null]);
-    upload(2, f.width, f.height, ch.R ? [ch.R, ch.G, ch.B, null] : [ch['surface.R'], ch['surface.G'], ch['surface.B'], null]);
+    const ch = f.channel, zero = new Float32Array(f.width * f.height);
+    const sources = { M: ch.M, D: ch.D, I: ch.I, C: ch.C, A: ch.A, surfaceW: ch['surface.W'], surfaceT: ch['surface.T'],
+                      R: ch.R || ch['surface.R'], G: ch.G || ch['surface.G'], B: ch.B || ch['surface.B'] };
+    for (const [name, values] of Object.entries(sources)) upload(name, f.width, f.height, values || zero);
     drawColour();
   }
 
@@ -516,6 +533,7 @@
     },
     patch: () => viewPatch(1),
     frameSize: () => (frame ? [frame.width, frame.height] : null),
+    covered: () => (frame ? frame.header.covered / (frame.width * frame.height) : 0),
   };
   function refineTimerPending() { return performance.now() < refineDue; }
 })();
