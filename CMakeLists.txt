@@ -46,6 +46,7 @@ add_library(fieldray_core STATIC
   src/math/geometry.cpp
   src/math/normalization.cpp
   src/scene/animation.cpp
+  src/scene/decomposition.cpp
   src/scene/json_reader.cpp
   src/scene/parse_view.cpp
   src/scene/scene_data.cpp

@@ -10,6 +10,7 @@ add_executable(fieldray_tests
   io/test_formats.cpp
   io/test_sparse_vdb.cpp
   model/test_integrator.cpp
+  model/test_partial.cpp
   model/test_transfer.cpp
   scene/test_scene_data.cpp
   scene/test_scene_parse.cpp
@@ -17,6 +18,7 @@ add_executable(fieldray_tests
   trace/test_bounds.cpp
   trace/test_modes.cpp
   trace/test_render.cpp
+  trace/test_slabs.cpp
   viewer/test_view_session.cpp
 )
 find_package(ZLIB REQUIRED)

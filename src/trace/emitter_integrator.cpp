@@ -1,6 +1,10 @@
 // The emitter (docs/design.md §1) as a tile integrator: camera ray → Embree intervals of S
 // → the field's spans → PropertyIntegrator, per pixel, on code specialised per field type.
+#include <atomic>
+
+#include "fieldray/field/owned_segments.h"
 #include "fieldray/field/ray_march.h"
+#include "fieldray/util/error.h"
 #include "tile_loop.h"
 
 namespace fieldray {
@@ -37,6 +41,33 @@ struct EmitterTracer {
                               view.phase, integrator);
     }
     return intervals.empty() ? PropertySet{} : integrator.finish();
+  }
+
+  /// This slab owner's part of the ray (docs/design.md §12).
+  RayPartial tracePartial(const WorldRay& ray, const OwnedSlab& slab) {
+    integrator.reset();
+    data.boundary->intervals(ray, view.clips, boundaryScratch, intervals);
+    if (intervals.empty()) return {};
+    const RaySlab raySlab{slab.normal.dot(ray.eye()), slab.normal.dot(ray.dir()), slab.lo, slab.hi};
+    // The owned stretch [wa, wb) of the ray: where it is inside the slab.
+    double wa = -HUGE_VAL, wb = HUGE_VAL;
+    if (raySlab.ds != 0) {
+      const double t0 = (slab.lo - raySlab.s0) / raySlab.ds,
+                   t1 = (slab.hi - raySlab.s0) / raySlab.ds;
+      wa = std::min(t0, t1), wb = std::max(t0, t1);
+    } else if (!raySlab.owns(0)) {
+      return {};
+    }
+    constexpr bool kSplit = FieldT::kSegmentPath == SegmentPath::ExactCells;
+    OwnedSegments<PropertyIntegrator, kSplit> owned(integrator, raySlab);
+    if (view.phase.enabled()) {
+      integrateEmitter<true>(field, ray, intervals, fieldState, view.step, view.normalization,
+                             view.phase, owned, wa, wb);
+    } else {
+      integrateEmitter<false>(field, ray, intervals, fieldState, view.step, view.normalization,
+                              view.phase, owned, wa, wb);
+    }
+    return integrator.partial();
   }
 
   /// Front-to-back composite of the drawn surfaces the last ray crossed with the field's
@@ -134,6 +165,42 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   for (int c = 0; c < count; ++c)
     image.channels.emplace_back(c < 5 ? kPropertyChannels[c] : kSurfaceChannels[c - 5],
                                 std::move(*values[c]));
+}
+
+std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
+                                       const OwnedSlab& slab, RenderStats* stats) {
+  if (data.drawsSurfaces)
+    throw InputError("", "bounds", "drawn surfaces are not composited across ranks");
+  const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
+  std::vector<RayPartial> parts(std::size_t(view.image.width) * view.image.height);
+  std::atomic<unsigned long long> samples{0};
+  forEachTile(context, [&](const PixelTile& tile) {
+    samples += visitField(data, [&](const auto& field) {
+      EmitterTracer<std::decay_t<decltype(field)>> tracer(data, view, field);
+      forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
+        parts[i] = tracer.tracePartial(ray, slab);
+      });
+      return tracer.integrator.samples();
+    });
+  });
+  if (stats) *stats = {parts.size(), samples.load()};
+  return parts;
+}
+
+RenderedImage developPartials(const SceneData& data, const View& view,
+                              const std::vector<RayPartial>& parts) {
+  const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
+  Film film(view.image.width, view.image.height);
+  const EmitterIntegrator emitter;
+  emitter.addChannels(context, film);
+  float* property[5];
+  for (int c = 0; c < 5; ++c) property[c] = film[kPropertyChannels[c]].data();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const PropertySet p = finishPartial(parts[i], view.model.tau, view.phase.enabled());
+    const double values[5] = {p.M, p.D, p.I, p.C, p.A};
+    for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+  }
+  return developFilm(context, emitter, film);
 }
 
 PropertySet traceRay(const Scene& scene, const WorldRay& ray) {

@@ -12,6 +12,20 @@
 
 namespace fieldray {
 
+void forEachTile(const RenderContext& context, const std::function<void(const PixelTile&)>& fn) {
+  // The workers take the floating-point settings the context captures here.
+  const DefaultFloatEnvironment environment;  // nests: a no-op under renderImage's
+  tbb::task_group_context tbbContext(
+      tbb::task_group_context::isolated,
+      tbb::task_group_context::default_traits | tbb::task_group_context::fp_settings);
+  tbb::parallel_for(
+      tbb::blocked_range2d<int>(0, context.view.image.height, 16, 0, context.view.image.width, 16),
+      [&](const tbb::blocked_range2d<int>& r) {
+        fn(PixelTile{r.cols().begin(), r.cols().end(), r.rows().begin(), r.rows().end()});
+      },
+      tbb::auto_partitioner(), tbbContext);
+}
+
 namespace {
 
 /// The one tile loop: every tile of the context's image through the integrator.
@@ -23,21 +37,12 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
   std::atomic<std::size_t> done{0};
   std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
-  // 16×16 tiles; pixels are independent, so any schedule gives the same film. The workers
-  // take the floating-point settings the context captures here.
-  const DefaultFloatEnvironment environment;  // nests: a no-op under renderImage's
-  tbb::task_group_context tbbContext(
-      tbb::task_group_context::isolated,
-      tbb::task_group_context::default_traits | tbb::task_group_context::fp_settings);
-  tbb::parallel_for(
-      tbb::blocked_range2d<int>(0, height, 16, 0, width, 16),
-      [&](const tbb::blocked_range2d<int>& r) {
-        const PixelTile tile{r.cols().begin(), r.cols().end(), r.rows().begin(), r.rows().end()};
-        samples += integrator.renderTile(context, tile, film);
-        const std::size_t n = done += r.rows().size() * r.cols().size();
-        if (progress) progress(n / total);
-      },
-      tbb::auto_partitioner(), tbbContext);
+  // 16×16 tiles; pixels are independent, so any schedule gives the same film.
+  forEachTile(context, [&](const PixelTile& tile) {
+    samples += integrator.renderTile(context, tile, film);
+    const std::size_t n = done += std::size_t(tile.x1 - tile.x0) * (tile.y1 - tile.y0);
+    if (progress) progress(n / total);
+  });
   if (stats) *stats = {std::size_t(width) * height, samples.load()};
   return film;
 }
@@ -56,6 +61,14 @@ RenderedImage renderImage(const SceneData& data, const View& view, const Progres
   const auto integrator = makeTileIntegrator(view);
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
   Film film = traceTiles(context, *integrator, progress, stats);
+  return developFilm(context, *integrator, film);
+}
+
+RenderedImage developFilm(const RenderContext& context, const TileIntegrator& integrator,
+                          Film& film) {
+  const DefaultFloatEnvironment environment;
+  const SceneData& data = context.data;
+  const View& view = context.view;
   RenderedImage image;
   image.width = view.image.width;
   image.height = view.image.height;
@@ -66,7 +79,7 @@ RenderedImage renderImage(const SceneData& data, const View& view, const Progres
                              " step=" + std::to_string(view.model.step)},
       {"fieldray:world_per_fitted", numberText(1 / data.fitScale)},
   };
-  integrator->develop(context, film, image);
+  integrator.develop(context, film, image);
   return image;
 }
 

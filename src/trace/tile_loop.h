@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 
 #include "fieldray/color/colorize.h"
 #include "fieldray/trace/render.h"
@@ -18,6 +19,14 @@ void forEachPixel(const RenderContext& context, const PixelTile& tile, PixelFn&&
     for (int x = tile.x0; x < tile.x1; ++x)
       fn(std::size_t(y) * width + x, context.camera.pixelRay(x, y));
 }
+
+/// Calls fn(tile) for every 16×16 tile of the image on TBB's threads, under the default
+/// floating-point environment (render.cpp).
+void forEachTile(const RenderContext& context, const std::function<void(const PixelTile&)>& fn);
+
+/// The image of a traced film: metadata, then the integrator's development (render.cpp).
+RenderedImage developFilm(const RenderContext& context, const TileIntegrator& integrator,
+                          Film& film);
 
 /// Calls fn(field) with the concrete field type: the once-per-tile dispatch.
 template <class Fn>

@@ -45,6 +45,17 @@ class BrickSamples {
   float* data() { return values_.get(); }
   std::size_t size() const { return count_ * kValues; }
 
+  /// Calls fn(i, j, k) with every brick's leaf origin (voxel coordinates), in no fixed order.
+  template <class Fn>
+  void forEachBrickOrigin(Fn&& fn) const {
+    const auto field = [](std::uint64_t key, int shift) {
+      const int v = int((key >> shift) & ((1u << 21) - 1));
+      return (v >= (1 << 20) ? v - (1 << 21) : v) * 8;  // 21-bit two's complement
+    };
+    for (const auto& entry : index_)
+      fn(field(entry.first, 0), field(entry.first, 21), field(entry.first, 42));
+  }
+
   float background() const { return background_; }
   std::size_t brickCount() const { return count_; }
   /// Bytes held: the bricks and their index.

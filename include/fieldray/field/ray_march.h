@@ -4,8 +4,10 @@
 // PropertyIntegrator or any type with begin/extend/inRun/lastT (threshold search, …).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "fieldray/field/field.h"
@@ -83,11 +85,30 @@ class BendSplitter {
 /// The emitter model over every interval of S: traversal by the field, integration by
 /// `integrator`, on the lattice of step h (world units); or, for a field with exact cells,
 /// the field's own exact path (field.h). Dispatched per tile on the concrete field type.
-template <bool kPhase, class FieldT, class PhaseT>
+/// Whether a lattice field skips empty space with HDDA spans (whose ends are samples too).
+template <class FieldT, class = void>
+struct HasActiveSpans : std::false_type {};
+template <class FieldT>
+struct HasActiveSpans<FieldT, std::void_t<decltype(std::declval<const FieldT&>().activeSpans)>>
+    : std::true_type {};
+template <class FieldT>
+bool marchesActiveSpans(const FieldT& field) {
+  if constexpr (HasActiveSpans<FieldT>::value)
+    return field.activeSpans != nullptr;
+  else
+    return false;
+}
+
+/// The emitter over every interval of S. With a `window` [wa, wb) (one rank's owned stretch
+/// of the ray, owned_segments.h) a lattice field without HDDA spans is marched only between
+/// the lattice points around it: those points are samples of the whole march too, so the
+/// samples in the window, and the owned segments, are the single process's exactly.
+template <bool kPhase, class FieldT, class PhaseT, class Sink = PropertyIntegrator>
 void integrateEmitter(const FieldT& field, const WorldRay& ray,
                       const std::vector<RayInterval>& intervals,
                       typename FieldT::ThreadState& state, double h, const Normalization& norm,
-                      const PhaseT& phase, PropertyIntegrator& integrator) {
+                      const PhaseT& phase, Sink& integrator, double wa = -HUGE_VAL,
+                      double wb = HUGE_VAL) {
   if constexpr (FieldT::kSegmentPath == SegmentPath::ExactCells) {
     field.template integrateExact<kPhase>(ray, intervals, state, norm, phase, integrator);
   } else {
@@ -103,10 +124,19 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray,
           return sampler.value(t);
         }
       };
-      BendSplitter<std::decay_t<decltype(map)>, PropertyIntegrator> splitter(map, integrator);
+      BendSplitter<std::decay_t<decltype(map)>, Sink> splitter(map, integrator);
+      const bool windowed = (wa > -HUGE_VAL || wb < HUGE_VAL) && !marchesActiveSpans(field);
       for (const RayInterval& iv : intervals) {
-        field.forEachSpan(sampler, iv, state,
-                          [&](double a, double b) { marchSpan(iv.t0, h, a, b, value, splitter); });
+        double lo = -HUGE_VAL, hi = HUGE_VAL;
+        if (windowed) {
+          if (!(wb > iv.t0 && wa <= iv.t1)) continue;  // no owned segment starts here
+          lo = std::max(iv.t0, iv.t0 + std::floor((wa - iv.t0) / h) * h);
+          hi = std::min(iv.t1, iv.t0 + std::ceil((wb - iv.t0) / h) * h);
+        }
+        field.forEachSpan(sampler, iv, state, [&](double a, double b) {
+          a = std::max(a, lo), b = std::min(b, hi);
+          if (a <= b) marchSpan(iv.t0, h, a, b, value, splitter);
+        });
         integrator.endRun();
       }
     });

@@ -180,10 +180,10 @@ class TetMeshField {
 
   /// The emitter over the tets of every interval, each tet segment one exact linear segment
   /// (defined below).
-  template <bool kPhase, class PhaseT>
+  template <bool kPhase, class PhaseT, class Sink>
   void integrateExact(const WorldRay& ray, const std::vector<RayInterval>& intervals,
                       ThreadState& state, const Normalization& norm, const PhaseT& phase,
-                      PropertyIntegrator& integrator) const;
+                      Sink& integrator) const;
 
   /// Calls march(a, b) once per tet segment of `iv` (the generic marchSpan then samples the
   /// two ends, which is exact: the field is linear in between).
@@ -211,10 +211,10 @@ class TetMeshField {
 /// where v crosses a bend of the density map (the range's 0 and 1, or the transfer function's
 /// knots) and every piece is one exact linear segment of ρ. With a phase function j is the
 /// piece's own: the gradient is constant in a tet and dρ/dv constant on a piece.
-template <bool kPhase, class PhaseT>
+template <bool kPhase, class PhaseT, class Sink>
 void TetMeshField::integrateExact(const WorldRay& ray, const std::vector<RayInterval>& intervals,
                                   ThreadState&, const Normalization& norm, const PhaseT& phase,
-                                  PropertyIntegrator& integrator) const {
+                                  Sink& integrator) const {
   const TetMeshField& field = *this;
   const Vec3d o = ray.eye(), d = ray.dir();
   norm.visit([&](const auto& map) {

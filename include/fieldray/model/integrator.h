@@ -15,6 +15,7 @@
 // With a phase function, j is averaged over each segment: ∫_seg e^(−τΛ) ρ^γ j ≈ j̄ (T0 − T1)/τ.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -24,6 +25,61 @@ namespace fieldray {
 struct PropertySet {
   double M = 0, D = 0, Lambda = 0, A = 0, I = 0, C = 0;
 };
+
+/// What a ray's properties are made of, over any contiguous part of the ray: the sums the
+/// integrator keeps, before finish() turns them into M, D, I, C, A. Parts combine front to
+/// back by compositeFrontToBack (docs/design.md §12), so a ray split across machines (or
+/// bricks) gives the properties of the whole ray.
+struct RayPartial {
+  double entry = HUGE_VAL;  ///< t of the part's first sample; HUGE_VAL: no sample
+  double M = 0, D = 0;      ///< peak ρ and the first t where it is reached
+  double Lambda = 0;        ///< ∫ ρ^γ dt
+  double rhoIntegral = 0;   ///< ∫ ρ dt
+  double tRhoIntegral = 0;  ///< ∫ t ρ dt
+  double I = 0;             ///< with a phase function: ∫ e^(−τΛ_part(t)) ρ^γ j dt
+  bool empty() const { return entry == HUGE_VAL; }
+};
+
+/// The associative front-to-back operator on ray parts (front ends where back starts):
+/// M = max with D from the first maximum (the front's on ties), Λ and the integrals add,
+/// I = I_front + e^(−τΛ_front) · I_back. An empty part is the identity.
+inline RayPartial compositeFrontToBack(const RayPartial& front, const RayPartial& back,
+                                       double tau) {
+  if (back.empty()) return front;
+  if (front.empty()) return back;
+  RayPartial out;
+  out.entry = front.entry < back.entry ? front.entry : back.entry;
+  const bool frontPeak = front.M >= back.M;
+  out.M = frontPeak ? front.M : back.M;
+  out.D = frontPeak ? front.D : back.D;
+  out.Lambda = front.Lambda + back.Lambda;
+  out.rhoIntegral = front.rhoIntegral + back.rhoIntegral;
+  out.tRhoIntegral = front.tRhoIntegral + back.tRhoIntegral;
+  out.I = front.I + std::exp(-tau * front.Lambda) * back.I;
+  return out;
+}
+
+/// The composite of one ray's parts given in any order: front to back by their entry t (each
+/// part is a contiguous stretch of the ray, so the entries order them).
+inline RayPartial compositeByEntry(RayPartial* parts, int count, double tau) {
+  std::sort(parts, parts + count,
+            [](const RayPartial& a, const RayPartial& b) { return a.entry < b.entry; });
+  RayPartial out;
+  for (int k = 0; k < count; ++k) out = compositeFrontToBack(out, parts[k], tau);
+  return out;
+}
+
+/// The properties of a whole ray from its composite part.
+inline PropertySet finishPartial(const RayPartial& p, double tau, bool withPhase) {
+  PropertySet out;
+  out.M = p.M;
+  out.D = p.M == 0 ? 0 : p.D;
+  out.Lambda = p.Lambda;
+  out.A = -std::expm1(-tau * p.Lambda);
+  out.I = withPhase ? p.I : out.A / tau;
+  out.C = p.rhoIntegral > 0 ? p.tRhoIntegral / p.rhoIntegral : 0;
+  return out;
+}
 
 /// ρ^p with a fast path for the small integer exponents users pick (γ = 1, 5, 10 → p = γ+1).
 class PowerFunction {
@@ -62,6 +118,7 @@ class PropertyIntegrator {
   void reset() {
     runEnds_.clear();
     p_ = PropertySet{};
+    entry_ = HUGE_VAL;
     rhoIntegral_ = 0;
     tRhoIntegral_ = 0;
     transmittance_ = 1;
@@ -71,6 +128,7 @@ class PropertyIntegrator {
   /// Starts a run (a new interval of S) at t with density rho (and phase value j).
   void begin(double t, double rho, double j = 1) {
     ++samples_;
+    if (entry_ == HUGE_VAL) entry_ = t;
     t_ = t;
     rho_ = rho;
     rhoG1_ = powG1_(rho);
@@ -126,14 +184,21 @@ class PropertyIntegrator {
   unsigned long long samples() const { return samples_; }
   double lastT() const { return t_; }
 
-  PropertySet finish() const {
-    PropertySet out = p_;
-    out.A = -std::expm1(-tau_ * out.Lambda);
-    if (!withPhase_) out.I = out.A / tau_;
-    out.C = rhoIntegral_ > 0 ? tRhoIntegral_ / rhoIntegral_ : 0;
-    if (out.M == 0) out.D = 0;
+  /// The sums so far, as one part of the ray.
+  RayPartial partial() const {
+    RayPartial out;
+    out.entry = entry_;
+    out.M = p_.M;
+    out.D = p_.D;
+    out.Lambda = p_.Lambda;
+    out.rhoIntegral = rhoIntegral_;
+    out.tRhoIntegral = tRhoIntegral_;
+    out.I = p_.I;
     return out;
   }
+  PropertySet finish() const { return finishPartial(partial(), tau_, withPhase_); }
+  double tau() const { return tau_; }
+  bool withPhase() const { return withPhase_; }
 
  private:
   void notePeak(double t, double rho) {
@@ -148,7 +213,7 @@ class PropertyIntegrator {
   bool withPhase_;
   PropertySet p_;
   double rhoIntegral_ = 0, tRhoIntegral_ = 0, transmittance_ = 1;
-  double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1;
+  double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1, entry_ = HUGE_VAL;
   bool open_ = false;
   unsigned long long samples_ = 0;
   bool record_ = false;

@@ -4,6 +4,7 @@
 // so the image is bit-identical for any thread count.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <utility>
@@ -41,6 +42,21 @@ Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& i
 /// The view rendered in its mode and developed.
 RenderedImage renderImage(const SceneData& data, const View& view, const ProgressFn& progress = {},
                           RenderStats* stats = nullptr);
+
+/// One rank's slab of the fitted world: lo ≤ normal·x < hi (docs/design.md §12).
+struct OwnedSlab {
+  Vec3d normal{0, 0, 1};
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+};
+
+/// The emitter's part of every pixel's ray that `slab` owns (row-major, width × height); the
+/// parts of all slabs composite (compositeFrontToBack) to the whole rays.
+std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
+                                       const OwnedSlab& slab, RenderStats* stats = nullptr);
+
+/// The emitter's image (as renderImage makes it) from every pixel's composite part.
+RenderedImage developPartials(const SceneData& data, const View& view,
+                              const std::vector<RayPartial>& parts);
 
 /// The film of the scene's mode (tests).
 Film renderFilm(const Scene& scene);

@@ -1,0 +1,32 @@
+// The data-parallel split of docs/design.md §12: N ranks own N slabs of the fitted world,
+// cut across the extent's longest axis at planes balanced by the data (the samples of a dense
+// grid, which fill the extent evenly; the active leaves of a sparse VDB; the cells of a tet
+// mesh). Every rank computes the same planes from the same data.
+#pragma once
+
+#include <vector>
+
+#include "fieldray/scene/scene_data.h"
+#include "fieldray/trace/render.h"
+
+namespace fieldray {
+
+struct Decomposition {
+  int axis = 2;                ///< fitted-world axis the planes cut
+  std::vector<double> planes;  ///< ranks − 1 cuts, ascending
+  /// Rank r's slab: [planes[r − 1], planes[r]), unbounded at the ends.
+  OwnedSlab slab(int rank) const;
+};
+
+/// The axis to cut for an extent (the longest; ties go to the later axis, z before x).
+int decompositionAxis(const Vec3d& extentMin, const Vec3d& extentMax);
+
+/// Planes along `axis` that split `weights` (a histogram over [lo, hi], equal bins) into
+/// `ranks` parts of (nearly) equal weight.
+std::vector<double> balancedPlanes(const std::vector<double>& weights, double lo, double hi,
+                                   int ranks);
+
+/// The decomposition of loaded data into `ranks` slabs.
+Decomposition decompose(const SceneData& data, int ranks);
+
+}  // namespace fieldray

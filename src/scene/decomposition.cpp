@@ -1,0 +1,86 @@
+#include "fieldray/scene/decomposition.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fieldray {
+namespace {
+
+constexpr int kBins = 4096;
+
+/// How much data lies along the axis, bin by bin over [lo, hi].
+std::vector<double> dataWeights(const SceneData& data, int axis, double lo, double hi) {
+  std::vector<double> weights(kBins, 0.0);
+  const auto add = [&](double x, double w) {
+    const double f = (x - lo) / (hi - lo);
+    weights[std::size_t(std::clamp(int(f * kBins), 0, kBins - 1))] += w;
+  };
+  std::visit(
+      [&](const auto& field) {
+        using T = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<T, SparseGridField>) {
+          field.samples.forEachBrickOrigin([&](int i, int j, int k) {
+            add(field.worldFromIndex.apply(Vec3d(i + 3.5, j + 3.5, k + 3.5))[axis], 1);
+          });
+        } else if constexpr (std::is_same_v<T, TetMeshField>) {
+          for (const auto& tet : field.mesh.tets) {
+            double c = 0;
+            for (std::int32_t n : tet) c += field.mesh.nodes[std::size_t(n)][axis];
+            add(c / 4, 1);
+          }
+        } else {
+          std::fill(weights.begin(), weights.end(), 1.0);  // fills the extent evenly
+        }
+      },
+      data.field);
+  return weights;
+}
+
+}  // namespace
+
+OwnedSlab Decomposition::slab(int rank) const {
+  OwnedSlab s;
+  s.normal = Vec3d(0, 0, 0);
+  s.normal[axis] = 1;
+  if (rank > 0) s.lo = planes[std::size_t(rank - 1)];
+  if (rank < int(planes.size())) s.hi = planes[std::size_t(rank)];
+  return s;
+}
+
+int decompositionAxis(const Vec3d& extentMin, const Vec3d& extentMax) {
+  const Vec3d size = extentMax - extentMin;
+  int axis = 2;
+  for (int a : {1, 0})
+    if (size[a] > size[axis]) axis = a;
+  return axis;
+}
+
+std::vector<double> balancedPlanes(const std::vector<double>& weights, double lo, double hi,
+                                   int ranks) {
+  double total = 0;
+  for (double w : weights) total += w;
+  std::vector<double> planes;
+  double sum = 0;
+  std::size_t bin = 0;
+  for (int r = 1; r < ranks; ++r) {
+    const double target = total * r / ranks;
+    while (bin < weights.size() && sum + weights[bin] <= target) sum += weights[bin++];
+    // Inside the bin that crosses the target, linearly by its weight.
+    const double f = bin < weights.size() && weights[bin] > 0 ? (target - sum) / weights[bin] : 0;
+    planes.push_back(lo + (hi - lo) * (double(bin) + f) / double(weights.size()));
+  }
+  return planes;
+}
+
+Decomposition decompose(const SceneData& data, int ranks) {
+  Decomposition d;
+  d.axis = decompositionAxis(data.extentMin, data.extentMax);
+  const double lo = data.extentMin[d.axis], hi = data.extentMax[d.axis];
+  if (ranks > 1 && hi > lo)
+    d.planes = balancedPlanes(dataWeights(data, d.axis, lo, hi), lo, hi, ranks);
+  else
+    d.planes.assign(std::size_t(std::max(ranks - 1, 0)), hi);
+  return d;
+}
+
+}  // namespace fieldray

@@ -1,0 +1,144 @@
+// A frame rendered as slabs in one process (docs/design.md §12): each slab owner's parts of
+// every ray, composited by entry, equal the single render on every channel, for a dense grid,
+// a tet mesh and a sparse VDB, with a clip plane and a bounding mesh, for 2 and 3 slabs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "fem_util.h"
+#include "fieldray/scene/decomposition.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
+#include "mesh_util.h"
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using json = nlohmann::json;
+using test::TempDir;
+
+/// Renders `scene` whole and as `ranks` slabs; returns the largest relative difference over
+/// every channel and pixel, and how many values differ at all.
+std::pair<double, std::size_t> slabDifference(const json& scene, const std::string& file,
+                                              int ranks) {
+  const SceneDesc desc = parseScene(scene, file);
+  const auto data = loadSceneData(desc);
+  const View view = makeView(*data, desc);
+  const RenderedImage whole = renderImage(*data, view);
+  const Decomposition d = decompose(*data, ranks);
+  std::vector<std::vector<RayPartial>> parts;
+  for (int r = 0; r < ranks; ++r) {
+    parts.push_back(renderPartials(*data, view, d.slab(r)));
+    std::size_t owned = 0;
+    for (const RayPartial& p : parts.back()) owned += !p.empty() && p.Lambda > 0;
+    EXPECT_GT(owned, 20u) << "slab " << r << " of " << ranks << " sees density: a real split";
+  }
+  std::vector<RayPartial> composite(parts[0].size());
+  for (std::size_t i = 0; i < composite.size(); ++i) {
+    std::vector<RayPartial> ray;
+    for (int r = 0; r < ranks; ++r) ray.push_back(parts[std::size_t(r)][i]);
+    composite[i] = compositeByEntry(ray.data(), ranks, view.model.tau);
+  }
+  const RenderedImage split = developPartials(*data, view, composite);
+  double worst = 0;
+  std::size_t differing = 0, covered = 0;
+  for (std::size_t c = 0; c < whole.channels.size(); ++c) {
+    const auto& a = whole.channels[c].second;
+    const auto& b = split.channels[c].second;
+    EXPECT_EQ(whole.channels[c].first, split.channels[c].first);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] != b[i]) ++differing;
+      if (a[i] != 0) ++covered;
+      worst = std::max(
+          worst, std::abs(double(a[i]) - b[i]) /
+                     std::max(1e-30, std::max(std::abs(double(a[i])), std::abs(double(b[i])))));
+    }
+  }
+  EXPECT_GT(covered, 50u) << "the image sees the field";
+  std::printf("[ slabs    ] %d slabs: %zu of %zu values differ, largest relative difference %.3g\n",
+              ranks, differing, covered, worst);
+  EXPECT_EQ(whole.rgb.size(), split.rgb.size());
+  return {worst, differing};
+}
+
+json withClipAndBound(json scene, const std::string& bound) {
+  scene["clip"] = json::array({{{"point", {0.5, 0.5, 0.55}}, {"normal", {0.3, 0.2, 1}}}});
+  scene["bounds"] = json::array({{{"mesh", bound}}});
+  return scene;
+}
+
+TEST(Slabs, ADenseGridSplitsExactly) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("v.raw"), 20, 16, 12, [](int i, int j, int k) {
+    return std::sin(0.4 * i) * std::cos(0.3 * j) + 0.05 * k * k;
+  });
+  test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(10, 8, 6), 7, 3));
+  json scene = {
+      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {20, 16, 12}}, {"dtype", "float32"}}},
+      {"camera", {{"view", "iso"}}},
+      {"image", {{"width", 48}, {"height", 40}}},
+      {"model", {{"tau", 3.0}, {"gamma", 2.0}, {"step", 0.37}}}};
+  scene = withClipAndBound(scene, "ball.obj");
+  scene["clip"][0]["point"] = {10, 8, 7};
+  for (int ranks : {2, 3}) {
+    auto [worst, differing] = slabDifference(scene, dir.file("scene.json"), ranks);
+    EXPECT_LT(worst, 1e-6) << ranks << " slabs; " << differing << " values differ";
+    // With a phase function and lights too.
+    json lit = scene;
+    lit["lights"] = json::array({{{"direction", {0.3, 0.5, 0.8}}}});
+    auto [worstLit, differingLit] = slabDifference(lit, dir.file("scene.json"), ranks);
+    EXPECT_LT(worstLit, 1e-6) << ranks << " slabs, lit; " << differingLit << " values differ";
+  }
+}
+
+TEST(Slabs, ATetMeshSplitsExactly) {
+  TempDir dir;
+  const test::FemMesh mesh = test::kuhnMesh({4, 3, 3}, 0.25, Vec3d(0, 0, 0), [](const Vec3d& x) {
+    return 1 + 2 * x[0] - x[1] + 0.5 * x[2] * x[2];
+  });
+  test::writeText(dir.file("m.vtk"), test::legacyVtk(mesh, false));
+  test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(0.5, 0.4, 0.4), 0.45, 3));
+  json scene = {{"field", {{"type", "mesh"}, {"file", "m.vtk"}}},
+                {"camera", {{"view", "iso"}}},
+                {"image", {{"width", 40}, {"height", 36}}},
+                {"model", {{"tau", 2.0}, {"gamma", 3.0}}}};
+  scene = withClipAndBound(scene, "ball.obj");
+  scene["clip"][0]["point"] = {0.5, 0.4, 0.5};
+  for (int ranks : {2, 3}) {
+    auto [worst, differing] = slabDifference(scene, dir.file("scene.json"), ranks);
+    EXPECT_LT(worst, 1e-6) << ranks << " slabs; " << differing << " values differ";
+  }
+}
+
+TEST(Slabs, ASparseVdbSplitsExactly) {
+  const std::string smoke = std::string(FIELDRAY_SOURCE_DIR) + "/../shared/data/vdb/smoke.vdb";
+  if (!std::filesystem::exists(smoke)) GTEST_SKIP() << "no " << smoke;
+  TempDir dir;
+  json scene = {{"field", {{"type", "vdb"}, {"file", smoke}, {"range", {0, 1.5}}}},
+                {"camera", {{"eye", {0.9, 0.3, 1.2}}, {"target", {0, -0.1, 0}}}},
+                {"image", {{"width", 64}, {"height", 64}}},
+                {"model", {{"tau", 2.0}, {"gamma", 5.0}}},
+                {"clip", json::array({{{"point", {5, 0, 0}}, {"normal", {1, 0, 0.3}}}})}};
+  for (int ranks : {2, 3}) {
+    auto [worst, differing] = slabDifference(scene, dir.file("scene.json"), ranks);
+    EXPECT_LT(worst, 1e-6) << ranks << " slabs; " << differing << " values differ";
+  }
+}
+
+TEST(Slabs, PlanesBalanceTheWeights) {
+  const std::vector<double> uniform(100, 1.0);
+  const auto planes = balancedPlanes(uniform, 0, 1, 4);
+  ASSERT_EQ(planes.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(planes[std::size_t(k)], 0.25 * (k + 1), 1e-12);
+  std::vector<double> skewed(100, 0.0);
+  for (int b = 80; b < 100; ++b) skewed[std::size_t(b)] = 1;  // all weight in [0.8, 1]
+  const auto cut = balancedPlanes(skewed, 0, 1, 2);
+  EXPECT_NEAR(cut[0], 0.9, 1e-12);
+}
+
+}  // namespace
+}  // namespace fieldray
