@@ -141,6 +141,19 @@ if(FIELDRAY_PYTHON)
       CACHE STRING "Where `cmake --install` puts the fieldray package, relative to the prefix")
 endif()
 
+# fieldray-mpi (docs/design.md §12): one frame split across MPI ranks (Debian's Open MPI).
+# A separate executable: the ordinary binary never starts MPI.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(fieldray-mpi src/mpi/main_mpi.cpp)
+  target_link_libraries(fieldray-mpi PRIVATE fieldray_core MPI::MPI_CXX CLI11::CLI11)
+  set_target_properties(fieldray-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  fieldray_target_options(fieldray-mpi)
+else()
+  message(WARNING "fieldray-mpi not built: no MPI (cmake/bootstrap.sh installs Open MPI)")
+endif()
+
 option(FIELDRAY_TESTS "Build the tests" ON)
 if(FIELDRAY_TESTS)
   enable_testing()
@@ -150,6 +163,9 @@ endif()
 # `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
 include(GNUInstallDirs)
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET fieldray-mpi)
+  install(TARGETS fieldray-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 if(FIELDRAY_PYTHON)
   install(TARGETS fieldray_python LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
   list(TRANSFORM FIELDRAY_PYTHON_FILES PREPEND src/python/fieldray/ OUTPUT_VARIABLE files)
@@ -158,3 +174,4 @@ endif()
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fieldray/scenes)
 install(FILES README.md docs/design.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR})
+

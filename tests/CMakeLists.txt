@@ -65,3 +65,36 @@ else()
   message(WARNING "Browser.Viewer not registered: needs node, /usr/bin/chromium and "
                   "tests/browser/node_modules (run cmake/bootstrap.sh --tests)")
 endif()
+
+# fieldray-mpi under mpirun (2 and 3 ranks) against the single process, on real data with a
+# clip plane, a bounding mesh and lights; and its errors (exit 2, one line, no hang).
+if(TARGET fieldray-mpi)
+  add_executable(compare_images mpi/compare_images.cpp)
+  target_link_libraries(compare_images PRIVATE OpenImageIO::OpenImageIO)
+  set(data ${PROJECT_SOURCE_DIR}/../shared/data)
+  set(spot "{\"mesh\":\"${data}/meshes/spot.obj\",\"space\":\"fitted\",\"transform\":{\"scale\":0.6}}")
+  set(MPI_SCENES
+    "smoke|${PROJECT_SOURCE_DIR}/scenes/smoke.json|image.width=160|image.height=160|clip=[{\"point\":[5,0,0],\"normal\":[1,0,0.3]}]|bounds=[${spot}]"
+    "headsq|${PROJECT_SOURCE_DIR}/scenes/headsq.json|image.width=160|image.height=160|clip=[{\"point\":[0,0,0],\"normal\":[0,0.2,1],\"space\":\"fitted\"}]|bounds=[${spot}]|lights=[{\"direction\":[0.4,0.6,0.7]}]"
+    "seismic|${PROJECT_SOURCE_DIR}/scenes/seismic-f3.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0.1],\"normal\":[1,0.3,0],\"space\":\"fitted\"}]"
+    "bracket|${PROJECT_SOURCE_DIR}/scenes/fem-bracket.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0],\"normal\":[0.2,1,0.1],\"space\":\"fitted\"}]")
+  foreach(entry ${MPI_SCENES})
+    string(REPLACE "|" ";" parts "${entry}")
+    list(POP_FRONT parts name scene)
+    foreach(np 2 3)
+      add_test(NAME MPI.${name}.np${np}
+        COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
+                -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=${np}
+                -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi "-DSETS=${parts}"
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
+      set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600
+        ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+    endforeach()
+  endforeach()
+  add_test(NAME MPI.ErrorsStopEveryRank
+    COMMAND ${CMAKE_COMMAND} -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+            -DSCENE=${PROJECT_SOURCE_DIR}/scenes/two-charges.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_errors.cmake)
+  set_tests_properties(MPI.ErrorsStopEveryRank PROPERTIES TIMEOUT 120
+    ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+endif()

@@ -1,0 +1,261 @@
+// fieldray-mpi: one frame of a field split across MPI ranks (docs/design.md §12). Every rank
+// parses the scene, loads its data, computes the same decomposition and traces its slab's parts
+// of every ray; rank 0 gathers the parts (direct send), composites them front to back by entry
+// and writes the image, which equals `fieldray render`'s. A separate executable, so the
+// ordinary binary never starts MPI. Errors: every stage ends in an agreement, so a failing rank
+// makes every rank stop; rank 0 prints the first message, one line, and all exit non-zero.
+#include <mpi.h>
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fieldray/io/image/image_io.h"
+#include "fieldray/scene/animation.h"
+#include "fieldray/scene/decomposition.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray::mpi {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// MPI_Init … MPI_Finalize (funneled: only the main thread calls MPI; TBB's threads trace).
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+/// Runs one stage on every rank, then agrees: the job goes on only if every rank succeeded;
+/// otherwise rank 0 prints the first failing rank's message and every rank gets the status.
+class Stages {
+ public:
+  explicit Stages(const MpiSession& mpi) : mpi_(mpi) {}
+  template <class Fn>
+  int run(Fn&& fn) {
+    int status = 0;
+    std::string message;
+    try {
+      fn();
+    } catch (const InputError& e) {
+      status = 2, message = e.what();
+    } catch (const std::exception& e) {
+      status = 1, message = std::string("internal: ") + e.what();
+    }
+    int worst = 0;
+    MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (worst == 0) return 0;
+    // The first failing rank's message reaches rank 0.
+    const int mine = status ? mpi_.rank() : mpi_.size();
+    int first = 0;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (first != 0 && mpi_.rank() == first) {
+      const int length = int(message.size());
+      MPI_Send(&length, 1, MPI_INT, 0, 1, MPI_COMM_WORLD);
+      MPI_Send(message.data(), length, MPI_CHAR, 0, 2, MPI_COMM_WORLD);
+    }
+    if (mpi_.rank() == 0) {
+      if (first != 0) {
+        int length = 0;
+        MPI_Recv(&length, 1, MPI_INT, first, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        message.resize(std::size_t(length));
+        MPI_Recv(message.data(), length, MPI_CHAR, first, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      }
+      std::fprintf(stderr, "fieldray: error: %s%s\n",
+                   first != 0 ? ("rank " + std::to_string(first) + ": ").c_str() : "",
+                   message.c_str());
+    }
+    return worst;
+  }
+
+ private:
+  const MpiSession& mpi_;
+};
+
+struct Options {
+  std::string scene;
+  std::vector<std::string> outputs, overrides;
+  int threads = 0;
+  bool quiet = false, stats = false;
+};
+
+/// Peak resident memory of this process, MiB.
+double peakMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;
+}
+
+/// The parts of every ray, as doubles: 7 per pixel (RayPartial's fields in order).
+constexpr int kPartDoubles = 7;
+static_assert(sizeof(RayPartial) >= kPartDoubles * sizeof(double));
+void packPart(const RayPartial& p, double* out) {
+  const double values[kPartDoubles] = {p.entry,        p.M, p.D, p.Lambda, p.rhoIntegral,
+                                       p.tRhoIntegral, p.I};
+  std::copy(values, values + kPartDoubles, out);
+}
+RayPartial unpackPart(const double* in) {
+  RayPartial p;
+  p.entry = in[0], p.M = in[1], p.D = in[2], p.Lambda = in[3];
+  p.rhoIntegral = in[4], p.tRhoIntegral = in[5], p.I = in[6];
+  return p;
+}
+
+int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
+                const std::vector<std::string>& outputs, const Options& options,
+                std::shared_ptr<const SceneData>& data) {
+  const auto t0 = Clock::now();
+  View view;
+  Decomposition decomposition;
+  int status = stages.run([&] {
+    if (desc.mode != Mode::Emitter && desc.mode != Mode::Xray)
+      throw InputError(desc.file, "mode",
+                       std::string("fieldray-mpi renders the emitter and x-ray modes, not \"") +
+                           modeName(desc.mode) + "\" (render it with fieldray render)");
+    if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) data = loadSceneData(desc);
+    view = makeView(*data, desc);
+    decomposition = decompose(*data, mpi.size());
+  });
+  if (status) return status;
+  const auto t1 = Clock::now();
+  std::vector<RayPartial> parts;
+  status = stages.run([&] { parts = renderPartials(*data, view, decomposition.slab(mpi.rank())); });
+  if (status) return status;
+  const auto t2 = Clock::now();
+
+  // Direct send: every rank's parts to rank 0, which composites each pixel by entry.
+  const std::size_t pixels = parts.size();
+  std::vector<double> mine(pixels * kPartDoubles);
+  for (std::size_t i = 0; i < pixels; ++i) packPart(parts[i], &mine[i * kPartDoubles]);
+  std::vector<double> all(mpi.rank() == 0 ? mine.size() * std::size_t(mpi.size()) : 0);
+  MPI_Gather(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), int(mine.size()), MPI_DOUBLE, 0,
+             MPI_COMM_WORLD);
+  const auto t3 = Clock::now();
+  double composite = 0;
+  status = stages.run([&] {
+    if (mpi.rank() != 0) return;
+    std::vector<RayPartial> ray(std::size_t(mpi.size()));
+    for (std::size_t i = 0; i < pixels; ++i) {
+      for (int r = 0; r < mpi.size(); ++r)
+        ray[std::size_t(r)] = unpackPart(&all[(std::size_t(r) * pixels + i) * kPartDoubles]);
+      parts[i] = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
+    }
+    composite = seconds(Clock::now() - t3);
+    const RenderedImage image = developPartials(*data, view, parts);
+    std::vector<NamedChannel> channels;
+    for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
+    writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
+  });
+  if (status) return status;
+  if (options.stats) {
+    double local[3] = {seconds(t1 - t0), seconds(t2 - t1), peakMiB()}, worst[3] = {0, 0, 0};
+    MPI_Reduce(local, worst, 3, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+    std::vector<double> memory(std::size_t(mpi.size()));
+    MPI_Gather(&local[2], 1, MPI_DOUBLE, memory.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    if (mpi.rank() == 0) {
+      std::fprintf(stderr,
+                   "fieldray: %d ranks: load %.3f s, trace %.3f s (slowest rank), gather %.3f s, "
+                   "composite %.3f s; peak memory per rank (MiB):",
+                   mpi.size(), worst[0], worst[1], seconds(t3 - t2), composite);
+      for (double m : memory) std::fprintf(stderr, " %.0f", m);
+      std::fprintf(stderr, "\n");
+    }
+  }
+  if (mpi.rank() == 0 && !options.quiet)
+    for (const std::string& out : outputs)
+      std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
+  return 0;
+}
+
+int run(const MpiSession& mpi, const Options& options) {
+  Stages stages(mpi);
+  nlohmann::json json;
+  SceneDesc desc;
+  std::vector<std::string> outputs = options.outputs;
+  int status = stages.run([&] {
+    json = readJsonFile(options.scene);
+    for (const std::string& assignment : options.overrides) {
+      try {
+        applyOverride(json, assignment);
+      } catch (const InputError& e) {
+        throw InputError(options.scene, e.jsonPath(), e.message());
+      }
+    }
+    desc = parseScene(json, options.scene);
+    if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
+    if (outputs.empty())
+      throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
+    if (mpi.rank() == 0)
+      for (const std::string& out : outputs) checkOutputPath(out);
+  });
+  if (status) return status;
+  std::shared_ptr<const SceneData> data;  // reused by frames while the data keys stay
+  if (desc.animation.frames == 0) return renderFrame(mpi, stages, desc, outputs, options, data);
+  for (int k = 0; k < desc.animation.frames; ++k) {
+    SceneDesc frame;
+    status = stages.run([&] { frame = frameScene(json, desc, k); });
+    if (status) return status;
+    std::vector<std::string> named;
+    for (const std::string& out : outputs)
+      named.push_back(frameFileName(out, k, desc.animation.frames));
+    if ((status = renderFrame(mpi, stages, frame, named, options, data))) return status;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace fieldray::mpi
+
+int main(int argc, char** argv) {
+  using namespace fieldray;
+  mpi::MpiSession session(argc, argv);
+  CLI::App app{"fieldray-mpi: one frame of a field split across MPI ranks", "fieldray-mpi"};
+  app.require_subcommand(1);
+  mpi::Options options;
+  auto* render = app.add_subcommand("render", "render a scene (emitter or x-ray) on every rank");
+  render->add_option("scene", options.scene, "scene JSON file")->required();
+  render->add_option("-o,--output", options.outputs, "output image; repeatable")
+      ->allow_extra_args(false);
+  render->add_option("--set", options.overrides, "override a scene value: KEY=VALUE")
+      ->allow_extra_args(false);
+  render->add_option("--threads", options.threads, "worker threads per rank (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  render->add_flag("-q,--quiet", options.quiet, "no messages but errors");
+  render->add_flag("--stats", options.stats, "times and peak memory per rank on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (session.rank() == 0) {
+      if (e.get_exit_code() == 0) return app.exit(e);
+      std::fprintf(stderr, "fieldray: error: %s (see fieldray-mpi --help)\n", e.what());
+    }
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  std::unique_ptr<tbb::global_control> parallelism;
+  if (options.threads > 0)
+    parallelism = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, options.threads);
+  return mpi::run(session, options);
+}

@@ -1,0 +1,32 @@
+# ctest: `mpirun -np NP fieldray-mpi render SCENE` equals `fieldray render SCENE` on every
+# channel to 1e-6 relative (compare_images says whether bit-identical). Arguments: FIELDRAY,
+# FIELDRAY_MPI, MPIEXEC, COMPARE, NP, SCENE, OUT (a folder), SETS (a ;-list of --set values).
+# Skips (exit code 77 via a marker) when a data file the scene names is absent.
+set(sets "")
+foreach(s ${SETS})
+  list(APPEND sets --set "${s}")
+endforeach()
+file(MAKE_DIRECTORY ${OUT})
+get_filename_component(name ${SCENE} NAME_WE)
+set(single ${OUT}/${name}-single.exr)
+set(split ${OUT}/${name}-np${NP}.exr)
+execute_process(COMMAND ${FIELDRAY} render ${SCENE} ${sets} -q -o ${single}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(err MATCHES "No such file|does not exist|cannot open")
+  message("skipped: ${err}")
+  return()
+endif()
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fieldray render failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${MPIEXEC} --oversubscribe --allow-run-as-root -np ${NP}
+                        ${FIELDRAY_MPI} render ${SCENE} ${sets} -q -o ${split} --threads 1
+                RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 600)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fieldray-mpi failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${COMPARE} ${single} ${split} 1e-6 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message("${name}, ${NP} ranks: ${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the MPI render differs from the single-process render")
+endif()
