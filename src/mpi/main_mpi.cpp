@@ -12,10 +12,13 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <new>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "fieldray/io/image/image_io.h"
+#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/decomposition.h"
 #include "fieldray/scene/scene_parse.h"
@@ -108,49 +111,81 @@ double peakMiB() {
   return double(usage.ru_maxrss) / 1024.0;
 }
 
-/// The parts of every ray, as doubles: 7 per pixel (RayPartial's fields in order).
-constexpr int kPartDoubles = 7;
-static_assert(sizeof(RayPartial) >= kPartDoubles * sizeof(double));
-void packPart(const RayPartial& p, double* out) {
-  const double values[kPartDoubles] = {p.entry,        p.M, p.D, p.Lambda, p.rhoIntegral,
-                                       p.tRhoIntegral, p.I};
-  std::copy(values, values + kPartDoubles, out);
-}
-RayPartial unpackPart(const double* in) {
-  RayPartial p;
-  p.entry = in[0], p.M = in[1], p.D = in[2], p.Lambda = in[3];
-  p.rhoIntegral = in[4], p.tRhoIntegral = in[5], p.I = in[6];
-  return p;
-}
+/// One RayPartial as MPI sees it: its bytes (every rank runs this binary on one kind of host).
+class PartType {
+ public:
+  PartType() {
+    static_assert(std::is_trivially_copyable_v<RayPartial>);
+    MPI_Type_contiguous(int(sizeof(RayPartial)), MPI_BYTE, &type_);
+    MPI_Type_commit(&type_);
+  }
+  ~PartType() { MPI_Type_free(&type_); }
+  PartType(const PartType&) = delete;
+  PartType& operator=(const PartType&) = delete;
+  MPI_Datatype get() const { return type_; }
+
+ private:
+  MPI_Datatype type_;
+};
+
+/// The data loaded on this rank and the slabs it was split into (kept while frames share it).
+struct Loaded {
+  std::shared_ptr<const SceneData> data;
+  Decomposition decomposition;
+};
 
 int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
-                const std::vector<std::string>& outputs, const Options& options,
-                std::shared_ptr<const SceneData>& data) {
+                const std::vector<std::string>& outputs, const Options& options, Loaded& loaded) {
   const auto t0 = Clock::now();
   View view;
-  Decomposition decomposition;
+  std::shared_ptr<const SceneData>& data = loaded.data;
+  Decomposition& decomposition = loaded.decomposition;
   int status = stages.run([&] {
     if (desc.mode != Mode::Emitter && desc.mode != Mode::Xray)
       throw InputError(desc.file, "mode",
                        std::string("fieldray-mpi renders the emitter and x-ray modes, not \"") +
                            modeName(desc.mode) + "\" (render it with fieldray render)");
-    if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) data = loadSceneData(desc);
-    view = makeView(*data, desc);
-    decomposition = decompose(*data, mpi.size());
+    if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) {
+      // A raw field reads only its slab's byte range; anything else is read whole.
+      if (const auto planes = decomposeRawField(desc, mpi.size())) {
+        const auto [k0, k1] = rawSlabSlices(desc, *planes, mpi.rank());
+        data = buildSceneData(desc, Field(loadRawFieldSlices(desc.field, k0, k1)));
+        decomposition = *planes;
+      } else {
+        data = loadSceneData(desc);
+        decomposition = decompose(*data, mpi.size());
+      }
+    }
   });
+  if (status) return status;
+  // The default normalisation is the whole data's range; a rank may hold only its slab.
+  SceneDesc viewDesc = desc;
+  if (!viewDesc.field.range && viewDesc.field.transfer.empty()) {
+    const ValueRange local = data->valueRange();
+    double range[2] = {local.lo, -local.hi}, global[2];  // min of lo and of −hi: one reduction
+    MPI_Allreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    viewDesc.field.range = ValueRange{global[0], -global[1]};
+  }
+  status = stages.run([&] { view = makeView(*data, viewDesc); });
   if (status) return status;
   const auto t1 = Clock::now();
   std::vector<RayPartial> parts;
   status = stages.run([&] { parts = renderPartials(*data, view, decomposition.slab(mpi.rank())); });
-  if (status) return status;
+  if (status) return status;  // (the agreement is also the barrier: the gather times the exchange)
   const auto t2 = Clock::now();
 
   // Direct send: every rank's parts to rank 0, which composites each pixel by entry.
   const std::size_t pixels = parts.size();
-  std::vector<double> mine(pixels * kPartDoubles);
-  for (std::size_t i = 0; i < pixels; ++i) packPart(parts[i], &mine[i * kPartDoubles]);
-  std::vector<double> all(mpi.rank() == 0 ? mine.size() * std::size_t(mpi.size()) : 0);
-  MPI_Gather(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), int(mine.size()), MPI_DOUBLE, 0,
+  const PartType partType;
+  // Uninitialised storage (the gather writes every byte): no pass over 56 bytes a pixel a rank.
+  struct RawDelete {
+    void operator()(RayPartial* p) const { ::operator delete[](p); }
+  };
+  std::unique_ptr<RayPartial[], RawDelete> all(
+      mpi.rank() == 0
+          ? static_cast<RayPartial*>(::operator new[](sizeof(RayPartial) * pixels * mpi.size()))
+          : nullptr);
+  MPI_Gather(parts.data(), int(pixels), partType.get(), all.get(), int(pixels), partType.get(), 0,
              MPI_COMM_WORLD);
   const auto t3 = Clock::now();
   double composite = 0;
@@ -158,8 +193,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
     if (mpi.rank() != 0) return;
     std::vector<RayPartial> ray(std::size_t(mpi.size()));
     for (std::size_t i = 0; i < pixels; ++i) {
-      for (int r = 0; r < mpi.size(); ++r)
-        ray[std::size_t(r)] = unpackPart(&all[(std::size_t(r) * pixels + i) * kPartDoubles]);
+      for (int r = 0; r < mpi.size(); ++r) ray[std::size_t(r)] = all[std::size_t(r) * pixels + i];
       parts[i] = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
     }
     composite = seconds(Clock::now() - t3);
@@ -211,8 +245,8 @@ int run(const MpiSession& mpi, const Options& options) {
       for (const std::string& out : outputs) checkOutputPath(out);
   });
   if (status) return status;
-  std::shared_ptr<const SceneData> data;  // reused by frames while the data keys stay
-  if (desc.animation.frames == 0) return renderFrame(mpi, stages, desc, outputs, options, data);
+  Loaded loaded;  // reused by frames while the data keys stay
+  if (desc.animation.frames == 0) return renderFrame(mpi, stages, desc, outputs, options, loaded);
   for (int k = 0; k < desc.animation.frames; ++k) {
     SceneDesc frame;
     status = stages.run([&] { frame = frameScene(json, desc, k); });
@@ -220,7 +254,7 @@ int run(const MpiSession& mpi, const Options& options) {
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    if ((status = renderFrame(mpi, stages, frame, named, options, data))) return status;
+    if ((status = renderFrame(mpi, stages, frame, named, options, loaded))) return status;
   }
   return 0;
 }

@@ -36,7 +36,54 @@ std::vector<double> dataWeights(const SceneData& data, int axis, double lo, doub
   return weights;
 }
 
+/// A raw field's fitted frame from its header (as buildSceneData fits the loaded lattice).
+struct RawFrame {
+  Vec3d lo, hi;   ///< world extent
+  double scale = 1;
+  Vec3d centre{0, 0, 0};
+};
+RawFrame rawFrame(const SceneDesc& desc) {
+  RawFrame f;
+  const FieldDesc& fd = desc.field;
+  f.lo = fd.origin;
+  f.hi = fd.origin + Vec3d(double(fd.dims[0] - 1) * fd.spacing.x(), double(fd.dims[1] - 1) * fd.spacing.y(),
+                           double(fd.dims[2] - 1) * fd.spacing.z());
+  if (desc.fit == Fit::Unit) {
+    const Vec3d size = f.hi - f.lo;
+    const double longest = std::max({size.x(), size.y(), size.z()});
+    f.scale = longest > 0 ? 1 / longest : 1;
+    f.centre = 0.5 * (f.lo + f.hi);
+  }
+  return f;
+}
+
 }  // namespace
+
+std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks) {
+  const FieldDesc& fd = desc.field;
+  if (fd.type != FieldDesc::Type::Raw || !(fd.spacing.z() > 0) || fd.dims[2] < 2) return std::nullopt;
+  const RawFrame f = rawFrame(desc);
+  const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;
+  Decomposition d;
+  d.axis = decompositionAxis(lo, hi);
+  if (d.axis != 2) return std::nullopt;
+  d.planes = ranks > 1 ? balancedPlanes(std::vector<double>(kBins, 1.0), lo.z(), hi.z(), ranks)
+                       : std::vector<double>{};
+  return d;
+}
+
+std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank) {
+  const FieldDesc& fd = desc.field;
+  const RawFrame f = rawFrame(desc);
+  const OwnedSlab slab = d.slab(rank);
+  const double minSpacing = std::min({fd.spacing.x(), fd.spacing.y(), fd.spacing.z()});
+  const double ghost = 2 + std::ceil(2 * desc.model.step * minSpacing / fd.spacing.z());
+  const auto slice = [&](double fitted) { return (fitted / f.scale + f.centre.z() - fd.origin.z()) / fd.spacing.z(); };
+  const int nz = int(fd.dims[2]);
+  const int k0 = slab.lo == -HUGE_VAL ? 0 : int(std::floor(slice(slab.lo) - ghost));
+  const int k1 = slab.hi == HUGE_VAL ? nz - 1 : int(std::ceil(slice(slab.hi) + ghost));
+  return {std::clamp(k0, 0, nz - 1), std::clamp(k1, 0, nz - 1)};
+}
 
 OwnedSlab Decomposition::slab(int rank) const {
   OwnedSlab s;

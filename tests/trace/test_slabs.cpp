@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "fem_util.h"
+#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/decomposition.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -126,6 +127,47 @@ TEST(Slabs, ASparseVdbSplitsExactly) {
   for (int ranks : {2, 3}) {
     auto [worst, differing] = slabDifference(scene, dir.file("scene.json"), ranks);
     EXPECT_LT(worst, 1e-6) << ranks << " slabs; " << differing << " values differ";
+  }
+}
+
+TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
+  TempDir dir;
+  const int nx = 14, ny = 12, nz = 30;
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, [](int i, int j, int k) {
+    return std::sin(0.5 * i) * std::cos(0.4 * j) + 0.02 * k * k - 0.3 * std::sin(0.2 * k * i);
+  });
+  const json scene = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {nx, ny, nz}}, {"dtype", "float32"}, {"range", {-1, 15}}}},
+                      {"camera", {{"eye", {1.6, 0.5, 0.4}}, {"target", {0, 0, 0}}}},
+                      {"image", {{"width", 48}, {"height", 40}}},
+                      {"model", {{"tau", 2.0}, {"gamma", 1.5}, {"step", 0.4}}},
+                      {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
+  const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+  const auto whole = loadSceneData(desc);
+  const View view = makeView(*whole, desc);
+  const RenderedImage truth = renderImage(*whole, view);
+  for (int ranks : {2, 3}) {
+    const auto d = decomposeRawField(desc, ranks);
+    ASSERT_TRUE(d.has_value());
+    std::vector<std::vector<RayPartial>> parts;
+    std::size_t slices = 0;
+    for (int r = 0; r < ranks; ++r) {
+      const auto [k0, k1] = rawSlabSlices(desc, *d, r);
+      slices += std::size_t(k1 - k0 + 1);
+      const auto mine = buildSceneData(desc, Field(loadRawFieldSlices(desc.field, k0, k1)));
+      EXPECT_EQ(mine->extentMin, whole->extentMin);  // the whole lattice's extent and fit
+      EXPECT_EQ(mine->extentMax, whole->extentMax);
+      parts.push_back(renderPartials(*mine, makeView(*mine, desc), d->slab(r)));
+    }
+    EXPECT_LT(slices, std::size_t(nz) + std::size_t(ranks) * 12) << "each rank reads its slab and a ghost layer";
+    std::vector<RayPartial> composite(parts[0].size());
+    for (std::size_t i = 0; i < composite.size(); ++i) {
+      std::vector<RayPartial> ray;
+      for (const auto& p : parts) ray.push_back(p[i]);
+      composite[i] = compositeByEntry(ray.data(), ranks, view.model.tau);
+    }
+    const RenderedImage split = developPartials(*whole, view, composite);
+    for (std::size_t c = 0; c < truth.channels.size(); ++c)
+      EXPECT_EQ(truth.channels[c].second, split.channels[c].second) << truth.channels[c].first << ", " << ranks << " ranks";
   }
 }
 

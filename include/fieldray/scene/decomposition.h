@@ -4,6 +4,8 @@
 // mesh). Every rank computes the same planes from the same data.
 #pragma once
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "fieldray/scene/scene_data.h"
@@ -28,5 +30,15 @@ std::vector<double> balancedPlanes(const std::vector<double>& weights, double lo
 
 /// The decomposition of loaded data into `ranks` slabs.
 Decomposition decompose(const SceneData& data, int ranks);
+
+/// For a raw field whose longest fitted axis is z (its slowest axis, so that a slab is one
+/// byte range of the file): the decomposition from the header alone, before any sample is
+/// read, equal widths (the samples fill the extent evenly); nullopt for anything else.
+std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks);
+
+/// The z-slices [k0, k1] that `rank`'s slab reads: its own, and a ghost layer of the lattice
+/// step (a segment's end is read past the slab's plane) plus two slices (trilinear samples
+/// and gradients).
+std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank);
 
 }  // namespace fieldray

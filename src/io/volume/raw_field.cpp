@@ -105,6 +105,38 @@ GridField loadRawField(const FieldDesc& desc) {
   return field;
 }
 
+GridField loadRawFieldSlices(const FieldDesc& desc, int k0, int k1) {
+  const int nz = int(desc.dims[2]);
+  k0 = std::clamp(k0, 0, std::max(nz - 2, 0));
+  k1 = std::clamp(k1, std::min(k0 + 1, nz - 1), nz - 1);
+  if (k0 == 0 && k1 == nz - 1) return loadRawField(desc);
+  const std::size_t bytesPer = sampleBytes(desc.sampleType);
+  const std::size_t slice = std::size_t(desc.dims[0]) * std::size_t(desc.dims[1]);
+  const int depth = k1 - k0 + 1;
+  if (double(slice) * depth > kMaxGridSamples)
+    throw InputError(desc.file, desc.path + ".dims", "the slab's samples exceed the limit");
+  // The whole file is checked as loadRawField checks it; only the slab's bytes are read.
+  std::ifstream in = openSamples(desc, std::uintmax_t(slice) * std::uintmax_t(nz) * bytesPer);
+  in.seekg(std::streamoff(desc.byteOffset + std::uintmax_t(k0) * slice * bytesPer));
+  GridField field;
+  field.samples = DenseSamples(int(desc.dims[0]), int(desc.dims[1]), depth);
+  float* out = field.samples.data();
+  std::vector<unsigned char> chunk(bytesPer * slice);
+  for (int k = 0; k < depth; ++k) {
+    if (!in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(chunk.size())))
+      throw InputError(desc.file, desc.path + ".file", "file ended early");
+    for (std::size_t i = 0; i < slice; ++i)
+      *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], desc.bigEndian);
+  }
+  finishRawField(field, desc);
+  // Slice k0 sits where the whole lattice has it; the extent stays the whole lattice's.
+  field.worldFromIndex =
+      Affine::scaleTranslate(desc.spacing, desc.origin + Vec3d(0, 0, k0 * desc.spacing.z()));
+  field.extentMin = Vec3d(0, 0, -k0);
+  field.extentMax = Vec3d(desc.dims[0] - 1, desc.dims[1] - 1, nz - 1 - k0);
+  return field;
+}
+
 RawSlabReader::RawSlabReader(const FieldDesc& desc, int depth) : desc_(desc), depth_(depth) {
   bytesPer_ = sampleBytes(desc.sampleType);
   slice_ = std::size_t(desc.dims[0]) * desc.dims[1];

@@ -22,6 +22,9 @@ constexpr double kMaxGridSamples = 1.5e9;
 /// Dense samples from a raw file (docs/design.md §5 `raw`). Non-finite samples: NaN and −Inf read
 /// as the data's finite minimum, +Inf as its finite maximum.
 GridField loadRawField(const FieldDesc& desc);
+/// Only z-slices k0 … k1 of a raw file (a byte range: docs/design.md §12), placed where the whole
+/// lattice has them, with the whole lattice's extent; the range is the slab's own.
+GridField loadRawFieldSlices(const FieldDesc& desc, int k0, int k1);
 
 /// Dense samples of desc's dims and dtype decoded from memory (decompressed data); the
 /// byte count must match exactly.
