@@ -146,10 +146,16 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
                        std::string("fieldray-mpi renders the emitter and x-ray modes, not \"") +
                            modeName(desc.mode) + "\" (render it with fieldray render)");
     if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) {
-      // A raw field reads only its slab's byte range; anything else is read whole.
-      if (const auto planes = decomposeRawField(desc, mpi.size())) {
-        const auto [k0, k1] = rawSlabSlices(desc, *planes, mpi.rank());
-        data = buildSceneData(desc, Field(loadRawFieldSlices(desc.field, k0, k1)));
+      // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
+      // only its slab's byte range; anything else is read whole.
+      SceneDesc samples = desc;
+      if (desc.field.type == FieldDesc::Type::Mhd) {
+        const MhdData mhd = readMhdHeader(desc.field);
+        if (!mhd.compressed) samples.field = mhd.raw;
+      }
+      if (const auto planes = decomposeRawField(samples, mpi.size())) {
+        const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
+        data = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)));
         decomposition = *planes;
       } else {
         data = loadSceneData(desc);
