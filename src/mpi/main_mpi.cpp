@@ -157,6 +157,14 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
         const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
         data = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)));
         decomposition = *planes;
+      } else if (const auto topology =
+                     desc.field.type == FieldDesc::Type::Vdb && !desc.field.denseVdb
+                         ? readVdbTopology(desc.field)
+                         : std::nullopt) {
+        // A sparse VDB: planes from its topology, then a clipped read of the slab and ghost.
+        decomposition = decomposeSparseVdb(desc, *topology, mpi.size());
+        const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
+        data = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
       } else {
         data = loadSceneData(desc);
         decomposition = decompose(*data, mpi.size());

@@ -36,33 +36,87 @@ std::vector<double> dataWeights(const SceneData& data, int axis, double lo, doub
   return weights;
 }
 
-/// A raw field's fitted frame from its header (as buildSceneData fits the loaded lattice).
-struct RawFrame {
-  Vec3d lo, hi;   ///< world extent
+/// A field's fitted frame before it is loaded: its world extent, and the fit buildSceneData
+/// gives that extent (docs/design.md §2).
+struct Frame {
+  Vec3d lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};  ///< world
   double scale = 1;
   Vec3d centre{0, 0, 0};
+  void fit(const SceneDesc& desc) {
+    if (desc.fit != Fit::Unit) return;
+    const Vec3d size = hi - lo;
+    const double longest = std::max({size.x(), size.y(), size.z()});
+    scale = longest > 0 ? 1 / longest : 1;
+    centre = 0.5 * (lo + hi);
+  }
 };
-RawFrame rawFrame(const SceneDesc& desc) {
-  RawFrame f;
+
+/// A raw field's frame from its header.
+Frame rawFrame(const SceneDesc& desc) {
+  Frame f;
   const FieldDesc& fd = desc.field;
   f.lo = fd.origin;
-  f.hi = fd.origin + Vec3d(double(fd.dims[0] - 1) * fd.spacing.x(), double(fd.dims[1] - 1) * fd.spacing.y(),
+  f.hi = fd.origin + Vec3d(double(fd.dims[0] - 1) * fd.spacing.x(),
+                           double(fd.dims[1] - 1) * fd.spacing.y(),
                            double(fd.dims[2] - 1) * fd.spacing.z());
-  if (desc.fit == Fit::Unit) {
-    const Vec3d size = f.hi - f.lo;
-    const double longest = std::max({size.x(), size.y(), size.z()});
-    f.scale = longest > 0 ? 1 / longest : 1;
-    f.centre = 0.5 * (f.lo + f.hi);
+  f.fit(desc);
+  return f;
+}
+
+/// A VDB's frame: the box of its index extent in world space.
+Frame vdbFrame(const SceneDesc& desc, const VdbTopology& t) {
+  Frame f;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d index((c & 1 ? t.extentMax : t.extentMin).x(),
+                      (c & 2 ? t.extentMax : t.extentMin).y(),
+                      (c & 4 ? t.extentMax : t.extentMin).z());
+    const Vec3d w = t.worldFromIndex.apply(index);
+    for (int a = 0; a < 3; ++a)
+      f.lo[a] = std::min(f.lo[a], w[a]), f.hi[a] = std::max(f.hi[a], w[a]);
   }
+  f.fit(desc);
   return f;
 }
 
 }  // namespace
 
+Decomposition decomposeSparseVdb(const SceneDesc& desc, const VdbTopology& t, int ranks) {
+  const Frame f = vdbFrame(desc, t);
+  const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;
+  Decomposition d;
+  d.axis = decompositionAxis(lo, hi);
+  if (ranks < 2) return d;
+  std::vector<double> weights(kBins, 0.0);
+  const double a = lo[d.axis], b = hi[d.axis];
+  for (std::size_t k = 0; k < t.leafCentres.size(); ++k) {
+    const double x = (t.leafCentres[k][d.axis] - f.centre[d.axis]) * f.scale;
+    const int bin = std::clamp(int((x - a) / (b - a) * kBins), 0, kBins - 1);
+    weights[std::size_t(bin)] += t.leafWeights[k];
+  }
+  d.planes = balancedPlanes(weights, a, b, ranks);
+  return d;
+}
+
+VdbClip vdbSlabClip(const SceneDesc& desc, const VdbTopology& t, const Decomposition& d, int rank) {
+  const Frame f = vdbFrame(desc, t);
+  const OwnedSlab slab = d.slab(rank);
+  const double ghost = (8 + 3 + 2 * desc.model.step) * t.voxelSize;  // world units
+  VdbClip clip;
+  clip.extentMin = t.extentMin;
+  clip.extentMax = t.extentMax;
+  clip.worldMin = f.lo - Vec3d(t.voxelSize, t.voxelSize, t.voxelSize);
+  clip.worldMax = f.hi + Vec3d(t.voxelSize, t.voxelSize, t.voxelSize);
+  const int a = d.axis;
+  if (slab.lo > -HUGE_VAL) clip.worldMin[a] = slab.lo / f.scale + f.centre[a] - ghost;
+  if (slab.hi < HUGE_VAL) clip.worldMax[a] = slab.hi / f.scale + f.centre[a] + ghost;
+  return clip;
+}
+
 std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks) {
   const FieldDesc& fd = desc.field;
-  if (fd.type != FieldDesc::Type::Raw || !(fd.spacing.z() > 0) || fd.dims[2] < 2) return std::nullopt;
-  const RawFrame f = rawFrame(desc);
+  if (fd.type != FieldDesc::Type::Raw || !(fd.spacing.z() > 0) || fd.dims[2] < 2)
+    return std::nullopt;
+  const Frame f = rawFrame(desc);
   const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;
   Decomposition d;
   d.axis = decompositionAxis(lo, hi);
@@ -74,11 +128,13 @@ std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks)
 
 std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank) {
   const FieldDesc& fd = desc.field;
-  const RawFrame f = rawFrame(desc);
+  const Frame f = rawFrame(desc);
   const OwnedSlab slab = d.slab(rank);
   const double minSpacing = std::min({fd.spacing.x(), fd.spacing.y(), fd.spacing.z()});
   const double ghost = 2 + std::ceil(2 * desc.model.step * minSpacing / fd.spacing.z());
-  const auto slice = [&](double fitted) { return (fitted / f.scale + f.centre.z() - fd.origin.z()) / fd.spacing.z(); };
+  const auto slice = [&](double fitted) {
+    return (fitted / f.scale + f.centre.z() - fd.origin.z()) / fd.spacing.z();
+  };
   const int nz = int(fd.dims[2]);
   const int k0 = slab.lo == -HUGE_VAL ? 0 : int(std::floor(slice(slab.lo) - ghost));
   const int k1 = slab.hi == HUGE_VAL ? nz - 1 : int(std::ceil(slice(slab.hi) + ghost));

@@ -66,6 +66,21 @@ std::pair<double, std::size_t> slabDifference(const json& scene, const std::stri
   return {worst, differing};
 }
 
+/// The ranks' parts composited by entry and developed equal `truth` on every channel.
+void expectCompositeEquals(const RenderedImage& truth, const SceneData& data, const View& view,
+                           const std::vector<std::vector<RayPartial>>& parts) {
+  std::vector<RayPartial> composite(parts[0].size());
+  for (std::size_t i = 0; i < composite.size(); ++i) {
+    std::vector<RayPartial> ray;
+    for (const auto& p : parts) ray.push_back(p[i]);
+    composite[i] = compositeByEntry(ray.data(), int(ray.size()), view.model.tau);
+  }
+  const RenderedImage split = developPartials(data, view, composite);
+  for (std::size_t c = 0; c < truth.channels.size(); ++c)
+    EXPECT_EQ(truth.channels[c].second, split.channels[c].second)
+        << truth.channels[c].first << ", " << parts.size() << " ranks";
+}
+
 json withClipAndBound(json scene, const std::string& bound) {
   scene["clip"] = json::array({{{"point", {0.5, 0.5, 0.55}}, {"normal", {0.3, 0.2, 1}}}});
   scene["bounds"] = json::array({{{"mesh", bound}}});
@@ -136,7 +151,12 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
   test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, [](int i, int j, int k) {
     return std::sin(0.5 * i) * std::cos(0.4 * j) + 0.02 * k * k - 0.3 * std::sin(0.2 * k * i);
   });
-  const json scene = {{"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {nx, ny, nz}}, {"dtype", "float32"}, {"range", {-1, 15}}}},
+  const json scene = {{"field",
+                       {{"type", "raw"},
+                        {"file", "v.raw"},
+                        {"dims", {nx, ny, nz}},
+                        {"dtype", "float32"},
+                        {"range", {-1, 15}}}},
                       {"camera", {{"eye", {1.6, 0.5, 0.4}}, {"target", {0, 0, 0}}}},
                       {"image", {{"width", 48}, {"height", 40}}},
                       {"model", {{"tau", 2.0}, {"gamma", 1.5}, {"step", 0.4}}},
@@ -158,16 +178,44 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
       EXPECT_EQ(mine->extentMax, whole->extentMax);
       parts.push_back(renderPartials(*mine, makeView(*mine, desc), d->slab(r)));
     }
-    EXPECT_LT(slices, std::size_t(nz) + std::size_t(ranks) * 12) << "each rank reads its slab and a ghost layer";
-    std::vector<RayPartial> composite(parts[0].size());
-    for (std::size_t i = 0; i < composite.size(); ++i) {
-      std::vector<RayPartial> ray;
-      for (const auto& p : parts) ray.push_back(p[i]);
-      composite[i] = compositeByEntry(ray.data(), ranks, view.model.tau);
+    EXPECT_LT(slices, std::size_t(nz) + std::size_t(ranks) * 12)
+        << "each rank reads its slab and a ghost layer";
+    expectCompositeEquals(truth, *whole, view, parts);
+  }
+}
+
+TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
+  const std::string smoke = std::string(FIELDRAY_SOURCE_DIR) + "/../shared/data/vdb/smoke.vdb";
+  if (!std::filesystem::exists(smoke)) GTEST_SKIP() << "no " << smoke;
+  TempDir dir;
+  const json scene = {{"field", {{"type", "vdb"}, {"file", smoke}}},
+                      {"camera", {{"eye", {0.9, 0.3, 1.2}}, {"target", {0, -0.1, 0}}}},
+                      {"image", {{"width", 64}, {"height", 64}}},
+                      {"model", {{"tau", 2.0}, {"gamma", 5.0}}},
+                      {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
+  const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+  const auto whole = loadSceneData(desc);
+  const View view = makeView(*whole, desc);
+  const RenderedImage truth = renderImage(*whole, view);
+  const auto topology = readVdbTopology(desc.field);
+  ASSERT_TRUE(topology.has_value());
+  for (int ranks : {2, 3}) {
+    const Decomposition d = decomposeSparseVdb(desc, *topology, ranks);
+    std::vector<std::vector<RayPartial>> parts;
+    std::size_t bricks = 0;
+    for (int r = 0; r < ranks; ++r) {
+      const VdbClip clip = vdbSlabClip(desc, *topology, d, r);
+      const auto mine = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
+      EXPECT_EQ(mine->extentMin, whole->extentMin);  // the whole grid's extent and fit
+      EXPECT_EQ(mine->extentMax, whole->extentMax);
+      bricks += std::get<SparseGridField>(mine->field).samples.brickCount();
+      View mineView = makeView(*mine, desc);
+      mineView.normalization = view.normalization;  // the whole grid's range (an allreduce in MPI)
+      parts.push_back(renderPartials(*mine, mineView, d.slab(r)));
     }
-    const RenderedImage split = developPartials(*whole, view, composite);
-    for (std::size_t c = 0; c < truth.channels.size(); ++c)
-      EXPECT_EQ(truth.channels[c].second, split.channels[c].second) << truth.channels[c].first << ", " << ranks << " ranks";
+    const std::size_t all = std::get<SparseGridField>(whole->field).samples.brickCount();
+    EXPECT_LT(bricks, all + all / 2) << "each slab reads its own box and a ghost layer";
+    expectCompositeEquals(truth, *whole, view, parts);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_data.h"
 #include "fieldray/trace/render.h"
 
@@ -40,5 +41,15 @@ std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks)
 /// step (a segment's end is read past the slab's plane) plus two slices (trilinear samples
 /// and gradients).
 std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank);
+
+/// For a sparse VDB: the decomposition from its topology alone (planes balanced by active
+/// voxels), before any value is read.
+Decomposition decomposeSparseVdb(const SceneDesc& desc, const VdbTopology& topology, int ranks);
+
+/// The world box `rank` reads of a sparse VDB: its slab and a ghost layer of one leaf (the
+/// HDDA spans' granularity), three voxels (trilinear samples, gradients, the dilated
+/// topology) and two lattice steps; the whole extent across the other axes.
+VdbClip vdbSlabClip(const SceneDesc& desc, const VdbTopology& topology, const Decomposition& d,
+                    int rank);
 
 }  // namespace fieldray

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <optional>
 
 #include "field/active_spans_vdb.h"
 #include "fieldray/io/vdb/vdb_check.h"
@@ -18,12 +19,15 @@
 namespace fieldray {
 namespace {
 
-openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
+/// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
+/// or with its leaf values left on disk until touched (delayLoad: the topology alone).
+openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
+                                      bool delayLoad = false) {
   openvdb::initialize();
   checkVdbFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
-    file.open(/*delayLoad=*/false);
+    file.open(delayLoad);
     openvdb::GridBase::Ptr base;
     if (!desc.grid.empty()) {
       if (!file.hasGrid(desc.grid)) {
@@ -33,11 +37,11 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc) {
         throw InputError(desc.file, desc.path + ".grid",
                          "no grid named \"" + desc.grid + "\" (the file has: " + names + ")");
       }
-      base = file.readGrid(desc.grid);
+      base = clip ? file.readGrid(desc.grid, *clip) : file.readGrid(desc.grid);
     } else {
       for (auto it = file.beginName(); it != file.endName() && !base; ++it) {
-        auto g = file.readGrid(*it);
-        if (g->isType<openvdb::FloatGrid>()) base = g;
+        if (!file.readGridMetadata(*it)->isType<openvdb::FloatGrid>()) continue;
+        base = clip ? file.readGrid(*it, *clip) : file.readGrid(*it);
       }
       if (!base) throw InputError(desc.file, desc.path + ".file", "the file has no float grid");
     }
@@ -63,9 +67,14 @@ struct PreparedGrid {
   Affine worldFromIndex;      ///< of the VDB index space
 };
 
-PreparedGrid prepareGrid(const FieldDesc& desc) {
+PreparedGrid prepareGrid(const FieldDesc& desc, const VdbClip* clip = nullptr) {
   PreparedGrid p;
-  p.grid = readFloatGrid(desc);
+  openvdb::BBoxd box;
+  if (clip)
+    box =
+        openvdb::BBoxd(openvdb::Vec3d(clip->worldMin.x(), clip->worldMin.y(), clip->worldMin.z()),
+                       openvdb::Vec3d(clip->worldMax.x(), clip->worldMax.y(), clip->worldMax.z()));
+  p.grid = readFloatGrid(desc, clip ? &box : nullptr);
   openvdb::FloatGrid& grid = *p.grid;
   if (!grid.transform().isLinear())
     throw InputError(desc.file, desc.path + ".grid", "grid has a non-linear (frustum) transform");
@@ -74,7 +83,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc) {
     // half of the narrow band (OpenVDB's sdfToFogVolume); the exterior becomes inactive.
     openvdb::tools::sdfToFogVolume(grid);
   }
-  if (grid.activeVoxelCount() == 0)
+  if (grid.activeVoxelCount() == 0 && !clip)  // a slab of a grid may hold none
     throw InputError(desc.file, desc.path + ".grid",
                      "grid \"" + grid.getName() + "\" has no active voxels");
 
@@ -104,7 +113,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc) {
     p.lo = std::min(p.lo, double(v));
     p.hi = std::max(p.hi, double(v));
   }
-  if (!(p.lo <= p.hi))
+  if (!(p.lo <= p.hi) && !clip)
     throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   // A grid from `fieldray convert` records its source's range: the default normalisation then
   // matches the source's (whose inactive zeros count towards its min).
@@ -114,6 +123,12 @@ PreparedGrid prepareGrid(const FieldDesc& desc) {
       p.valueRange = {recorded->value()[0], recorded->value()[1]};
   }
 
+  if (clip) {  // the whole grid's extent, so that the fit and S are the single process's
+    p.extent = openvdb::CoordBBox(openvdb::Coord(int(clip->extentMin.x()), int(clip->extentMin.y()),
+                                                 int(clip->extentMin.z())),
+                                  openvdb::Coord(int(clip->extentMax.x()), int(clip->extentMax.y()),
+                                                 int(clip->extentMax.z())));
+  }
   const openvdb::math::Mat4d m = grid.transform().baseMap()->getAffineMap()->getMat4();
   for (int r = 0; r < 3; ++r)  // OpenVDB's Mat4 acts on row vectors: world = index · M
     for (int c = 0; c < 3; ++c) p.worldFromIndex.linear(r, c) = m(c, r);
@@ -152,8 +167,43 @@ GridField loadVdbField(const FieldDesc& desc) {
   return field;
 }
 
-SparseGridField loadSparseVdbField(const FieldDesc& desc) {
-  PreparedGrid p = prepareGrid(desc);
+std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc) {
+  const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
+  if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
+      grid->activeVoxelCount() == 0)
+    return std::nullopt;  // read whole (a level set becomes a fog volume first)
+  VdbTopology t;
+  openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
+  extent.expand(1);
+  const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
+  const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
+  if (extentMin && extentMax)
+    extent =
+        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
+  t.extentMin = toVec3d(extent.min());
+  t.extentMax = toVec3d(extent.max());
+  const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) t.worldFromIndex.linear(r, c) = m(c, r);
+  t.worldFromIndex.offset = Vec3d(m(3, 0), m(3, 1), m(3, 2));
+  t.voxelSize = grid->voxelSize()[0];
+  // Value masks are topology: counting active voxels per leaf reads no leaf values.
+  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+    t.leafCentres.push_back(t.worldFromIndex.apply(toVec3d(leaf->origin()) + Vec3d(3.5, 3.5, 3.5)));
+    t.leafWeights.push_back(double(leaf->onVoxelCount()));
+  }
+  for (auto tile = grid->tree().cbeginValueOn(); tile; ++tile)
+    if (tile.isTileValue()) {  // active tiles: their voxels, at their centre
+      openvdb::CoordBBox b;
+      tile.getBoundingBox(b);
+      t.leafCentres.push_back(t.worldFromIndex.apply(0.5 * (toVec3d(b.min()) + toVec3d(b.max()))));
+      t.leafWeights.push_back(double(b.volume()));
+    }
+  return t;
+}
+
+SparseGridField loadSparseVdbField(const FieldDesc& desc, const VdbClip* clip) {
+  PreparedGrid p = prepareGrid(desc, clip);
   openvdb::FloatGrid& grid = *p.grid;
   for (int a = 0; a < 3; ++a)
     if (!BrickSamples::representable(p.extent.min()[a]) ||

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include "fieldray/field/charges_field.h"
@@ -81,7 +82,25 @@ GridField loadMhdField(const FieldDesc& desc);
 GridField loadVdbField(const FieldDesc& desc);
 
 /// The same grid as sparse bricks (brick_samples.h): memory in proportion to its active voxels.
-SparseGridField loadSparseVdbField(const FieldDesc& desc);
+/// A slab of a sparse VDB for one rank (docs/design.md §12): only the voxels in a world box are
+/// read (OpenVDB's clipped readGrid), and the field keeps the whole grid's index extent.
+struct VdbClip {
+  Vec3d worldMin, worldMax;    ///< the box read (slab and ghost layer)
+  Vec3d extentMin, extentMax;  ///< the whole grid's extent, index space (VdbTopology)
+};
+SparseGridField loadSparseVdbField(const FieldDesc& desc, const VdbClip* clip = nullptr);
+
+/// What a split needs of a sparse VDB before its values are read (a delay-loaded read: the
+/// tree's topology): the extent, the map, and the active voxels per leaf (and active tile) at
+/// their world centres. nullopt for grids that are read whole (level sets, frustum maps).
+struct VdbTopology {
+  Vec3d extentMin, extentMax;  ///< index space, as the loader's extent
+  Affine worldFromIndex;
+  double voxelSize = 1;
+  std::vector<Vec3d> leafCentres;   ///< world
+  std::vector<double> leafWeights;  ///< active voxels
+};
+std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc);
 
 /// A finite-element mesh (`.vtk` UNSTRUCTURED_GRID, `.vtu`, `.msh`) as linear tets with the
 /// point scalar desc.array (tet_mesh.h says how other cells and cell data are converted).
