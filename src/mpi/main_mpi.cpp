@@ -166,8 +166,11 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
         const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
         data = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
       } else {
-        data = loadSceneData(desc);
-        decomposition = decompose(*data, mpi.size());
+        // Read whole; a dense grid is then cropped to the slab (the rest is freed).
+        Field field = loadField(desc.field);
+        const auto cropped = cropDenseGrid(desc, field, mpi.size(), mpi.rank());
+        data = buildSceneData(desc, std::move(field));
+        decomposition = cropped ? *cropped : decompose(*data, mpi.size());
       }
     }
   });

@@ -80,6 +80,61 @@ Frame vdbFrame(const SceneDesc& desc, const VdbTopology& t) {
 
 }  // namespace
 
+std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, int ranks,
+                                           int rank) {
+  GridField* grid = std::get_if<GridField>(&field);
+  if (!grid || grid->activeSpans || ranks < 2) return std::nullopt;
+  const Mat3d& L = grid->worldFromIndex.linear;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (r != c && L(r, c) != 0) return std::nullopt;
+  Frame f;
+  meshBounds(grid->extentMesh(), f.lo, f.hi);
+  f.fit(desc);
+  const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;
+  Decomposition d;
+  d.axis = decompositionAxis(lo, hi);
+  const int a = d.axis;
+  d.planes = balancedPlanes(std::vector<double>(kBins, 1.0), lo[a], hi[a], ranks);
+
+  // The slab and its ghost (2 samples and 2 lattice steps) in index coordinates along a.
+  const OwnedSlab slab = d.slab(rank);
+  const double spacing = std::abs(L(a, a));
+  const double minSpacing = std::min({std::abs(L(0, 0)), std::abs(L(1, 1)), std::abs(L(2, 2))});
+  const double ghost = (2 + 2 * desc.model.step * minSpacing / spacing) * spacing;  // world
+  const int n = a == 0 ? grid->samples.nx() : a == 1 ? grid->samples.ny() : grid->samples.nz();
+  // World range of the slab and ghost along a, then its lattice indices (either orientation).
+  const double wlo =
+      slab.lo > -HUGE_VAL ? slab.lo / f.scale + f.centre[a] - ghost : f.lo[a] - ghost;
+  const double whi = slab.hi < HUGE_VAL ? slab.hi / f.scale + f.centre[a] + ghost : f.hi[a] + ghost;
+  const auto index = [&](double w) { return (w - grid->worldFromIndex.offset[a]) / L(a, a); };
+  const double i0 = std::min(index(wlo), index(whi)), i1 = std::max(index(wlo), index(whi));
+  const int k0 = int(std::clamp(std::floor(i0), 0.0, std::max(n - 2.0, 0.0)));
+  const int k1 = int(std::clamp(std::ceil(i1), k0 + 1.0, n - 1.0));
+  if (k0 == 0 && k1 == n - 1) return d;
+
+  int dims[3] = {grid->samples.nx(), grid->samples.ny(), grid->samples.nz()};
+  const int full[3] = {dims[0], dims[1], dims[2]};
+  dims[a] = k1 - k0 + 1;
+  DenseSamples cropped(dims[0], dims[1], dims[2]);
+  const float* from = grid->samples.data();
+  float* to = cropped.data();
+  int shift[3] = {0, 0, 0};
+  shift[a] = k0;
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i)
+        *to++ = from[(std::size_t(k + shift[2]) * full[1] + std::size_t(j + shift[1])) * full[0] +
+                     std::size_t(i + shift[0])];
+  grid->samples = std::move(cropped);  // the whole lattice is freed here
+  Vec3d offset(0, 0, 0);
+  offset[a] = k0;
+  grid->worldFromIndex.offset += L * offset;
+  grid->extentMin -= offset;
+  grid->extentMax -= offset;
+  return d;
+}
+
 Decomposition decomposeSparseVdb(const SceneDesc& desc, const VdbTopology& t, int ranks) {
   const Frame f = vdbFrame(desc, t);
   const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;

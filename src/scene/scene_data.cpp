@@ -8,7 +8,6 @@
 #include "fieldray/util/error.h"
 
 namespace fieldray {
-namespace {
 
 Field loadField(const FieldDesc& desc) {
   // One extension, two datasets: a legacy VTK file may hold an unstructured grid (a mesh).
@@ -20,6 +19,8 @@ Field loadField(const FieldDesc& desc) {
   if (type == FieldDesc::Type::Vdb && !desc.denseVdb) return loadSparseVdbField(desc);
   return loadGridField(desc);
 }
+
+namespace {
 
 /// Moves a field from its data's world into the fitted world.
 void fitField(Field& field, const Affine& fittedFromWorld, double scale) {

@@ -66,6 +66,20 @@ std::pair<double, std::size_t> slabDifference(const json& scene, const std::stri
   return {worst, differing};
 }
 
+/// The single-process load, view and image of a scene.
+struct Whole {
+  std::shared_ptr<const SceneData> data;
+  View view;
+  RenderedImage image;
+};
+Whole renderWhole(const SceneDesc& desc) {
+  Whole w;
+  w.data = loadSceneData(desc);
+  w.view = makeView(*w.data, desc);
+  w.image = renderImage(*w.data, w.view);
+  return w;
+}
+
 /// The ranks' parts composited by entry and developed equal `truth` on every channel.
 void expectCompositeEquals(const RenderedImage& truth, const SceneData& data, const View& view,
                            const std::vector<std::vector<RayPartial>>& parts) {
@@ -162,9 +176,10 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
                       {"model", {{"tau", 2.0}, {"gamma", 1.5}, {"step", 0.4}}},
                       {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
-  const auto whole = loadSceneData(desc);
-  const View view = makeView(*whole, desc);
-  const RenderedImage truth = renderImage(*whole, view);
+  const Whole w = renderWhole(desc);
+  const auto& whole = w.data;
+  const View& view = w.view;
+  const RenderedImage& truth = w.image;
   for (int ranks : {2, 3}) {
     const auto d = decomposeRawField(desc, ranks);
     ASSERT_TRUE(d.has_value());
@@ -184,6 +199,49 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
   }
 }
 
+TEST(Slabs, DenseGridsCroppedAfterReadingStillSplitExactly) {
+  TempDir dir;
+  const int nx = 34, ny = 12, nz = 10;  // longest along x: not a byte range of the file
+  test::writeRawFloat(dir.file("v.raw"), nx, ny, nz, [](int i, int j, int k) {
+    return std::sin(0.4 * i) * std::cos(0.5 * j) + 0.04 * k * i;
+  });
+  const json scene = {{"field",
+                       {{"type", "raw"},
+                        {"file", "v.raw"},
+                        {"dims", {nx, ny, nz}},
+                        {"dtype", "float32"},
+                        {"spacing", {1, 1.2, 1.5}}}},
+                      {"camera", {{"view", "iso"}}},
+                      {"image", {{"width", 48}, {"height", 40}}},
+                      {"model", {{"tau", 3.0}, {"gamma", 1.5}, {"step", 0.45}}},
+                      {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
+  const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+  const Whole w = renderWhole(desc);
+  const auto& whole = w.data;
+  const View& view = w.view;
+  const RenderedImage& truth = w.image;
+  for (int ranks : {2, 3}) {
+    std::vector<std::vector<RayPartial>> parts;
+    std::size_t samples = 0;
+    for (int r = 0; r < ranks; ++r) {
+      Field field = loadField(desc.field);
+      const auto d = cropDenseGrid(desc, field, ranks, r);
+      ASSERT_TRUE(d.has_value());
+      EXPECT_EQ(d->axis, 0);
+      samples += std::get<GridField>(field).samples.size();
+      const auto mine = buildSceneData(desc, std::move(field));
+      EXPECT_EQ(mine->extentMin, whole->extentMin);
+      EXPECT_EQ(mine->extentMax, whole->extentMax);
+      View mineView = makeView(*mine, desc);
+      mineView.normalization = view.normalization;
+      parts.push_back(renderPartials(*mine, mineView, d->slab(r)));
+    }
+    EXPECT_LT(samples, std::size_t(nx + 8 * ranks) * ny * nz)
+        << "each rank keeps its slab and a ghost";
+    expectCompositeEquals(truth, *whole, view, parts);
+  }
+}
+
 TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
   const std::string smoke = std::string(FIELDRAY_SOURCE_DIR) + "/../shared/data/vdb/smoke.vdb";
   if (!std::filesystem::exists(smoke)) GTEST_SKIP() << "no " << smoke;
@@ -194,9 +252,10 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
                       {"model", {{"tau", 2.0}, {"gamma", 5.0}}},
                       {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
-  const auto whole = loadSceneData(desc);
-  const View view = makeView(*whole, desc);
-  const RenderedImage truth = renderImage(*whole, view);
+  const Whole w = renderWhole(desc);
+  const auto& whole = w.data;
+  const View& view = w.view;
+  const RenderedImage& truth = w.image;
   const auto topology = readVdbTopology(desc.field);
   ASSERT_TRUE(topology.has_value());
   for (int ranks : {2, 3}) {

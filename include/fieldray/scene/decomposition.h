@@ -42,6 +42,14 @@ std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks)
 /// and gradients).
 std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank);
 
+/// For a dense grid read whole (a format without partial reads: gzip NRRD, SEG-Y, VTK, …) and
+/// not yet fitted: the decomposition (equal widths across the longest axis) and `field` cropped
+/// in place to `rank`'s slab and ghost layer, keeping the whole grid's extent, so that only the
+/// slab stays in memory after the read. nullopt (field untouched) for other fields and for grids
+/// whose index axes are not the world's.
+std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, int ranks,
+                                           int rank);
+
 /// For a sparse VDB: the decomposition from its topology alone (planes balanced by active
 /// voxels), before any value is read.
 Decomposition decomposeSparseVdb(const SceneDesc& desc, const VdbTopology& topology, int ranks);

@@ -48,6 +48,9 @@ struct SceneData {
   ValueRange valueRange() const;
 };
 
+/// The field of desc read from its files, in its data's own world (not yet fitted).
+Field loadField(const FieldDesc& desc);
+
 /// Opens the data files of desc and builds the loaded part.
 std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc);
 

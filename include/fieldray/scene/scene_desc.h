@@ -52,7 +52,7 @@ enum class Projection { Perspective, Orthographic };
 enum class CameraView { Auto, Front, Back, Left, Right, Top, Bottom, Iso };
 
 struct CameraDesc {
-  bool given = false;  ///< false: frame the extent (build chooses eye and target)
+  bool given = false;                  ///< false: frame the extent (build chooses eye and target)
   CameraView view = CameraView::Auto;  ///< the framing camera's direction (when not given)
   Projection projection = Projection::Perspective;
   Vec3d eye{0, 0, 2}, target{0, 0, 0}, up{0, 1, 0};
@@ -96,7 +96,7 @@ struct ChannelDesc {
 
 struct ColorDesc {
   ChannelDesc hue, saturation, value;
-  NamedMap map = NamedMap::Hsv;  ///< the hue channel's colours: the hue ramp, or a table
+  NamedMap map = NamedMap::Hsv;      ///< the hue channel's colours: the hue ramp, or a table
   double hueLow = 240, hueHigh = 0;  ///< degrees for normalised 0 and 1
   Vec3d background{0, 0, 0};
   bool legend = false;  ///< draw a hue scale with the hue property's range on the image

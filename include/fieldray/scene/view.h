@@ -32,7 +32,7 @@ struct View {
   std::vector<FittedPlane> slicePlanes;  ///< mode slice
   XrayDesc xray;
   ColorDesc color;
-  std::string sceneJson;  ///< the scene as rendered, for image metadata
+  std::string sceneJson;              ///< the scene as rendered, for image metadata
   std::vector<std::string> warnings;  ///< settings that make an empty image likely, for the user
 };
 
