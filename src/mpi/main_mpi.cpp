@@ -128,6 +128,58 @@ class PartType {
   MPI_Datatype type_;
 };
 
+/// Threshold mode: every rank's first owned crossing per pixel; rank 0 keeps the nearest hit
+/// (its colour and channels) per pixel.
+int renderThresholdFrame(const MpiSession& mpi, Stages& stages,
+                         const std::shared_ptr<const SceneData>& data, const View& view,
+                         const Decomposition& decomposition,
+                         const std::vector<std::string>& outputs, const Options& options) {
+  RenderedImage image;
+  int status =
+      stages.run([&] { image = renderThresholdSlab(*data, view, decomposition.slab(mpi.rank())); });
+  if (status) return status;
+  // Per pixel: R, G, B, then the channels (Z, A, N.x, N.y, N.z).
+  const std::size_t pixels = std::size_t(image.width) * image.height;
+  const std::size_t values = 3 + image.channels.size();
+  std::vector<float> mine(pixels * values);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) mine[i * values + c] = image.rgb[3 * i + c];
+    for (std::size_t c = 0; c < image.channels.size(); ++c)
+      mine[i * values + 3 + c] = image.channels[c].second[i];
+  }
+  std::vector<float> all(mpi.rank() == 0 ? mine.size() * std::size_t(mpi.size()) : 0);
+  MPI_Gather(mine.data(), int(mine.size()), MPI_FLOAT, all.data(), int(mine.size()), MPI_FLOAT, 0,
+             MPI_COMM_WORLD);
+  status = stages.run([&] {
+    if (mpi.rank() != 0) return;
+    std::size_t z = 0, a = 0;
+    for (std::size_t c = 0; c < image.channels.size(); ++c) {
+      if (image.channels[c].first == "Z") z = 3 + c;
+      if (image.channels[c].first == "A") a = 3 + c;
+    }
+    for (std::size_t i = 0; i < pixels; ++i) {
+      int best = 0;  // no hit anywhere: rank 0's background pixel
+      float nearest = HUGE_VALF;
+      for (int r = 0; r < mpi.size(); ++r) {
+        const float* p = &all[(std::size_t(r) * pixels + i) * values];
+        if (p[a] > 0 && p[z] < nearest) nearest = p[z], best = r;
+      }
+      const float* p = &all[(std::size_t(best) * pixels + i) * values];
+      for (int c = 0; c < 3; ++c) image.rgb[3 * i + c] = p[c];
+      for (std::size_t c = 0; c < image.channels.size(); ++c)
+        image.channels[c].second[i] = p[3 + c];
+    }
+    std::vector<NamedChannel> channels;
+    for (const auto& [name, v] : image.channels) channels.push_back({name, &v});
+    writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
+  });
+  if (status) return status;
+  if (mpi.rank() == 0 && !options.quiet)
+    for (const std::string& out : outputs)
+      std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
+  return 0;
+}
+
 /// The data loaded on this rank and the slabs it was split into (kept while frames share it).
 struct Loaded {
   std::shared_ptr<const SceneData> data;
@@ -141,10 +193,10 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   std::shared_ptr<const SceneData>& data = loaded.data;
   Decomposition& decomposition = loaded.decomposition;
   int status = stages.run([&] {
-    if (desc.mode != Mode::Emitter && desc.mode != Mode::Xray)
+    if (desc.mode == Mode::Slice)
       throw InputError(desc.file, "mode",
-                       std::string("fieldray-mpi renders the emitter and x-ray modes, not \"") +
-                           modeName(desc.mode) + "\" (render it with fieldray render)");
+                       "fieldray-mpi renders the emitter, x-ray and threshold modes, not \"slice\" "
+                       "(render it with fieldray render)");
     if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) {
       // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
       // only its slab's byte range; anything else is read whole.
@@ -186,6 +238,8 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   status = stages.run([&] { view = makeView(*data, viewDesc); });
   if (status) return status;
   const auto t1 = Clock::now();
+  if (view.mode == Mode::Threshold)
+    return renderThresholdFrame(mpi, stages, data, view, decomposition, outputs, options);
   std::vector<RayPartial> parts;
   status = stages.run([&] { parts = renderPartials(*data, view, decomposition.slab(mpi.rank())); });
   if (status) return status;  // (the agreement is also the barrier: the gather times the exchange)

@@ -83,6 +83,14 @@ RenderedImage developFilm(const RenderContext& context, const TileIntegrator& in
   return image;
 }
 
+RenderedImage renderThresholdSlab(const SceneData& data, const View& view, const OwnedSlab& slab) {
+  const DefaultFloatEnvironment environment;
+  const auto integrator = makeThresholdIntegrator(&slab);
+  const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
+  Film film = traceTiles(context, *integrator, {}, nullptr);
+  return developFilm(context, *integrator, film);
+}
+
 std::unique_ptr<TileIntegrator> makeTileIntegrator(const View& view) {
   switch (view.mode) {
     case Mode::Emitter:

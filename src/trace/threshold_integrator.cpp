@@ -2,8 +2,10 @@
 // crosses a value (or a window's bound), found exactly per segment by bisection on the
 // interpolated field, shaded from its gradient.
 #include <cmath>
+#include <optional>
 
 #include "fieldray/color/color_map.h"
+#include "fieldray/field/owned_segments.h"
 #include "fieldray/field/ray_march.h"
 #include "tile_loop.h"
 
@@ -75,6 +77,8 @@ const char* const kThresholdChannels[] = {"Z", "A", "N.x", "N.y", "N.z"};
 
 class ThresholdIntegrator final : public TileIntegrator {
  public:
+  /// With a slab: only crossings in the segments it owns (docs/design.md §12).
+  explicit ThresholdIntegrator(std::optional<OwnedSlab> slab) : slab_(slab) {}
   void addChannels(const RenderContext&, Film& film) const override {
     film.rgb.assign(3 * film.pixelCount(), 0);
     for (const char* name : kThresholdChannels) film.add(name);
@@ -86,6 +90,9 @@ class ThresholdIntegrator final : public TileIntegrator {
     image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
     for (const char* name : kThresholdChannels) image.channels.emplace_back(name, film.take(name));
   }
+
+ private:
+  std::optional<OwnedSlab> slab_;
 };
 
 unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
@@ -108,12 +115,23 @@ unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
         ++samples;
         return sampler.value(t);
       };
-      for (const RayInterval& iv : intervals) {
-        field.forEachSpan(sampler, iv, state, [&](double a, double b) {
-          if (!search.found()) marchSpan(iv.t0, view.step, a, b, value, search);
-        });
-        search.endRun();
-        if (search.found()) break;
+      auto march = [&](auto& sink) {
+        for (const RayInterval& iv : intervals) {
+          field.forEachSpan(sampler, iv, state, [&](double a, double b) {
+            if (!search.found()) marchSpan(iv.t0, view.step, a, b, value, sink);
+          });
+          sink.endRun();
+          if (search.found()) break;
+        }
+      };
+      if (slab_) {
+        // The first crossing among the owned segments; the nearest over all slabs wins.
+        const RaySlab raySlab{slab_->normal.dot(ray.eye()), slab_->normal.dot(ray.dir()), slab_->lo,
+                              slab_->hi};
+        OwnedSegments<ThresholdSearch<typename FieldT::RaySampler>, false> owned(search, raySlab);
+        march(owned);
+      } else {
+        march(search);
       }
       float* rgb = &film.rgb[3 * i];
       if (!search.found()) {
@@ -147,8 +165,9 @@ unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
 
 }  // namespace
 
-std::unique_ptr<TileIntegrator> makeThresholdIntegrator() {
-  return std::make_unique<ThresholdIntegrator>();
+std::unique_ptr<TileIntegrator> makeThresholdIntegrator(const OwnedSlab* slab) {
+  return std::make_unique<ThresholdIntegrator>(slab ? std::optional<OwnedSlab>(*slab)
+                                                    : std::nullopt);
 }
 
 }  // namespace fieldray

@@ -48,7 +48,8 @@ class EmitterIntegrator final : public TileIntegrator {
 };
 
 /// Threshold surfaces (Figure 8): Z, A (hit), N.x, N.y, N.z and the shaded colour.
-std::unique_ptr<TileIntegrator> makeThresholdIntegrator();
+/// With a slab: only crossings in the segments it owns.
+std::unique_ptr<TileIntegrator> makeThresholdIntegrator(const OwnedSlab* slab = nullptr);
 /// Cross-section planes (Figure 7), alone or over the emitter of the half-space behind them.
 std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter);
 

@@ -278,6 +278,48 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
   }
 }
 
+TEST(Slabs, ThresholdSurfacesTakeTheNearestSlabsHit) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("v.raw"), 20, 16, 12, [](int i, int j, int k) {
+    return std::sin(0.4 * i) * std::cos(0.3 * j) + 0.05 * k * k;
+  });
+  const json scene = {
+      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {20, 16, 12}}, {"dtype", "float32"}}},
+      {"camera", {{"view", "iso"}}},
+      {"image", {{"width", 48}, {"height", 40}}},
+      {"mode", "threshold"},
+      {"threshold", {{"value", 2.5}, {"color", "value"}}},
+      {"model", {{"step", 0.37}}}};
+  const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+  const Whole w = renderWhole(desc);
+  for (int ranks : {2, 3}) {
+    const Decomposition d = decompose(*w.data, ranks);
+    std::vector<RenderedImage> slabs;
+    for (int r = 0; r < ranks; ++r)
+      slabs.push_back(renderThresholdSlab(*w.data, w.view, d.slab(r)));
+    RenderedImage split = slabs[0];
+    std::size_t hits = 0, fromOthers = 0;
+    for (std::size_t i = 0; i < split.rgb.size() / 3; ++i) {
+      int best = 0;
+      float nearest = HUGE_VALF;
+      for (int r = 0; r < ranks; ++r)
+        if (slabs[std::size_t(r)].channels[1].second[i] > 0 &&
+            slabs[std::size_t(r)].channels[0].second[i] < nearest)
+          nearest = slabs[std::size_t(r)].channels[0].second[i], best = r;
+      hits += nearest < HUGE_VALF;
+      fromOthers += best > 0;
+      for (int c = 0; c < 3; ++c) split.rgb[3 * i + c] = slabs[std::size_t(best)].rgb[3 * i + c];
+      for (std::size_t c = 0; c < split.channels.size(); ++c)
+        split.channels[c].second[i] = slabs[std::size_t(best)].channels[c].second[i];
+    }
+    EXPECT_GT(hits, 100u);
+    EXPECT_GT(fromOthers, 20u) << "hits come from more than one slab";
+    EXPECT_EQ(split.rgb, w.image.rgb) << ranks << " slabs";
+    for (std::size_t c = 0; c < split.channels.size(); ++c)
+      EXPECT_EQ(split.channels[c].second, w.image.channels[c].second) << w.image.channels[c].first;
+  }
+}
+
 TEST(Slabs, PlanesBalanceTheWeights) {
   const std::vector<double> uniform(100, 1.0);
   const auto planes = balancedPlanes(uniform, 0, 1, 4);

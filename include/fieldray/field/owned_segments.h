@@ -40,7 +40,7 @@ class OwnedSegments {
 
   bool inRun() const { return open_; }
   double lastT() const { return prev_.t; }
-  static constexpr bool done() { return false; }
+  bool done() const { return inner_.done(); }  // a search that found its crossing
 
   void begin(double t, double rho, double j = 1) {
     prev_ = {t, rho, j};
