@@ -78,6 +78,7 @@ if(TARGET fieldray-mpi)
     "headsq|${PROJECT_SOURCE_DIR}/scenes/headsq.json|image.width=160|image.height=160|clip=[{\"point\":[0,0,0],\"normal\":[0,0.2,1],\"space\":\"fitted\"}]|bounds=[${spot}]|lights=[{\"direction\":[0.4,0.6,0.7]}]"
     "seismic|${PROJECT_SOURCE_DIR}/scenes/seismic-f3.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0.1],\"normal\":[1,0.3,0],\"space\":\"fitted\"}]"
     "threshold|${PROJECT_SOURCE_DIR}/scenes/smoke-threshold.json|image.width=160|image.height=160|clip=[{\"point\":[5,0,0],\"normal\":[1,0,0.3]}]"
+    "slices|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-diverging.json|image.width=160|image.height=120"
     "bracket|${PROJECT_SOURCE_DIR}/scenes/fem-bracket.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0],\"normal\":[0.2,1,0.1],\"space\":\"fitted\"}]")
   foreach(entry ${MPI_SCENES})
     string(REPLACE "|" ";" parts "${entry}")

@@ -128,15 +128,15 @@ class PartType {
   MPI_Datatype type_;
 };
 
-/// Threshold mode: every rank's first owned crossing per pixel; rank 0 keeps the nearest hit
-/// (its colour and channels) per pixel.
-int renderThresholdFrame(const MpiSession& mpi, Stages& stages,
-                         const std::shared_ptr<const SceneData>& data, const View& view,
-                         const Decomposition& decomposition,
-                         const std::vector<std::string>& outputs, const Options& options) {
+/// Threshold and slice modes: every rank's own hit per pixel (the first owned crossing; a plane
+/// point in its slab); rank 0 keeps the nearest hit (its colour and channels) per pixel.
+int renderNearestHitFrame(const MpiSession& mpi, Stages& stages,
+                          const std::shared_ptr<const SceneData>& data, const View& view,
+                          const Decomposition& decomposition,
+                          const std::vector<std::string>& outputs, const Options& options) {
   RenderedImage image;
-  int status =
-      stages.run([&] { image = renderThresholdSlab(*data, view, decomposition.slab(mpi.rank())); });
+  int status = stages.run(
+      [&] { image = renderNearestHitSlab(*data, view, decomposition.slab(mpi.rank())); });
   if (status) return status;
   // Per pixel: R, G, B, then the channels (Z, A, N.x, N.y, N.z).
   const std::size_t pixels = std::size_t(image.width) * image.height;
@@ -193,10 +193,10 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   std::shared_ptr<const SceneData>& data = loaded.data;
   Decomposition& decomposition = loaded.decomposition;
   int status = stages.run([&] {
-    if (desc.mode == Mode::Slice)
-      throw InputError(desc.file, "mode",
-                       "fieldray-mpi renders the emitter, x-ray and threshold modes, not \"slice\" "
-                       "(render it with fieldray render)");
+    if (desc.mode == Mode::Slice && desc.slices.emitter)
+      throw InputError(desc.file, "slices.emitter",
+                       "fieldray-mpi does not composite slices over the emitter (render it with "
+                       "fieldray render, or without \"emitter\")");
     if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) {
       // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
       // only its slab's byte range; anything else is read whole.
@@ -238,8 +238,8 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   status = stages.run([&] { view = makeView(*data, viewDesc); });
   if (status) return status;
   const auto t1 = Clock::now();
-  if (view.mode == Mode::Threshold)
-    return renderThresholdFrame(mpi, stages, data, view, decomposition, outputs, options);
+  if (view.mode == Mode::Threshold || view.mode == Mode::Slice)
+    return renderNearestHitFrame(mpi, stages, data, view, decomposition, outputs, options);
   std::vector<RayPartial> parts;
   status = stages.run([&] { parts = renderPartials(*data, view, decomposition.slab(mpi.rank())); });
   if (status) return status;  // (the agreement is also the barrier: the gather times the exchange)

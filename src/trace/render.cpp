@@ -7,6 +7,7 @@
 #include <atomic>
 
 #include "fieldray/color/colorize.h"
+#include "fieldray/util/error.h"
 #include "fieldray/util/float_environment.h"
 #include "tile_loop.h"
 
@@ -83,9 +84,12 @@ RenderedImage developFilm(const RenderContext& context, const TileIntegrator& in
   return image;
 }
 
-RenderedImage renderThresholdSlab(const SceneData& data, const View& view, const OwnedSlab& slab) {
+RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, const OwnedSlab& slab) {
   const DefaultFloatEnvironment environment;
-  const auto integrator = makeThresholdIntegrator(&slab);
+  if (!(view.mode == Mode::Threshold || (view.mode == Mode::Slice && !view.slices.emitter)))
+    throw InputError("", "mode", "not a surface mode (threshold, or slices without the emitter)");
+  const auto integrator = view.mode == Mode::Threshold ? makeThresholdIntegrator(&slab)
+                                                       : makeSliceIntegrator(false, &slab);
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
   Film film = traceTiles(context, *integrator, {}, nullptr);
   return developFilm(context, *integrator, film);

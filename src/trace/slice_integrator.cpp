@@ -2,6 +2,7 @@
 // field where they lie in S, alone or over the emitter of the half-space behind them.
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "fieldray/color/color_map.h"
 #include "tile_loop.h"
@@ -22,12 +23,17 @@ void developSlices(const RenderContext& context, Film& film, RenderedImage& imag
 /// The planes: slice.V, slice.Z, slice.A and their colour, written as V, Z, A.
 class SliceIntegrator final : public TileIntegrator {
  public:
+  /// With a slab: only the plane points inside it are sampled (docs/design.md §12).
+  explicit SliceIntegrator(std::optional<OwnedSlab> slab = std::nullopt) : slab_(slab) {}
   void addChannels(const RenderContext& context, Film& film) const override;
   unsigned long long renderTile(const RenderContext& context, const PixelTile& tile,
                                 Film& film) const override;
   void develop(const RenderContext& context, Film& film, RenderedImage& image) const override {
     developSlices(context, film, image);
   }
+
+ private:
+  std::optional<OwnedSlab> slab_;
 };
 
 /// The planes over the emitter of the half-space behind them (the view's clip planes cut S).
@@ -85,6 +91,11 @@ unsigned long long SliceIntegrator::renderTile(const RenderContext& context, con
           }
       }
       float* rgb = &film.rgb[3 * i];
+      // Another slab holds the point (and the data there): it draws the pixel.
+      if (bestPlane && slab_) {
+        const double s = slab_->normal.dot(ray(best));
+        if (!(s >= slab_->lo && s < slab_->hi)) bestPlane = nullptr;
+      }
       if (!bestPlane) {
         for (int c = 0; c < 3; ++c) rgb[c] = float(view.color.background[c]);
         return;
@@ -128,9 +139,9 @@ void SliceOverEmitterIntegrator::develop(const RenderContext& context, Film& fil
 
 }  // namespace
 
-std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter) {
+std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter, const OwnedSlab* slab) {
   if (overEmitter) return std::make_unique<SliceOverEmitterIntegrator>();
-  return std::make_unique<SliceIntegrator>();
+  return std::make_unique<SliceIntegrator>(slab ? std::optional<OwnedSlab>(*slab) : std::nullopt);
 }
 
 }  // namespace fieldray

@@ -51,6 +51,8 @@ class EmitterIntegrator final : public TileIntegrator {
 /// With a slab: only crossings in the segments it owns.
 std::unique_ptr<TileIntegrator> makeThresholdIntegrator(const OwnedSlab* slab = nullptr);
 /// Cross-section planes (Figure 7), alone or over the emitter of the half-space behind them.
-std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter);
+/// Alone with a slab: only the plane points inside it.
+std::unique_ptr<TileIntegrator> makeSliceIntegrator(bool overEmitter,
+                                                    const OwnedSlab* slab = nullptr);
 
 }  // namespace fieldray

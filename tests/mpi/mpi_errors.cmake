@@ -1,6 +1,6 @@
 # ctest: fieldray-mpi's failures end the whole job with status 2 and one error line from
 # rank 0, never a hang: a bad scene value (every rank fails), an unwritable output (rank 0
-# alone fails) and a mode it does not split (slices).
+# alone fails) and what it does not split (slices over the emitter).
 file(MAKE_DIRECTORY ${OUT})
 function(expect_failure what)
   execute_process(COMMAND ${MPIEXEC} --oversubscribe --allow-run-as-root -np 3 ${FIELDRAY_MPI}
@@ -14,4 +14,4 @@ function(expect_failure what)
 endfunction()
 expect_failure("model.tau" ${SCENE} --set model.tau=-1 -o ${OUT}/x.exr)
 expect_failure("output folder" ${SCENE} -o ${OUT}/no/such/folder/x.exr)
-expect_failure("mode" ${SCENE} --set mode=\"slice\" --set "slices=[{\"axis\":\"z\",\"at\":0.5}]" -o ${OUT}/x.exr)
+expect_failure("slices.emitter" ${SCENE} --set mode=\"slice\" --set "slices={\"planes\":[{\"axis\":\"z\",\"at\":0.5}],\"emitter\":true}" -o ${OUT}/x.exr)

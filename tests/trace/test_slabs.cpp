@@ -80,6 +80,14 @@ Whole renderWhole(const SceneDesc& desc) {
   return w;
 }
 
+/// Every slab's share of a surface mode's image.
+std::vector<RenderedImage> nearestHitSlabs(const Whole& w, int ranks) {
+  const Decomposition d = decompose(*w.data, ranks);
+  std::vector<RenderedImage> slabs;
+  for (int r = 0; r < ranks; ++r) slabs.push_back(renderNearestHitSlab(*w.data, w.view, d.slab(r)));
+  return slabs;
+}
+
 /// The ranks' parts composited by entry and developed equal `truth` on every channel.
 void expectCompositeEquals(const RenderedImage& truth, const SceneData& data, const View& view,
                            const std::vector<std::vector<RayPartial>>& parts) {
@@ -93,6 +101,20 @@ void expectCompositeEquals(const RenderedImage& truth, const SceneData& data, co
   for (std::size_t c = 0; c < truth.channels.size(); ++c)
     EXPECT_EQ(truth.channels[c].second, split.channels[c].second)
         << truth.channels[c].first << ", " << parts.size() << " ranks";
+}
+
+/// A 20×16×12 raw field (written into dir) seen from the iso view at 48×40, with `extra`
+/// merged in.
+json rippleScene(TempDir& dir, const json& extra) {
+  test::writeRawFloat(dir.file("v.raw"), 20, 16, 12, [](int i, int j, int k) {
+    return std::sin(0.4 * i) * std::cos(0.3 * j) + 0.05 * k * k;
+  });
+  json scene = {
+      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {20, 16, 12}}, {"dtype", "float32"}}},
+      {"camera", {{"view", "iso"}}},
+      {"image", {{"width", 48}, {"height", 40}}}};
+  scene.merge_patch(extra);
+  return scene;
 }
 
 json withClipAndBound(json scene, const std::string& bound) {
@@ -280,23 +302,13 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
 
 TEST(Slabs, ThresholdSurfacesTakeTheNearestSlabsHit) {
   TempDir dir;
-  test::writeRawFloat(dir.file("v.raw"), 20, 16, 12, [](int i, int j, int k) {
-    return std::sin(0.4 * i) * std::cos(0.3 * j) + 0.05 * k * k;
-  });
-  const json scene = {
-      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {20, 16, 12}}, {"dtype", "float32"}}},
-      {"camera", {{"view", "iso"}}},
-      {"image", {{"width", 48}, {"height", 40}}},
-      {"mode", "threshold"},
-      {"threshold", {{"value", 2.5}, {"color", "value"}}},
-      {"model", {{"step", 0.37}}}};
+  const json scene = rippleScene(dir, {{"mode", "threshold"},
+                                       {"threshold", {{"value", 2.5}, {"color", "value"}}},
+                                       {"model", {{"step", 0.37}}}});
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
   const Whole w = renderWhole(desc);
   for (int ranks : {2, 3}) {
-    const Decomposition d = decompose(*w.data, ranks);
-    std::vector<RenderedImage> slabs;
-    for (int r = 0; r < ranks; ++r)
-      slabs.push_back(renderThresholdSlab(*w.data, w.view, d.slab(r)));
+    const std::vector<RenderedImage> slabs = nearestHitSlabs(w, ranks);
     RenderedImage split = slabs[0];
     std::size_t hits = 0, fromOthers = 0;
     for (std::size_t i = 0; i < split.rgb.size() / 3; ++i) {
@@ -317,6 +329,35 @@ TEST(Slabs, ThresholdSurfacesTakeTheNearestSlabsHit) {
     EXPECT_EQ(split.rgb, w.image.rgb) << ranks << " slabs";
     for (std::size_t c = 0; c < split.channels.size(); ++c)
       EXPECT_EQ(split.channels[c].second, w.image.channels[c].second) << w.image.channels[c].first;
+  }
+}
+
+TEST(Slabs, SlicePlanesAreDrawnByTheSlabThatHoldsThePoint) {
+  TempDir dir;
+  const json scene =
+      rippleScene(dir, {{"mode", "slice"},
+                        {"slices",
+                         {{"planes", {{{"axis", "x"}, {"at", 0.4}}, {{"axis", "z"}, {"at", 0.6}}}},
+                          {"color", "hue"}}}});
+  const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+  const Whole w = renderWhole(desc);
+  for (int ranks : {2, 3}) {
+    const std::vector<RenderedImage> slabs = nearestHitSlabs(w, ranks);
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < w.image.rgb.size() / 3; ++i) {
+      int owners = 0;
+      for (int r = 0; r < ranks; ++r) {
+        const RenderedImage& s = slabs[std::size_t(r)];
+        if (!(s.channels[2].second[i] > 0)) continue;  // A
+        ++owners;
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(s.rgb[3 * i + c], w.image.rgb[3 * i + c]);
+        for (std::size_t c = 0; c < s.channels.size(); ++c)
+          EXPECT_EQ(s.channels[c].second[i], w.image.channels[c].second[i]);
+      }
+      EXPECT_EQ(owners, w.image.channels[2].second[i] > 0 ? 1 : 0) << "pixel " << i;
+      hits += owners;
+    }
+    EXPECT_GT(hits, 200u);
   }
 }
 

@@ -58,10 +58,11 @@ std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
 RenderedImage developPartials(const SceneData& data, const View& view,
                               const std::vector<RayPartial>& parts);
 
-/// Threshold mode, one slab's share: the image renderImage makes, with a hit (A = 1, Z = t)
-/// only where the first crossing among the slab's own segments lies; per pixel the nearest
-/// hit over all slabs is the single-process pixel (every channel and colour).
-RenderedImage renderThresholdSlab(const SceneData& data, const View& view, const OwnedSlab& slab);
+/// A surface mode's share of one slab (threshold; slices without the emitter): the image
+/// renderImage makes, with a hit (A = 1, Z = t) only where the slab owns it (the first crossing
+/// among its own segments; a plane point inside it); per pixel the nearest hit over all slabs
+/// is the single-process pixel (every channel and colour).
+RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, const OwnedSlab& slab);
 
 /// The film of the scene's mode (tests).
 Film renderFilm(const Scene& scene);
