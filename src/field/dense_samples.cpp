@@ -31,6 +31,7 @@ DenseSamples& DenseSamples::operator=(const DenseSamples& other) {
   nx_ = other.nx_;
   ny_ = other.ny_;
   nz_ = other.nz_;
+  first_ = other.first_;
   sliceSize_ = other.sliceSize_;
   owned_ = other.owned_;
   owner_ = other.owner_;

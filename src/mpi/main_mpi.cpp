@@ -217,6 +217,20 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
         decomposition = decomposeSparseVdb(desc, *topology, mpi.size());
         const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
         data = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
+      } else if (desc.field.type == FieldDesc::Type::Segy) {
+        // SEG-Y: the headers give the cube; only the slab's traces (or samples) are read.
+        std::optional<LatticeSlab> slab;
+        GridField grid = loadSegyField(
+            desc.field,
+            [&](const Affine& worldFromIndex, const int dims[3]) -> std::optional<LatticeWindow> {
+              slab =
+                  latticeSlab(desc, worldFromIndex, dims, Vec3d(0, 0, 0),
+                              Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1), mpi.size(), mpi.rank());
+              if (!slab) return std::nullopt;
+              return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
+            });
+        data = buildSceneData(desc, Field(std::move(grid)));
+        decomposition = slab ? slab->decomposition : decompose(*data, mpi.size());
       } else {
         // Read whole; a dense grid is then cropped to the slab (the rest is freed).
         Field field = loadField(desc.field);

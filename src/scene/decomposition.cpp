@@ -80,19 +80,26 @@ Frame vdbFrame(const SceneDesc& desc, const VdbTopology& t) {
 
 }  // namespace
 
-std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, int ranks,
-                                           int rank) {
-  GridField* grid = std::get_if<GridField>(&field);
-  if (!grid || grid->activeSpans || ranks < 2) return std::nullopt;
-  const Mat3d& L = grid->worldFromIndex.linear;
+std::optional<LatticeSlab> latticeSlab(const SceneDesc& desc, const Affine& worldFromIndex,
+                                       const int dims[3], const Vec3d& extentMin,
+                                       const Vec3d& extentMax, int ranks, int rank) {
+  if (ranks < 2) return std::nullopt;
+  const Mat3d& L = worldFromIndex.linear;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       if (r != c && L(r, c) != 0) return std::nullopt;
   Frame f;
-  meshBounds(grid->extentMesh(), f.lo, f.hi);
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d w = worldFromIndex.apply(Vec3d((c & 1 ? extentMax : extentMin).x(),
+                                               (c & 2 ? extentMax : extentMin).y(),
+                                               (c & 4 ? extentMax : extentMin).z()));
+    for (int a = 0; a < 3; ++a)
+      f.lo[a] = std::min(f.lo[a], w[a]), f.hi[a] = std::max(f.hi[a], w[a]);
+  }
   f.fit(desc);
   const Vec3d lo = (f.lo - f.centre) * f.scale, hi = (f.hi - f.centre) * f.scale;
-  Decomposition d;
+  LatticeSlab out;
+  Decomposition& d = out.decomposition;
   d.axis = decompositionAxis(lo, hi);
   const int a = d.axis;
   d.planes = balancedPlanes(std::vector<double>(kBins, 1.0), lo[a], hi[a], ranks);
@@ -102,19 +109,31 @@ std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, 
   const double spacing = std::abs(L(a, a));
   const double minSpacing = std::min({std::abs(L(0, 0)), std::abs(L(1, 1)), std::abs(L(2, 2))});
   const double ghost = (2 + 2 * desc.model.step * minSpacing / spacing) * spacing;  // world
-  const int n = a == 0 ? grid->samples.nx() : a == 1 ? grid->samples.ny() : grid->samples.nz();
+  const int n = dims[a];
   // World range of the slab and ghost along a, then its lattice indices (either orientation).
   const double wlo =
       slab.lo > -HUGE_VAL ? slab.lo / f.scale + f.centre[a] - ghost : f.lo[a] - ghost;
   const double whi = slab.hi < HUGE_VAL ? slab.hi / f.scale + f.centre[a] + ghost : f.hi[a] + ghost;
-  const auto index = [&](double w) { return (w - grid->worldFromIndex.offset[a]) / L(a, a); };
+  const auto index = [&](double w) { return (w - worldFromIndex.offset[a]) / L(a, a); };
   const double i0 = std::min(index(wlo), index(whi)), i1 = std::max(index(wlo), index(whi));
-  const int k0 = int(std::clamp(std::floor(i0), 0.0, std::max(n - 2.0, 0.0)));
-  const int k1 = int(std::clamp(std::ceil(i1), k0 + 1.0, n - 1.0));
-  if (k0 == 0 && k1 == n - 1) return d;
+  out.k0 = int(std::clamp(std::floor(i0), 0.0, std::max(n - 2.0, 0.0)));
+  out.k1 = int(std::clamp(std::ceil(i1), out.k0 + 1.0, n - 1.0));
+  return out;
+}
 
-  int dims[3] = {grid->samples.nx(), grid->samples.ny(), grid->samples.nz()};
-  const int full[3] = {dims[0], dims[1], dims[2]};
+std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, int ranks,
+                                           int rank) {
+  GridField* grid = std::get_if<GridField>(&field);
+  if (!grid || grid->activeSpans) return std::nullopt;
+  const int full[3] = {grid->samples.nx(), grid->samples.ny(), grid->samples.nz()};
+  const auto window =
+      latticeSlab(desc, grid->worldFromIndex, full, grid->extentMin, grid->extentMax, ranks, rank);
+  if (!window) return std::nullopt;
+  const Decomposition& d = window->decomposition;
+  const int a = d.axis, k0 = window->k0, k1 = window->k1;
+  if (k0 == 0 && k1 == full[a] - 1) return d;
+
+  int dims[3] = {full[0], full[1], full[2]};
   dims[a] = k1 - k0 + 1;
   DenseSamples cropped(dims[0], dims[1], dims[2]);
   const float* from = grid->samples.data();
@@ -126,12 +145,10 @@ std::optional<Decomposition> cropDenseGrid(const SceneDesc& desc, Field& field, 
       for (int i = 0; i < dims[0]; ++i)
         *to++ = from[(std::size_t(k + shift[2]) * full[1] + std::size_t(j + shift[1])) * full[0] +
                      std::size_t(i + shift[0])];
+  std::array<int, 3> first = grid->samples.firstIndex();
+  first[std::size_t(a)] += k0;
+  cropped.setFirstIndex(first);        // a window: the map, extent and positions stay the whole's
   grid->samples = std::move(cropped);  // the whole lattice is freed here
-  Vec3d offset(0, 0, 0);
-  offset[a] = k0;
-  grid->worldFromIndex.offset += L * offset;
-  grid->extentMin -= offset;
-  grid->extentMax -= offset;
   return d;
 }
 

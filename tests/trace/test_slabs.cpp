@@ -264,6 +264,53 @@ TEST(Slabs, DenseGridsCroppedAfterReadingStillSplitExactly) {
   }
 }
 
+TEST(Slabs, SegySlabsReadOnlyTheirTracesAndStillSplitExactly) {
+  const std::string f3 = std::string(FIELDRAY_SOURCE_DIR) + "/../shared/data/seismic/f3.sgy";
+  if (!std::filesystem::exists(f3)) GTEST_SKIP() << "no " << f3;
+  TempDir dir;
+  // Spacing 10 along the inlines makes them the longest axis: slabs are inline ranges; with
+  // unit spacing the samples (time) are, and slabs are sample windows of every trace.
+  for (const json& spacing : {json{1, 10, 1}, json{1, 1, 1}}) {
+    for (const char* value : {"abs", "envelope"}) {
+      const json scene = {
+          {"field", {{"type", "segy"}, {"file", f3}, {"value", value}, {"spacing", spacing}}},
+          {"camera", {{"view", "iso"}}},
+          {"image", {{"width", 48}, {"height", 40}}},
+          {"model", {{"tau", 3.0}, {"gamma", 1.5}}}};
+      const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
+      const Whole w = renderWhole(desc);
+      for (int ranks : {2, 3}) {
+        std::vector<std::vector<RayPartial>> parts;
+        std::size_t samples = 0, whole = std::get<GridField>(w.data->field).samples.size();
+        for (int r = 0; r < ranks; ++r) {
+          std::optional<LatticeSlab> slab;
+          GridField grid = loadSegyField(
+              desc.field, [&](const Affine& m, const int dims[3]) -> std::optional<LatticeWindow> {
+                slab = latticeSlab(desc, m, dims, Vec3d(0, 0, 0),
+                                   Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1), ranks, r);
+                return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
+              });
+          ASSERT_TRUE(slab.has_value());
+          EXPECT_EQ(slab->decomposition.axis, spacing[1] == 10 ? 1 : 2);
+          EXPECT_LT(grid.samples.size(), whole)
+              << "rank " << r << " reads only its traces or samples";
+          samples += grid.samples.size();
+          const auto mine = buildSceneData(desc, Field(std::move(grid)));
+          for (int c = 0; c < 3; ++c) {
+            EXPECT_EQ(mine->extentMin[c], w.data->extentMin[c]) << c;
+            EXPECT_EQ(mine->extentMax[c], w.data->extentMax[c]) << c;
+          }
+          View mineView = makeView(*mine, desc);
+          mineView.normalization = w.view.normalization;
+          parts.push_back(renderPartials(*mine, mineView, slab->decomposition.slab(r)));
+        }
+        EXPECT_LT(samples, std::size_t(ranks) * whole);
+        expectCompositeEquals(w.image, *w.data, w.view, parts);
+      }
+    }
+  }
+}
+
 TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
   const std::string smoke = std::string(FIELDRAY_SOURCE_DIR) + "/../shared/data/vdb/smoke.vdb";
   if (!std::filesystem::exists(smoke)) GTEST_SKIP() << "no " << smoke;

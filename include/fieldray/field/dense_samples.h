@@ -6,6 +6,7 @@
 // so a caller's volume is rendered without a copy.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -36,6 +37,12 @@ class DenseSamples {
   /// Writable samples; only for owned samples (std::logic_error when borrowed).
   float* data();
   const float* data() const { return values_; }
+  /// A window of a larger lattice (docs/design.md §12): local sample (0, 0, 0) is the larger
+  /// lattice's sample `first` along each axis, and sample() takes the larger lattice's index
+  /// positions, so positions (and the interpolation weights) are those of the whole lattice
+  /// exactly; outside the window they clamp to its edge. at() stays local.
+  void setFirstIndex(const std::array<int, 3>& first) { first_ = first; }
+  const std::array<int, 3>& firstIndex() const { return first_; }
   float& at(int i, int j, int k) { return data()[index(i, j, k)]; }
   float at(int i, int j, int k) const { return values_[index(i, j, k)]; }
 
@@ -78,24 +85,29 @@ class DenseSamples {
     std::size_t base;
     double fx, fy, fz;
   };
-  static void axis(double x, int n, int& i, double& f) {
-    x = x > 0 ? (x < n - 1 ? x : n - 1) : 0;
+  /// Cell i of position x on an axis of n samples starting at sample lo, and the fraction
+  /// f = x − i (both in the whole lattice's index; lo = 0 but for windows).
+  static void axis(double x, int lo, int n, int& i, double& f) {
+    const double last = lo + n - 1;
+    x = x > lo ? (x < last ? x : last) : lo;
     i = int(x);
-    if (i > n - 2) i = n - 2;
+    if (i > lo + n - 2) i = lo + n - 2;
     f = x - i;
+    i -= lo;
   }
   Cell locate(const Vec3d& p) const {
     int i, j, k;
     Cell c;
-    axis(p.x(), nx_, i, c.fx);
-    axis(p.y(), ny_, j, c.fy);
-    axis(p.z(), nz_, k, c.fz);
+    axis(p.x(), first_[0], nx_, i, c.fx);
+    axis(p.y(), first_[1], ny_, j, c.fy);
+    axis(p.z(), first_[2], nz_, k, c.fz);
     c.base = index(i, j, k);
     return c;
   }
   std::size_t index(int i, int j, int k) const { return (std::size_t(k) * ny_ + j) * nx_ + i; }
 
   int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::array<int, 3> first_{0, 0, 0};
   std::size_t sliceSize_ = 0;
   std::vector<float> owned_;
   std::shared_ptr<const void> owner_;  ///< keeps borrowed samples alive; null when owned

@@ -42,6 +42,18 @@ std::optional<Decomposition> decomposeRawField(const SceneDesc& desc, int ranks)
 /// and gradients).
 std::pair<int, int> rawSlabSlices(const SceneDesc& desc, const Decomposition& d, int rank);
 
+/// A slab of a lattice with axis-aligned index axes (not yet fitted, equal widths across the
+/// longest axis): the decomposition, and the lattice indices [k0, k1] along its axis that rank's
+/// slab and ghost layer (2 samples and 2 lattice steps) need. nullopt for one rank or a rotated
+/// lattice.
+struct LatticeSlab {
+  Decomposition decomposition;
+  int k0 = 0, k1 = 0;
+};
+std::optional<LatticeSlab> latticeSlab(const SceneDesc& desc, const Affine& worldFromIndex,
+                                       const int dims[3], const Vec3d& extentMin,
+                                       const Vec3d& extentMax, int ranks, int rank);
+
 /// For a dense grid read whole (a format without partial reads: gzip NRRD, SEG-Y, VTK, …) and
 /// not yet fitted: the decomposition (equal widths across the longest axis) and `field` cropped
 /// in place to `rank`'s slab and ghost layer, keeping the whole grid's extent, so that only the

@@ -129,11 +129,8 @@ GridField loadRawFieldSlices(const FieldDesc& desc, int k0, int k1) {
       *out++ = decodeSample(desc.sampleType, &chunk[i * bytesPer], desc.bigEndian);
   }
   finishRawField(field, desc);
-  // Slice k0 sits where the whole lattice has it; the extent stays the whole lattice's.
-  field.worldFromIndex =
-      Affine::scaleTranslate(desc.spacing, desc.origin + Vec3d(0, 0, k0 * desc.spacing.z()));
-  field.extentMin = Vec3d(0, 0, -k0);
-  field.extentMax = Vec3d(desc.dims[0] - 1, desc.dims[1] - 1, nz - 1 - k0);
+  // A window of the whole lattice: its map, extent and sample positions are the whole one's.
+  field.samples.setFirstIndex({0, 0, k0});
   return field;
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
@@ -95,7 +96,7 @@ class TraceEnvelope {
 
 }  // namespace
 
-GridField loadSegyField(const FieldDesc& desc) {
+GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
   std::unique_ptr<segy_file, SegyCloser> fp(segy_open(desc.file.c_str(), "rb"));
@@ -138,27 +139,38 @@ GridField loadSegyField(const FieldDesc& desc) {
   if (double(inlines) * crosslines * samples > kMaxGridSamples)
     throw fail("cube exceeds the sample limit");
 
+  // The window: a range of crosslines, inlines or samples (all of them without one).
+  const int full[3] = {crosslines, inlines, samples};
+  int lo[3] = {0, 0, 0}, n[3] = {crosslines, inlines, samples};
+  if (window)
+    if (const auto w = window(Affine::scaleTranslate(desc.spacing, desc.origin), full)) {
+      lo[w->axis] = std::clamp(w->lo, 0, full[w->axis] - 1);
+      n[w->axis] = std::clamp(w->hi, lo[w->axis], full[w->axis] - 1) - lo[w->axis] + 1;
+    }
   GridField field;
-  field.samples = DenseSamples(crosslines, inlines, samples);
+  field.samples = DenseSamples(n[0], n[1], n[2]);
   std::vector<char> raw(static_cast<std::size_t>(bsize));
+  std::vector<float> trace(static_cast<std::size_t>(samples));
+  std::optional<TraceEnvelope> envelope;
+  if (desc.segyValue == FieldDesc::SegyValue::Envelope) envelope.emplace(samples);
   for (int t = 0; t < traces; ++t) {
+    const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
+    const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;
+    if (xl < lo[0] || xl >= lo[0] + n[0] || il < lo[1] || il >= lo[1] + n[1]) continue;  // unread
     if (segy_readtrace(fp.get(), t, raw.data(), trace0, bsize) != SEGY_OK)
       throw fail("cannot read trace " + std::to_string(t));
     segy_to_native(format, samples, raw.data());  // byte order (and IBM → IEEE), not the type
-    const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
-    const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;
     for (int k = 0; k < samples; ++k) {
       const float v = sampleAt(format, raw.data(), k);
-      field.samples.at(xl, il, k) = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
+      trace[std::size_t(k)] = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
     }
-  }
-  if (desc.segyValue == FieldDesc::SegyValue::Envelope) {
-    TraceEnvelope envelope(samples);
-    const std::ptrdiff_t stride = std::ptrdiff_t(crosslines) * inlines;  // k is the slowest axis
-    for (int il = 0; il < inlines; ++il)
-      for (int xl = 0; xl < crosslines; ++xl) envelope.apply(&field.samples.at(xl, il, 0), stride);
+    if (envelope) envelope->apply(trace.data(), 1);  // of the whole trace, then windowed
+    for (int k = 0; k < n[2]; ++k)
+      field.samples.at(xl - lo[0], il - lo[1], k) = trace[std::size_t(k + lo[2])];
   }
   normalizeGridSamples(field, desc);
+  // A window of the whole cube: its map, extent and sample positions are the whole one's.
+  field.samples.setFirstIndex({lo[0], lo[1], lo[2]});
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
   field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
   return field;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -63,7 +64,16 @@ GridField loadVtkField(const FieldDesc& desc);
 GridField loadVtiField(const FieldDesc& desc);
 
 /// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
-GridField loadSegyField(const FieldDesc& desc);
+/// Lattice indices [lo, hi] along one axis (0: crossline, 1: inline, 2: sample) that a loader
+/// reads, chosen from the lattice's geometry once the headers are read (docs/design.md §12).
+struct LatticeWindow {
+  int axis = 2, lo = 0, hi = 0;
+};
+using LatticeWindowFn =
+    std::function<std::optional<LatticeWindow>(const Affine& worldFromIndex, const int dims[3])>;
+/// With `window`: only the traces (inline or crossline ranges) or the samples of the window are
+/// read; the field keeps the whole cube's extent.
+GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window = {});
 
 /// A MetaImage header as a raw description of its samples (file, offset, dims, type, byte
 /// order, spacing, origin), and whether the samples are zlib-compressed.
