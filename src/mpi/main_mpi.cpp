@@ -353,7 +353,8 @@ int main(int argc, char** argv) {
   CLI::App app{"fieldray-mpi: one frame of a field split across MPI ranks", "fieldray-mpi"};
   app.require_subcommand(1);
   mpi::Options options;
-  auto* render = app.add_subcommand("render", "render a scene (emitter or x-ray) on every rank");
+  auto* render = app.add_subcommand(
+      "render", "render a scene (emitter, x-ray, threshold or slices) split across the ranks");
   render->add_option("scene", options.scene, "scene JSON file")->required();
   render->add_option("-o,--output", options.outputs, "output image; repeatable")
       ->allow_extra_args(false);
