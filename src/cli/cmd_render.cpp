@@ -119,12 +119,6 @@ RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
   return out;
 }
 
-void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs) {
-  std::vector<NamedChannel> channels;
-  for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
-  writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
-}
-
 nlohmann::json readSceneWithOverrides(const std::string& file,
                                       const std::vector<std::string>& overrides) {
   nlohmann::json json = readJsonFile(file);

@@ -16,7 +16,6 @@ namespace fieldray::cli {
 /// Loads (or reuses) the data of desc, renders its view; warnings and --stats on stderr.
 RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
                           SceneDataCache& cache);
-void writeRendered(const RenderedImage& image, const std::vector<std::string>& outputs);
 
 /// A scene file with `--set` overrides applied; errors name the file.
 nlohmann::json readSceneWithOverrides(const std::string& file,

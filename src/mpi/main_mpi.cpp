@@ -169,9 +169,7 @@ int renderNearestHitFrame(const MpiSession& mpi, Stages& stages,
       for (std::size_t c = 0; c < image.channels.size(); ++c)
         image.channels[c].second[i] = p[3 + c];
     }
-    std::vector<NamedChannel> channels;
-    for (const auto& [name, v] : image.channels) channels.push_back({name, &v});
-    writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
+    writeRendered(image, outputs);
   });
   if (status) return status;
   if (mpi.rank() == 0 && !options.quiet)
@@ -282,10 +280,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
       parts[i] = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
     }
     composite = seconds(Clock::now() - t3);
-    const RenderedImage image = developPartials(*data, view, parts);
-    std::vector<NamedChannel> channels;
-    for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
-    writeImages(outputs, image.width, image.height, image.rgb, channels, image.metadata);
+    writeRendered(developPartials(*data, view, parts), outputs);
   });
   if (status) return status;
   if (options.stats) {

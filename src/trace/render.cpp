@@ -50,6 +50,12 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
 
 }  // namespace
 
+void writeRendered(const RenderedImage& image, const std::vector<std::string>& paths) {
+  std::vector<NamedChannel> channels;
+  for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
+  writeImages(paths, image.width, image.height, image.rgb, channels, image.metadata);
+}
+
 Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
                 const ProgressFn& progress, RenderStats* stats) {
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};

@@ -354,10 +354,7 @@ std::string ViewSession::exportImage(const json& patch, const std::string& forma
   } else {
     const SceneDesc desc = parseScene(exportScene(patch), file_);
     const View view = makeView(*data_, desc);
-    const RenderedImage image = fieldray::renderImage(*data_, view);
-    std::vector<NamedChannel> channels;
-    for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
-    writeImages({out.path()}, image.width, image.height, image.rgb, channels, image.metadata);
+    writeRendered(fieldray::renderImage(*data_, view), {out.path()});
   }
   return out.read();
 }

@@ -80,6 +80,18 @@ Whole renderWhole(const SceneDesc& desc) {
   return w;
 }
 
+/// One rank's parts from the field it loaded for `slab` (a window or crop of the whole): its
+/// extent and fit must be the whole's, its normalisation is the whole's (an allreduce in MPI).
+std::vector<RayPartial> slabParts(const Whole& w, const SceneDesc& desc, Field field,
+                                  const OwnedSlab& slab) {
+  const auto mine = buildSceneData(desc, std::move(field));
+  EXPECT_EQ(mine->extentMin, w.data->extentMin);
+  EXPECT_EQ(mine->extentMax, w.data->extentMax);
+  View view = makeView(*mine, desc);
+  view.normalization = w.view.normalization;
+  return renderPartials(*mine, view, slab);
+}
+
 /// Every slab's share of a surface mode's image.
 std::vector<RenderedImage> nearestHitSlabs(const Whole& w, int ranks) {
   const Decomposition d = decompose(*w.data, ranks);
@@ -199,9 +211,6 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
                       {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
   const Whole w = renderWhole(desc);
-  const auto& whole = w.data;
-  const View& view = w.view;
-  const RenderedImage& truth = w.image;
   for (int ranks : {2, 3}) {
     const auto d = decomposeRawField(desc, ranks);
     ASSERT_TRUE(d.has_value());
@@ -210,14 +219,12 @@ TEST(Slabs, RawSlabsReadOnlyTheirSlicesAndStillSplitExactly) {
     for (int r = 0; r < ranks; ++r) {
       const auto [k0, k1] = rawSlabSlices(desc, *d, r);
       slices += std::size_t(k1 - k0 + 1);
-      const auto mine = buildSceneData(desc, Field(loadRawFieldSlices(desc.field, k0, k1)));
-      EXPECT_EQ(mine->extentMin, whole->extentMin);  // the whole lattice's extent and fit
-      EXPECT_EQ(mine->extentMax, whole->extentMax);
-      parts.push_back(renderPartials(*mine, makeView(*mine, desc), d->slab(r)));
+      parts.push_back(
+          slabParts(w, desc, Field(loadRawFieldSlices(desc.field, k0, k1)), d->slab(r)));
     }
     EXPECT_LT(slices, std::size_t(nz) + std::size_t(ranks) * 12)
         << "each rank reads its slab and a ghost layer";
-    expectCompositeEquals(truth, *whole, view, parts);
+    expectCompositeEquals(w.image, *w.data, w.view, parts);
   }
 }
 
@@ -239,9 +246,6 @@ TEST(Slabs, DenseGridsCroppedAfterReadingStillSplitExactly) {
                       {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
   const Whole w = renderWhole(desc);
-  const auto& whole = w.data;
-  const View& view = w.view;
-  const RenderedImage& truth = w.image;
   for (int ranks : {2, 3}) {
     std::vector<std::vector<RayPartial>> parts;
     std::size_t samples = 0;
@@ -251,16 +255,11 @@ TEST(Slabs, DenseGridsCroppedAfterReadingStillSplitExactly) {
       ASSERT_TRUE(d.has_value());
       EXPECT_EQ(d->axis, 0);
       samples += std::get<GridField>(field).samples.size();
-      const auto mine = buildSceneData(desc, std::move(field));
-      EXPECT_EQ(mine->extentMin, whole->extentMin);
-      EXPECT_EQ(mine->extentMax, whole->extentMax);
-      View mineView = makeView(*mine, desc);
-      mineView.normalization = view.normalization;
-      parts.push_back(renderPartials(*mine, mineView, d->slab(r)));
+      parts.push_back(slabParts(w, desc, std::move(field), d->slab(r)));
     }
     EXPECT_LT(samples, std::size_t(nx + 8 * ranks) * ny * nz)
         << "each rank keeps its slab and a ghost";
-    expectCompositeEquals(truth, *whole, view, parts);
+    expectCompositeEquals(w.image, *w.data, w.view, parts);
   }
 }
 
@@ -295,14 +294,7 @@ TEST(Slabs, SegySlabsReadOnlyTheirTracesAndStillSplitExactly) {
           EXPECT_LT(grid.samples.size(), whole)
               << "rank " << r << " reads only its traces or samples";
           samples += grid.samples.size();
-          const auto mine = buildSceneData(desc, Field(std::move(grid)));
-          for (int c = 0; c < 3; ++c) {
-            EXPECT_EQ(mine->extentMin[c], w.data->extentMin[c]) << c;
-            EXPECT_EQ(mine->extentMax[c], w.data->extentMax[c]) << c;
-          }
-          View mineView = makeView(*mine, desc);
-          mineView.normalization = w.view.normalization;
-          parts.push_back(renderPartials(*mine, mineView, slab->decomposition.slab(r)));
+          parts.push_back(slabParts(w, desc, Field(std::move(grid)), slab->decomposition.slab(r)));
         }
         EXPECT_LT(samples, std::size_t(ranks) * whole);
         expectCompositeEquals(w.image, *w.data, w.view, parts);
@@ -322,9 +314,6 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
                       {"lights", json::array({{{"direction", {0.3, 0.5, 0.8}}}})}};
   const SceneDesc desc = parseScene(scene, dir.file("scene.json"));
   const Whole w = renderWhole(desc);
-  const auto& whole = w.data;
-  const View& view = w.view;
-  const RenderedImage& truth = w.image;
   const auto topology = readVdbTopology(desc.field);
   ASSERT_TRUE(topology.has_value());
   for (int ranks : {2, 3}) {
@@ -333,17 +322,13 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
     std::size_t bricks = 0;
     for (int r = 0; r < ranks; ++r) {
       const VdbClip clip = vdbSlabClip(desc, *topology, d, r);
-      const auto mine = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
-      EXPECT_EQ(mine->extentMin, whole->extentMin);  // the whole grid's extent and fit
-      EXPECT_EQ(mine->extentMax, whole->extentMax);
-      bricks += std::get<SparseGridField>(mine->field).samples.brickCount();
-      View mineView = makeView(*mine, desc);
-      mineView.normalization = view.normalization;  // the whole grid's range (an allreduce in MPI)
-      parts.push_back(renderPartials(*mine, mineView, d.slab(r)));
+      SparseGridField field = loadSparseVdbField(desc.field, &clip);
+      bricks += field.samples.brickCount();
+      parts.push_back(slabParts(w, desc, Field(std::move(field)), d.slab(r)));
     }
-    const std::size_t all = std::get<SparseGridField>(whole->field).samples.brickCount();
+    const std::size_t all = std::get<SparseGridField>(w.data->field).samples.brickCount();
     EXPECT_LT(bricks, all + all / 2) << "each slab reads its own box and a ghost layer";
-    expectCompositeEquals(truth, *whole, view, parts);
+    expectCompositeEquals(w.image, *w.data, w.view, parts);
   }
 }
 

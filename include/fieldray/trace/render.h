@@ -35,6 +35,9 @@ struct RenderedImage {
   ImageMetadata metadata;
 };
 
+/// Writes `image` (its colour, channels and metadata) to every path, all or nothing.
+void writeRendered(const RenderedImage& image, const std::vector<std::string>& paths);
+
 /// The film of `integrator` over the view's image.
 Film renderFilm(const SceneData& data, const View& view, const TileIntegrator& integrator,
                 const ProgressFn& progress = {}, RenderStats* stats = nullptr);
