@@ -60,6 +60,8 @@ add_library(fieldray_core STATIC
   src/trace/slice_integrator.cpp
   src/trace/threshold_integrator.cpp
   src/util/error.cpp
+  src/util/memory_budget.cpp
+  src/util/temp_files.cpp
 )
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core

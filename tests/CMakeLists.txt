@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
   cli/test_first_hour.cpp
+  cli/test_hostile.cpp
   color/test_color.cpp
   field/test_memory_field.cpp
   field/test_mesh.cpp
@@ -99,4 +100,8 @@ if(TARGET fieldray-mpi)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_errors.cmake)
   set_tests_properties(MPI.ErrorsStopEveryRank PROPERTIES TIMEOUT 120
     ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+endif()
+
+if(FIELDRAY_FUZZ)
+  add_subdirectory(fuzz)
 endif()

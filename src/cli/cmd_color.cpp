@@ -1,5 +1,7 @@
 // `fieldray color`: a saved property image re-mapped into colour and written (the colour
 // phase itself is the library's color/recolor.h, shared with every render and with Python).
+#include <filesystem>
+
 #include "commands.h"
 #include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_parse.h"
@@ -10,7 +12,10 @@ namespace fieldray::cli {
 int runColor(const ColorOptions& options) {
   for (const std::string& out : options.outputs) {
     checkOutputPath(out);
-    if (out == options.input) throw InputError(out, "", "output would overwrite the input");
+    std::error_code ec;  // the same file by any path (a link, ./, another spelling)
+    if (out == options.input ||
+        (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, options.input, ec)))
+      throw InputError(out, "", "output would overwrite the input");
   }
   SavedProperties saved = readSavedProperties(options.input);
   for (const std::string& assignment : options.overrides) {

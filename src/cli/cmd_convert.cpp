@@ -15,11 +15,13 @@
 
 #include "commands.h"
 #include "fieldray/io/formats.h"
+#include "fieldray/io/image/image_io.h"
 #include "fieldray/io/vdb/grid_to_vdb.h"
 #include "fieldray/io/vdb/mesh_to_vdb.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/temp_files.h"
 
 namespace fieldray::cli {
 namespace {
@@ -163,9 +165,10 @@ int runConvert(const ConvertOptions& options) {
   grid->setSaveFloatAsHalf(options.half);
 
   // Atomic: a temporary file beside the output, renamed into place.
-  const fs::path target(options.output);
+  const fs::path target(outputTarget(options.output));
   const fs::path temp = target.parent_path() /
                         ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const TemporaryFileGuard guard(temp.string());
   try {
     openvdb::io::File(temp.string()).write({grid});
   } catch (const openvdb::Exception& e) {

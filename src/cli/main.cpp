@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/temp_files.h"
 
 namespace {
 
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   // Past a file-size limit a write should fail (EFBIG) and be reported, not kill the process
   // with a half-written temporary file left behind.
   std::signal(SIGXFSZ, SIG_IGN);
+  removeTemporaryFilesOnSignal();  // no ".NAME.tmpPID" left by Ctrl-C during a write
   CLI::App app{"fieldray: a ray tracer for 3D scalar fields (Sabella 1988)", "fieldray"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all");

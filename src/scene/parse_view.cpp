@@ -120,11 +120,10 @@ CameraDesc parseCamera(const JsonNode& node) {
   c.eye = obj.require("eye").vec3();
   if (auto t = obj.get("target")) c.target = t->vec3();
   if (auto u = obj.get("up")) c.up = u->vec3();
-  if (c.projection == Projection::Perspective) {
-    if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
-  } else {
-    if (auto h = obj.get("height")) c.height = h->positive();
-  }
+  // Both are read whatever the projection, so `--set camera.projection=…` switches a scene
+  // without editing the other key away; each projection uses its own.
+  if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
+  if (auto h = obj.get("height")) c.height = h->positive();
   const Vec3d forward = c.target - c.eye;
   // OpenVDB's normalize() leaves vectors shorter than 1e-7 as they are: refuse well above that.
   if (!(forward.length() > 1e-6 * (1 + c.eye.length())))

@@ -10,6 +10,7 @@
 namespace fieldray {
 
 Field loadField(const FieldDesc& desc) {
+  checkFieldFile(desc);
   // One extension, two datasets: a legacy VTK file may hold an unstructured grid (a mesh).
   const FieldDesc::Type type = desc.type == FieldDesc::Type::Vtk && isVtkUnstructured(desc.file)
                                    ? FieldDesc::Type::Mesh

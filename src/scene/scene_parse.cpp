@@ -86,6 +86,11 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw InputError("", "", "--set expects KEY=VALUE, got \"" + assignment + "\"");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  try {  // a scene is UTF-8 JSON: refuse bytes that its writer (dump) would throw on later
+    (void)nlohmann::json(assignment).dump();
+  } catch (const nlohmann::json::type_error&) {
+    throw InputError("", "", "--set \"" + key + "\": not valid UTF-8");
+  }
   nlohmann::json value;
   checkJsonNesting(text, "");
   try {

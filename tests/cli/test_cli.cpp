@@ -38,12 +38,7 @@ class CliTest : public ::testing::Test {
   void write(const json& scene) { test::writeText(dir.file("s.json"), scene.dump()); }
   /// Runs `render` and expects exit 2 and one error line mentioning every string in `mentions`.
   void expectRejected(const std::string& args, const std::vector<std::string>& mentions) {
-    std::string err;
-    EXPECT_EQ(runFieldray(args, &err), 2) << args << "\n" << err;
-    EXPECT_EQ(err.rfind("fieldray: error: ", 0), 0u) << err;
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-    for (const auto& m : mentions)
-      EXPECT_NE(err.find(m), std::string::npos) << "'" << m << "' not in: " << err;
+    test::expectRejected(args, mentions);
   }
   TempDir dir;
 };
@@ -120,9 +115,9 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   write(s);
   expectRejected("render " + dir.file("s.json"), {"s.json", "model.gamma"});
   s = constantScene();
-  s["camera"]["fov"] = 30;  // not a key of orthographic cameras
+  s["camera"]["fovy"] = 30;  // a misspelt key
   write(s);
-  expectRejected("render " + dir.file("s.json"), {"s.json", "camera.fov", "unknown key"});
+  expectRejected("render " + dir.file("s.json"), {"s.json", "camera.fovy", "unknown key"});
   write(constantScene());
   expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
 }

@@ -408,7 +408,16 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
   std::string hugePoints = test::vtu(good, test::VtuMode::Ascii);
   const auto pointsAt = hugePoints.find("NumberOfPoints=\"") + 16;
   hugePoints.replace(pointsAt, hugePoints.find('"', pointsAt) - pointsAt, "18446744073709551615");
+  // A duplicated element tag (was accepted, the second cell silently renumbered) and a cell type
+  // past a byte (266 was truncated to 10, a tet).
+  std::string dupTag = test::gmsh(good, false);
+  dupTag.replace(dupTag.find("\n101 "), 5, "\n100 ");
+  std::string wideType = test::vtu(good, test::VtuMode::Ascii);
+  const auto typesAt = wideType.find("format=\"ascii\">", wideType.find("Name=\"types\"")) + 15;
+  wideType.replace(typesAt, 3, "266 ");
   const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"duptag.msh", dupTag, "element 100 defined twice"},
+      {"widetype.vtu", wideType, "type 266"},
       {"hugecells.vtk", hugeCells, "exceeds the file"},
       {"hugepoints.vtu", hugePoints, "impossible"},
       {"range.vtk", test::legacyVtk(outOfRange, false), "out of range"},

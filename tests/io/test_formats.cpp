@@ -508,7 +508,7 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
     loadMhdField(d);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("grid limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeds the limit"), std::string::npos) << e.what();
   }
   // A stream inflated through the chunked loop still matches (and the end is found).
   std::string zz = z + "trailing";

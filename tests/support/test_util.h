@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -72,6 +73,17 @@ inline int runFieldray(const std::string& args, std::string* err = nullptr,
     err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Runs `fieldray args` and expects exit 2 and one `fieldray: error:` line that mentions every
+/// string of `mentions`.
+inline void expectRejected(const std::string& args, const std::vector<std::string>& mentions) {
+  std::string err;
+  EXPECT_EQ(runFieldray(args, &err), 2) << args << "\n" << err;
+  EXPECT_EQ(err.rfind("fieldray: error: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  for (const auto& m : mentions)
+    EXPECT_NE(err.find(m), std::string::npos) << "'" << m << "' not in: " << err;
 }
 
 }  // namespace fieldray::test

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "fieldray/util/error.h"
+#include "fieldray/util/temp_files.h"
 
 namespace fieldray {
 namespace fs = std::filesystem;
@@ -55,18 +57,16 @@ std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
   return out;
 }
 
-namespace {
-
-/// The file a path names: the target of a symbolic link (so the link survives), which must be
-/// a regular file if it exists (a device or a folder is never renamed over).
-fs::path writeTarget(const std::string& path) {
+std::string outputTarget(const std::string& path) {
   std::error_code ec;
   fs::path target = fs::weakly_canonical(fs::path(path), ec);
   if (ec) target = fs::path(path);
   if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
     throw InputError(path, "", "the output exists and is not a regular file");
-  return target;
+  return target.string();
 }
+
+namespace {
 
 /// Writes one image to `temp` and reads it back whole: a write that failed silently (a full
 /// disk, a file-size limit) is caught here rather than renamed into place.
@@ -117,6 +117,7 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
     fs::path temp, target;
   };
   std::vector<Staged> staged;
+  std::vector<std::unique_ptr<TemporaryFileGuard>> guards;  // until every rename is done
   auto removeTemps = [&] {
     std::error_code ec;
     for (const Staged& s : staged) fs::remove(s.temp, ec);
@@ -124,10 +125,11 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
   try {
     for (const std::string& path : paths) {
       checkOutputPath(path);
-      const fs::path target = writeTarget(path);
+      const fs::path target = outputTarget(path);
       staged.push_back({target.parent_path() / ("." + target.filename().string() + ".tmp" +
                                                 std::to_string(::getpid())),
                         target});
+      guards.push_back(std::make_unique<TemporaryFileGuard>(staged.back().temp.string()));
       const bool exr = isPropertyFormat(path);
       // A legend adds rows below the data to the colour image only; the channels read 0 there.
       const int rows = int(rgb.size() / (3 * std::size_t(w)));

@@ -209,7 +209,8 @@ class GmshReader {
     if (vtk < 0)
       throw fail("element " + std::to_string(tag) + " has unsupported Gmsh type " +
                  std::to_string(gmsh));
-    elementIndex_.emplace(tag, std::int64_t(cells.types.size()));
+    if (!elementIndex_.emplace(tag, std::int64_t(cells.types.size())).second)
+      throw fail("element " + std::to_string(tag) + " defined twice");
     for (long long t : nodeTags) {
       const auto it = nodeIndex_.find(t);
       if (it == nodeIndex_.end())

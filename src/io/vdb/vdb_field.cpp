@@ -146,11 +146,7 @@ GridField loadVdbField(const FieldDesc& desc) {
   const openvdb::CoordBBox& extent = p.extent;
   const openvdb::Coord size = extent.dim();  // voxel centres per axis
   const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
-  if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".grid",
-                     "extent of " + std::to_string(count) +
-                         " voxels is too large for the dense sampler (storage \"sparse\" has "
-                         "no such limit)");
+  checkGridSamples(count, desc.file, desc.path + ".storage");  // "sparse" has no such limit
 
   GridField field;
   field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, grid.background());

@@ -1,10 +1,24 @@
 // The one dispatch from a field description to its grid loader (scene building and convert).
+#include <filesystem>
+
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
 
+void checkFieldFile(const FieldDesc& desc) {
+  if (desc.type == FieldDesc::Type::Charges || desc.file.empty()) return;
+  std::error_code ec;
+  const auto status = std::filesystem::status(desc.file, ec);
+  if (ec || status.type() == std::filesystem::file_type::not_found) return;
+  if (status.type() == std::filesystem::file_type::directory)
+    throw InputError(desc.file, desc.path + ".file", "is a directory, not a data file");
+  if (status.type() != std::filesystem::file_type::regular)
+    throw InputError(desc.file, desc.path + ".file", "not a regular file");
+}
+
 GridField loadGridField(const FieldDesc& desc) {
+  checkFieldFile(desc);
   switch (desc.type) {
     case FieldDesc::Type::Raw:
       return loadRawField(desc);

@@ -2,14 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/memory_budget.h"
 
 namespace fieldray {
+
+void checkGridSamples(double samples, const std::string& file, const std::string& jsonPath) {
+  char count[32];
+  std::snprintf(count, sizeof count, "%.0f", samples);
+  if (!(samples <= kMaxGridSamples))
+    throw InputError(file, jsonPath,
+                     std::string("a grid of ") + count + " samples exceeds the limit of 1.5e9");
+  checkMemoryBudget(samples * sizeof(float), std::string("a grid of ") + count + " samples", file,
+                    jsonPath);
+}
 
 GridField gridFieldFromMemory(int nx, int ny, int nz, const float* samples,
                               std::shared_ptr<const void> owner, const Vec3d& spacing,
@@ -17,9 +29,7 @@ GridField gridFieldFromMemory(int nx, int ny, int nz, const float* samples,
   if (nx < 2 || ny < 2 || nz < 2)
     throw InputError(desc.file, desc.path, "a grid needs at least 2 samples along every axis");
   const double count = double(nx) * ny * nz;
-  if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path,
-                     "grid of " + std::to_string(count) + " samples exceeds the limit");
+  checkGridSamples(count, desc.file, desc.path);
   for (int a = 0; a < 3; ++a) {
     if (!(spacing[a] > 0) || !std::isfinite(spacing[a]))
       throw InputError(desc.file, desc.path + ".spacing", "spacings must be finite and > 0");

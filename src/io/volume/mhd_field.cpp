@@ -80,6 +80,10 @@ MhdData readMhdHeader(const FieldDesc& desc) {
                                                                   : "False";
   raw.bigEndian = order == "True";
   const std::string data = get("ElementDataFile");
+  if (data.empty()) throw fail("ElementDataFile is empty (a file name or LOCAL)");
+  if (data == "LIST")
+    throw fail("ElementDataFile \"" + data +
+               "\": slice lists are not supported (one file or LOCAL)");
   if (data == "LOCAL") {
     raw.byteOffset = std::uintmax_t(in.tellg());
   } else {
@@ -98,9 +102,7 @@ GridField loadMhdField(const FieldDesc& desc) {
   // Samples, not bytes, against the grid limit (a uint8 volume holds 8× the samples of its
   // float-sized byte count), before anything is read or allocated.
   const double samples = double(raw.dims[0]) * raw.dims[1] * raw.dims[2];
-  if (samples > kMaxGridSamples)
-    throw fail("DimSize of " + std::to_string(std::uintmax_t(samples)) +
-               " samples exceeds the grid limit");
+  checkGridSamples(samples, desc.file, path);
   // The compressed stream: the rest of the .mha, or the whole data file.
   std::ifstream src(raw.file, std::ios::binary);
   if (!src) throw InputError(raw.file, path, "cannot open file");

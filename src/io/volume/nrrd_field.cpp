@@ -128,9 +128,7 @@ GridField loadNrrdField(const FieldDesc& desc) {
         throw InputError(desc.file, path, "every axis needs at least 2 samples");
       count *= double(header->axis[a].size);
     }
-    if (count > kMaxGridSamples)
-      throw InputError(desc.file, path,
-                       "NRRD of " + std::to_string(count) + " samples exceeds the limit");
+    checkGridSamples(count, desc.file, path);
     const double need = count * double(nrrdTypeSize[header->type]);
     const double have = double(dataBytes(*nio, desc.file));
     // Raw data must be there byte for byte; deflate expands at most ~1032:1.

@@ -77,9 +77,7 @@ std::ifstream openSamples(const FieldDesc& desc, std::uintmax_t need) {
 GridField loadRawField(const FieldDesc& desc) {
   const std::string filePath = desc.path + ".file";
   const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
-  if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".dims",
-                     "grid of " + std::to_string(count) + " samples exceeds the limit");
+  checkGridSamples(count, desc.file, desc.path + ".dims");
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const std::uintmax_t need = std::uintmax_t(count) * bytesPer;
   std::ifstream in = openSamples(desc, need);
@@ -113,8 +111,7 @@ GridField loadRawFieldSlices(const FieldDesc& desc, int k0, int k1) {
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const std::size_t slice = std::size_t(desc.dims[0]) * std::size_t(desc.dims[1]);
   const int depth = k1 - k0 + 1;
-  if (double(slice) * depth > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".dims", "the slab's samples exceed the limit");
+  checkGridSamples(double(slice) * depth, desc.file, desc.path + ".dims");
   // The whole file is checked as loadRawField checks it; only the slab's bytes are read.
   std::ifstream in = openSamples(desc, std::uintmax_t(slice) * std::uintmax_t(nz) * bytesPer);
   in.seekg(std::streamoff(desc.byteOffset + std::uintmax_t(k0) * slice * bytesPer));
@@ -164,9 +161,7 @@ bool RawSlabReader::next(int& z0, int& n, std::vector<float>& values) {
 GridField rawFieldFromBytes(const FieldDesc& desc, const unsigned char* bytes, std::size_t size) {
   const std::size_t bytesPer = sampleBytes(desc.sampleType);
   const double count = double(desc.dims[0]) * desc.dims[1] * desc.dims[2];
-  if (count > kMaxGridSamples)
-    throw InputError(desc.file, desc.path + ".file",
-                     "grid of " + std::to_string(count) + " samples exceeds the limit");
+  checkGridSamples(count, desc.file, desc.path + ".file");
   if (double(size) != count * double(bytesPer))
     throw InputError(desc.file, desc.path + ".file",
                      "data holds " + std::to_string(size) + " bytes, the header needs " +

@@ -136,8 +136,7 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
     throw fail("inline x crossline count does not match the " + std::to_string(traces) + " traces");
   if (inlines < 2 || crosslines < 2)
     throw fail("the cube needs at least 2 inlines and 2 crosslines");
-  if (double(inlines) * crosslines * samples > kMaxGridSamples)
-    throw fail("cube exceeds the sample limit");
+  checkGridSamples(double(inlines) * crosslines * samples, desc.file, path);
 
   // The window: a range of crosslines, inlines or samples (all of them without one).
   const int full[3] = {crosslines, inlines, samples};

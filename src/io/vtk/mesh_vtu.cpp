@@ -1,6 +1,8 @@
 // VTK XML unstructured grids (`.vtu`): every <Piece> is appended to one mesh (point indices
 // shifted), Points, Cells (connectivity, offsets = end of each cell, types) and the arrays of
 // PointData and CellData. DataArray decoding lives in vtk_xml.cpp.
+#include <cmath>
+
 #include "fieldray/field/tet_mesh.h"
 #include "vtk_xml.h"
 
@@ -42,6 +44,9 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
     for (long long c = 0; c < nCells; ++c) {
       if (ends[c] < previous) doc.fail("cell offsets decrease at cell " + std::to_string(c));
       previous = ends[c];
+      if (!(kinds[c] >= 0 && kinds[c] <= 255 && kinds[c] == std::floor(kinds[c])))
+        doc.fail("cell " + std::to_string(c) + " has type " + std::to_string(kinds[c]) +
+                 " (VTK cell types are 0 … 255)");
       cells.offsets.push_back(connBase + std::int64_t(ends[c]));
       cells.types.push_back(std::uint8_t(kinds[c]));
     }

@@ -42,8 +42,7 @@ GridField loadVtiField(const FieldDesc& desc) {
     if (!(spacing[a] > 0)) doc.fail("Spacing must be > 0");
   }
   const double count = double(dims[0]) * dims[1] * dims[2];
-  if (count > kMaxGridSamples)
-    doc.fail("grid of " + std::to_string(count) + " samples exceeds the limit");
+  checkGridSamples(count, desc.file, desc.path + ".file");
   // However encoded (zlib expands at most ~1032:1), the file must be able to hold the
   // samples: checked before the lattice is allocated.
   std::error_code ec;

@@ -70,8 +70,7 @@ GridField loadVtkField(const FieldDesc& desc) {
       const double count = double(dims[0]) * dims[1] * dims[2];
       if (count != double(points))
         throw fail("POINT_DATA " + std::to_string(points) + " does not match DIMENSIONS");
-      if (count > kMaxGridSamples)
-        throw fail("grid of " + std::to_string(count) + " samples exceeds the limit");
+      checkGridSamples(count, desc.file, desc.path + ".file");
       const std::size_t typeBytes = vtk_legacy::typeSize(type);
       if (typeBytes == 0) throw fail("unsupported SCALARS type \"" + type + "\"");
       const bool wanted = desc.array.empty() || desc.array == name;

@@ -18,6 +18,11 @@ using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 /// Throws InputError unless `path` has a supported extension and a folder that exists.
 void checkOutputPath(const std::string& path);
 
+/// The file an output path names: the target of a symbolic link (so the link survives). Throws
+/// InputError when it exists and is not a regular file (a device or a folder is never renamed
+/// over). Every staged write (images, `convert`'s VDB) renames onto this.
+std::string outputTarget(const std::string& path);
+
 /// True for `.exr` (the property image); false for 8-bit colour formats.
 bool isPropertyFormat(const std::string& path);
 

@@ -18,8 +18,16 @@ namespace fieldray {
 /// The grid loader of desc.type (raw, vdb, nrrd, vtk, vti, segy, mhd); InputError otherwise.
 GridField loadGridField(const FieldDesc& desc);
 
-/// The most lattice samples a grid field may hold (4 bytes each).
+/// Throws InputError when the field's file is a folder or not a regular file (a device, a
+/// FIFO: /dev/zero would be read forever); a missing file is left to the readers' messages.
+void checkFieldFile(const FieldDesc& desc);
+
+/// The most lattice samples a grid field may hold (4 bytes each; indices stay in 32 bits).
 constexpr double kMaxGridSamples = 1.5e9;
+
+/// Throws InputError(file, jsonPath, …) unless a lattice of `samples` float32 samples is within
+/// kMaxGridSamples and the memory budget (util/memory_budget.h); called before allocating.
+void checkGridSamples(double samples, const std::string& file, const std::string& jsonPath);
 
 /// Dense samples from a raw file (docs/design.md §5 `raw`). Non-finite samples: NaN and −Inf read
 /// as the data's finite minimum, +Inf as its finite maximum.

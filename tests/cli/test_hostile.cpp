@@ -1,0 +1,124 @@
+// Hostile input (issue #15): each case feeds what once crashed, hung, exited 1 or left a file
+// behind, and expects exit 2 with one `fieldray: error:` line naming the file and key — or,
+// for a signal, that no staged output survives.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "test_util.h"
+
+namespace fieldray {
+namespace {
+
+using test::expectRejected;
+using test::runFieldray;
+using test::TempDir;
+using json = nlohmann::json;
+
+class Hostile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::writeRawFloat(dir.file("c.raw"), 4, 4, 4, [](int i, int, int) { return 0.2 * i; });
+    scene = json::parse(R"({
+      "field": {"type": "raw", "file": "c.raw", "dims": [4, 4, 4], "dtype": "float32"},
+      "camera": {"projection": "orthographic", "eye": [0, 0, 3], "height": 1.5},
+      "image": {"width": 8, "height": 8}
+    })");
+    write();
+  }
+  void write() { test::writeText(dir.file("s.json"), scene.dump()); }
+  TempDir dir;
+  json scene;
+};
+
+TEST_F(Hostile, ProjectionSwitchKeepsTheOtherProjectionsKey) {
+  // The README says fov and height are both read: switching must not make one "unknown".
+  scene["camera"]["fov"] = 30;
+  write();
+  for (const char* projection : {"perspective", "orthographic"}) {
+    std::string err;
+    EXPECT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("o.png") +
+                              " --set camera.projection=" + projection,
+                          &err),
+              0)
+        << err;
+  }
+}
+
+TEST_F(Hostile, InvalidUtf8InSetIsBadInput) {
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png") +
+                     " --set \"$(printf 'output=\\377.png')\"",
+                 {"output", "UTF-8"});
+  EXPECT_FALSE(test::fs::exists(dir.file("o.png")));
+}
+
+TEST_F(Hostile, FoldersAndEmptyNamesAsDataFiles) {
+  test::fs::create_directories(dir.file("grid.vtk"));
+  scene["field"] = {{"type", "vtk"}, {"file", "grid.vtk"}};
+  write();
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
+                 {"grid.vtk", "field.file", "directory"});
+  test::writeText(dir.file("e.mhd"),
+                  "NDims = 3\nDimSize = 2 2 2\nElementType = MET_FLOAT\nElementDataFile =\n");
+  scene["field"] = {{"type", "mhd"}, {"file", "e.mhd"}};
+  write();
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
+                 {"e.mhd", "field.file", "ElementDataFile is empty"});
+}
+
+TEST_F(Hostile, ColorRefusesItsInputByAnotherName) {
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  test::fs::create_symlink(dir.file("p.exr"), dir.file("link.exr"));
+  expectRejected("color " + dir.file("p.exr") + " -o " + dir.file("link.exr"), {"overwrite"});
+  expectRejected("color " + dir.file("p.exr") + " -o " + dir.file("./p.exr"), {"overwrite"});
+}
+
+TEST_F(Hostile, ASignalDuringTheWriteLeavesNoStagedFile) {
+  // A large EXR takes long enough to write that a signal can arrive while the stage file
+  // ".big.exr.tmpPID" exists: the process waits for it to appear, then signals the renderer.
+  // Both signals are delivered (job control on, so the shell does not ignore SIGINT).
+  for (const char* signal : {"TERM", "INT"}) {
+    const std::string script =
+        "set -m; " + std::string(FIELDRAY_BINARY) + " render " + dir.file("s.json") +
+        " -q --size 2000x2000 -o " + dir.file("big.exr") + " & pid=$!; " +
+        "for i in $(seq 4000); do ls -a " + dir.file("") +
+        " | grep -q '^\\.big\\.exr\\.tmp' && break; sleep 0.002; done; kill -" + signal +
+        " $pid; wait $pid; echo $? > " + dir.file("rc");
+    test::writeText(dir.file("signal.sh"), script);
+    ASSERT_EQ(std::system(("bash " + dir.file("signal.sh")).c_str()), 0);
+    std::ifstream rc(dir.file("rc"));
+    int status = 0;
+    rc >> status;
+    std::vector<std::string> left;
+    for (const auto& entry : test::fs::directory_iterator(dir.file("")))
+      if (entry.path().filename().string().rfind(".big.exr.tmp", 0) == 0)
+        left.push_back(entry.path().filename().string());
+    EXPECT_TRUE(left.empty()) << signal << ": " << left.front();
+    // Killed by the signal (128 + n) or, when it arrived after the rename, finished (0).
+    EXPECT_TRUE(status == 0 || status > 128) << status;
+    test::fs::remove(dir.file("big.exr"));
+  }
+}
+
+TEST_F(Hostile, ClaimsBeyondTheMemoryBudgetNameTheSizeNeeded) {
+  // 40³ float32 samples: 250 KiB, over a budget of 100 KiB; then a budget that is not a size.
+  test::writeRawFloat(dir.file("c.raw"), 40, 40, 40, [](int i, int, int) { return 0.01 * i; });
+  scene["field"]["dims"] = {40, 40, 40};
+  write();
+  ::setenv("FIELDRAY_MEMORY_LIMIT", "100K", 1);
+  expectRejected(
+      "render " + dir.file("s.json") + " -o " + dir.file("o.png"),
+      {"c.raw", "field.dims", "needs 250.0 KiB", "budget of 100.0 KiB", "FIELDRAY_MEMORY_LIMIT"});
+  ::setenv("FIELDRAY_MEMORY_LIMIT", "lots", 1);
+  expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
+                 {"FIELDRAY_MEMORY_LIMIT", "not a size"});
+  ::setenv("FIELDRAY_MEMORY_LIMIT", "1M", 1);
+  std::string err;
+  EXPECT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("o.png"), &err), 0)
+      << err;
+  ::unsetenv("FIELDRAY_MEMORY_LIMIT");
+}
+
+}  // namespace
+}  // namespace fieldray
