@@ -10,6 +10,7 @@ add_executable(fieldray_tests
   io/test_convert.cpp
   io/test_formats.cpp
   io/test_sparse_vdb.cpp
+  io/test_vdb_check.cpp
   model/test_integrator.cpp
   model/test_partial.cpp
   model/test_transfer.cpp
@@ -48,9 +49,15 @@ add_test(NAME Install.InstalledBinaryRendersAnInstalledScene
 if(FIELDRAY_PYTHON)
   add_test(NAME Python.Module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    TIMEOUT 600)
+  set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(FIELDRAY_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # The interpreter is not instrumented: the module's sanitizer runtime is preloaded, and
+    # the interpreter's own lifetime allocations are not leaks of ours.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(APPEND python_env ";LD_PRELOAD=${asan_runtime};ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(Python.Module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
 endif()
 
 # The viewer in a real browser: Debian's Chromium, headless, driven by playwright-core from

@@ -18,6 +18,7 @@
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/vdb/grid_to_vdb.h"
 #include "fieldray/io/vdb/mesh_to_vdb.h"
+#include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
@@ -63,6 +64,7 @@ std::optional<FieldDesc> plainSamples(const FieldDesc& desc) {
 /// A level set is converted only when asked (--fog): the values change meaning.
 void checkLevelSet(const std::string& input, bool fog) {
   if (lowerExtension(input) != ".vdb") return;
+  checkVdbFile(input, "");
   try {
     openvdb::io::File file(input);
     file.open(false);
@@ -130,7 +132,7 @@ int runConvert(const ConvertOptions& options) {
     throw InputError(options.output, "",
                      "output folder \"" + folder.string() + "\" does not exist");
 
-  openvdb::initialize();
+  initializeOpenVdb();
   checkLevelSet(options.input, options.fog);
   VdbConversion conversion;
   conversion.tolerance = float(options.tolerance);

@@ -21,13 +21,21 @@ namespace fieldray::cli {
 namespace {
 
 void printVdb(const std::string& path) {
-  openvdb::initialize();
+  initializeOpenVdb();
   checkVdbFile(path, "");
   try {
     openvdb::io::File file(path);
     file.open(false);
     std::cout << path << ": OpenVDB file, version " << file.version() << "\n";
     for (auto it = file.beginName(); it != file.endName(); ++it) {
+      // Only float grids were checked to the last byte (vdb_check.h), and only they render.
+      const openvdb::GridBase::Ptr header = file.readGridMetadata(*it);
+      if (!header->isType<openvdb::FloatGrid>()) {
+        std::cout << "grid \"" << header->getName() << "\"\n"
+                  << "  type          " << header->valueType() << " (not read: fieldray renders "
+                  << "float grids)\n";
+        continue;
+      }
       openvdb::GridBase::Ptr grid = file.readGrid(*it);
       const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
       const openvdb::Vec3d voxel = grid->voxelSize();

@@ -31,7 +31,9 @@ constexpr double kMaxPixels = 4096.0 * 4096.0;
 
 void checkPatch(const json& patch, const std::string& file, bool colorOnly) {
   if (!patch.is_object()) throw InputError(file, "", "a view patch is a JSON object");
-  for (const auto& [key, value] : patch.items()) {
+  for (const auto& item : patch.items()) {
+    const std::string& key = item.key();  // names, not bindings: lambdas capture them (C++17)
+    const json& value = item.value();
     if (colorOnly) {
       if (key != "color")
         throw InputError(file, key, "a property image changes only its \"color\" block here");
@@ -40,8 +42,9 @@ void checkPatch(const json& patch, const std::string& file, bool colorOnly) {
     if (key == "field") {
       if (!value.is_object())
         throw InputError(file, "field", "only field.range and field.transfer change here");
-      for (const auto& [fieldKey, unused] : value.items())
-        if (std::none_of(std::begin(kFieldViewKeys), std::end(kFieldViewKeys),
+      for (const auto& fieldItem : value.items())
+        if (const std::string& fieldKey = fieldItem.key();
+            std::none_of(std::begin(kFieldViewKeys), std::end(kFieldViewKeys),
                          [&](const char* k) { return fieldKey == k; }))
           throw InputError(file, "field." + fieldKey,
                            "a data-bearing key: the viewer changes view keys only");

@@ -60,8 +60,7 @@ class BendSplitter {
   }
   void extend(double t, double v, double j) {
     const int piece = norm_.piece(v);
-    if (piece != piece_) [[unlikely]]
-      splitAtBends(t, v, j);
+    if (__builtin_expect(piece != piece_, 0)) splitAtBends(t, v, j);  // rare: a knot crossed
     t_ = t, v_ = v, j_ = j, piece_ = piece;
     sink_.extend(t, norm_.density(v), j);
   }

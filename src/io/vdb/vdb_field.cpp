@@ -15,6 +15,7 @@
 #include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/memory_budget.h"
 
 namespace fieldray {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 /// or with its leaf values left on disk until touched (delayLoad: the topology alone).
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
                                       bool delayLoad = false) {
-  openvdb::initialize();
+  initializeOpenVdb();
   checkVdbFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
@@ -52,6 +53,17 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBox
           desc.file, desc.path + ".grid",
           "grid \"" + base->getName() + "\" holds " + base->valueType() + ", not float");
     return grid;
+  } catch (const openvdb::Exception& e) {
+    throw InputError(desc.file, desc.path + ".file", std::string("cannot read VDB: ") + e.what());
+  }
+}
+
+/// OpenVDB's exceptions while a file's grid is read and prepared (a singular transform, a
+/// value it cannot convert) are that file's errors.
+template <class F>
+auto vdbErrorsAsInput(const FieldDesc& desc, F&& body) -> decltype(body()) {
+  try {
+    return body();
   } catch (const openvdb::Exception& e) {
     throw InputError(desc.file, desc.path + ".file", std::string("cannot read VDB: ") + e.what());
   }
@@ -141,114 +153,131 @@ Vec3d toVec3d(const openvdb::Coord& c) { return Vec3d(c.x(), c.y(), c.z()); }
 }  // namespace
 
 GridField loadVdbField(const FieldDesc& desc) {
-  PreparedGrid p = prepareGrid(desc);
-  const openvdb::FloatGrid& grid = *p.grid;
-  const openvdb::CoordBBox& extent = p.extent;
-  const openvdb::Coord size = extent.dim();  // voxel centres per axis
-  const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
-  checkGridSamples(count, desc.file, desc.path + ".storage");  // "sparse" has no such limit
+  return vdbErrorsAsInput(desc, [&] {
+    PreparedGrid p = prepareGrid(desc);
+    const openvdb::FloatGrid& grid = *p.grid;
+    const openvdb::CoordBBox& extent = p.extent;
+    const openvdb::Coord size = extent.dim();  // voxel centres per axis
+    const double count = double(size.x() + 1) * (size.y() + 1) * (size.z() + 1);
+    checkGridSamples(count, desc.file, desc.path + ".storage");  // "sparse" has no such limit
 
-  GridField field;
-  field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, grid.background());
-  const openvdb::CoordBBox padded(extent.min(), extent.max().offsetBy(1));
-  openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(padded, field.samples.data());
-  openvdb::tools::copyToDense(grid, dense);
-  replaceNonFinite(field.samples.data(), field.samples.size(), p.lo, p.hi);
-  field.valueRange = p.valueRange;
-  field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
-  // Local index 0 is the extent's minimum.
-  field.worldFromIndex =
-      p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
-  field.activeSpans = makeActiveSpans(grid, extent.min());
-  return field;
+    GridField field;
+    field.samples = DenseSamples(size.x() + 1, size.y() + 1, size.z() + 1, grid.background());
+    const openvdb::CoordBBox padded(extent.min(), extent.max().offsetBy(1));
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(padded, field.samples.data());
+    openvdb::tools::copyToDense(grid, dense);
+    replaceNonFinite(field.samples.data(), field.samples.size(), p.lo, p.hi);
+    field.valueRange = p.valueRange;
+    field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
+    // Local index 0 is the extent's minimum.
+    field.worldFromIndex =
+        p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
+    field.activeSpans = makeActiveSpans(grid, extent.min());
+    return field;
+  });
 }
 
 std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc) {
-  const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
-  if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
-      grid->activeVoxelCount() == 0)
-    return std::nullopt;  // read whole (a level set becomes a fog volume first)
-  VdbTopology t;
-  openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
-  extent.expand(1);
-  const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
-  const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
-  if (extentMin && extentMax)
-    extent =
-        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
-  t.extentMin = toVec3d(extent.min());
-  t.extentMax = toVec3d(extent.max());
-  const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) t.worldFromIndex.linear(r, c) = m(c, r);
-  t.worldFromIndex.offset = Vec3d(m(3, 0), m(3, 1), m(3, 2));
-  t.voxelSize = grid->voxelSize()[0];
-  // Value masks are topology: counting active voxels per leaf reads no leaf values.
-  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
-    t.leafCentres.push_back(t.worldFromIndex.apply(toVec3d(leaf->origin()) + Vec3d(3.5, 3.5, 3.5)));
-    t.leafWeights.push_back(double(leaf->onVoxelCount()));
-  }
-  for (auto tile = grid->tree().cbeginValueOn(); tile; ++tile)
-    if (tile.isTileValue()) {  // active tiles: their voxels, at their centre
-      openvdb::CoordBBox b;
-      tile.getBoundingBox(b);
-      t.leafCentres.push_back(t.worldFromIndex.apply(0.5 * (toVec3d(b.min()) + toVec3d(b.max()))));
-      t.leafWeights.push_back(double(b.volume()));
+  return vdbErrorsAsInput(desc, [&]() -> std::optional<VdbTopology> {
+    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
+    if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
+        grid->activeVoxelCount() == 0)
+      return std::nullopt;  // read whole (a level set becomes a fog volume first)
+    VdbTopology t;
+    openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
+    extent.expand(1);
+    const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
+    const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
+    if (extentMin && extentMax)
+      extent = openvdb::CoordBBox(openvdb::Coord(extentMin->value()),
+                                  openvdb::Coord(extentMax->value()));
+    t.extentMin = toVec3d(extent.min());
+    t.extentMax = toVec3d(extent.max());
+    const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t.worldFromIndex.linear(r, c) = m(c, r);
+    t.worldFromIndex.offset = Vec3d(m(3, 0), m(3, 1), m(3, 2));
+    t.voxelSize = grid->voxelSize()[0];
+    // Value masks are topology: counting active voxels per leaf reads no leaf values.
+    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+      t.leafCentres.push_back(
+          t.worldFromIndex.apply(toVec3d(leaf->origin()) + Vec3d(3.5, 3.5, 3.5)));
+      t.leafWeights.push_back(double(leaf->onVoxelCount()));
     }
-  return t;
+    for (auto tile = grid->tree().cbeginValueOn(); tile; ++tile)
+      if (tile.isTileValue()) {  // active tiles: their voxels, at their centre
+        openvdb::CoordBBox b;
+        tile.getBoundingBox(b);
+        t.leafCentres.push_back(
+            t.worldFromIndex.apply(0.5 * (toVec3d(b.min()) + toVec3d(b.max()))));
+        t.leafWeights.push_back(double(b.volume()));
+      }
+    return t;
+  });
 }
 
 SparseGridField loadSparseVdbField(const FieldDesc& desc, const VdbClip* clip) {
-  PreparedGrid p = prepareGrid(desc, clip);
-  openvdb::FloatGrid& grid = *p.grid;
-  for (int a = 0; a < 3; ++a)
-    if (!BrickSamples::representable(p.extent.min()[a]) ||
-        !BrickSamples::representable(p.extent.max()[a]))
-      throw InputError(desc.file, desc.path + ".grid",
-                       "grid index coordinates beyond ±8388608 are not supported");
-  // Active tiles become voxels, so every sampled cell lies in a leaf of the dilated topology.
-  grid.tree().voxelizeActiveTiles();
-  openvdb::BoolGrid::Ptr dilated = dilatedTopology(grid);
-  dilated->tree().voxelizeActiveTiles();
+  return vdbErrorsAsInput(desc, [&] {
+    PreparedGrid p = prepareGrid(desc, clip);
+    openvdb::FloatGrid& grid = *p.grid;
+    for (int a = 0; a < 3; ++a)
+      if (!BrickSamples::representable(p.extent.min()[a]) ||
+          !BrickSamples::representable(p.extent.max()[a]))
+        throw InputError(desc.file, desc.path + ".grid",
+                         "grid index coordinates beyond ±8388608 are not supported");
+    // Active tiles become voxels, so every sampled cell lies in a leaf of the dilated topology:
+    // an active tile of an upper node is 2^24 leaves. The bricks are counted before they are made.
+    double leaves = double(grid.tree().leafCount());
+    auto tile = grid.tree().cbeginValueOn();
+    tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not voxels
+    for (; tile; ++tile) leaves += double(tile.getVoxelCount()) / 512;
+    checkMemoryBudget(
+        leaves * BrickSamples::kValues * sizeof(float),
+        "the sparse sampler's bricks for " + std::to_string(std::uint64_t(leaves)) + " leaves",
+        desc.file, desc.path + ".file");
+    grid.tree().voxelizeActiveTiles();
+    openvdb::BoolGrid::Ptr dilated = dilatedTopology(grid);
+    dilated->tree().voxelizeActiveTiles();
 
-  std::vector<std::array<int, 3>> leafOrigins;
-  leafOrigins.reserve(dilated->tree().leafCount());
-  for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf)
-    leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
-  BrickSamples bricks(grid.background());
-  bricks.allocate(leafOrigins);
-  // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
-  // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      auto accessor = grid.getConstAccessor();
-                      constexpr int n = BrickSamples::kSide;
-                      for (std::size_t b = r.begin(); b < r.end(); ++b) {
-                        const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1],
-                                               leafOrigins[b][2]);
-                        float* v = bricks.brick(b);
-                        const auto* leaf = grid.tree().probeConstLeaf(o);
-                        for (int k = 0; k < n; ++k)
-                          for (int j = 0; j < n; ++j)
-                            for (int i = 0; i < n; ++i) {
-                              float& out = v[(k * n + j) * n + i];
-                              if (leaf && i < 8 && j < 8 && k < 8)
-                                out = leaf->getValue((i << 6) | (j << 3) | k);
-                              else
-                                out = accessor.getValue(o.offsetBy(i, j, k));
-                            }
-                      }
-                    });
-  replaceNonFinite(bricks.data(), bricks.size(), p.lo, p.hi);
+    std::vector<std::array<int, 3>> leafOrigins;
+    leafOrigins.reserve(dilated->tree().leafCount());
+    for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf)
+      leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
+    BrickSamples bricks(grid.background());
+    bricks.allocate(leafOrigins);
+    // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
+    // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        auto accessor = grid.getConstAccessor();
+                        constexpr int n = BrickSamples::kSide;
+                        for (std::size_t b = r.begin(); b < r.end(); ++b) {
+                          const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1],
+                                                 leafOrigins[b][2]);
+                          float* v = bricks.brick(b);
+                          const auto* leaf = grid.tree().probeConstLeaf(o);
+                          for (int k = 0; k < n; ++k)
+                            for (int j = 0; j < n; ++j)
+                              for (int i = 0; i < n; ++i) {
+                                float& out = v[(k * n + j) * n + i];
+                                if (leaf && i < 8 && j < 8 && k < 8)
+                                  out = leaf->getValue((i << 6) | (j << 3) | k);
+                                else
+                                  out = accessor.getValue(o.offsetBy(i, j, k));
+                              }
+                        }
+                      });
+    replaceNonFinite(bricks.data(), bricks.size(), p.lo, p.hi);
 
-  SparseGridField field;
-  field.samples = std::move(bricks);
-  field.valueRange = p.valueRange;
-  field.extentMin = toVec3d(p.extent.min());
-  field.extentMax = toVec3d(p.extent.max());
-  field.worldFromIndex = p.worldFromIndex;
-  field.activeSpans = makeActiveSpans(std::move(dilated), openvdb::Coord(0, 0, 0));
-  return field;
+    SparseGridField field;
+    field.samples = std::move(bricks);
+    field.valueRange = p.valueRange;
+    field.extentMin = toVec3d(p.extent.min());
+    field.extentMax = toVec3d(p.extent.max());
+    field.worldFromIndex = p.worldFromIndex;
+    field.activeSpans = makeActiveSpans(std::move(dilated), openvdb::Coord(0, 0, 0));
+    return field;
+  });
 }
 
 }  // namespace fieldray

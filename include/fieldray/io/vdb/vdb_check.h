@@ -1,14 +1,26 @@
-// A VDB file checked against itself before OpenVDB reads it. OpenVDB reads
-// a truncated file without complaint (the missing leaves simply stay empty), so every grid
-// descriptor's byte range is compared with the file's size first.
+// A VDB file checked against itself before OpenVDB reads it. OpenVDB trusts every count and
+// length in a file: a flipped bit becomes a 4 GiB string, a loop over 4 billion missing tiles,
+// a zip block read past its buffer, a truncated grid read as empty. So fieldray walks the
+// file's structure first (docs/design.md §13) — header, descriptors, metadata, and for float
+// grids the whole tree: root tiles and children, internal and leaf masks, every compressed
+// block's size — and refuses any size that does not fit the bytes that hold it. Only a file
+// whose structure adds up exactly (topology ends at the descriptor's block offset, buffers at
+// its end offset) is handed to OpenVDB.
 #pragma once
 
 #include <string>
 
 namespace fieldray {
 
-/// InputError naming `file` and `jsonPath` unless the header parses and every grid's data ends
-/// within the file. Files without grid offsets (written as a stream) pass unchecked.
+/// openvdb::initialize(), without OpenVDB's delayed-load metadata type: its reader trusts its
+/// counts, and fieldray reads files whole or clipped, never delayed, so "__delayedload" items
+/// are read as unknown bytes (bounded by the check) and skipped. Call it instead of
+/// openvdb::initialize(); idempotent and thread-safe.
+void initializeOpenVdb();
+
+/// InputError naming `file` and `jsonPath` unless the file's structure adds up (above).
+/// Float grids (Tree_float_5_4_3, full or half precision) are checked to the last byte; other
+/// grid types up to their transform, which is all fieldray reads of them.
 void checkVdbFile(const std::string& file, const std::string& jsonPath);
 
 }  // namespace fieldray

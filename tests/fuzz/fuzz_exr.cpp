@@ -1,0 +1,14 @@
+// `fieldray color`: the input is a property image (.exr) with its recorded scene, read and
+// re-mapped into colour with the scene's own colour block.
+#include "fieldray/color/recolor.h"
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string file = fieldray::fuzz::inputFolder().write(data, size, ".exr");
+  try {
+    fieldray::SavedProperties saved = fieldray::readSavedProperties(file);
+    (void)fieldray::recolor(saved.properties, saved.scene, file, std::move(saved.kept));
+  } catch (const fieldray::InputError&) {
+  }
+  return 0;
+}
