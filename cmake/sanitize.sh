@@ -12,4 +12,5 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Relea
 cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
+export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan-suppressions.txt"
 ctest --test-dir build-sanitize --output-on-failure

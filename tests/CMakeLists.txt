@@ -39,23 +39,28 @@ target_link_libraries(fieldray_bench PRIVATE fieldray_core OpenImageIO::OpenImag
 target_compile_definitions(fieldray_bench PRIVATE FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fieldray_target_options(fieldray_bench)
 
+# Under clang's AddressSanitizer the interpreter is not instrumented: the Python module's
+# sanitizer runtime is preloaded into it (only into it: the CLI links its own), and the
+# interpreter's lifetime allocations are not leaks of ours.
+set(FIELDRAY_PYTHON_PRELOAD "")
+if(FIELDRAY_PYTHON AND FIELDRAY_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                  OUTPUT_VARIABLE FIELDRAY_PYTHON_PRELOAD OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+
 # The install tree works on its own: install into the build folder, render an installed scene.
 add_test(NAME Install.InstalledBinaryRendersAnInstalledScene
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-test
           "-DPYTHON=$<$<BOOL:${FIELDRAY_PYTHON}>:${Python_EXECUTABLE}>" "-DPYDIR=${FIELDRAY_PYTHON_DIR}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+          "-DPRELOAD=${FIELDRAY_PYTHON_PRELOAD}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 
 # The Python module, imported from the build tree by Debian's interpreter and pytest.
 if(FIELDRAY_PYTHON)
   add_test(NAME Python.Module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  if(FIELDRAY_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    # The interpreter is not instrumented: the module's sanitizer runtime is preloaded, and
-    # the interpreter's own lifetime allocations are not leaks of ours.
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
-                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    string(APPEND python_env ";LD_PRELOAD=${asan_runtime};ASAN_OPTIONS=detect_leaks=0")
+  if(FIELDRAY_PYTHON_PRELOAD)
+    string(APPEND python_env ";LD_PRELOAD=${FIELDRAY_PYTHON_PRELOAD};ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(Python.Module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
 endif()
@@ -88,6 +93,12 @@ if(TARGET fieldray-mpi)
     "threshold|${PROJECT_SOURCE_DIR}/scenes/smoke-threshold.json|image.width=160|image.height=160|clip=[{\"point\":[5,0,0],\"normal\":[1,0,0.3]}]"
     "slices|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-diverging.json|image.width=160|image.height=120"
     "bracket|${PROJECT_SOURCE_DIR}/scenes/fem-bracket.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0],\"normal\":[0.2,1,0.1],\"space\":\"fitted\"}]")
+  # Under AddressSanitizer: Open MPI keeps its own allocations to the end, in plugins it has
+  # unloaded by then (not symbolisable, not ours), so leak checking is off for fieldray-mpi.
+  set(mpi_asan "")
+  if(FIELDRAY_SANITIZE MATCHES "address")
+    set(mpi_asan ";ASAN_OPTIONS=detect_leaks=0")
+  endif()
   foreach(entry ${MPI_SCENES})
     string(REPLACE "|" ";" parts "${entry}")
     list(POP_FRONT parts name scene)
@@ -98,7 +109,7 @@ if(TARGET fieldray-mpi)
                 -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi "-DSETS=${parts}"
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
       set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600
-        ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
+        ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")
     endforeach()
   endforeach()
   add_test(NAME MPI.ErrorsStopEveryRank
@@ -106,7 +117,7 @@ if(TARGET fieldray-mpi)
             -DSCENE=${PROJECT_SOURCE_DIR}/scenes/two-charges.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi
             -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_errors.cmake)
   set_tests_properties(MPI.ErrorsStopEveryRank PROPERTIES TIMEOUT 120
-    ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+    ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none${mpi_asan}")
 endif()
 
 if(FIELDRAY_FUZZ)

@@ -26,7 +26,11 @@ if(PYTHON)
       message(FATAL_ERROR "not installed: ${PYDIR}/fieldray/${f}")
     endif()
   endforeach()
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYDIR} ${PYTHON} -c
+  set(preload "")
+  if(PRELOAD)  # the sanitizer build (tests/CMakeLists.txt)
+    set(preload LD_PRELOAD=${PRELOAD} ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYDIR} ${preload} ${PYTHON} -c
     "import fieldray; p = fieldray.Scene('${PREFIX}/share/fieldray/scenes/two-charges.json').render(image={'width': 16, 'height': 16}); assert fieldray.__file__.startswith('${PREFIX}') and p.A.max() > 0"
     RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "fieldray/color/recolor.h"
+#include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/mesh/mesh_io.h"
 #include "fieldray/io/vdb/vdb_check.h"
@@ -88,6 +89,22 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << " MiB as float32\n";
 }
 
+/// The survey behind a SEG-Y cube's lattice: line numbers, sorting, the sample interval.
+void printSegyGeometry(const SegyGeometry& g) {
+  auto lines = [](const SegyGeometry::Lines& l) {
+    return std::to_string(l.first) + " - " + std::to_string(l.last) + " (" +
+           std::to_string(l.count) + ")";
+  };
+  std::cout << "  inlines       " << lines(g.inlines) << "\n"
+            << "  crosslines    " << lines(g.crosslines) << "\n"
+            << "  sorting       " << (g.inlineSorted ? "inline" : "crossline") << "\n"
+            << "  samples       " << g.samples << " per trace, format " << g.format << "\n";
+  if (g.sampleInterval > 0)  // the header's unit: µs for time data (depth data: mm or mft)
+    std::cout << "  interval      " << g.sampleInterval << " us = " << g.sampleInterval / 1000
+              << " ms per sample (depth data: " << (g.measurement == 2 ? "feet" : "metres")
+              << " x 1000); the lattice's k spacing is field.spacing\n";
+}
+
 /// A finite-element mesh: what was read and how it became tets.
 void printMesh(const std::string& path, const FieldDesc& desc) {
   const TetMeshField field = loadMeshField(desc);
@@ -99,9 +116,19 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
             << "  boundary      " << field.boundaryFaces.size() << " faces\n"
             << "  bounds        " << lo << " - " << hi << "\n"
             << "  array         \"" << field.mesh.arrayName << "\" ("
-            << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data)\n"
+            << (field.mesh.arrayWasPerCell ? "cell" : "point") << " data; field.array picks "
+            << "another)\n"
             << "  value range   " << field.valueRange.lo << " " << field.valueRange.hi << "\n";
   for (const std::string& note : field.mesh.notes) std::cout << "  note          " << note << "\n";
+  // Every array of the file (a legacy FIELD block holds several), rendered one or not.
+  for (const UnstructuredCells::Array& a : readMeshCells(path, desc.path + ".file").arrays) {
+    const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());
+    std::cout << "  arrays        \"" << a.name << "\": " << (a.perCell ? "cell" : "point")
+              << " data, " << a.components << (a.components == 1 ? " component" : " components")
+              << (a.components > 1 ? " (the first renders)" : "");
+    if (lo != a.values.end()) std::cout << ", range " << *lo << " " << *hi;
+    std::cout << "\n";
+  }
 }
 
 /// A scene file: what its field became after loading (works for every field type).
@@ -226,6 +253,7 @@ int runInfo(const std::string& file) {
       break;
     case DataFormat::Segy:
       printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));
+      printSegyGeometry(readSegyGeometry(desc));
       break;
     case DataFormat::Vtu:
     case DataFormat::Gmsh:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace fieldray {
@@ -660,6 +661,7 @@ constexpr float kGrey[2][3] = {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}};
 
 constexpr const char* kNames[] = {"hsv",     "viridis", "magma",    "inferno",
                                   "cividis", "turbo",   "coolwarm", "grey"};
+static_assert(std::size(kNames) == kNamedMapCount);
 
 }  // namespace
 

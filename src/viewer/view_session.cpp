@@ -96,10 +96,9 @@ json colorJson(const ColorDesc& c) {
 
 json mapTables() {
   json maps = json::object();
-  for (int i = 0;; ++i) {
+  for (int i = 0; i < kNamedMapCount; ++i) {
     const NamedMap map = NamedMap(i);
     const char* name = namedMapName(map);
-    if (!name || !namedMapFromName(name) || int(*namedMapFromName(name)) != i) break;
     if (map == NamedMap::Hsv) {
       maps[name] = nullptr;  // the hue ramp, not a table
       continue;

@@ -186,6 +186,54 @@ TEST(Info, SurfaceMeshesPropertyImagesAndFolders) {
   EXPECT_NE(errorOf("info " + dir.file("")).find("is a directory"), std::string::npos);
 }
 
+/// stdout of `fieldray info FILE` (exit status asserted 0).
+std::string infoOf(const TempDir& dir, const std::string& file) {
+  const std::string out = dir.file("info.txt");
+  EXPECT_EQ(std::system((std::string(FIELDRAY_BINARY) + " info " + file + " > " + out).c_str()), 0);
+  std::ifstream in(out);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(Info, EveryArrayOfAFieldBlockAndTheSeismicSurvey) {
+  // A tet whose POINT_DATA is a FIELD block of two arrays (as vtk-data's CylinderLinear.vtk
+  // holds velocity and vel_norm): both are listed, the first renders.
+  TempDir dir;
+  test::writeText(dir.file("tet.vtk"), R"(# vtk DataFile Version 3.0
+two arrays
+ASCII
+DATASET UNSTRUCTURED_GRID
+POINTS 4 double
+0 0 0  1 0 0  0 1 0  0 0 1
+CELLS 1 5
+4 0 1 2 3
+CELL_TYPES 1
+10
+POINT_DATA 4
+FIELD FieldData 2
+velocity 3 4 float
+1 0 0  0 2 0  0 0 3  1 1 1
+vel_norm 1 4 float
+1 2 3 1.732
+)");
+  const std::string text = infoOf(dir, dir.file("tet.vtk"));
+  EXPECT_NE(text.find("array         \"velocity\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"velocity\": point data, 3 components (the first renders), range 0 1"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\"vel_norm\": point data, 1 component, range 1 3"), std::string::npos)
+      << text;
+  const std::string f3 = test::sharedData("seismic/f3.sgy");
+  if (f3.empty()) GTEST_SKIP() << "../shared/data absent";
+  const std::string survey = infoOf(dir, f3);
+  // ../shared/data/SOURCES.md: 23 inlines (111-133) x 18 crosslines (875-892) x 75 samples
+  // at 4 ms, format 3, inline sorted.
+  EXPECT_NE(survey.find("inlines       111 - 133 (23)"), std::string::npos) << survey;
+  EXPECT_NE(survey.find("crosslines    875 - 892 (18)"), std::string::npos) << survey;
+  EXPECT_NE(survey.find("samples       75 per trace, format 3"), std::string::npos) << survey;
+  EXPECT_NE(survey.find("sorting       inline"), std::string::npos) << survey;
+  EXPECT_NE(survey.find("interval      4000 us = 4 ms"), std::string::npos) << survey;
+}
+
 }  // namespace
 }  // namespace fieldray
 

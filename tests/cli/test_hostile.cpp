@@ -120,5 +120,23 @@ TEST_F(Hostile, ClaimsBeyondTheMemoryBudgetNameTheSizeNeeded) {
   ::unsetenv("FIELDRAY_MEMORY_LIMIT");
 }
 
+TEST_F(Hostile, PlyFilesAssimpWouldHangOrOverrunOn) {
+  // Found by fuzzing: a header without end_header (assimp spins), a face index past the
+  // vertices (assimp's later steps read out of bounds), a vertex count the file cannot hold.
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "end_hdr\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "end_header"},
+      {head + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n", "cannot read mesh"},
+      {"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+       "end_header\n",
+       "more elements than"}};
+  for (const auto& [body, mentions] : cases) {
+    test::writeText(dir.file("m.ply"), body);
+    expectRejected("info " + dir.file("m.ply"), {"m.ply", mentions});
+  }
+}
+
 }  // namespace
 }  // namespace fieldray

@@ -140,7 +140,7 @@ with open(os.path.join(work, "c.json"), "w") as f:
 os.makedirs(os.path.join(out, "vdb"), exist_ok=True)
 os.makedirs(os.path.join(out, "exr"), exist_ok=True)
 subprocess.run([fieldray, "convert", os.path.join(work, "c.json"), os.path.join(out, "vdb", "small.vdb")], check=True)
-for mode in ("emitter", "threshold"):
+for mode, extra in (("emitter", []), ("threshold", ["--set", "threshold.value=0.5"])):
     subprocess.run([fieldray, "render", os.path.join(work, "c.json"), "-q", "--size", "8x8", "--set", "mode=" + mode,
-                    "-o", os.path.join(out, "exr", mode + ".exr")], check=True)
+                    *extra, "-o", os.path.join(out, "exr", mode + ".exr")], check=True)
 shutil.rmtree(work)

@@ -36,8 +36,11 @@ VIEW = {"image": {"width": 48, "height": 40},
 
 
 def run_cli(*args, check=True):
+    # Under the sanitizer build the interpreter has the module's runtime preloaded; the CLI
+    # links its own, and two runtimes in one process refuse to start.
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
     done = subprocess.run([BINARY, *map(str, args)], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=120, env=env)
     if check:
         assert done.returncode == 0, done.stderr
     return done

@@ -11,6 +11,7 @@
 namespace fieldray {
 
 enum class NamedMap { Hsv, Viridis, Magma, Inferno, Cividis, Turbo, Coolwarm, Grey };
+constexpr int kNamedMapCount = int(NamedMap::Grey) + 1;
 
 /// The scene file's names, in enum order ("hsv", "viridis", …).
 const char* namedMapName(NamedMap map);

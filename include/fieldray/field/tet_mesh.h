@@ -31,6 +31,7 @@ struct UnstructuredCells {
     std::string name;
     bool perCell = false;
     std::vector<double> values;  ///< one per point or per cell (first component)
+    int components = 1;          ///< as stored in the file (`info` lists them)
   };
   std::vector<Array> arrays;
   std::size_t cellCount() const { return types.size(); }

@@ -94,48 +94,93 @@ class TraceEnvelope {
   fftw_plan forward_, backward_;
 };
 
-}  // namespace
+/// A post-stack cube's headers, read and checked (the file stays open for its traces).
+struct SegyCube {
+  std::unique_ptr<segy_file, SegyCloser> fp;
+  char bin[SEGY_BINARY_HEADER_SIZE];
+  int format = 0, samples = 0, bsize = 0, traces = 0, sorting = 0, inlines = 0, crosslines = 0;
+  long trace0 = 0;
+};
 
-GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
+SegyCube openCube(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
-  std::unique_ptr<segy_file, SegyCloser> fp(segy_open(desc.file.c_str(), "rb"));
-  if (!fp) throw fail("cannot open file");
-  char bin[SEGY_BINARY_HEADER_SIZE];
-  if (segy_binheader(fp.get(), bin) != SEGY_OK) throw fail("cannot read the SEG-Y binary header");
-  const int format = segy_format(bin), samples = segy_samples(bin);
-  const long trace0 = segy_trace0(bin);
-  const int bsize = segy_trsize(format, samples);
+  SegyCube c;
+  c.fp.reset(segy_open(desc.file.c_str(), "rb"));
+  if (!c.fp) throw fail("cannot open file");
+  segy_file* fp = c.fp.get();
+  char* bin = c.bin;
+  if (segy_binheader(fp, bin) != SEGY_OK) throw fail("cannot read the SEG-Y binary header");
+  const int format = c.format = segy_format(bin), samples = c.samples = segy_samples(bin);
+  const long trace0 = c.trace0 = segy_trace0(bin);
+  const int bsize = c.bsize = segy_trsize(format, samples);
   if (samples < 2)
     throw fail("SEG-Y traces need at least 2 samples, the header says " + std::to_string(samples));
   if (bsize <= 0 || !supportedFormat(format))
     throw fail("unsupported SEG-Y sample format " + std::to_string(format));
   // segyio reads whole 4-byte words unless told the sample size (it would drop the last
   // sample of an odd-length int16 trace).
-  if (segy_set_format(fp.get(), format) != SEGY_OK)
+  if (segy_set_format(fp, format) != SEGY_OK)
     throw fail("unsupported SEG-Y sample format " + std::to_string(format));
-  int traces = 0;
-  const int counted = segy_traces(fp.get(), &traces, trace0, bsize);
+  int& traces = c.traces;
+  const int counted = segy_traces(fp, &traces, trace0, bsize);
   if (counted == SEGY_TRACE_SIZE_MISMATCH)
     throw fail("file size is not a whole number of traces (truncated?)");
   if (counted != SEGY_OK) throw fail("cannot count the SEG-Y traces");
-  int sorting = 0;
-  if (segy_sorting(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, SEGY_TR_OFFSET, &sorting, trace0,
+  int& sorting = c.sorting;
+  if (segy_sorting(fp, SEGY_TR_INLINE, SEGY_TR_CROSSLINE, SEGY_TR_OFFSET, &sorting, trace0,
                    bsize) != SEGY_OK ||
       (sorting != SEGY_INLINE_SORTING && sorting != SEGY_CROSSLINE_SORTING))
     throw fail("cannot tell the inline/crossline sorting: not a regular post-stack 3D cube");
   int offsets = 0;
-  if (segy_offsets(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, traces, &offsets, trace0, bsize) !=
+  if (segy_offsets(fp, SEGY_TR_INLINE, SEGY_TR_CROSSLINE, traces, &offsets, trace0, bsize) !=
           SEGY_OK ||
       offsets != 1)
     throw fail("pre-stack SEG-Y (several offsets) is not a scalar volume");
-  int inlines = 0, crosslines = 0;
-  if (segy_lines_count(fp.get(), SEGY_TR_INLINE, SEGY_TR_CROSSLINE, sorting, offsets, &inlines,
-                       &crosslines, trace0, bsize) != SEGY_OK ||
-      double(inlines) * crosslines != traces)
+  if (segy_lines_count(fp, SEGY_TR_INLINE, SEGY_TR_CROSSLINE, sorting, offsets, &c.inlines,
+                       &c.crosslines, trace0, bsize) != SEGY_OK ||
+      double(c.inlines) * c.crosslines != traces)
     throw fail("inline x crossline count does not match the " + std::to_string(traces) + " traces");
-  if (inlines < 2 || crosslines < 2)
+  if (c.inlines < 2 || c.crosslines < 2)
     throw fail("the cube needs at least 2 inlines and 2 crosslines");
+  return c;
+}
+
+}  // namespace
+
+SegyGeometry readSegyGeometry(const FieldDesc& desc) {
+  SegyCube c = openCube(desc);
+  auto fail = [&](const std::string& why) {
+    return InputError(desc.file, desc.path + ".file", why);
+  };
+  SegyGeometry g;
+  g.samples = c.samples;
+  g.format = c.format;
+  g.inlineSorted = c.sorting == SEGY_INLINE_SORTING;
+  std::vector<int> inlines(std::size_t(c.inlines)), crosslines(std::size_t(c.crosslines));
+  if (segy_inline_indices(c.fp.get(), SEGY_TR_INLINE, c.sorting, c.inlines, c.crosslines, 1,
+                          inlines.data(), c.trace0, c.bsize) != SEGY_OK ||
+      segy_crossline_indices(c.fp.get(), SEGY_TR_CROSSLINE, c.sorting, c.inlines, c.crosslines, 1,
+                             crosslines.data(), c.trace0, c.bsize) != SEGY_OK)
+    throw fail("cannot read the inline and crossline numbers");
+  g.inlines = {inlines.front(), inlines.back(), c.inlines};
+  g.crosslines = {crosslines.front(), crosslines.back(), c.crosslines};
+  float interval = 0;
+  if (segy_sample_interval(c.fp.get(), 0.0f, &interval) == SEGY_OK) g.sampleInterval = interval;
+  std::int32_t measurement = 0;
+  if (segy_get_bfield(c.bin, SEGY_BIN_MEASUREMENT_SYSTEM, &measurement) == SEGY_OK)
+    g.measurement = measurement;
+  return g;
+}
+
+GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
+  const std::string path = desc.path + ".file";
+  auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
+  SegyCube cube = openCube(desc);
+  segy_file* const fpRaw = cube.fp.get();
+  const int format = cube.format, samples = cube.samples, bsize = cube.bsize, traces = cube.traces,
+            sorting = cube.sorting, inlines = cube.inlines, crosslines = cube.crosslines;
+  const long trace0 = cube.trace0;
   checkGridSamples(double(inlines) * crosslines * samples, desc.file, path);
 
   // The window: a range of crosslines, inlines or samples (all of them without one).
@@ -156,7 +201,7 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
     const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
     const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;
     if (xl < lo[0] || xl >= lo[0] + n[0] || il < lo[1] || il >= lo[1] + n[1]) continue;  // unread
-    if (segy_readtrace(fp.get(), t, raw.data(), trace0, bsize) != SEGY_OK)
+    if (segy_readtrace(fpRaw, t, raw.data(), trace0, bsize) != SEGY_OK)
       throw fail("cannot read trace " + std::to_string(t));
     segy_to_native(format, samples, raw.data());  // byte order (and IBM → IEEE), not the type
     for (int k = 0; k < samples; ++k) {

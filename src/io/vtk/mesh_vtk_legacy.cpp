@@ -3,6 +3,8 @@
 // and POINT_DATA/CELL_DATA arrays given as SCALARS or FIELD arrays. The other attributes
 // (VECTORS, NORMALS, TENSORS, …) are skipped. Every count is checked against the bytes left
 // in the file before anything is allocated.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -97,6 +99,9 @@ class LegacyReader {
       } else if (word == "CELL_TYPES") {
         const long long n = count("CELL_TYPES");
         const auto t = values(n, "int", "CELL_TYPES");
+        for (double type : t)  // a double outside 0…255 has no uint8 value
+          if (!(type >= 0 && type <= 255 && type == std::floor(type)))
+            throw fail("CELL_TYPES holds " + std::to_string(type) + " (VTK types are 0 … 255)");
         cells.types.assign(t.begin(), t.end());
         haveTypes = true;
       } else if (word == "POINT_DATA" || word == "CELL_DATA") {
@@ -213,6 +218,7 @@ class LegacyReader {
     UnstructuredCells::Array a;
     a.name = name;
     a.perCell = perCell;
+    a.components = components;
     if (components == 1) {
       a.values = std::move(v);
     } else {

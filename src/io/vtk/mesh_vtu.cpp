@@ -59,7 +59,8 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
         const std::string name = a.attribute("Name").as_string();
         auto v = doc.values(a, std::size_t(perCell ? nCells : nPoints), false);
         if (first) {
-          arrays.push_back({name, perCell, std::move(v)});
+          arrays.push_back(
+              {name, perCell, std::move(v), a.attribute("NumberOfComponents").as_int(1)});
         } else {
           if (k >= arrays.size() || arrays[k].name != name)
             doc.fail("pieces carry different arrays");

@@ -2,6 +2,8 @@
 // point data in one or more pieces (each covering its own Extent), arrays decoded by
 // vtk_xml.cpp (ascii, base64, zlib, appended). Index (i, j, k) of the whole extent sits at
 // Origin + Direction · (Spacing ∘ (i, j, k)), i from the extent's first value.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -26,7 +28,11 @@ GridField loadVtiField(const FieldDesc& desc) {
   const pugi::xml_node image = doc.dataset();
   double whole[6], origin[3] = {0, 0, 0}, spacing[3] = {1, 1, 1};
   double direction[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if (!parseNumbers(image.attribute("WholeExtent").as_string(), whole))
+  // Extents are integers a long long holds (a cast of anything else is undefined).
+  auto integers = [](const double* v) {
+    return std::all_of(v, v + 6, [](double x) { return std::abs(x) < 1e9 && x == std::floor(x); });
+  };
+  if (!parseNumbers(image.attribute("WholeExtent").as_string(), whole) || !integers(whole))
     doc.fail("ImageData needs WholeExtent (6 integers)");
   if (image.attribute("Origin") && !parseNumbers(image.attribute("Origin").as_string(), origin))
     doc.fail("malformed Origin");
@@ -57,7 +63,7 @@ GridField loadVtiField(const FieldDesc& desc) {
   double covered = 0;
   for (pugi::xml_node piece : image.children("Piece")) {
     double extent[6];
-    if (!parseNumbers(piece.attribute("Extent").as_string(), extent))
+    if (!parseNumbers(piece.attribute("Extent").as_string(), extent) || !integers(extent))
       doc.fail("Piece needs Extent (6 integers)");
     long long n[3], at[3];
     for (int a = 0; a < 3; ++a) {

@@ -83,6 +83,19 @@ using LatticeWindowFn =
 /// read; the field keeps the whole cube's extent.
 GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window = {});
 
+/// A SEG-Y cube's survey geometry from its headers (`fieldray info`).
+struct SegyGeometry {
+  struct Lines {
+    int first = 0, last = 0, count = 0;  ///< line numbers as the trace headers give them
+  };
+  Lines inlines, crosslines;
+  int samples = 0, format = 0;  ///< samples per trace; the binary header's sample format code
+  bool inlineSorted = true;     ///< traces ordered inline by inline (else crossline)
+  double sampleInterval = 0;    ///< µs (time) or the depth unit × 1000; 0 when unknown
+  int measurement = 0;          ///< binary header 3255: 1 metres, 2 feet, 0 unknown
+};
+SegyGeometry readSegyGeometry(const FieldDesc& desc);
+
 /// A MetaImage header as a raw description of its samples (file, offset, dims, type, byte
 /// order, spacing, origin), and whether the samples are zlib-compressed.
 struct MhdData {
