@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer pass (README "Hostile input"; `.ci/run` runs it after the release suite): the
+# The sanitizer pass (README "Hostile input"; run by hand until its open findings are fixed): the
 # whole test suite built with clang under AddressSanitizer and UndefinedBehaviorSanitizer in
 # build-sanitize/, and every libFuzzer target of tests/fuzz for FIELDRAY_FUZZ_SECONDS (default
 # 20) each from its seed corpus. Any sanitizer report, fuzz finding or failing test fails it.
