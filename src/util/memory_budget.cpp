@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "fieldray/util/error.h"
 
@@ -15,26 +17,10 @@ std::uint64_t memoryBudgetBytes() {
     char* end = nullptr;
     const double number = std::strtod(text, &end);
     double scale = 1;
-    switch (*end) {
-      case 'T':
-      case 't':
-        scale *= 1024;
-        [[fallthrough]];
-      case 'G':
-      case 'g':
-        scale *= 1024;
-        [[fallthrough]];
-      case 'M':
-      case 'm':
-        scale *= 1024;
-        [[fallthrough]];
-      case 'K':
-      case 'k':
-        scale *= 1024;
-        ++end;
-        break;
-      default:
-        break;
+    constexpr const char* kUnits = "KMGT";  // powers of 1024
+    if (const char* unit = *end ? std::strchr(kUnits, std::toupper(*end)) : nullptr) {
+      scale = std::pow(1024.0, double(unit - kUnits + 1));
+      ++end;
     }
     if (*end == 'B' || *end == 'b') ++end;
     if (end == text || *end != '\0' || !(number > 0) || !std::isfinite(number * scale) ||
