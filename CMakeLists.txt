@@ -27,6 +27,7 @@ add_library(fieldray_core STATIC
   src/io/image/image_io.cpp
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp
+  src/io/mesh/mesh_ply.cpp
   src/io/vdb/grid_to_vdb.cpp
   src/io/vdb/mesh_to_vdb.cpp
   src/io/vdb/vdb_check.cpp

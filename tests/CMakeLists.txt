@@ -9,6 +9,7 @@ add_executable(fieldray_tests
   field/test_mesh.cpp
   io/test_convert.cpp
   io/test_formats.cpp
+  io/test_ply.cpp
   io/test_sparse_vdb.cpp
   io/test_vdb_check.cpp
   model/test_integrator.cpp

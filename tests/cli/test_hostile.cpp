@@ -121,17 +121,18 @@ TEST_F(Hostile, ClaimsBeyondTheMemoryBudgetNameTheSizeNeeded) {
 }
 
 TEST_F(Hostile, PlyFilesAssimpWouldHangOrOverrunOn) {
-  // Found by fuzzing: a header without end_header (assimp spins), a face index past the
-  // vertices (assimp's later steps read out of bounds), a vertex count the file cannot hold.
+  // Found by fuzzing assimp, now fieldray's own reader's cases: a header without end_header
+  // (assimp spun), a face index past the vertices (assimp's later steps read out of bounds), a
+  // vertex count the file cannot hold (assimp spent minutes).
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {head + "end_hdr\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "end_header"},
-      {head + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n", "cannot read mesh"},
+      {head + "end_hdr\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "unknown header line \"end_hdr\""},
+      {head + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n", "refers to vertex 99 of 3"},
       {"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
        "end_header\n",
-       "more elements than"}};
+       "claims 1000000000 items"}};
   for (const auto& [body, mentions] : cases) {
     test::writeText(dir.file("m.ply"), body);
     expectRejected("info " + dir.file("m.ply"), {"m.ply", mentions});

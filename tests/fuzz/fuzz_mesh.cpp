@@ -1,5 +1,6 @@
-// Bounding meshes through assimp: the input is a mesh file of FIELDRAY_FUZZ_EXTENSION
-// (".obj", ".ply", ".stl"), loaded and checked for closedness as a scene's `bounds` entry is.
+// Bounding meshes (PLY by fieldray's own reader, OBJ and STL through assimp): the input is a
+// mesh file of FIELDRAY_FUZZ_EXTENSION, loaded and checked for closedness as a scene's `bounds`
+// entry is.
 #include "fieldray/io/mesh/mesh_io.h"
 #include "fuzz_support.h"
 

@@ -7,6 +7,7 @@
 #include <openvdb/io/Compression.h>
 #include <openvdb/openvdb.h>
 
+#include <cctype>
 #include <cstring>
 #include <fstream>
 
@@ -135,6 +136,28 @@ TEST(VdbCheck, HostileSizesAreRefusedBeforeOpenVdbAllocates) {
   const std::uint32_t eleven = 11;
   std::memcpy(&bad[shift + 5], &eleven, 4);
   expectRefused(bad, "claims 11 bytes");
+  // A UUID with a blank: boost's `>>` would skip it and OpenVDB read every later field one
+  // byte off (the fuzzer's multi-gigabyte grid name came from such a shift).
+  constexpr std::size_t uuidAt = 8 + 4 + 8 + 1;  // magic, format, library version, offsets flag
+  bad = good;
+  ASSERT_TRUE(std::isxdigit(static_cast<unsigned char>(bad[uuidAt])));
+  bad[uuidAt] = ' ';
+  expectRefused(bad, "UUID");
+  // A file metadata item with an empty name, which OpenVDB's MetaMap refuses only after it
+  // has read the item: refused by the walk too, so the two verdicts agree.
+  bad = good;
+  std::uint32_t count = 0;
+  std::memcpy(&count, &bad[uuidAt + 36], 4);
+  ASSERT_EQ(count, 0u);
+  count = 1;
+  std::memcpy(&bad[uuidAt + 36], &count, 4);
+  const char item[] =
+      "\0\0\0\0"
+      "\5\0\0\0int32"
+      "\4\0\0\0"
+      "\7\0\0\0";
+  bad.insert(uuidAt + 40, item, sizeof item - 1);
+  expectRefused(bad, "empty name");
   // Trailing bytes inside the grid's range: the buffers no longer end where the grid does.
   bad = good;
   bad.insert(bad.size(), 16, '\0');

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,62 +14,21 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "fieldray/io/mesh/mesh_ply.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
 
-namespace {
-
-/// A PLY header's element counts against the file's size, before assimp reads it: assimp
-/// trusts them and spends minutes on a file that claims a billion vertices (found by fuzzing).
-/// Binary elements take at least one byte per property; ASCII ones two per element ("0\n").
-void checkPlyHeader(const std::string& file, const std::string& jsonPath) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // assimp says what it is
-  const double size = double(std::filesystem::file_size(file));
-  bool ascii = true;
-  double need = 0, count = 0;
-  int properties = 0;
-  auto close = [&] { need += count * (ascii ? 2 : std::max(properties, 1)); };
-  for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      words >> word;
-      ascii = word == "ascii";
-    } else if (word == "element") {
-      close();
-      std::string name;
-      words >> name >> count;
-      properties = 0;
-      if (!words || !(count >= 0)) throw InputError(file, jsonPath, "PLY element without a count");
-    } else if (word == "property") {
-      ++properties;
-    } else if (word == "end_header") {
-      close();
-      if (need > size)
-        throw InputError(file, jsonPath,
-                         "PLY header claims more elements than the file's " +
-                             std::to_string(std::uintmax_t(size)) + " bytes can hold");
-      return;
-    }
-  }
-  // assimp's PLY parser spins on a header it cannot end (found by fuzzing).
-  throw InputError(file, jsonPath, "PLY header without end_header");
-}
-
-}  // namespace
-
 TriangleMesh loadTriangleMesh(const std::string& file, const std::string& jsonPath) {
   if (!std::filesystem::is_regular_file(file))
     throw InputError(file, jsonPath, "cannot open mesh file");
-  checkPlyHeader(file, jsonPath);
+  std::string extension = std::filesystem::path(file).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".ply" || isPlyFile(file)) return loadPlyMesh(file, jsonPath);
   Assimp::Importer importer;  // owns the imported scene (RAII)
   const aiScene* scene = importer.ReadFile(
       // ValidateDataStructure runs first: without it a face index past the vertices is read
-      // out of bounds by the later steps (found by fuzzing a binary PLY).
+      // out of bounds by the later steps (found by fuzzing).
       file, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
                 aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <bitset>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -101,6 +102,9 @@ void checkMetaMap(Reader& r, bool* halfFloat = nullptr) {
   for (std::uint32_t i = 0; i < count; ++i) {
     const std::string name = r.string("metadata name", 1 << 16);
     const std::string type = r.string("metadata type", 256);
+    // MetaMap::insertMeta throws on an empty name; refusing it here keeps the walk's verdict
+    // and OpenVDB's the same.
+    if (name.empty()) r.fail("metadata item " + std::to_string(i) + " has an empty name");
     const auto bytes = r.value<std::uint32_t>("metadata size");
     r.need(bytes, "metadata value");
     if (type != "string" && openvdb::Metadata::isRegisteredType(type)) {
@@ -117,6 +121,20 @@ void checkMetaMap(Reader& r, bool* halfFloat = nullptr) {
     } else {
       r.skip(bytes, "metadata value");
     }
+  }
+}
+
+/// The UUID: Archive reads it with boost's formatted `operator>>`, which skips whitespace and
+/// stops at the first character out of place, so anything but the exact 36-character form
+/// (hex digits, hyphens after 8, 12, 16 and 20 of them) would move OpenVDB's reading position
+/// away from this walk's, or leave the stream failed with every later read returning zeros.
+void checkUuid(Reader& r) {
+  char text[36];
+  r.read(text, sizeof text, "UUID");
+  for (int i = 0; i < 36; ++i) {
+    const bool hyphen = i == 8 || i == 13 || i == 18 || i == 23;
+    const bool ok = hyphen ? text[i] == '-' : std::isxdigit(static_cast<unsigned char>(text[i]));
+    if (!ok) r.fail("the file's UUID is not 36 characters of the form 8-4-4-4-12 hex digits");
   }
 }
 
@@ -258,7 +276,7 @@ void checkVdbFile(const std::string& file, const std::string& jsonPath) {
     r.skip(8, "library version");
     if (r.value<std::uint8_t>("grid offsets flag") != 1)
       r.fail("written as a stream without grid offsets, which fieldray does not read");
-    r.skip(36, "UUID");
+    checkUuid(r);
     checkMetaMap(r);
     const auto gridCount = r.value<std::int32_t>("grid count");
     if (gridCount < 0 || std::int64_t(gridCount) * 40 > r.left())

@@ -1,5 +1,6 @@
-// Closed triangle meshes for bounding solids (issue #3): loading through assimp (OBJ, PLY,
-// STL, glTF and the other formats it reads) and the checks a bounding surface must pass.
+// Closed triangle meshes for bounding solids (issue #3): loading (PLY by fieldray's own
+// reader, mesh_ply.h; OBJ, STL, glTF and the other formats assimp reads through assimp) and the
+// checks a bounding surface must pass.
 #pragma once
 
 #include <string>
