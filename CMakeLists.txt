@@ -25,6 +25,7 @@ add_library(fieldray_core STATIC
   src/field/tet_mesh_field.cpp
   src/io/formats.cpp
   src/io/image/image_io.cpp
+  src/io/image/image_module.cpp
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp
   src/io/mesh/mesh_ply.cpp
@@ -67,10 +68,23 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY})
+  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
+          ${CMAKE_DL_LIBS})
 fieldray_target_options(fieldray_core)
 # Linked into the Python module too, which is a shared object.
 set_target_properties(fieldray_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The image module (include/fieldray/io/image/image_codec.h): OpenImageIO and its ~250 shared
+# libraries, opened by the core on first use instead of at every process start. Built beside
+# the binaries; the core looks beside itself, in ../lib/fieldray, then in this build tree.
+add_library(fieldray_image MODULE src/io/image/image_codec_oiio.cpp)
+target_include_directories(fieldray_image PRIVATE include)
+target_link_libraries(fieldray_image PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(fieldray_image PROPERTIES OUTPUT_NAME fieldray_image PREFIX lib
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+fieldray_target_options(fieldray_image)
+target_compile_definitions(fieldray_core PRIVATE FIELDRAY_IMAGE_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(fieldray_core fieldray_image)  # whatever links the core can load it
 
 # The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's
 # cpp-httplib) and the page's assets, compiled in from src/viewer/web.
@@ -91,7 +105,7 @@ add_library(fieldray_viewer STATIC
   ${FIELDRAY_ASSETS_CPP})
 target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${HTTPLIB_INCLUDE_DIRS})
 target_compile_options(fieldray_viewer PRIVATE ${HTTPLIB_CFLAGS_OTHER})
-target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${HTTPLIB_LINK_LIBRARIES} OpenImageIO::OpenImageIO)
+target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${HTTPLIB_LINK_LIBRARIES})
 fieldray_target_options(fieldray_viewer)
 
 add_executable(fieldray
@@ -103,7 +117,7 @@ add_executable(fieldray
   src/cli/cmd_info.cpp
   src/cli/cmd_sweep.cpp
 )
-target_link_libraries(fieldray PRIVATE fieldray_viewer fieldray_core CLI11::CLI11 OpenImageIO::OpenImageIO)
+target_link_libraries(fieldray PRIVATE fieldray_viewer fieldray_core CLI11::CLI11)
 target_compile_definitions(fieldray PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
 set_target_properties(fieldray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray)
@@ -166,11 +180,13 @@ endif()
 # `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
 include(GNUInstallDirs)
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fieldray_image LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
 if(TARGET fieldray-mpi)
   install(TARGETS fieldray-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 if(FIELDRAY_PYTHON)
   install(TARGETS fieldray_python LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
+  install(TARGETS fieldray_image LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
   list(TRANSFORM FIELDRAY_PYTHON_FILES PREPEND src/python/fieldray/ OUTPUT_VARIABLE files)
   install(FILES ${files} DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
 endif()

@@ -8,7 +8,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
-foreach(f bin/fieldray share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
+foreach(f bin/fieldray lib/fieldray/libfieldray_image.so share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
           share/doc/fieldray/design.md)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${f}")
@@ -21,7 +21,7 @@ if(NOT rc EQUAL 0 OR NOT EXISTS ${PREFIX}/two-charges.png)
   message(FATAL_ERROR "the installed binary did not render the installed scene: ${rc}")
 endif()
 if(PYTHON)
-  foreach(f __init__.py _core.pyi py.typed)
+  foreach(f __init__.py _core.pyi py.typed libfieldray_image.so)
     if(NOT EXISTS ${PREFIX}/${PYDIR}/fieldray/${f})
       message(FATAL_ERROR "not installed: ${PYDIR}/fieldray/${f}")
     endif()

@@ -1,11 +1,10 @@
 // `fieldray sweep`: every combination of --set-grid values rendered and laid out as one
-// labelled contact sheet (the paper's Figure 5), with OpenImageIO's image algorithms.
+// labelled contact sheet (the paper's Figure 5), labelled through the image module.
 // Columns: the values of the last --set-grid key; rows: the combinations of the others.
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "commands.h"
 #include "fieldray/color/colorize.h"
+#include "fieldray/io/image/image_codec.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
 #include "render_image.h"
@@ -70,8 +69,8 @@ int runSweep(const SweepOptions& options) {
   const nlohmann::json base = readSceneWithOverrides(options.scene, options.overrides);
   const std::size_t columns = axes.back().values.size(), rows = count / columns;
   const int pad = 4;
-  OIIO::ImageBuf sheet;
-  int tileW = 0, tileH = 0;
+  std::vector<float> sheet;  // RGB, sheetW × sheetH, black between the tiles
+  int tileW = 0, tileH = 0, sheetW = 0, sheetH = 0;
   const std::string font = labelFont();
   RenderOptions quiet;
   quiet.quiet = true;
@@ -96,27 +95,32 @@ int runSweep(const SweepOptions& options) {
     if (index == 0) {
       tileW = tile.width;
       tileH = tileRows;
-      sheet.reset(OIIO::ImageSpec(int(columns) * (tileW + pad) + pad,
-                                  int(rows) * (tileH + pad) + pad, 3, OIIO::TypeDesc::FLOAT));
-      OIIO::ImageBufAlgo::zero(sheet);
+      sheetW = int(columns) * (tileW + pad) + pad;
+      sheetH = int(rows) * (tileH + pad) + pad;
+      sheet.assign(3 * std::size_t(sheetW) * sheetH, 0.0f);
     }
-    OIIO::ImageBuf image(OIIO::ImageSpec(tile.width, tileRows, 3, OIIO::TypeDesc::FLOAT),
-                         const_cast<float*>(tile.rgb.data()));
+    if (tile.width != tileW || tileRows != tileH)
+      throw InputError(options.scene, "", "sweep tiles must all have the size of the first");
     const int x = pad + int(index % columns) * (tileW + pad),
               y = pad + int(index / columns) * (tileH + pad);
-    OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, image);
-    const float white[3] = {1, 1, 1};
-    const int size = std::max(10, tileH / 14);
-    OIIO::ImageBufAlgo::render_text(sheet, x + 6, y + size + 2, label, size, font,
-                                    white);  // no font: no label
+    // A row-by-row copy: the paste is too small to be worth an image library call.
+    for (int row = 0; row < tileH; ++row)
+      std::copy_n(&tile.rgb[3 * std::size_t(row) * tileW], 3 * std::size_t(tileW),
+                  &sheet[3 * (std::size_t(y + row) * sheetW + x)]);
+    CodecText text;  // no font found: no label
+    text.size = std::max(10, tileH / 14);
+    text.x = x + 6;
+    text.y = y + text.size + 2;
+    text.text = label;
+    text.font = font;
+    imageCodec().drawText(sheet.data(), sheetW, sheetH, text);
   }
-  std::vector<float> rgb(std::size_t(sheet.spec().width) * sheet.spec().height * 3);
-  sheet.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
+  const std::vector<float>& rgb = sheet;
   ImageMetadata metadata = {{"fieldray:scene", base.dump()}, {"Software", "fieldray sweep"}};
   std::string grid;
   for (const std::string& g : options.grid) grid += (grid.empty() ? "" : " ") + g;
   metadata.emplace_back("fieldray:sweep", grid);
-  writeImages(options.outputs, sheet.spec().width, sheet.spec().height, rgb, {}, metadata);
+  writeImages(options.outputs, sheetW, sheetH, rgb, {}, metadata);
   return 0;
 }
 

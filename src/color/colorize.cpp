@@ -1,12 +1,11 @@
 #include "fieldray/color/colorize.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+
+#include "fieldray/io/image/image_codec.h"
 
 namespace fieldray {
 namespace {
@@ -156,13 +155,22 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
   for (std::size_t i = 3 * std::size_t(width) * height; i < rgb.size(); i += 3)
     for (int c = 0; c < 3; ++c) rgb[i + c] = float(color.background[c]);
   const LegendScale scale = legendScale(color, ranges, units, width >= 480 ? 5 : 3);
-  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height + rows, 3, OIIO::TypeDesc::FLOAT), rgb.data());
+  const ImageCodec& codec = imageCodec();
   const std::string font = labelFont();
   const int size = std::max(9, rows / 5);
-  const float white[3] = {1, 1, 1};
+  auto label = [&](int x, int y, const std::string& text, int align) {
+    CodecText t;
+    t.x = x;
+    t.y = y;
+    t.size = size;
+    t.text = text;
+    t.font = font;
+    t.align = align;
+    codec.drawText(rgb.data(), width, height + rows, t);
+  };
   const int x0 = width / 10, x1 = width - width / 10;
   if (scale.ticks.empty()) {
-    OIIO::ImageBufAlgo::render_text(buf, x0, height + rows / 2, scale.caption, size, font, white);
+    label(x0, height + rows / 2, scale.caption, -1);
     return;
   }
   const LegendChannel::Role role = varyingChannel(color, ranges).role;
@@ -176,15 +184,12 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
     const int x = std::min(x1 - 1, x0 + int(std::lround(f * (x1 - x0 - 1))));
     for (int y = barBottom; y < barBottom + std::max(2, rows / 16); ++y)
       for (int c = 0; c < 3; ++c) rgb[3 * (std::size_t(y) * width + x) + c] = 1;
-    using Align = OIIO::ImageBufAlgo::TextAlignX;
-    const Align align = k == 0                        ? Align::Left
-                        : k + 1 == scale.ticks.size() ? Align::Right
-                                                      : Align::Center;
-    OIIO::ImageBufAlgo::render_text(buf, x, barBottom + rows / 16 + size, shortNumber(value), size,
-                                    font, white, align);
+    label(x, barBottom + rows / 16 + size, shortNumber(value),
+          k == 0                        ? -1
+          : k + 1 == scale.ticks.size() ? 1
+                                        : 0);
   }
-  OIIO::ImageBufAlgo::render_text(buf, width / 2, height + rows - rows / 10, scale.caption, size,
-                                  font, white, OIIO::ImageBufAlgo::TextAlignX::Center);
+  label(width / 2, height + rows - rows / 10, scale.caption, 0);
 }
 
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,

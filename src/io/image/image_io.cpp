@@ -1,7 +1,5 @@
 #include "fieldray/io/image/image_io.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "fieldray/io/image/image_codec.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/temp_files.h"
 
@@ -66,27 +65,6 @@ std::string outputTarget(const std::string& path) {
   return target.string();
 }
 
-namespace {
-
-/// Writes one image to `temp` and reads it back whole: a write that failed silently (a full
-/// disk, a file-size limit) is caught here rather than renamed into place.
-void writeVerified(const fs::path& temp, const std::string& path, const OIIO::ImageSpec& spec,
-                   const void* pixels, OIIO::TypeDesc type) {
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw InputError(path, "", "cannot write this format: " + OIIO::geterror());
-  if (!(out->open(temp.string(), spec) && out->write_image(type, pixels) && out->close()))
-    throw InputError(path, "", "cannot write image: " + out->geterror());
-  auto in = OIIO::ImageInput::open(temp.string());
-  std::vector<float> back(std::size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in || !in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, back.data()))
-    throw InputError(path, "",
-                     "the image did not read back whole (disk full or a file-size "
-                     "limit?): " +
-                         OIIO::geterror());
-}
-
-}  // namespace
-
 std::vector<unsigned char> toEightBit(const std::vector<float>& rgb) {
   std::vector<unsigned char> bytes(rgb.size());
   for (std::size_t i = 0; i < rgb.size(); ++i)
@@ -96,13 +74,8 @@ std::vector<unsigned char> toEightBit(const std::vector<float>& rgb) {
 
 std::vector<unsigned char> encodePng(int w, int h, const std::vector<float>& rgb) {
   std::vector<unsigned char> file;
-  OIIO::Filesystem::IOVecOutput proxy(file);
-  auto out = OIIO::ImageOutput::create("png", &proxy);
-  const std::vector<unsigned char> bytes = toEightBit(rgb);
-  const OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
-  if (!out || !(out->open("memory.png", spec) &&
-                out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) && out->close()))
-    throw std::runtime_error("cannot encode a PNG in memory: " + OIIO::geterror());
+  const std::string error = imageCodec().encodePng(w, h, toEightBit(rgb).data(), file);
+  if (!error.empty()) throw std::runtime_error(error);
   return file;
 }
 
@@ -134,16 +107,20 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
       // A legend adds rows below the data to the colour image only; the channels read 0 there.
       const int rows = int(rgb.size() / (3 * std::size_t(w)));
       const std::size_t n = std::size_t(w) * rows, data = std::size_t(w) * h;
-      const int channels = exr ? 3 + int(extra.size()) : 3;
-      OIIO::ImageSpec spec(w, rows, channels, exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-      if (rows > h) spec.attribute(kLegendRowsKey, rows - h);
+      CodecImage image;
+      image.width = w;
+      image.height = rows;
+      image.channels = exr ? 3 + int(extra.size()) : 3;
+      image.eightBit = !exr;
+      if (rows > h) image.ints.emplace_back(kLegendRowsKey, rows - h);
+      image.strings = metadata;
       std::vector<float> floats;
       std::vector<unsigned char> bytes;
       if (exr) {
-        spec.channelnames = {"R", "G", "B"};
-        for (const NamedChannel& c : extra) spec.channelnames.push_back(c.name);
-        spec.alpha_channel = -1;  // "A" is the opacity property, not a compositing alpha
-        spec.attribute("compression", "zip");
+        image.channelNames = {"R", "G", "B"};
+        for (const NamedChannel& c : extra) image.channelNames.push_back(c.name);
+        image.compression = "zip";
+        const int channels = image.channels;
         floats.resize(n * channels);
         for (std::size_t i = 0; i < n; ++i) {
           float* px = &floats[channels * i];
@@ -154,10 +131,10 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
       } else {
         bytes = toEightBit(rgb);
       }
-      for (const auto& [key, value] : metadata) spec.attribute(key, value);
-      writeVerified(staged.back().temp, path, spec,
-                    exr ? static_cast<const void*>(floats.data()) : bytes.data(),
-                    exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+      const std::string error =
+          imageCodec().writeVerified(staged.back().temp.string(), path, image,
+                                     exr ? static_cast<const void*>(floats.data()) : bytes.data());
+      if (!error.empty()) throw InputError(path, "", error);
     }
   } catch (...) {
     removeTemps();  // all or nothing: no output replaced
@@ -175,36 +152,37 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
 }
 
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "", "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
+  CodecImage spec;
+  std::vector<float> pixels;
+  const std::string error = imageCodec().read(path, 64u * 1024 * 1024, spec, pixels);
+  if (!error.empty()) throw InputError(path, "", error);
+  auto channelIndex = [&](const char* name) {
+    const auto it = std::find(spec.channelNames.begin(), spec.channelNames.end(), name);
+    return it == spec.channelNames.end() ? -1 : int(it - spec.channelNames.begin());
+  };
   int index[5];
   for (int c = 0; c < 5; ++c) {
-    index[c] = spec.channelindex(kPropertyChannels[c]);
+    index[c] = channelIndex(kPropertyChannels[c]);
     if (index[c] < 0)
       throw InputError(path, "",
                        std::string("not a property image: no channel ") + kPropertyChannels[c]);
   }
-  if (spec.width <= 0 || spec.height <= 0 || double(spec.width) * spec.height > 64.0 * 1024 * 1024)
-    throw InputError(path, "", "image size out of range");
-  const int legendRows = spec.get_int_attribute(kLegendRowsKey, 0);
+  int legendRows = 0;
+  for (const auto& [key, value] : spec.ints)
+    if (key == kLegendRowsKey) legendRows = value;
   if (legendRows < 0 || legendRows >= spec.height)
     throw InputError(path, "", std::string(kLegendRowsKey) + " out of range");
-  std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw InputError(path, "", "cannot read pixels: " + in->geterror());
   PropertyImage image(spec.width, spec.height - legendRows);  // the legend's rows hold no data
   std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
-    for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.nchannels + index[c]];
+    for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.channels + index[c]];
   int surface[5];
   bool haveSurfaces = true;
-  for (int c = 0; c < 5; ++c)
-    haveSurfaces &= (surface[c] = spec.channelindex(kSurfaceChannels[c])) >= 0;
+  for (int c = 0; c < 5; ++c) haveSurfaces &= (surface[c] = channelIndex(kSurfaceChannels[c])) >= 0;
   if (haveSurfaces) {
     image.addSurfaceChannels();
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-      const float* px = &pixels[i * spec.nchannels];
+      const float* px = &pixels[i * spec.channels];
       image.surfaceW[i] = px[surface[0]];
       image.surfaceT[i] = px[surface[1]];
       image.surfaceR[i] = px[surface[2]];
@@ -212,10 +190,7 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
       image.surfaceB[i] = px[surface[4]];
     }
   }
-  metadata.clear();
-  for (const auto& attr : spec.extra_attribs)
-    if (attr.type() == OIIO::TypeDesc::STRING)
-      metadata.emplace_back(attr.name().string(), attr.get_string());
+  metadata = std::move(spec.strings);
   return image;
 }
 

@@ -1,4 +1,5 @@
-// Image files through OpenImageIO (docs/design.md §4). `.exr`: float32 R,G,B (the colour-mapped
+// Image files through OpenImageIO, in the image module loaded on first use (image_codec.h;
+// docs/design.md §4). `.exr`: float32 R,G,B (the colour-mapped
 // image) and M,D,I,C,A (raw properties) plus metadata; `.png`, `.tif`, `.jpg`: 8-bit colour. Every
 // write is atomic: a temporary file in the target folder, renamed over the target at the end,
 // so an error never leaves a partial file nor touches an existing one.
