@@ -26,6 +26,7 @@ add_library(fieldray_core STATIC
   src/io/formats.cpp
   src/io/image/image_io.cpp
   src/io/image/image_module.cpp
+  src/io/image/png_file.cpp
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp
   src/io/mesh/mesh_ply.cpp
@@ -68,7 +69,7 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 target_link_libraries(fieldray_core
   PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
+  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB PNG::PNG ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
           ${CMAKE_DL_LIBS})
 fieldray_target_options(fieldray_core)
 # Linked into the Python module too, which is a shared object.

@@ -9,6 +9,7 @@ find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 # teem's libnrrd (Debian libteem-dev ships a library, no usable CMake target)
 find_library(TEEM_LIBRARY teem REQUIRED)
 # libsegyio (Debian libsegyio-dev): SEG-Y

@@ -1,7 +1,10 @@
 // The first hour of a new user (issue #16): `fieldray render FILE` (a quick look at a field
 // file, the framing camera, --size, --view, --save-scene), warnings, messages and info.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -308,6 +311,60 @@ TEST(Messages, SweepValuesMayBeArrays) {
                     dir.file("x.png"))
                 .find("unbalanced brackets"),
             std::string("fieldray: error: --set-grid field.range: ").size());
+}
+
+/// Runs fieldray with the dynamic loader's log (LD_DEBUG=files) and says whether
+/// OpenImageIO was loaded.
+bool loadsOpenImageIo(const std::string& args) {
+  ::setenv("LD_DEBUG", "files", 1);
+  std::string err;
+  const int rc = runFieldray(args, &err);
+  ::unsetenv("LD_DEBUG");
+  EXPECT_EQ(rc, 0) << args << "\n" << err.substr(0, 2000);
+  return err.find("libOpenImageIO.so") != std::string::npos;
+}
+
+TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {
+  // Item 7: the image module (OpenImageIO, ~250 libraries) stays unloaded unless a command
+  // writes or reads a format other than PNG; the PNG written by the core's libpng path holds
+  // exactly round(255 · clamp(R, G, B)) of the same render's EXR.
+  TempDir dir;
+  const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
+  const std::string small = " -q --set image.width=40 --set image.height=30";
+  EXPECT_FALSE(loadsOpenImageIo("--version"));
+  EXPECT_FALSE(loadsOpenImageIo("info " + scene));
+  EXPECT_FALSE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.png")));
+  EXPECT_TRUE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.exr")));
+
+  auto read = [](const std::string& path, int& channels) {
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path;
+    if (!in) return std::vector<float>();
+    EXPECT_EQ(in->spec().width, 40);
+    EXPECT_EQ(in->spec().height, 30);
+    channels = in->spec().nchannels;
+    std::vector<float> px(std::size_t(in->spec().image_pixels()) * channels);
+    in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data());
+    return px;
+  };
+  int pngChannels = 0, exrChannels = 0;
+  const std::vector<float> png = read(dir.file("a.png"), pngChannels);
+  const std::vector<float> exr = read(dir.file("a.exr"), exrChannels);
+  ASSERT_EQ(pngChannels, 3);
+  ASSERT_GE(exrChannels, 8);
+  int lit = 0;
+  for (std::size_t i = 0; i < 40 * 30; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float want =
+          std::lround(std::clamp(exr[i * exrChannels + c], 0.0f, 1.0f) * 255) / 255.0f;
+      ASSERT_FLOAT_EQ(png[3 * i + c], want) << "pixel " << i << " channel " << c;
+      lit += want > 0;
+    }
+  EXPECT_GT(lit, 300);  // not a black image
+  // The PNG keeps the scene as text, as the EXR does.
+  auto in = OIIO::ImageInput::open(dir.file("a.png"));
+  ASSERT_TRUE(in);
+  EXPECT_NE(in->spec().get_string_attribute("fieldray:scene").find("charges"), std::string::npos);
 }
 
 }  // namespace

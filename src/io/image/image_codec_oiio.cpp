@@ -1,7 +1,6 @@
 // The image module (image_codec.h): OpenImageIO behind the ImageCodec interface. This file is
 // the only one that includes OpenImageIO; it is built into libfieldray_image.so, which the core
 // opens with dlopen on first use. No exception leaves it: each call answers "" or what failed.
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
@@ -52,20 +51,6 @@ class OiioCodec final : public ImageCodec {
       if (!in || !in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, back.data()))
         return "the image did not read back whole (disk full or a file-size limit?): " +
                OIIO::geterror();
-      return "";
-    });
-  }
-
-  std::string encodePng(int width, int height, const unsigned char* rgb,
-                        std::vector<unsigned char>& file) const override {
-    return guarded([&]() -> std::string {
-      file.clear();
-      OIIO::Filesystem::IOVecOutput proxy(file);
-      auto out = OIIO::ImageOutput::create("png", &proxy);
-      const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-      if (!out || !(out->open("memory.png", spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb) &&
-                    out->close()))
-        return "cannot encode a PNG in memory: " + OIIO::geterror();
       return "";
     });
   }

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "fieldray/io/image/image_codec.h"
+#include "fieldray/io/image/png_file.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/temp_files.h"
 
@@ -74,10 +76,33 @@ std::vector<unsigned char> toEightBit(const std::vector<float>& rgb) {
 
 std::vector<unsigned char> encodePng(int w, int h, const std::vector<float>& rgb) {
   std::vector<unsigned char> file;
-  const std::string error = imageCodec().encodePng(w, h, toEightBit(rgb).data(), file);
+  const std::string error = encodePngFile(w, h, toEightBit(rgb).data(), {}, file);
   if (!error.empty()) throw std::runtime_error(error);
   return file;
 }
+
+namespace {
+
+/// Writes encoded bytes to `temp` and reads them back: a write that failed silently (a full
+/// disk, a file-size limit) is caught here rather than renamed into place.
+void writeBytesVerified(const fs::path& temp, const std::string& path,
+                        const std::vector<unsigned char>& bytes) {
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) throw InputError(path, "", "cannot write image (disk full or a file-size limit?)");
+  }
+  std::ifstream in(temp, std::ios::binary);
+  std::vector<unsigned char> back(bytes.size() + 1);
+  in.read(reinterpret_cast<char*>(back.data()), std::streamsize(back.size()));
+  if (std::size_t(in.gcount()) != bytes.size() ||
+      !std::equal(bytes.begin(), bytes.end(), back.begin()))
+    throw InputError(path, "",
+                     "the image did not read back whole (disk full or a file-size limit?)");
+}
+
+}  // namespace
 
 void writeImage(const std::string& path, int w, int h, const std::vector<float>& rgb,
                 const std::vector<NamedChannel>& extra, const ImageMetadata& metadata) {
@@ -130,6 +155,15 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
         }
       } else {
         bytes = toEightBit(rgb);
+      }
+      if (extensionOf(path) == ".png") {  // libpng in the core: no image module to open
+        std::vector<unsigned char> file;
+        std::vector<std::pair<std::string, std::string>> text = metadata;
+        for (const auto& [key, value] : image.ints) text.emplace_back(key, std::to_string(value));
+        const std::string error = encodePngFile(w, rows, bytes.data(), text, file);
+        if (!error.empty()) throw InputError(path, "", error);
+        writeBytesVerified(staged.back().temp, path, file);
+        continue;
       }
       const std::string error =
           imageCodec().writeVerified(staged.back().temp.string(), path, image,

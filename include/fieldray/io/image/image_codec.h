@@ -1,6 +1,6 @@
 // The image module's interface (docs/design.md §6, "Start-up"). Everything fieldray does with
-// OpenImageIO — writing and reading image files, encoding a PNG in memory, drawing legend and
-// sweep labels — lives in a separate shared object, `libfieldray_image.so`, opened with dlopen
+// OpenImageIO — writing EXR, TIFF and JPEG files, reading images, drawing legend and sweep
+// labels — lives in a separate shared object, `libfieldray_image.so`, opened with dlopen
 // the first time an image is touched. Debian's libOpenImageIO brings ~250 shared libraries and
 // ~90k symbol relocations, bound at load: linked into the binary it cost every process
 // (`--version`, `info`, a 64² render) 0.25–0.4 s before `main`. Only plain C++ types cross the
@@ -16,7 +16,7 @@
 namespace fieldray {
 
 /// Bumped whenever this interface changes; the loader refuses a module built with another.
-inline constexpr int kImageCodecAbi = 1;
+inline constexpr int kImageCodecAbi = 2;
 
 /// An image's layout and attributes, as written or as read. Pixels are interleaved, top row
 /// first, `channels` per pixel.
@@ -46,10 +46,6 @@ class ImageCodec {
   /// limit) is reported.
   virtual std::string writeVerified(const std::string& file, const std::string& formatPath,
                                     const CodecImage& image, const void* pixels) const = 0;
-
-  /// The bytes of a PNG file of an 8-bit RGB image.
-  virtual std::string encodePng(int width, int height, const unsigned char* rgb,
-                                std::vector<unsigned char>& file) const = 0;
 
   /// Reads a whole image as float32 with its string and integer attributes; an image of more
   /// than `maxPixels` pixels is refused before its pixels are read.
