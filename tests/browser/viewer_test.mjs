@@ -134,7 +134,8 @@ try {
   assert.equal(renders.length, before, 'a colour control made a render request');
   const recoloured = await canvasRgb(page);
   assert.ok(changedPixels(recoloured, shown) > 1000, 'the colour control changed the picture');
-  fieldray('color', 'props.exr', '--set', 'color.value.percentile=[0,90]', '--set', 'color.map="viridis"', '-o', 'reference-viridis.png');
+  const lowPercentile = scene.color.value.percentile[0];  // the scene's, which the slider keeps
+  fieldray('color', 'props.exr', '--set', `color.value.percentile=[${lowPercentile},90]`, '--set', 'color.map="viridis"', '-o', 'reference-viridis.png');
   figures.recolouredMaxDifference = maxDifference(recoloured, readRgb(path.join(outDir, 'reference-viridis.png')));
   assert.ok(figures.recolouredMaxDifference <= 1, `recoloured canvas vs fieldray color: ${figures.recolouredMaxDifference}/255`);
   const remap = await page.evaluate(() => {
