@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer pass (README "Hostile input"; run by hand until its open findings are fixed): the
+# The sanitizer pass (README "Hostile input"; .ci/run runs it after the release suite): the
 # whole test suite built with clang under AddressSanitizer and UndefinedBehaviorSanitizer in
 # build-sanitize/, and every libFuzzer target of tests/fuzz for FIELDRAY_FUZZ_SECONDS (default
 # 20) each from its seed corpus. Any sanitizer report, fuzz finding or failing test fails it.
@@ -13,4 +13,4 @@ cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan-suppressions.txt"
-ctest --test-dir build-sanitize --output-on-failure
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"  # the fuzz entries run alone

@@ -8,7 +8,8 @@
 #     at 64^2 against one frame;
 #  4. a sparse 300-blob cloud against vdb_render (issue #11);
 #  5. convert of a 512^3 float32 volume;
-#  6. 20 renders of one loaded 256^3 field from Python against 20 CLI processes (issue #14).
+#  6. 20 renders of one loaded 256^3 field from Python against 20 CLI processes (issue #14);
+#  7. process start and small renders against `oiiotool --version` (issue #16).
 # Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -101,3 +102,17 @@ cat "$tmp/convert.txt"
 # Issue #14: one loaded field rendered 20 times from Python against 20 CLI processes.
 printf '\n'
 PYTHONPATH="$root/build/python" /usr/bin/python3 "$root/tests/bench/python_bench.py" "$root/build/fieldray"
+
+# Issue #16: process start. OpenImageIO is opened only by commands that write or read a format
+# other than PNG (the image module); `oiiotool --version` is the cost of loading it, the peer.
+fr() { "$root/build/fieldray" "$@"; }
+scene=$root/scenes/two-charges.json
+small=(--set image.width=64 --set image.height=64)
+printf '\nprocess start and small renders (best of 5, whole process):\n'
+printf '  oiiotool --version          %6.3f s   (loading OpenImageIO and its libraries)\n' "$(best oiiotool --version)"
+printf '  fieldray --version          %6.3f s\n' "$(best fr --version)"
+printf '  fieldray info sphere.vdb    %6.3f s\n' "$(best fr info "$root/../shared/data/vdb/sphere.vdb")"
+printf '  fieldray info two-charges   %6.3f s\n' "$(best fr info "$scene")"
+printf '  render two-charges 64^2 PNG %6.3f s\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.png")"
+printf '  render two-charges 64^2 EXR %6.3f s   (opens the image module)\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
+printf '  render two-charges 512^2 PNG%6.3f s   (the Quick start)\n' "$(best fr render "$scene" -q -o "$tmp/q.png")"

@@ -132,6 +132,10 @@ TEST(Ply, HostileCountsAndIndicesNameTheProblem) {
   expectRefused(header + vertices + "3 0 1\n", "runs past the file's end");
   expectRefused(header + vertices + "3 0 1           \n", "ends before");
   expectRefused(header + vertices + "3 0 1.5 2\n", "not a number");
+  expectRefused(header + vertices + "3 0 inf 2\n", "not a number");
+  // Found by fuzzing: an index far beyond any integer type (its message once cast it to one).
+  expectRefused(header + vertices + "3 0 6e25 2\n", "refers to vertex 6");
+  expectRefused(header + vertices + "1e300 0 1 2\n", "a list of 1e+300 items");
   expectRefused(header + vertices + "200 0 1 2\n", "runs past the file's end");
   std::string huge = header;
   huge.replace(huge.find("vertex 3"), 8, "vertex 1000000000");

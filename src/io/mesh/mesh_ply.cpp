@@ -58,6 +58,14 @@ std::size_t scalarBytes(Scalar s) {
   return 1;
 }
 
+/// A value read for an integer property, for a message: it may be far outside any integer type.
+std::string integerText(double v) {
+  if (std::abs(v) < 1e15) return std::to_string(std::int64_t(v));
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
 bool isInteger(Scalar s) { return s != Scalar::Float32 && s != Scalar::Float64; }
 
 struct Property {
@@ -140,7 +148,7 @@ class Body {
     double value = 0;
     const auto r = std::from_chars(p, end, value);
     if (r.ec != std::errc() || (r.ptr < end && !std::isspace(static_cast<unsigned char>(*r.ptr))) ||
-        (isInteger(s) && value != std::floor(value)))
+        (isInteger(s) && !(std::isfinite(value) && value == std::floor(value))))
       fail(std::string(what) + " is not a number at byte " + std::to_string(p - bytes_.data()));
     at_ = std::size_t(r.ptr - bytes_.data());
     return value;
@@ -279,15 +287,14 @@ TriangleMesh loadPlyMesh(const std::string& file, const std::string& jsonPath) {
         const double n = body.read(p.count, "a list length");
         if (n < 0 ||
             n > double(body.left()) / (encoding == Encoding::Ascii ? 2 : scalarBytes(p.item)))
-          fail("a list of " + std::to_string(std::int64_t(n)) + " items in element \"" + e.name +
-               "\" " + std::to_string(item) + " runs past the file's end");
+          fail("a list of " + integerText(n) + " items in element \"" + e.name + "\" " +
+               std::to_string(item) + " runs past the file's end");
         polygon.resize(std::size_t(n));
         for (double& v : polygon) v = body.read(p.item, "a list item");
         if (int(i) != indices) continue;
         for (double v : polygon)
           if (v < 0 || v > double(std::numeric_limits<std::uint32_t>::max()))
-            fail("face " + std::to_string(item) + " refers to vertex " +
-                 std::to_string(std::int64_t(v)));
+            fail("face " + std::to_string(item) + " refers to vertex " + integerText(v));
         // A fan: exact for the triangles and convex polygons PLY files hold in practice.
         for (std::size_t k = 2; k < polygon.size(); ++k)
           mesh.triangles.push_back({std::uint32_t(polygon[0]), std::uint32_t(polygon[k - 1]),
