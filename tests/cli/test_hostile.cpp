@@ -65,6 +65,17 @@ TEST_F(Hostile, FoldersAndEmptyNamesAsDataFiles) {
   write();
   expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
                  {"e.mhd", "field.file", "ElementDataFile is empty"});
+  // Found by fuzzing: a compressed MetaImage whose data file is a folder (or a name of NULs,
+  // which became the folder) threw from the stream's first read: exit 1, an abort under a fuzzer.
+  test::fs::create_directories(dir.file("sub"));
+  for (const std::string& name : {std::string("sub"), std::string("\0\0x", 3)}) {
+    test::writeText(dir.file("e.mhd"),
+                    "NDims = 3\nDimSize = 2 2 2\nElementType = MET_FLOAT\n"
+                    "CompressedData = True\nElementDataFile = " +
+                        name + "\n");
+    expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
+                   {"e.mhd", "field.file", name == "sub" ? "is a directory" : "NUL byte"});
+  }
 }
 
 TEST_F(Hostile, ColorRefusesItsInputByAnotherName) {

@@ -9,10 +9,12 @@
 namespace fieldray {
 namespace {
 
-TEST(PowerFunction, IntegerFastPathMatchesPow) {
-  for (double e : {1.0, 2.0, 6.0, 11.0, 2.5, 0.3})
-    for (double x : {0.0, 0.1, 0.5, 0.99, 1.0})
-      EXPECT_NEAR(PowerFunction(e)(x), std::pow(x, e), 1e-15) << e << " " << x;
+TEST(PowerFunction, IntegerAndHalfIntegerFastPathsMatchPow) {
+  for (double e : {1.0, 2.0, 6.0, 11.0, 0.5, 1.5, 2.5, 10.5, 0.3, 1.7})
+    for (double x : {0.0, 1e-300, 0.1, 0.5, 0.99, 1.0}) {
+      const double want = std::pow(x, e);
+      EXPECT_NEAR(PowerFunction(e)(x), want, 2e-15 * want + 1e-300) << e << " " << x;
+    }
 }
 
 TEST(Integrator, ConstantDensityClosedForm) {

@@ -87,18 +87,28 @@ class PowerFunction {
   explicit PowerFunction(double exponent)
       : exponent_(exponent),
         integer_(exponent == std::floor(exponent) && exponent >= 1 && exponent <= 64 ? int(exponent)
-                                                                                     : 0) {}
+                                                                                     : 0),
+        // x^(n + 1/2) as x^n · √x: std::pow was half of a γ = 1.5 render (two-charges.json).
+        halfInteger_(!integer_ && 2 * exponent == std::floor(2 * exponent) && exponent > 0 &&
+                             exponent <= 64
+                         ? int(exponent - 0.5)
+                         : -1) {}
   double operator()(double x) const {
-    if (integer_ == 0) return std::pow(x, exponent_);
-    double result = 1, base = x;
-    for (int n = integer_; n; n >>= 1, base *= base)
-      if (n & 1) result *= base;
-    return result;
+    if (integer_) return integerPower(x, integer_);
+    if (halfInteger_ >= 0) return integerPower(x, halfInteger_) * std::sqrt(x);
+    return std::pow(x, exponent_);
   }
 
  private:
+  static double integerPower(double x, int n) {
+    double result = 1, base = x;
+    for (; n; n >>= 1, base *= base)
+      if (n & 1) result *= base;
+    return result;
+  }
   double exponent_;
   int integer_;
+  int halfInteger_;
 };
 
 /// Accumulates PropertySet over linear segments. One instance per thread; reset per ray.

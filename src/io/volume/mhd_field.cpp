@@ -87,8 +87,17 @@ MhdData readMhdHeader(const FieldDesc& desc) {
   if (data == "LOCAL") {
     raw.byteOffset = std::uintmax_t(in.tellg());
   } else {
+    if (data.find('\0') != std::string::npos) throw fail("ElementDataFile contains a NUL byte");
     const std::filesystem::path p(data);
     raw.file = (p.is_absolute() ? p : std::filesystem::path(desc.file).parent_path() / p).string();
+    // A folder opens as a stream and throws on its first read (found by fuzzing).
+    std::error_code ec;
+    const auto type = std::filesystem::status(raw.file, ec).type();
+    if (type == std::filesystem::file_type::directory)
+      throw fail("ElementDataFile \"" + data + "\" is a directory");
+    if (!ec && type != std::filesystem::file_type::regular &&
+        type != std::filesystem::file_type::not_found)
+      throw fail("ElementDataFile \"" + data + "\" is not a regular file");
   }
   return {raw, compressed};
 }
