@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "test_util.h"
@@ -76,6 +77,31 @@ TEST_F(Hostile, FoldersAndEmptyNamesAsDataFiles) {
     expectRejected("render " + dir.file("s.json") + " -o " + dir.file("o.png"),
                    {"e.mhd", "field.file", name == "sub" ? "is a directory" : "NUL byte"});
   }
+}
+
+TEST_F(Hostile, ExrAttributesClaimingMoreThanTheFileAreRefusedBeforeOpenExrAllocates) {
+  // Found by fuzzing `color`: OpenEXR allocates an attribute by its claimed size, so a small
+  // file whose string claims 1.9 GB took 2.3 GB. Patched here into a real property image.
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  std::string bytes = test::readText(dir.file("p.exr"));
+  const std::string key = std::string("fieldray:model") + '\0' + "string" + '\0';
+  const auto at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::int32_t huge = 1929379881;
+  std::memcpy(&bytes[at + key.size()], &huge, 4);
+  test::writeText(dir.file("big.exr"), bytes);
+  expectRejected("color " + dir.file("big.exr") + " -o " + dir.file("c.png"),
+                 {"big.exr", "fieldray:model", "claims 1929379881 bytes"});
+  // A data window beyond the pixel limit.
+  bytes = test::readText(dir.file("p.exr"));
+  const std::string window = std::string("dataWindow") + '\0' + "box2i" + '\0';
+  const auto w = bytes.find(window);
+  ASSERT_NE(w, std::string::npos);
+  const std::int32_t far = 1 << 30;
+  std::memcpy(&bytes[w + window.size() + 4 + 12], &far, 4);  // yMax
+  test::writeText(dir.file("tall.exr"), bytes);
+  expectRejected("color " + dir.file("tall.exr") + " -o " + dir.file("c.png"),
+                 {"tall.exr", "data window"});
 }
 
 TEST_F(Hostile, ColorRefusesItsInputByAnotherName) {

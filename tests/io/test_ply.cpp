@@ -141,6 +141,12 @@ TEST(Ply, HostileCountsAndIndicesNameTheProblem) {
   huge.replace(huge.find("vertex 3"), 8, "vertex 1000000000");
   expectRefused(huge + vertices, "claims 1000000000 items");
   expectRefused("ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header");
+  // Found by fuzzing: an element of no properties and 1.6e13 items holds no bytes; it is
+  // skipped at once (this test would time out otherwise).
+  std::string empty = header;
+  empty.insert(empty.find("element face"), "element nothing 16666666666333\n");
+  test::writeText(path, empty + vertices + "3 0 1 2\n");
+  EXPECT_EQ(loadPlyMesh(path, "m").triangles.size(), 1u);
   expectRefused("ply\nformat ascii 2.0\nend_header\n", "format version");
   expectRefused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n",
                 "without x, y and z");

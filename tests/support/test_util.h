@@ -52,6 +52,12 @@ inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+/// A whole file's bytes.
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 /// ../shared/data beside the checkout, or empty when absent.
 inline std::string sharedData(const std::string& relative) {
   const fs::path p = fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data" / relative;

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "fieldray/io/image/image_codec.h"
@@ -15,6 +17,9 @@
 
 namespace fieldray {
 namespace fs = std::filesystem;
+
+/// The largest property image `color` and Python read (64 Mi pixels, 2.5 GB as float32 ×10).
+constexpr std::size_t kMaxPropertyImagePixels = 64u * 1024 * 1024;
 namespace {
 
 std::string extensionOf(const std::string& path) {
@@ -185,10 +190,70 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
   }
 }
 
+namespace {
+
+/// The attributes of an OpenEXR header against the file, before OpenImageIO reads it: OpenEXR
+/// allocates each attribute's value by its claimed size (a 2.8 kB file claiming a 1.9 GB string
+/// took 2.3 GB, found by fuzzing) and its line-offset table by the data window's height.
+/// Written by hand: neither library offers a validating header read. Layout (OpenEXR file
+/// format): magic, version, then (name\0 type\0 int32 size, value)… ending in an empty name;
+/// a multi-part file repeats headers until an empty one.
+void checkExrHeader(const std::string& path, std::size_t maxPixels) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto fail = [&](const std::string& why) {
+    throw InputError(path, "", "not a valid EXR file: " + why);
+  };
+  std::int32_t magic = 0, version = 0;
+  if (bytes.size() < 8) fail("shorter than its header");
+  std::memcpy(&magic, bytes.data(), 4);
+  std::memcpy(&version, bytes.data() + 4, 4);
+  if (magic != 20000630) return;  // not OpenEXR: OpenImageIO says what it is
+  const bool multipart = version & 0x1000;
+  std::size_t at = 8;
+  auto text = [&](const char* what) {
+    const std::size_t end = bytes.find('\0', at);
+    if (end == std::string::npos || end - at > 255) fail(std::string("an unterminated ") + what);
+    std::string out = bytes.substr(at, end - at);
+    at = end + 1;
+    return out;
+  };
+  for (int part = 0;; ++part) {
+    bool any = false;
+    for (;;) {
+      const std::string name = text("attribute name");
+      if (name.empty()) break;
+      any = true;
+      const std::string type = text("attribute type");
+      std::int32_t size = 0;
+      if (bytes.size() - at < 4) fail("the file ends inside attribute \"" + name + "\"");
+      std::memcpy(&size, bytes.data() + at, 4);
+      at += 4;
+      if (size < 0 || std::size_t(size) > bytes.size() - at)
+        fail("attribute \"" + name + "\" claims " + std::to_string(size) +
+             " bytes, more than the file holds");
+      if (name == "dataWindow" && type == "box2i" && size == 16) {
+        std::int32_t box[4];
+        std::memcpy(box, bytes.data() + at, 16);
+        const double w = double(box[2]) - box[0] + 1, h = double(box[3]) - box[1] + 1;
+        if (!(w >= 1 && h >= 1 && w * h <= double(maxPixels)))
+          fail("a data window of " + std::to_string(std::int64_t(w)) + " x " +
+               std::to_string(std::int64_t(h)) + " pixels");
+      }
+      at += std::size_t(size);
+    }
+    if (!multipart || !any) break;
+    if (part > 1000) fail("too many parts");
+  }
+}
+
+}  // namespace
+
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
+  checkExrHeader(path, kMaxPropertyImagePixels);
   CodecImage spec;
   std::vector<float> pixels;
-  const std::string error = imageCodec().read(path, 64u * 1024 * 1024, spec, pixels);
+  const std::string error = imageCodec().read(path, kMaxPropertyImagePixels, spec, pixels);
   if (!error.empty()) throw InputError(path, "", error);
   auto channelIndex = [&](const char* name) {
     const auto it = std::find(spec.channelNames.begin(), spec.channelNames.end(), name);

@@ -273,6 +273,9 @@ TriangleMesh loadPlyMesh(const std::string& file, const std::string& jsonPath) {
       sawVertices = true;
       mesh.vertices.reserve(e.count);
     }
+    // An element without properties holds no bytes, whatever its count (found by fuzzing:
+    // 1.6e13 empty items took hours to "read").
+    if (e.properties.empty()) continue;
     std::vector<double> polygon;
     for (std::uint64_t item = 0; item < e.count; ++item) {
       Vec3d position(0, 0, 0);
