@@ -102,6 +102,18 @@ TEST_F(Hostile, ExrAttributesClaimingMoreThanTheFileAreRefusedBeforeOpenExrAlloc
   test::writeText(dir.file("tall.exr"), bytes);
   expectRejected("color " + dir.file("tall.exr") + " -o " + dir.file("c.png"),
                  {"tall.exr", "data window"});
+  // A channel whose sampling OpenEXR would size its buffers by (a garbled list took 1.8 GB).
+  bytes = test::readText(dir.file("p.exr"));
+  const std::string list = std::string("channels") + '\0' + "chlist" + '\0';
+  const auto l = bytes.find(list);
+  ASSERT_NE(l, std::string::npos);
+  const std::size_t first = l + list.size() + 4;  // the first channel's name
+  const std::size_t fields = bytes.find('\0', first) + 1;
+  const std::int32_t sampling = 1 << 20;
+  std::memcpy(&bytes[fields + 8], &sampling, 4);
+  test::writeText(dir.file("sampled.exr"), bytes);
+  expectRejected("color " + dir.file("sampled.exr") + " -o " + dir.file("c.png"),
+                 {"sampled.exr", "sampling"});
 }
 
 TEST_F(Hostile, ColorRefusesItsInputByAnotherName) {

@@ -219,7 +219,7 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
     return out;
   };
   for (int part = 0;; ++part) {
-    bool any = false;
+    bool any = false, sawChannels = false, sawWindow = false;
     for (;;) {
       const std::string name = text("attribute name");
       if (name.empty()) break;
@@ -232,7 +232,28 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       if (size < 0 || std::size_t(size) > bytes.size() - at)
         fail("attribute \"" + name + "\" claims " + std::to_string(size) +
              " bytes, more than the file holds");
+      if (name == "channels" && type == "chlist") {
+        // Each: name\0, int32 pixel type, uint8 linear, 3 reserved, int32 x and y sampling;
+        // then \0. OpenEXR sizes its line buffers from these unchecked (a 371-byte file with
+        // a garbled list took 1.8 GB, found by fuzzing); fieldray writes sampling 1 only.
+        std::size_t c = at;
+        const std::size_t end = at + std::size_t(size);
+        for (int n = 0;; ++n) {
+          const std::size_t zero = bytes.find('\0', c);
+          if (zero == std::string::npos || zero >= end || n > 64) fail("a damaged channel list");
+          if (zero == c) break;
+          if (end - (zero + 1) < 16) fail("a damaged channel list");
+          std::int32_t fields[4];  // pixel type, linear + reserved, x sampling, y sampling
+          std::memcpy(fields, bytes.data() + zero + 1, 16);
+          if (fields[0] < 0 || fields[0] > 2 || fields[2] != 1 || fields[3] != 1)
+            fail("channel \"" + bytes.substr(c, zero - c) +
+                 "\" has a type or sampling fieldray does not write");
+          c = zero + 17;
+        }
+        sawChannels = true;
+      }
       if (name == "dataWindow" && type == "box2i" && size == 16) {
+        sawWindow = true;
         std::int32_t box[4];
         std::memcpy(box, bytes.data() + at, 16);
         const double w = double(box[2]) - box[0] + 1, h = double(box[3]) - box[1] + 1;
@@ -242,6 +263,7 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       }
       at += std::size_t(size);
     }
+    if (any && !(sawChannels && sawWindow)) fail("a header without channels or data window");
     if (!multipart || !any) break;
     if (part > 1000) fail("too many parts");
   }
