@@ -32,7 +32,8 @@ class InputFolder {
               ("fieldray-fuzz-" + std::to_string(::getpid()))) {
     std::filesystem::create_directories(path_);
     // Claims that pass every check are still bounded: a reader may allocate at most this.
-    ::setenv("FIELDRAY_MEMORY_LIMIT", "1G", 0);
+    // 256 MiB: an allocation that passes is filled in well under the 10 s timeout under ASan.
+    ::setenv("FIELDRAY_MEMORY_LIMIT", "256M", 0);
   }
   ~InputFolder() {
     std::error_code ec;

@@ -13,6 +13,7 @@
 #include "fieldray/io/image/image_codec.h"
 #include "fieldray/io/image/png_file.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/memory_budget.h"
 #include "fieldray/util/temp_files.h"
 
 namespace fieldray {
@@ -21,6 +22,14 @@ namespace fs = std::filesystem;
 /// The largest property image `color` and Python read (64 Mi pixels, 2.5 GB as float32 ×10).
 constexpr std::size_t kMaxPropertyImagePixels = 64u * 1024 * 1024;
 namespace {
+
+/// A library's message as one line (OpenImageIO's may hold several): the error contract.
+std::string oneLine(std::string message) {
+  while (!message.empty() && message.back() == '\n') message.pop_back();
+  for (char& c : message)
+    if (c == '\n') c = ' ';
+  return message;
+}
 
 std::string extensionOf(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -173,7 +182,7 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
       const std::string error =
           imageCodec().writeVerified(staged.back().temp.string(), path, image,
                                      exr ? static_cast<const void*>(floats.data()) : bytes.data());
-      if (!error.empty()) throw InputError(path, "", error);
+      if (!error.empty()) throw InputError(path, "", oneLine(error));
     }
   } catch (...) {
     removeTemps();  // all or nothing: no output replaced
@@ -220,6 +229,7 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
   };
   for (int part = 0;; ++part) {
     bool any = false, sawChannels = false, sawWindow = false;
+    double pixels = 0, channels = 0;
     for (;;) {
       const std::string name = text("attribute name");
       if (name.empty()) break;
@@ -251,12 +261,15 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
           c = zero + 17;
         }
         sawChannels = true;
+        channels = 0;
+        for (std::size_t k = at; bytes[k] != '\0'; k = bytes.find('\0', k) + 17) ++channels;
       }
       if (name == "dataWindow" && type == "box2i" && size == 16) {
         sawWindow = true;
         std::int32_t box[4];
         std::memcpy(box, bytes.data() + at, 16);
         const double w = double(box[2]) - box[0] + 1, h = double(box[3]) - box[1] + 1;
+        pixels = w * h;
         if (!(w >= 1 && h >= 1 && w * h <= double(maxPixels)))
           fail("a data window of " + std::to_string(std::int64_t(w)) + " x " +
                std::to_string(std::int64_t(h)) + " pixels");
@@ -264,6 +277,8 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       at += std::size_t(size);
     }
     if (any && !(sawChannels && sawWindow)) fail("a header without channels or data window");
+    // The reader holds the interleaved float pixels and the split property channels at once.
+    if (any) checkMemoryBudget(2 * 4 * pixels * channels, "the image's pixels", path, "");
     if (!multipart || !any) break;
     if (part > 1000) fail("too many parts");
   }
@@ -276,7 +291,7 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   CodecImage spec;
   std::vector<float> pixels;
   const std::string error = imageCodec().read(path, kMaxPropertyImagePixels, spec, pixels);
-  if (!error.empty()) throw InputError(path, "", error);
+  if (!error.empty()) throw InputError(path, "", oneLine(error));
   auto channelIndex = [&](const char* name) {
     const auto it = std::find(spec.channelNames.begin(), spec.channelNames.end(), name);
     return it == spec.channelNames.end() ? -1 : int(it - spec.channelNames.begin());
