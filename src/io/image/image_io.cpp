@@ -248,9 +248,10 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
         // a garbled list took 1.8 GB, found by fuzzing); fieldray writes sampling 1 only.
         std::size_t c = at;
         const std::size_t end = at + std::size_t(size);
-        for (int n = 0;; ++n) {
+        for (channels = 0;; ++channels) {
           const std::size_t zero = bytes.find('\0', c);
-          if (zero == std::string::npos || zero >= end || n > 64) fail("a damaged channel list");
+          if (zero == std::string::npos || zero >= end || channels > 64)
+            fail("a damaged channel list");
           if (zero == c) break;
           if (end - (zero + 1) < 16) fail("a damaged channel list");
           std::int32_t fields[4];  // pixel type, linear + reserved, x sampling, y sampling
@@ -261,8 +262,6 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
           c = zero + 17;
         }
         sawChannels = true;
-        channels = 0;
-        for (std::size_t k = at; bytes[k] != '\0'; k = bytes.find('\0', k) + 17) ++channels;
       }
       if (name == "dataWindow" && type == "box2i" && size == 16) {
         sawWindow = true;
