@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "fieldray/io/formats.h"
 #include "fieldray/io/mesh/mesh_ply.h"
 #include "fieldray/util/error.h"
 
@@ -22,9 +22,7 @@ namespace fieldray {
 TriangleMesh loadTriangleMesh(const std::string& file, const std::string& jsonPath) {
   if (!std::filesystem::is_regular_file(file))
     throw InputError(file, jsonPath, "cannot open mesh file");
-  std::string extension = std::filesystem::path(file).extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".ply" || isPlyFile(file)) return loadPlyMesh(file, jsonPath);
+  if (lowerExtension(file) == ".ply" || isPlyFile(file)) return loadPlyMesh(file, jsonPath);
   Assimp::Importer importer;  // owns the imported scene (RAII)
   const aiScene* scene = importer.ReadFile(
       // ValidateDataStructure runs first: without it a face index past the vertices is read
