@@ -7,7 +7,17 @@
 #include <cstring>
 #include <thread>
 
+#include "fieldray/io/image/image_codec.h"
 #include "test_util.h"
+
+// Under AddressSanitizer the address space is mostly shadow, so `ulimit -v` cannot bound it.
+#if defined(__SANITIZE_ADDRESS__)
+#define FIELDRAY_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FIELDRAY_TEST_ASAN 1
+#endif
+#endif
 
 namespace fieldray {
 namespace {
@@ -114,6 +124,36 @@ TEST_F(Hostile, ExrAttributesClaimingMoreThanTheFileAreRefusedBeforeOpenExrAlloc
   test::writeText(dir.file("sampled.exr"), bytes);
   expectRejected("color " + dir.file("sampled.exr") + " -o " + dir.file("c.png"),
                  {"sampled.exr", "sampling"});
+}
+
+TEST_F(Hostile, AWideShortExrIsReadWithoutAScanlineChunkBuffer) {
+  // Found by fuzzing `color`: asked for float pixels, OpenImageIO converted through a buffer of
+  // at least 256 scanlines whatever the image's height, 4 GiB for a 2-line image 524290 pixels
+  // wide with 8 float channels. Read natively it needs the image (33 MB) and its copies, so it
+  // reads under an address-space limit of 4 GiB that the old buffer alone exceeded.
+#ifdef FIELDRAY_TEST_ASAN
+  GTEST_SKIP() << "ulimit -v does not bound a process under AddressSanitizer";
+#endif
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  CodecImage image;
+  std::vector<float> pixels;
+  ASSERT_EQ(imageCodec().read(dir.file("p.exr"), 1 << 20, image, pixels), "");
+  ASSERT_EQ(image.channels, 8);
+  image.width = 524290;
+  image.height = 2;
+  image.compression = "zip";
+  pixels.assign(std::size_t(image.width) * image.height * image.channels, 0.25f);
+  ASSERT_EQ(
+      imageCodec().writeVerified(dir.file("wide.exr"), dir.file("wide.exr"), image, pixels.data()),
+      "");
+  const std::string out = dir.file("info.txt");
+  const std::string cmd = "ulimit -v 4194304; " + std::string(FIELDRAY_BINARY) + " info " +
+                          dir.file("wide.exr") + " >" + out + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string said = test::readText(out);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << said;
+  EXPECT_NE(said.find("524290 x 2"), std::string::npos) << said;
+  EXPECT_NE(said.find("channel I         0.25 0.25"), std::string::npos) << said;
 }
 
 TEST_F(Hostile, ColorRefusesItsInputByAnotherName) {

@@ -7,7 +7,7 @@
 set(FIELDRAY_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
 # Targets with a known open finding in a library fieldray cannot yet shield (README "Hostile
 # input"): built and runnable, their ctest entry disabled until it is fixed.
-set(FIELDRAY_FUZZ_KNOWN_OPEN "exr" CACHE STRING "Fuzz targets whose ctest entry is disabled")
+set(FIELDRAY_FUZZ_KNOWN_OPEN "" CACHE STRING "Fuzz targets whose ctest entry is disabled")
 
 # name|extension|harness: the field readers, then the bounding-mesh formats (assimp).
 set(FUZZ_READERS

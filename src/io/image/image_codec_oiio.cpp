@@ -46,11 +46,14 @@ class OiioCodec final : public ImageCodec {
       if (!out) return "cannot write this format: " + OIIO::geterror();
       if (!(out->open(file, spec) && out->write_image(spec.format, pixels) && out->close()))
         return "cannot write image: " + out->geterror();
+      const std::string unread =
+          "the image did not read back whole (disk full or a file-size limit?): ";
       auto in = OIIO::ImageInput::open(file);
-      std::vector<float> back(std::size_t(spec.width) * spec.height * spec.nchannels);
-      if (!in || !in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, back.data()))
-        return "the image did not read back whole (disk full or a file-size limit?): " +
-               OIIO::geterror();
+      if (!in) return unread + OIIO::geterror();
+      // Native, as read() below; sized by the file's own description, which may differ.
+      std::vector<unsigned char> back(in->spec().image_bytes(/*native=*/true));
+      if (!in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeUnknown, back.data()))
+        return unread + in->geterror();
       return "";
     });
   }
@@ -75,9 +78,27 @@ class OiioCodec final : public ImageCodec {
         else if (attr.type() == OIIO::TypeDesc::INT)
           image.ints.emplace_back(attr.name().string(), attr.get_int());
       }
-      pixels.assign(std::size_t(spec.width) * spec.height * spec.nchannels, 0.0f);
-      if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+      // Read the file's own pixel types, then convert: a request for another type makes
+      // OpenImageIO convert through a buffer of at least 256 scanlines whatever the image's
+      // height (ImageInput::read_scanlines), 4 GiB for a 2-line EXR 524290 pixels wide with 8
+      // float channels (found by fuzzing). The native read goes straight into this buffer.
+      const std::size_t pixelBytes = spec.pixel_bytes(/*native=*/true);
+      std::vector<unsigned char> native(std::size_t(spec.width) * spec.height * pixelBytes);
+      if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeUnknown, native.data()))
         return "cannot read pixels: " + in->geterror();
+      pixels.assign(std::size_t(spec.width) * spec.height * spec.nchannels, 0.0f);
+      const OIIO::stride_t floatPixel = OIIO::stride_t(sizeof(float)) * spec.nchannels;
+      std::size_t offset = 0;
+      for (int c = 0; c < spec.nchannels; ++c) {
+        const OIIO::TypeDesc type = spec.channelformat(c);
+        if (!OIIO::convert_image(1, spec.width, spec.height, 1, native.data() + offset, type,
+                                 OIIO::stride_t(pixelBytes),
+                                 OIIO::stride_t(pixelBytes) * spec.width, OIIO::AutoStride,
+                                 pixels.data() + c, OIIO::TypeFloat, floatPixel,
+                                 floatPixel * spec.width, OIIO::AutoStride))
+          return "cannot convert channel " + std::to_string(c) + " from " + type.c_str();
+        offset += type.size();
+      }
       return "";
     });
   }

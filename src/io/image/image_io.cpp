@@ -276,8 +276,9 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       at += std::size_t(size);
     }
     if (any && !(sawChannels && sawWindow)) fail("a header without channels or data window");
-    // The reader holds the interleaved float pixels and the split property channels at once.
-    if (any) checkMemoryBudget(2 * 4 * pixels * channels, "the image's pixels", path, "");
+    // The reader holds the file's pixels (at most 4 bytes a channel), their float copy and the
+    // split property channels at once.
+    if (any) checkMemoryBudget(3 * 4 * pixels * channels, "reading the image's pixels", path, "");
     if (!multipart || !any) break;
     if (part > 1000) fail("too many parts");
   }
