@@ -5,6 +5,7 @@ add_executable(fieldray_tests
   cli/test_first_hour.cpp
   cli/test_hostile.cpp
   color/test_color.cpp
+  field/test_charges_field.cpp
   field/test_memory_field.cpp
   field/test_mesh.cpp
   io/test_convert.cpp

@@ -3,6 +3,13 @@
 #include "fieldray/color/recolor.h"
 #include "fuzz_support.h"
 
+// A property image costs more time per byte than a field (decompression, conversion, the
+// channel split and the colour mapping): 64 MiB of claims keep the largest under 3 s in ASan.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  ::setenv("FIELDRAY_MEMORY_LIMIT", "64M", 0);
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string file = fieldray::fuzz::inputFolder().write(data, size, ".exr");
   try {

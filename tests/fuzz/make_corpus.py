@@ -143,12 +143,12 @@ subprocess.run([fieldray, "convert", os.path.join(work, "c.json"), os.path.join(
 for mode, extra in (("emitter", []), ("threshold", ["--set", "threshold.value=0.5"])):
     subprocess.run([fieldray, "render", os.path.join(work, "c.json"), "-q", "--size", "8x8", "--set", "mode=" + mode,
                     *extra, "-o", os.path.join(out, "exr", mode + ".exr")], check=True)
-# A regression seed: the emitter image with its data window made 524290 x 2 (the pixels no
-# longer match it). Asked for floats, OpenImageIO once allocated 256 such scanlines (4 GiB)
+# A regression seed: the emitter image with its data window made 300000 x 1 (the pixels no
+# longer match it). Asked for floats, OpenImageIO once allocated 256 such scanlines (2.3 GiB)
 # before reading any; fieldray now reads the file's own pixel types.
 with open(os.path.join(out, "exr", "emitter.exr"), "rb") as f:
     exr = bytearray(f.read())
 window = exr.index(b"dataWindow\0box2i\0") + len(b"dataWindow\0box2i\0") + 4
-exr[window:window + 16] = struct.pack("<4i", 0, 0, 524289, 1)
+exr[window:window + 16] = struct.pack("<4i", 0, 0, 299999, 0)
 put("exr", "wide-short.exr", bytes(exr))
 shutil.rmtree(work)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "fieldray/field/field.h"
@@ -57,6 +58,22 @@ class ChargesField {
    public:
     RaySampler(const ChargesField& f, const WorldRay& ray) : field_(&f), ray_(ray) {}
     double value(double t) const { return field_->potential(ray_(t)); }
+    /// value() at n parameters at once, to the bit (the same operations in the same order),
+    /// written over plain doubles so that the compiler vectorises the square roots and
+    /// divisions across samples (ray_march.h, "blocks").
+    void values(const double* t, int n, double* out) const {
+      const Vec3d o = ray_.eye(), d = ray_.dir();
+      for (int k = 0; k < n; ++k) out[k] = 0;
+      for (const Charge& c : field_->charges) {
+        const Vec3d p = c.position;
+        const double q = c.charge;
+        for (int k = 0; k < n; ++k) {
+          const double x = (o[0] + d[0] * t[k]) - p[0], y = (o[1] + d[1] * t[k]) - p[1],
+                       z = (o[2] + d[2] * t[k]) - p[2];
+          out[k] += q / std::sqrt(x * x + y * y + z * z);
+        }
+      }
+    }
     double value(double t, Vec3d& worldGradient) const {
       return field_->potential(ray_(t), worldGradient);
     }

@@ -16,9 +16,23 @@
 
 namespace fieldray {
 
+/// Whether a density function also evaluates a block of n parameters at once:
+/// `values(const double* t, int n, double* out)` (BlockValues below, for samplers that can).
+template <class Fn, class = void>
+struct HasBlockValues : std::false_type {};
+template <class Fn>
+struct HasBlockValues<Fn,
+                      std::void_t<decltype(std::declval<const Fn&>().values(
+                          static_cast<const double*>(nullptr), 0, static_cast<double*>(nullptr)))>>
+    : std::true_type {};
+
 /// Feeds `integrator` the samples of span [a, b] ⊂ interval (t0 = start of the interval,
 /// lattice step h). `density(t, j)` returns the sample at t (ρ, or the raw value for a
-/// BendSplitter) and sets the phase value j.
+/// BendSplitter) and sets the phase value j. A density function with block values (which
+/// leave j = 1) is evaluated kBlock lattice points at a time before they are integrated: one
+/// sample at a time, each sample's square roots and divisions wait on the previous sample's
+/// integration; in a block they overlap, and the sampler's loop vectorises (two-charges.json,
+/// README "Performance"). The samples and their order are the same either way.
 template <class DensityFn, class Sink = PropertyIntegrator>
 inline void marchSpan(double t0, double h, double a, double b, const DensityFn& density,
                       Sink& integrator) {
@@ -30,18 +44,46 @@ inline void marchSpan(double t0, double h, double a, double b, const DensityFn& 
     const double rho = density(a, j);
     integrator.extend(a, rho, j);
   }
-  for (double k = std::floor((a - t0) / h) + 1;; k += 1) {
-    const double t = t0 + k * h;
-    if (t >= b || integrator.done()) break;
-    if (t <= integrator.lastT()) continue;
-    const double rho = density(t, j);
-    integrator.extend(t, rho, j);
+  double k = std::floor((a - t0) / h) + 1;
+  if constexpr (HasBlockValues<DensityFn>::value) {
+    constexpr int kBlock = 16;
+    double ts[kBlock], values[kBlock];
+    for (bool more = true; more && !integrator.done();) {
+      int n = 0;
+      for (; n < kBlock; ++n, k += 1) {
+        ts[n] = t0 + k * h;
+        if (ts[n] >= b) {
+          more = false;
+          break;
+        }
+      }
+      density.values(ts, n, values);
+      for (int i = 0; i < n && !integrator.done(); ++i)
+        if (ts[i] > integrator.lastT()) integrator.extend(ts[i], values[i], 1.0);
+    }
+  } else {
+    for (;; k += 1) {
+      const double t = t0 + k * h;
+      if (t >= b || integrator.done()) break;
+      if (t <= integrator.lastT()) continue;
+      const double rho = density(t, j);
+      integrator.extend(t, rho, j);
+    }
   }
   if (b > integrator.lastT()) {
     const double rho = density(b, j);
     integrator.extend(b, rho, j);
   }
 }
+
+/// The raw field value along one ray for marchSpan, from a sampler that also reads a block
+/// of parameters at once (`values`, ChargesField); phase values stay 1.
+template <class Sampler>
+struct BlockValues {
+  const Sampler& sampler;
+  double operator()(double t, double&) const { return sampler.value(t); }
+  void values(const double* t, int n, double* out) const { sampler.values(t, n, out); }
+};
 
 /// Between the samples of a lattice march the field is taken to be linear in t, so ρ(v(t))
 /// bends where v crosses a bend of the density map (normalization.h): this sink takes raw
@@ -58,7 +100,7 @@ class BendSplitter {
     t_ = t, v_ = v, j_ = j, piece_ = norm_.piece(v);
     sink_.begin(t, norm_.density(v), j);
   }
-  void extend(double t, double v, double j) {
+  [[gnu::always_inline]] void extend(double t, double v, double j) {
     const int piece = norm_.piece(v);
     if (__builtin_expect(piece != piece_, 0)) splitAtBends(t, v, j);  // rare: a knot crossed
     t_ = t, v_ = v, j_ = j, piece_ = piece;
@@ -112,8 +154,9 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray,
     field.template integrateExact<kPhase>(ray, intervals, state, norm, phase, integrator);
   } else {
     const auto sampler = field.raySampler(ray);
+    using Sampler = std::decay_t<decltype(sampler)>;
     norm.visit([&](const auto& map) {
-      auto value = [&](double t, double& j) {
+      auto oneValue = [&](double t, double& j) {
         if constexpr (kPhase) {
           Vec3d g;
           const double v = sampler.value(t, g);
@@ -123,6 +166,12 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray,
           return sampler.value(t);
         }
       };
+      const auto value = [&] {  // without a phase function, a block at a time where it can
+        if constexpr (!kPhase && HasBlockValues<Sampler>::value)
+          return BlockValues<Sampler>{sampler};
+        else
+          return oneValue;
+      }();
       BendSplitter<std::decay_t<decltype(map)>, Sink> splitter(map, integrator);
       const bool windowed = (wa > -HUGE_VAL || wb < HUGE_VAL) && !marchesActiveSpans(field);
       for (const RayInterval& iv : intervals) {

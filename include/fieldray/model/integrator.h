@@ -93,7 +93,7 @@ class PowerFunction {
                              exponent <= 64
                          ? int(exponent - 0.5)
                          : -1) {}
-  double operator()(double x) const {
+  [[gnu::always_inline]] double operator()(double x) const {
     if (integer_) return integerPower(x, integer_);
     if (halfInteger_ >= 0) return integerPower(x, halfInteger_) * std::sqrt(x);
     return std::pow(x, exponent_);
