@@ -112,6 +112,9 @@ try {
   await page.goto(viewer.url + '?width=256&height=256');
   await page.evaluate(() => window.fieldrayViewer.ready);
   await settle(page);
+  // Legend tick labels stay short: exponent form for small and large values.
+  const labels = await page.evaluate(() => [1.01e-5, 0.0123, 0, 2.5, 123456, -4e-7].map(window.FieldrayColour.tickLabel));
+  assert.deepEqual(labels, ['1.01e-5', '0.0123', '0', '2.5', '1.23e5', '-4e-7']);
 
   // 1. The canvas equals render + color for the same settings.
   const sceneFile = await clickDownload(page, '#save-json', 'viewer-scene.json');

@@ -116,5 +116,16 @@
     return { role, caption: captions[ch.property] + ' → ' + role, ticks, colourAt };
   }
 
-  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, hsvToRgb, mapColour, legendScale };
+  /// A legend tick's label: three significant digits, in exponent form below 1e-3 and from
+  /// 1e4 on, so that labels stay short ("1.01e-5", not "0.0000101", which the bar's end cut).
+  function tickLabel(v) {
+    const a = Math.abs(v);
+    if (a !== 0 && (a < 1e-3 || a >= 1e4)) {
+      const [mantissa, exponent] = v.toExponential(2).split('e');
+      return `${Number(mantissa)}e${Number(exponent)}`;
+    }
+    return Number(v.toPrecision(3)).toString();
+  }
+
+  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, hsvToRgb, mapColour, legendScale, tickLabel };
 })();

@@ -373,7 +373,8 @@
     for (const [f, v] of scale.ticks) {
       const x = barLeft + f * (barWidth - 1);
       g.fillRect(x, 20, 1, 4);
-      g.fillText(Number(v.toPrecision(3)).toString(), Math.min(w - 20, Math.max(20, x)), 36);
+      const label = C.tickLabel(v), half = g.measureText(label).width / 2 + 1;
+      g.fillText(label, Math.min(w - half, Math.max(half, x)), 36);  // whole, inside the canvas
     }
     g.fillText(scale.caption, w / 2, 54);
   }
