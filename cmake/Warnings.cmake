@@ -1,4 +1,4 @@
-# Warnings (and -fno-math-errno) on for the project's own targets; FIELDRAY_SANITIZE=address,undefined adds sanitizers
+# Warnings (and the floating-point flags) on for the project's own targets; FIELDRAY_SANITIZE=address,undefined adds sanitizers
 # (every finding stops the process: -fno-sanitize-recover), and FIELDRAY_FUZZ=ON (clang only)
 # adds libFuzzer's coverage instrumentation for the fuzz targets of tests/fuzz.
 set(FIELDRAY_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
@@ -12,6 +12,10 @@ function(fieldray_target_options target)
   # No code reads errno after a math call; without this every std::sqrt in the samplers carries
   # a test and a branch to the library for errno, and loops of them do not vectorise.
   target_compile_options(${target} PRIVATE -fno-math-errno)
+  # No fused multiply-add unless written: GCC in ISO mode never contracts, clang does within an
+  # expression, and batched samplers (ChargesField::RaySampler::values) promise the bits of the
+  # one-at-a-time path, which OpenVDB's operators cannot fuse.
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
   if(FIELDRAY_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${FIELDRAY_SANITIZE}
                            -fno-sanitize-recover=all -fno-omit-frame-pointer)

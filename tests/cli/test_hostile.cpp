@@ -147,8 +147,9 @@ TEST_F(Hostile, AWideShortExrIsReadWithoutAScanlineChunkBuffer) {
       imageCodec().writeVerified(dir.file("wide.exr"), dir.file("wide.exr"), image, pixels.data()),
       "");
   const std::string out = dir.file("info.txt");
-  const std::string cmd = "ulimit -v 4194304; " + std::string(FIELDRAY_BINARY) + " info " +
-                          dir.file("wide.exr") + " >" + out + " 2>&1";
+  // One malloc arena: glibc reserves 64 MiB of address space per arena, up to 8 per core.
+  const std::string cmd = "ulimit -v 4194304; MALLOC_ARENA_MAX=1 " + std::string(FIELDRAY_BINARY) +
+                          " info " + dir.file("wide.exr") + " >" + out + " 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string said = test::readText(out);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << said;

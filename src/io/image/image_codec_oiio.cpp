@@ -67,6 +67,9 @@ class OiioCodec final : public ImageCodec {
       if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
           double(spec.width) * spec.height > double(maxPixels))
         return "image size out of range";
+      // Only flat images: a volume (a TIFF named .exr, read by its content) would fill depth
+      // planes into the buffer below, and deep pixels have no flat layout.
+      if (spec.depth != 1 || spec.deep) return "not a flat 2D image (a volume or deep image)";
       image = CodecImage();
       image.width = spec.width;
       image.height = spec.height;

@@ -120,6 +120,7 @@
   /// 1e4 on, so that labels stay short ("1.01e-5", not "0.0000101", which the bar's end cut).
   function tickLabel(v) {
     const a = Math.abs(v);
+    if (!Number.isFinite(v)) return String(v);
     if (a !== 0 && (a < 1e-3 || a >= 1e4)) {
       const [mantissa, exponent] = v.toExponential(2).split('e');
       return `${Number(mantissa)}e${Number(exponent)}`;
