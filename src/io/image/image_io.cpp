@@ -7,9 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 
+#include "fieldray/io/formats.h"
 #include "fieldray/io/image/image_codec.h"
 #include "fieldray/io/image/png_file.h"
 #include "fieldray/util/error.h"
@@ -31,19 +31,12 @@ std::string oneLine(std::string message) {
   return message;
 }
 
-std::string extensionOf(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 }  // namespace
 
-bool isPropertyFormat(const std::string& path) { return extensionOf(path) == ".exr"; }
+bool isPropertyFormat(const std::string& path) { return lowerExtension(path) == ".exr"; }
 
 void checkOutputPath(const std::string& path) {
-  const std::string ext = extensionOf(path);
+  const std::string ext = lowerExtension(path);
   if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
       ext != ".jpeg")
     throw InputError(path, "",
@@ -170,7 +163,7 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
       } else {
         bytes = toEightBit(rgb);
       }
-      if (extensionOf(path) == ".png") {  // libpng in the core: no image module to open
+      if (lowerExtension(path) == ".png") {  // libpng in the core: no image module to open
         std::vector<unsigned char> file;
         std::vector<std::pair<std::string, std::string>> text = metadata;
         for (const auto& [key, value] : image.ints) text.emplace_back(key, std::to_string(value));
@@ -209,23 +202,35 @@ namespace {
 /// a multi-part file repeats headers until an empty one.
 void checkExrHeader(const std::string& path, std::size_t maxPixels) {
   std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  const std::size_t fileSize = fs::file_size(path, ec);
   auto fail = [&](const std::string& why) {
     throw InputError(path, "", "not a valid EXR file: " + why);
   };
+  // Only the bytes the walk looks at are read: the header, not the pixels after it.
+  auto readAt = [&](std::size_t offset, std::size_t count) {
+    std::string out(offset < fileSize ? std::min(count, fileSize - offset) : 0, '\0');
+    in.clear();
+    in.seekg(std::streamoff(offset));
+    in.read(out.data(), std::streamsize(out.size()));
+    out.resize(std::size_t(in.gcount()));
+    return out;
+  };
+  if (ec || fileSize < 8) fail("shorter than its header");
+  const std::string start = readAt(0, 8);
   std::int32_t magic = 0, version = 0;
-  if (bytes.size() < 8) fail("shorter than its header");
-  std::memcpy(&magic, bytes.data(), 4);
-  std::memcpy(&version, bytes.data() + 4, 4);
+  if (start.size() < 8) fail("shorter than its header");
+  std::memcpy(&magic, start.data(), 4);
+  std::memcpy(&version, start.data() + 4, 4);
   if (magic != 20000630) return;  // not OpenEXR: OpenImageIO says what it is
   const bool multipart = version & 0x1000;
   std::size_t at = 8;
   auto text = [&](const char* what) {
-    const std::size_t end = bytes.find('\0', at);
-    if (end == std::string::npos || end - at > 255) fail(std::string("an unterminated ") + what);
-    std::string out = bytes.substr(at, end - at);
-    at = end + 1;
-    return out;
+    const std::string window = readAt(at, 256);  // a name of at most 255 characters, and \0
+    const std::size_t end = window.find('\0');
+    if (end == std::string::npos) fail(std::string("an unterminated ") + what);
+    at += end + 1;
+    return window.substr(0, end);
   };
   for (int part = 0;; ++part) {
     bool any = false, sawChannels = false, sawWindow = false;
@@ -236,28 +241,28 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       any = true;
       const std::string type = text("attribute type");
       std::int32_t size = 0;
-      if (bytes.size() - at < 4) fail("the file ends inside attribute \"" + name + "\"");
-      std::memcpy(&size, bytes.data() + at, 4);
+      const std::string sizeBytes = readAt(at, 4);
+      if (sizeBytes.size() < 4) fail("the file ends inside attribute \"" + name + "\"");
+      std::memcpy(&size, sizeBytes.data(), 4);
       at += 4;
-      if (size < 0 || std::size_t(size) > bytes.size() - at)
+      if (size < 0 || std::size_t(size) > fileSize - at)
         fail("attribute \"" + name + "\" claims " + std::to_string(size) +
              " bytes, more than the file holds");
       if (name == "channels" && type == "chlist") {
         // Each: name\0, int32 pixel type, uint8 linear, 3 reserved, int32 x and y sampling;
         // then \0. OpenEXR sizes its line buffers from these unchecked (a 371-byte file with
         // a garbled list took 1.8 GB, found by fuzzing); fieldray writes sampling 1 only.
-        std::size_t c = at;
-        const std::size_t end = at + std::size_t(size);
+        const std::string list = readAt(at, std::size_t(size));
+        std::size_t c = 0;
         for (channels = 0;; ++channels) {
-          const std::size_t zero = bytes.find('\0', c);
-          if (zero == std::string::npos || zero >= end || channels > 64)
-            fail("a damaged channel list");
+          const std::size_t zero = list.find('\0', c);
+          if (zero == std::string::npos || channels > 64) fail("a damaged channel list");
           if (zero == c) break;
-          if (end - (zero + 1) < 16) fail("a damaged channel list");
+          if (list.size() - (zero + 1) < 16) fail("a damaged channel list");
           std::int32_t fields[4];  // pixel type, linear + reserved, x sampling, y sampling
-          std::memcpy(fields, bytes.data() + zero + 1, 16);
+          std::memcpy(fields, list.data() + zero + 1, 16);
           if (fields[0] < 0 || fields[0] > 2 || fields[2] != 1 || fields[3] != 1)
-            fail("channel \"" + bytes.substr(c, zero - c) +
+            fail("channel \"" + list.substr(c, zero - c) +
                  "\" has a type or sampling fieldray does not write");
           c = zero + 17;
         }
@@ -266,7 +271,7 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       if (name == "dataWindow" && type == "box2i" && size == 16) {
         sawWindow = true;
         std::int32_t box[4];
-        std::memcpy(box, bytes.data() + at, 16);
+        std::memcpy(box, readAt(at, 16).data(), 16);  // size 16, within the file (above)
         const double w = double(box[2]) - box[0] + 1, h = double(box[3]) - box[1] + 1;
         pixels = w * h;
         if (!(w >= 1 && h >= 1 && w * h <= double(maxPixels)))
