@@ -17,7 +17,6 @@ add_library(fieldray_core STATIC
   src/color/colorize.cpp
   src/color/named_maps.cpp
   src/color/recolor.cpp
-  src/field/active_spans.cpp
   src/field/brick_samples.cpp
   src/field/dense_samples.cpp
   src/field/grid_field.cpp
@@ -30,10 +29,7 @@ add_library(fieldray_core STATIC
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp
   src/io/mesh/mesh_ply.cpp
-  src/io/vdb/grid_to_vdb.cpp
-  src/io/vdb/mesh_to_vdb.cpp
-  src/io/vdb/vdb_check.cpp
-  src/io/vdb/vdb_field.cpp
+  src/io/vdb/vdb_client.cpp
   src/io/volume/field_values.cpp
   src/io/volume/load_grid.cpp
   src/io/volume/memory_field.cpp
@@ -64,11 +60,20 @@ add_library(fieldray_core STATIC
   src/trace/threshold_integrator.cpp
   src/util/error.cpp
   src/util/memory_budget.cpp
+  src/util/plugin_module.cpp
   src/util/temp_files.cpp
 )
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
+# OpenVDB's header-only math (Vec3d, Ray, BBox, Mat) without libopenvdb: the library is the VDB
+# module's (below), and the binaries drop the few inline map functions that name it
+# (--gc-sections in fieldray_binary_options).
+add_library(fieldray_openvdb_headers INTERFACE)
+target_include_directories(fieldray_openvdb_headers SYSTEM INTERFACE
+  $<TARGET_PROPERTY:OpenVDB::openvdb,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(fieldray_openvdb_headers INTERFACE
+  $<TARGET_PROPERTY:OpenVDB::openvdb,INTERFACE_COMPILE_DEFINITIONS>)
 target_link_libraries(fieldray_core
-  PUBLIC OpenVDB::openvdb embree TBB::tbb nlohmann_json::nlohmann_json
+  PUBLIC fieldray_openvdb_headers embree TBB::tbb nlohmann_json::nlohmann_json
   PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB PNG::PNG ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
           ${CMAKE_DL_LIBS})
 fieldray_target_options(fieldray_core)
@@ -84,8 +89,34 @@ target_link_libraries(fieldray_image PRIVATE OpenImageIO::OpenImageIO)
 set_target_properties(fieldray_image PROPERTIES OUTPUT_NAME fieldray_image PREFIX lib
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray_image)
-target_compile_definitions(fieldray_core PRIVATE FIELDRAY_IMAGE_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(fieldray_core fieldray_image)  # whatever links the core can load it
+target_compile_definitions(fieldray_core PRIVATE FIELDRAY_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+# Whatever links the core can load the modules: fieldray_needs_modules(TARGET) orders their
+# build before it (the VDB module links the core, so the core itself cannot depend on it).
+function(fieldray_needs_modules target)
+  add_dependencies(${target} fieldray_image fieldray_vdb)
+endfunction()
+
+# The VDB module (include/fieldray/io/vdb/vdb_module.h): everything that calls into libopenvdb,
+# whose ~69k symbol relocations are bound at load, opened like the image module. It links its
+# own copy of the core code it uses, hidden (--exclude-libs), and exports only its entry point.
+add_library(fieldray_vdb MODULE
+  src/io/vdb/grid_to_vdb.cpp
+  src/io/vdb/mesh_to_vdb.cpp
+  src/io/vdb/vdb_active_spans.cpp
+  src/io/vdb/vdb_check.cpp
+  src/io/vdb/vdb_convert.cpp
+  src/io/vdb/vdb_field.cpp
+  src/io/vdb/vdb_info.cpp
+  src/io/vdb/vdb_module.cpp)
+target_include_directories(fieldray_vdb PRIVATE include src)
+target_link_libraries(fieldray_vdb PRIVATE fieldray_core OpenVDB::openvdb TBB::tbb)
+target_link_options(fieldray_vdb PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed
+                    -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map)
+set_target_properties(fieldray_vdb PROPERTIES LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map)
+set_target_properties(fieldray_vdb PROPERTIES OUTPUT_NAME fieldray_vdb PREFIX lib
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+fieldray_target_options(fieldray_vdb)
 
 # The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's
 # cpp-httplib) and the page's assets, compiled in from src/viewer/web.
@@ -122,6 +153,7 @@ target_link_libraries(fieldray PRIVATE fieldray_viewer fieldray_core CLI11::CLI1
 target_compile_definitions(fieldray PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
 set_target_properties(fieldray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray)
+fieldray_needs_modules(fieldray)
 
 # The Python module (docs/design.md §10): `fieldray._core` and the pure-Python package, built
 # into build/python/fieldray, so `PYTHONPATH=build/python python3 -c "import fieldray"`.
@@ -140,9 +172,15 @@ if(FIELDRAY_PYTHON)
   set_target_properties(fieldray_python PROPERTIES OUTPUT_NAME _core
                         LIBRARY_OUTPUT_DIRECTORY ${FIELDRAY_PYTHON_PACKAGE})
   target_link_libraries(fieldray_python PRIVATE fieldray_core)
+  # Only PyInit__core is exported (src/python/module.map says why).
+  target_link_options(fieldray_python PRIVATE
+                      -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/python/module.map)
+  set_target_properties(fieldray_python PROPERTIES
+                        LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/module.map)
   target_compile_definitions(fieldray_python PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
   target_include_directories(fieldray_python PRIVATE src)
   fieldray_target_options(fieldray_python)
+  fieldray_needs_modules(fieldray_python)
   set(FIELDRAY_PYTHON_FILES __init__.py _core.pyi py.typed)
   foreach(f ${FIELDRAY_PYTHON_FILES})
     add_custom_command(TARGET fieldray_python POST_BUILD
@@ -168,6 +206,7 @@ if(MPI_CXX_FOUND)
   target_link_libraries(fieldray-mpi PRIVATE fieldray_core MPI::MPI_CXX CLI11::CLI11)
   set_target_properties(fieldray-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   fieldray_target_options(fieldray-mpi)
+  fieldray_needs_modules(fieldray-mpi)
 else()
   message(WARNING "fieldray-mpi not built: no MPI (cmake/bootstrap.sh installs Open MPI)")
 endif()
@@ -181,13 +220,13 @@ endif()
 # `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
 include(GNUInstallDirs)
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS fieldray_image LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
+install(TARGETS fieldray_image fieldray_vdb LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
 if(TARGET fieldray-mpi)
   install(TARGETS fieldray-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 if(FIELDRAY_PYTHON)
   install(TARGETS fieldray_python LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
-  install(TARGETS fieldray_image LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
+  install(TARGETS fieldray_image fieldray_vdb LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
   list(TRANSFORM FIELDRAY_PYTHON_FILES PREPEND src/python/fieldray/ OUTPUT_VARIABLE files)
   install(FILES ${files} DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
 endif()

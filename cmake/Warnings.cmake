@@ -16,6 +16,9 @@ function(fieldray_target_options target)
   # expression, and batched samplers (ChargesField::RaySampler::values) promise the bits of the
   # one-at-a-time path, which OpenVDB's operators cannot fuse.
   target_compile_options(${target} PRIVATE -ffp-contract=off)
+  # OpenVDB's Ray.h brings Maps.h, whose inline map functions (unused, but emitted with their
+  # vtables) call libopenvdb's math::simplify: dropped here, so only the VDB module needs it.
+  target_link_options(${target} PRIVATE -Wl,--gc-sections)
   if(FIELDRAY_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${FIELDRAY_SANITIZE}
                            -fno-sanitize-recover=all -fno-omit-frame-pointer)

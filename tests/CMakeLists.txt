@@ -27,7 +27,8 @@ add_executable(fieldray_tests
 )
 find_package(ZLIB REQUIRED)
 target_include_directories(fieldray_tests PRIVATE support)
-target_link_libraries(fieldray_tests PRIVATE fieldray_viewer fieldray_core OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
+# OpenVDB and OpenImageIO directly: the tests write VDB and EXR files of their own.
+target_link_libraries(fieldray_tests PRIVATE fieldray_viewer fieldray_core OpenVDB::openvdb OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
   FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -37,7 +38,8 @@ gtest_discover_tests(fieldray_tests DISCOVERY_TIMEOUT 60)
 
 # The benchmark (not a test): build/tests/fieldray_bench; see README "Performance".
 add_executable(fieldray_bench bench/bench_render.cpp bench/bench_sparse.cpp)
-target_link_libraries(fieldray_bench PRIVATE fieldray_core OpenImageIO::OpenImageIO)
+target_link_libraries(fieldray_bench PRIVATE fieldray_core OpenVDB::openvdb OpenImageIO::OpenImageIO)
+fieldray_needs_modules(fieldray_bench)
 target_compile_definitions(fieldray_bench PRIVATE FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fieldray_target_options(fieldray_bench)
 

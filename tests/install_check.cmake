@@ -8,7 +8,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
-foreach(f bin/fieldray lib/fieldray/libfieldray_image.so share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
+foreach(f bin/fieldray lib/fieldray/libfieldray_image.so lib/fieldray/libfieldray_vdb.so share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
           share/doc/fieldray/design.md)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${f}")
@@ -20,8 +20,18 @@ execute_process(COMMAND ${PREFIX}/bin/fieldray render ${PREFIX}/share/fieldray/s
 if(NOT rc EQUAL 0 OR NOT EXISTS ${PREFIX}/two-charges.png)
   message(FATAL_ERROR "the installed binary did not render the installed scene: ${rc}")
 endif()
+# The VDB module from the install tree (not the build tree's): convert a raw field the test
+# writes, then read the VDB back.
+file(WRITE ${PREFIX}/cube.json "{\"field\": {\"type\": \"raw\", \"file\": \"cube.raw\", \"dims\": [2, 2, 2], \"dtype\": \"uint8\"}}")
+file(WRITE ${PREFIX}/cube.raw "abcdefgh")
+execute_process(COMMAND ${PREFIX}/bin/fieldray convert ${PREFIX}/cube.json ${PREFIX}/cube.vdb
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+execute_process(COMMAND ${PREFIX}/bin/fieldray info ${PREFIX}/cube.vdb RESULT_VARIABLE rc2 OUTPUT_VARIABLE info)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT info MATCHES "active voxels 8")
+  message(FATAL_ERROR "the installed binary did not convert and read a VDB: ${rc} ${rc2} ${info}")
+endif()
 if(PYTHON)
-  foreach(f __init__.py _core.pyi py.typed libfieldray_image.so)
+  foreach(f __init__.py _core.pyi py.typed libfieldray_image.so libfieldray_vdb.so)
     if(NOT EXISTS ${PREFIX}/${PYDIR}/fieldray/${f})
       message(FATAL_ERROR "not installed: ${PYDIR}/fieldray/${f}")
     endif()

@@ -4,8 +4,8 @@
 // unchanged unless --normalize; voxels within --tolerance of the background (0) become
 // inactive and the tree is pruned (grid_to_vdb.h).
 // The source's extent is recorded in the grid's metadata, so the converted grid renders
-// exactly like its source.
-#include <openvdb/openvdb.h>
+// exactly like its source. This file reads the input and places the output; the grid itself is
+// made and written by the VDB module (vdb_module.h).
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,9 +16,7 @@
 #include "commands.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/image/image_io.h"
-#include "fieldray/io/vdb/grid_to_vdb.h"
-#include "fieldray/io/vdb/mesh_to_vdb.h"
-#include "fieldray/io/vdb/vdb_check.h"
+#include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
@@ -61,28 +59,9 @@ std::optional<FieldDesc> plainSamples(const FieldDesc& desc) {
   return mhd.raw;
 }
 
-/// A level set is converted only when asked (--fog): the values change meaning.
-void checkLevelSet(const std::string& input, bool fog) {
-  if (lowerExtension(input) != ".vdb") return;
-  checkVdbFile(input, "");
-  try {
-    openvdb::io::File file(input);
-    file.open(false);
-    for (auto it = file.beginName(); it != file.endName(); ++it) {
-      const auto meta = file.readGridMetadata(*it);
-      if (meta->getGridClass() == openvdb::GRID_LEVEL_SET && !fog)
-        throw InputError(
-            input, "",
-            "grid \"" + *it + "\" is a level set; --fog converts it to a fog volume " +
-                "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
-      break;  // the first float grid is the one read; the loader checks its type
-    }
-  } catch (const openvdb::Exception& e) {
-    throw InputError(input, "", std::string("cannot read VDB: ") + e.what());
-  }
-}
-
-ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
+/// A finite-element mesh resampled at --voxel-size, its range resolved (the command line's,
+/// the scene's, the data's).
+VdbWritten fromMesh(const FieldDesc& desc, const ConvertOptions& options, VdbWrite& write) {
   if (!(options.voxelSize > 0))
     throw InputError(options.input, "",
                      "a mesh needs --voxel-size H (world units) to be resampled");
@@ -96,27 +75,23 @@ ConvertedGrid fromMesh(const FieldDesc& desc, const ConvertOptions& options) {
                      "--voxel-size " + std::to_string(options.voxelSize) +
                          " would make more than " + std::to_string(std::uint64_t(kMaxGridSamples)) +
                          " voxels");
-  ConvertedGrid out;
-  out.grid = meshToVdb(field, options.voxelSize);
-  if (out.grid->activeVoxelCount() == 0)
-    throw InputError(options.input, "",
-                     "no voxel centre lies inside the mesh at --voxel-size " +
-                         std::to_string(options.voxelSize));
-  out.extent = out.grid->evalActiveVoxelBoundingBox();
-  const ValueRange range = options.range ? *options.range
-                           : desc.range  ? *desc.range
-                                         : field.valueRange;
-  out.lo = range.lo;
-  out.hi = range.hi;
-  if (options.normalize) {
-    const double inv = out.hi > out.lo ? 1 / (out.hi - out.lo) : 0;
-    for (auto it = out.grid->beginValueOn(); it; ++it)
-      it.setValue(float(normalizeDensity(*it, out.lo, inv)));
-    out.lo = 0;
-    out.hi = 1;
+  write.range = options.range ? *options.range : desc.range ? *desc.range : field.valueRange;
+  VdbWritten written;
+  throwIfFailed(vdbModule().convertMesh(field, write, written));
+  return written;
+}
+
+/// A grid input: streamed when it holds plain samples, else loaded whole.
+VdbWritten fromGrid(const FieldDesc& input, VdbWrite& write) {
+  VdbWritten written;
+  if (const auto raw = plainSamples(input)) {
+    throwIfFailed(vdbModule().convertRaw(*raw, write, written));
+    if (written.written) return written;  // else non-finite values: the dense route replaces them
   }
-  out.denseVoxels = std::size_t(out.extent.volume());
-  return out;
+  GridField field = loadGridField(input);
+  if (!write.range) write.range = input.range;  // a scene's field.range counts
+  throwIfFailed(vdbModule().convertDense(field, write, written));
+  return written;
 }
 
 }  // namespace
@@ -132,51 +107,29 @@ int runConvert(const ConvertOptions& options) {
     throw InputError(options.output, "",
                      "output folder \"" + folder.string() + "\" does not exist");
 
-  initializeOpenVdb();
-  checkLevelSet(options.input, options.fog);
-  VdbConversion conversion;
-  conversion.tolerance = float(options.tolerance);
-  conversion.normalize = options.normalize;
-  conversion.range = options.range;
-  ConvertedGrid made;
+  // A level set is converted only when asked (--fog): the values change meaning.
+  if (lowerExtension(options.input) == ".vdb")
+    throwIfFailed(vdbModule().checkLevelSet(options.input, options.fog));
   const FieldDesc input = inputField(options.input);
-  if (input.type == FieldDesc::Type::Mesh) {
-    made = fromMesh(input, options);
-  } else {
-    std::optional<ConvertedGrid> streamed;
-    if (const auto raw = plainSamples(input)) streamed = rawToVdb(*raw, conversion);
-    if (streamed) {
-      made = std::move(*streamed);
-    } else {
-      GridField field = loadGridField(input);
-      if (!conversion.range) conversion.range = input.range;  // a scene's field.range counts
-      made = denseToVdb(field, conversion);
-    }
-    if (options.voxelSize > 0) resampleVdb(made, options.voxelSize, options.input);
-  }
-  openvdb::FloatGrid::Ptr grid = made.grid;
-  grid->setName(options.grid);
-  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-  grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(made.extent.min().asVec3i()));
-  grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(made.extent.max().asVec3i()));
-  grid->insertMeta("fieldray:source",
-                   openvdb::StringMetadata(fs::path(options.input).filename().string()));
-  grid->insertMeta("fieldray:value_range",
-                   openvdb::Vec2DMetadata(openvdb::Vec2d(made.lo, made.hi)));
-  if (options.normalize) grid->insertMeta("fieldray:normalized", openvdb::BoolMetadata(true));
-  grid->setSaveFloatAsHalf(options.half);
 
-  // Atomic: a temporary file beside the output, renamed into place.
+  // Atomic: the module writes a temporary file beside the output, renamed into place.
   const fs::path target(outputTarget(options.output));
   const fs::path temp = target.parent_path() /
                         ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
   const TemporaryFileGuard guard(temp.string());
-  try {
-    openvdb::io::File(temp.string()).write({grid});
-  } catch (const openvdb::Exception& e) {
-    fs::remove(temp, ec);
-    throw InputError(options.output, "", std::string("cannot write VDB: ") + e.what());
-  }
+  VdbWrite write;
+  write.file = temp.string();
+  write.inputName = options.input;
+  write.outputName = options.output;
+  write.sourceName = fs::path(options.input).filename().string();
+  write.gridName = options.grid;
+  write.tolerance = float(options.tolerance);
+  write.normalize = options.normalize;
+  write.half = options.half;
+  write.voxelSize = options.voxelSize;
+  write.range = options.range;
+  const VdbWritten made = input.type == FieldDesc::Type::Mesh ? fromMesh(input, options, write)
+                                                              : fromGrid(input, write);
   fs::rename(temp, target, ec);
   if (ec) {
     fs::remove(temp, ec);
@@ -185,9 +138,9 @@ int runConvert(const ConvertOptions& options) {
   }
   const double denseBytes = double(made.denseVoxels) * sizeof(float),
                fileBytes = double(fs::file_size(target));
-  std::cout << options.output << ": grid \"" << options.grid << "\", " << grid->activeVoxelCount()
+  std::cout << options.output << ": grid \"" << options.grid << "\", " << made.activeVoxels
             << " active of " << made.denseVoxels << " voxels, memory "
-            << grid->memUsage() / 1048576.0 << " MiB, file " << fileBytes / 1048576.0 << " MiB ("
+            << made.memoryBytes / 1048576.0 << " MiB, file " << fileBytes / 1048576.0 << " MiB ("
             << denseBytes / fileBytes << "x smaller than dense float32)\n";
   return 0;
 }

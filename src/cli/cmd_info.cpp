@@ -1,8 +1,5 @@
 // `fieldray info FILE`: what a data file holds. VDB: every grid with its type, class, voxel
 // size, index bbox, active voxels, value range and memory.
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/Count.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -12,7 +9,7 @@
 #include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/mesh/mesh_io.h"
-#include "fieldray/io/vdb/vdb_check.h"
+#include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -22,56 +19,10 @@ namespace fieldray::cli {
 namespace {
 
 void printVdb(const std::string& path) {
-  initializeOpenVdb();
-  checkVdbFile(path, "");
-  try {
-    openvdb::io::File file(path);
-    file.open(false);
-    std::cout << path << ": OpenVDB file, version " << file.version() << "\n";
-    for (auto it = file.beginName(); it != file.endName(); ++it) {
-      // Only float grids were checked to the last byte (vdb_check.h), and only they render.
-      const openvdb::GridBase::Ptr header = file.readGridMetadata(*it);
-      if (!header->isType<openvdb::FloatGrid>()) {
-        std::cout << "grid \"" << header->getName() << "\"\n"
-                  << "  type          " << header->valueType() << " (not read: fieldray renders "
-                  << "float grids)\n";
-        continue;
-      }
-      openvdb::GridBase::Ptr grid = file.readGrid(*it);
-      const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
-      const openvdb::Vec3d voxel = grid->voxelSize();
-      std::cout << "grid \"" << grid->getName() << "\"\n"
-                << "  type          " << grid->valueType() << "\n"
-                << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass())
-                << "\n"
-                << "  voxel size    " << voxel.x() << " " << voxel.y() << " " << voxel.z() << "\n"
-                << "  map           " << grid->transform().mapType() << ", index (0,0,0) at world "
-                << grid->transform().indexToWorld(openvdb::Vec3d(0, 0, 0)) << "\n"
-                << "  index bbox    " << bbox.min() << " - " << bbox.max() << "\n"
-                << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x "
-                << bbox.dim().z() << "\n"
-                << "  active voxels " << grid->activeVoxelCount() << "\n"
-                << "  leaves        " << grid->baseTree().leafCount() << "\n"
-                << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB (tree)\n";
-      if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
-        if (floats->activeVoxelCount() > 0) {
-          const auto mm = openvdb::tools::minMax(floats->tree());
-          std::cout << "  value range   " << mm.min() << " " << mm.max() << "\n"
-                    << "  background    " << floats->background() << "\n";
-          // What `render` allocates for it: the bricks of the sparse sampler.
-          FieldDesc desc;
-          desc.file = path;
-          desc.grid = grid->getName();
-          const SparseGridField field = loadSparseVdbField(desc);
-          std::cout << "  render memory " << field.samples.bytes() / (1024.0 * 1024.0) << " MiB ("
-                    << field.samples.brickCount() << " bricks of 9^3 floats, sparse)\n";
-        }
-      }
-    }
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw InputError(path, "", std::string("cannot read VDB: ") + e.what());
-  }
+  std::string text;
+  const VdbStatus status = vdbModule().describe(path, text);
+  std::cout << text;
+  throwIfFailed(status);
 }
 
 /// A dense data file (NRRD, legacy VTK, SEG-Y): dims, index → world map, value range.

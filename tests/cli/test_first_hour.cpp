@@ -313,15 +313,37 @@ TEST(Messages, SweepValuesMayBeArrays) {
             std::string("fieldray: error: --set-grid field.range: ").size());
 }
 
-/// Runs fieldray with the dynamic loader's log (LD_DEBUG=files) and says whether
-/// OpenImageIO was loaded.
-bool loadsOpenImageIo(const std::string& args) {
+/// Runs fieldray with the dynamic loader's log (LD_DEBUG=files) and says whether it loaded
+/// the shared library `library`.
+bool loadsLibrary(const std::string& args, const std::string& library) {
   ::setenv("LD_DEBUG", "files", 1);
   std::string err;
   const int rc = runFieldray(args, &err);
   ::unsetenv("LD_DEBUG");
   EXPECT_EQ(rc, 0) << args << "\n" << err.substr(0, 2000);
-  return err.find("libOpenImageIO.so") != std::string::npos;
+  return err.find(library) != std::string::npos;
+}
+bool loadsOpenImageIo(const std::string& args) { return loadsLibrary(args, "libOpenImageIO.so"); }
+bool loadsOpenVdb(const std::string& args) { return loadsLibrary(args, "libopenvdb.so"); }
+
+TEST(StartUp, OnlyCommandsThatTouchAVdbLoadOpenVdb) {
+  // Item 7: libopenvdb (~69k symbols bound at load) lives behind the VDB module, opened by the
+  // commands that read or write a VDB and by no other.
+  TempDir dir;
+  const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
+  const std::string small = " -q --set image.width=40 --set image.height=30";
+  test::writeRawFloat(dir.file("cube.raw"), 4, 4, 4, [](int i, int, int) { return 0.2 * i; });
+  test::writeText(dir.file("cube.json"),
+                  R"({"field": {"type": "raw", "file": "cube.raw", "dims": [4, 4, 4],)"
+                  R"( "dtype": "float32"}})");
+  EXPECT_FALSE(loadsOpenVdb("--version"));
+  EXPECT_FALSE(loadsOpenVdb("info " + scene));
+  EXPECT_FALSE(loadsOpenVdb("render " + scene + small + " -o " + dir.file("a.png")));
+  EXPECT_FALSE(
+      loadsOpenVdb("render " + dir.file("cube.json") + small + " -o " + dir.file("r.png")));
+  EXPECT_TRUE(loadsOpenVdb("convert " + dir.file("cube.json") + " " + dir.file("cube.vdb")));
+  EXPECT_TRUE(loadsOpenVdb("info " + dir.file("cube.vdb")));
+  EXPECT_TRUE(loadsOpenVdb("render " + dir.file("cube.vdb") + small + " -o " + dir.file("v.png")));
 }
 
 TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {

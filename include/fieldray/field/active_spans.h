@@ -4,11 +4,13 @@
 // point where trilinear interpolation can read an active voxel lies inside a span; outside
 // the spans all eight corners are background and ρ is constant.
 //
-// The OpenVDB tree stays behind a pimpl, so only active_spans.cpp and the VDB loader include
-// OpenVDB's tools headers (keeps the build fast).
+// An interface: the OpenVDB tree and its intersector live in the VDB module
+// (src/io/vdb/vdb_active_spans.cpp, built into libfieldray_vdb.so; docs/design.md §6
+// "Start-up"), so the core never links libopenvdb. One virtual call per ray and interval.
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "fieldray/math/geometry.h"
@@ -17,29 +19,33 @@ namespace fieldray {
 
 class ActiveSpans {
  public:
-  struct Topology;  // the dilated OpenVDB topology (defined in active_spans.cpp)
-
-  explicit ActiveSpans(std::shared_ptr<const Topology> topology);
-
-  /// Per-thread traversal state (holds a copy of the intersector and its tree accessor).
-  class Walker {
+  /// Per-thread traversal state (a copy of the intersector and its tree accessor).
+  class Traversal {
    public:
-    explicit Walker(const Topology& topology);
-    ~Walker();
-    Walker(Walker&&) noexcept;
-    Walker& operator=(Walker&&) noexcept;
+    virtual ~Traversal() = default;
     /// Replaces `out` by the active spans of the local-index ray o + t d within [t0, t1].
-    void spans(const Vec3d& o, const Vec3d& d, double t0, double t1, std::vector<RayInterval>& out);
-
-   private:
-    struct Impl;
-    std::unique_ptr<Impl> impl_;
+    virtual void spans(const Vec3d& o, const Vec3d& d, double t0, double t1,
+                       std::vector<RayInterval>& out) = 0;
   };
 
-  Walker walker() const { return Walker(*topology_); }
+  /// A traversal held by value, one per thread.
+  class Walker {
+   public:
+    explicit Walker(std::unique_ptr<Traversal> traversal) : traversal_(std::move(traversal)) {}
+    void spans(const Vec3d& o, const Vec3d& d, double t0, double t1,
+               std::vector<RayInterval>& out) {
+      traversal_->spans(o, d, t0, t1, out);
+    }
 
- private:
-  std::shared_ptr<const Topology> topology_;
+   private:
+    std::unique_ptr<Traversal> traversal_;
+  };
+
+  virtual ~ActiveSpans() = default;
+  Walker walker() const { return Walker(newTraversal()); }
+
+ protected:
+  virtual std::unique_ptr<Traversal> newTraversal() const = 0;
 };
 
 }  // namespace fieldray

@@ -1,4 +1,4 @@
-#include "fieldray/io/vdb/grid_to_vdb.h"
+#include "grid_to_vdb.h"
 
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/GridTransformer.h>
@@ -13,7 +13,7 @@
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 
-namespace fieldray {
+namespace fieldray::vdb {
 namespace {
 
 void normalizeInPlace(float* values, std::size_t n, double lo, double hi) {
@@ -182,4 +182,4 @@ void resampleVdb(ConvertedGrid& converted, double h, const std::string& file) {
   converted.denseVoxels = std::size_t(converted.extent.volume());
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

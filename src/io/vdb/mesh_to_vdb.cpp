@@ -1,11 +1,11 @@
-#include "fieldray/io/vdb/mesh_to_vdb.h"
+#include "mesh_to_vdb.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
 
-namespace fieldray {
+namespace fieldray::vdb {
 
 openvdb::FloatGrid::Ptr meshToVdb(const TetMeshField& field, double voxelSize) {
   // One grid per thread over a share of the tets, merged at the end (voxels on shared faces
@@ -51,4 +51,4 @@ openvdb::FloatGrid::Ptr meshToVdb(const TetMeshField& field, double voxelSize) {
   return grid;
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

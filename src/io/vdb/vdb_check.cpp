@@ -1,10 +1,8 @@
-// The structure walk of vdb_check.h. It follows OpenVDB's own readers byte for byte (Archive,
-// GridDescriptor, MetaMap, RootNode/InternalNode/LeafNode::readTopology and readBuffers, and
-// io::readCompressedValues) for file format 222 and later, reading only sizes, masks and
-// flags; no value is decoded and nothing proportional to a claimed size is allocated.
-// Written by hand because OpenVDB has no validating reader and no Debian package offers one.
-#include "fieldray/io/vdb/vdb_check.h"
-
+// The structure walk of fieldray/io/vdb/vdb_check.h. It follows OpenVDB's own readers byte for byte
+// (Archive, GridDescriptor, MetaMap, RootNode/InternalNode/LeafNode::readTopology and readBuffers,
+// and io::readCompressedValues) for file format 222 and later, reading only sizes, masks and flags;
+// no value is decoded and nothing proportional to a claimed size is allocated. Written by hand
+// because OpenVDB has no validating reader and no Debian package offers one.
 #include <openvdb/io/Compression.h>
 #include <openvdb/math/Maps.h>
 #include <openvdb/openvdb.h>
@@ -20,8 +18,9 @@
 #include <vector>
 
 #include "fieldray/util/error.h"
+#include "vdb_impl.h"
 
-namespace fieldray {
+namespace fieldray::vdb {
 
 void initializeOpenVdb() {
   static std::once_flag once;  // the registry is OpenVDB's own global state
@@ -257,7 +256,7 @@ void checkFloatTree(Reader& r, std::uint32_t compression, bool half, std::int64_
 
 }  // namespace
 
-void checkVdbFile(const std::string& file, const std::string& jsonPath) {
+void checkFile(const std::string& file, const std::string& jsonPath) {
   initializeOpenVdb();
   std::error_code ec;
   const auto size = std::int64_t(std::filesystem::file_size(file, ec));
@@ -331,4 +330,4 @@ void checkVdbFile(const std::string& file, const std::string& jsonPath) {
   }
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

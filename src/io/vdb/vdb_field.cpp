@@ -1,7 +1,7 @@
 // VDB grids as fields. SparseGridField (the default): the leaves of the grid's dilated
 // topology become bricks (brick_samples.h), memory in proportion to the active voxels.
 // GridField (`"storage": "dense"`, and convert): the grid copied to a dense lattice over its
-// extent. Either way the dilated topology drives HDDA empty-space skipping (active_spans.cpp)
+// extent. Either way the dilated topology drives HDDA empty-space skipping (vdb_active_spans.cpp)
 // and the extent is the trilinear field's support, the active box grown by one voxel.
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/LevelSetUtil.h>
@@ -11,13 +11,12 @@
 #include <cmath>
 #include <optional>
 
-#include "field/active_spans_vdb.h"
-#include "fieldray/io/vdb/vdb_check.h"
-#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/memory_budget.h"
+#include "vdb_active_spans.h"
+#include "vdb_impl.h"
 
-namespace fieldray {
+namespace fieldray::vdb {
 namespace {
 
 /// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
@@ -25,7 +24,7 @@ namespace {
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
                                       bool delayLoad = false) {
   initializeOpenVdb();
-  checkVdbFile(desc.file, desc.path + ".file");
+  checkFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
     file.open(delayLoad);
@@ -152,7 +151,7 @@ Vec3d toVec3d(const openvdb::Coord& c) { return Vec3d(c.x(), c.y(), c.z()); }
 
 }  // namespace
 
-GridField loadVdbField(const FieldDesc& desc) {
+GridField loadDenseField(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&] {
     PreparedGrid p = prepareGrid(desc);
     const openvdb::FloatGrid& grid = *p.grid;
@@ -177,7 +176,7 @@ GridField loadVdbField(const FieldDesc& desc) {
   });
 }
 
-std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc) {
+std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&]() -> std::optional<VdbTopology> {
     const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
@@ -216,7 +215,7 @@ std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc) {
   });
 }
 
-SparseGridField loadSparseVdbField(const FieldDesc& desc, const VdbClip* clip) {
+SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
   return vdbErrorsAsInput(desc, [&] {
     PreparedGrid p = prepareGrid(desc, clip);
     openvdb::FloatGrid& grid = *p.grid;
@@ -280,4 +279,4 @@ SparseGridField loadSparseVdbField(const FieldDesc& desc, const VdbClip* clip) {
   });
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

@@ -5,18 +5,13 @@
 // grids the whole tree: root tiles and children, internal and leaf masks, every compressed
 // block's size — and refuses any size that does not fit the bytes that hold it. Only a file
 // whose structure adds up exactly (topology ends at the descriptor's block offset, buffers at
-// its end offset) is handed to OpenVDB.
+// its end offset) is handed to OpenVDB. The walk lives in the VDB module (vdb_module.h,
+// src/io/vdb/vdb_check.cpp).
 #pragma once
 
 #include <string>
 
 namespace fieldray {
-
-/// openvdb::initialize(), without OpenVDB's delayed-load metadata type: its reader trusts its
-/// counts, and fieldray reads files whole or clipped, never delayed, so "__delayedload" items
-/// are read as unknown bytes (bounded by the check) and skipped. Call it instead of
-/// openvdb::initialize(); idempotent and thread-safe.
-void initializeOpenVdb();
 
 /// InputError naming `file` and `jsonPath` unless the file's structure adds up (above).
 /// Float grids (Tree_float_5_4_3, full or half precision) are checked to the last byte; other

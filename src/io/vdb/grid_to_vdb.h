@@ -1,6 +1,6 @@
-// Grids to OpenVDB float grids for `fieldray convert` (issue #5). Values are stored unchanged
-// unless `normalize` asks for ρ = clamp((v − lo)/(hi − lo), 0, 1); voxels within `tolerance`
-// of the background 0 become inactive and the tree is pruned. Three routes:
+// Private to the VDB module. Grids to OpenVDB float grids for `fieldray convert` (issue #5). Values
+// are stored unchanged unless `normalize` asks for ρ = clamp((v − lo)/(hi − lo), 0, 1); voxels
+// within `tolerance` of the background 0 become inactive and the tree is pruned. Three routes:
 //  - a dense GridField (every reader), copied with OpenVDB's copyFromDense;
 //  - a raw file streamed in slabs one leaf deep, so no dense copy of the volume is ever held
 //    (peak memory: the grid plus two slabs);
@@ -14,7 +14,7 @@
 #include "fieldray/field/grid_field.h"
 #include "fieldray/scene/scene_desc.h"
 
-namespace fieldray {
+namespace fieldray::vdb {
 
 struct VdbConversion {
   float tolerance = 0;
@@ -44,4 +44,4 @@ std::optional<ConvertedGrid> rawToVdb(const FieldDesc& raw, const VdbConversion&
 /// before anything is allocated when that box would hold more than kMaxGridSamples voxels.
 void resampleVdb(ConvertedGrid& converted, double h, const std::string& file);
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

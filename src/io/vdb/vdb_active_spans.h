@@ -1,11 +1,11 @@
-// Private to the library: builds an ActiveSpans from an OpenVDB grid.
+// Private to the VDB module: ActiveSpans (fieldray/field/active_spans.h) over an OpenVDB grid.
 #pragma once
 
 #include <openvdb/openvdb.h>
 
 #include "fieldray/field/active_spans.h"
 
-namespace fieldray {
+namespace fieldray::vdb {
 
 /// `localOrigin` is the VDB index coordinate of local index (0, 0, 0). Returns nullptr when the
 /// grid's voxels are not uniform (OpenVDB's intersector requires it): then rays are marched
@@ -21,4 +21,4 @@ openvdb::BoolGrid::Ptr dilatedTopology(const openvdb::FloatGrid& grid);
 std::unique_ptr<ActiveSpans> makeActiveSpans(openvdb::BoolGrid::Ptr dilated,
                                              const openvdb::Coord& localOrigin);
 
-}  // namespace fieldray
+}  // namespace fieldray::vdb

@@ -1,0 +1,34 @@
+// Private to the VDB module (vdb_module.h): the functions its entry points call. They throw
+// InputError like the rest of fieldray; vdb_module.cpp turns that into a VdbStatus.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "fieldray/io/vdb/vdb_module.h"
+
+namespace fieldray::vdb {
+
+/// openvdb::initialize(), without OpenVDB's delayed-load metadata type: its reader trusts its
+/// counts, and fieldray reads files whole or clipped, never delayed, so "__delayedload" items
+/// are read as unknown bytes (bounded by the check) and skipped. Idempotent and thread-safe.
+void initializeOpenVdb();
+
+/// checkVdbFile (vdb_check.h).
+void checkFile(const std::string& file, const std::string& jsonPath);
+
+/// loadVdbField, loadSparseVdbField, readVdbTopology (field_loaders.h).
+GridField loadDenseField(const FieldDesc& desc);
+SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip);
+std::optional<VdbTopology> readTopology(const FieldDesc& desc);
+
+/// VdbModule::describe.
+void describeFile(const std::string& file, std::string& text);
+
+/// VdbModule::checkLevelSet, convertRaw, convertDense, convertMesh (vdb_convert.cpp).
+void checkLevelSet(const std::string& file, bool fog);
+VdbWritten convertRaw(const FieldDesc& raw, const VdbWrite& write);
+VdbWritten convertDense(GridField& field, const VdbWrite& write);
+VdbWritten convertMesh(const TetMeshField& field, const VdbWrite& write);
+
+}  // namespace fieldray::vdb

@@ -1,0 +1,73 @@
+// `fieldray info FILE.vdb` (VdbModule::describe): every grid with its type, class, voxel size,
+// index bbox, active voxels, value range, memory, and what `render` would allocate for it.
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Count.h>
+
+#include <sstream>
+
+#include "fieldray/util/error.h"
+#include "vdb_impl.h"
+
+namespace fieldray::vdb {
+
+void describeFile(const std::string& path, std::string& text) {
+  initializeOpenVdb();
+  checkFile(path, "");
+  std::ostringstream out;
+  // What was found so far stays in `text` when a later grid fails (the caller prints it).
+  struct Flush {
+    std::ostringstream& out;
+    std::string& text;
+    ~Flush() { text = out.str(); }
+  } flush{out, text};
+  try {
+    openvdb::io::File file(path);
+    file.open(false);
+    out << path << ": OpenVDB file, version " << file.version() << "\n";
+    for (auto it = file.beginName(); it != file.endName(); ++it) {
+      // Only float grids were checked to the last byte (vdb_check.h), and only they render.
+      const openvdb::GridBase::Ptr header = file.readGridMetadata(*it);
+      if (!header->isType<openvdb::FloatGrid>()) {
+        out << "grid \"" << header->getName() << "\"\n"
+            << "  type          " << header->valueType() << " (not read: fieldray renders "
+            << "float grids)\n";
+        continue;
+      }
+      openvdb::GridBase::Ptr grid = file.readGrid(*it);
+      const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
+      const openvdb::Vec3d voxel = grid->voxelSize();
+      out << "grid \"" << grid->getName() << "\"\n"
+          << "  type          " << grid->valueType() << "\n"
+          << "  class         " << openvdb::GridBase::gridClassToString(grid->getGridClass())
+          << "\n"
+          << "  voxel size    " << voxel.x() << " " << voxel.y() << " " << voxel.z() << "\n"
+          << "  map           " << grid->transform().mapType() << ", index (0,0,0) at world "
+          << grid->transform().indexToWorld(openvdb::Vec3d(0, 0, 0)) << "\n"
+          << "  index bbox    " << bbox.min() << " - " << bbox.max() << "\n"
+          << "  dims          " << bbox.dim().x() << " x " << bbox.dim().y() << " x "
+          << bbox.dim().z() << "\n"
+          << "  active voxels " << grid->activeVoxelCount() << "\n"
+          << "  leaves        " << grid->baseTree().leafCount() << "\n"
+          << "  memory        " << grid->memUsage() / (1024.0 * 1024.0) << " MiB (tree)\n";
+      if (auto floats = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
+        if (floats->activeVoxelCount() > 0) {
+          const auto mm = openvdb::tools::minMax(floats->tree());
+          out << "  value range   " << mm.min() << " " << mm.max() << "\n"
+              << "  background    " << floats->background() << "\n";
+          // What `render` allocates for it: the bricks of the sparse sampler.
+          FieldDesc desc;
+          desc.file = path;
+          desc.grid = grid->getName();
+          const SparseGridField field = loadSparseField(desc, nullptr);
+          out << "  render memory " << field.samples.bytes() / (1024.0 * 1024.0) << " MiB ("
+              << field.samples.brickCount() << " bricks of 9^3 floats, sparse)\n";
+        }
+      }
+    }
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw InputError(path, "", std::string("cannot read VDB: ") + e.what());
+  }
+}
+
+}  // namespace fieldray::vdb
