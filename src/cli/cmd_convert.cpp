@@ -1,8 +1,8 @@
 // `fieldray convert IN OUT.vdb`: any readable grid input (a .vdb, a NRRD, or a scene .json
 // whose field is a grid, e.g. raw) to an OpenVDB float grid; a finite-element mesh (.vtu,
-// .msh, unstructured .vtk) is resampled at --voxel-size (mesh_to_vdb.h). Values are stored
-// unchanged unless --normalize; voxels within --tolerance of the background (0) become
-// inactive and the tree is pruned (grid_to_vdb.h).
+// .msh, unstructured .vtk) is resampled at --voxel-size (src/io/vdb/mesh_to_vdb.h). Values are
+// stored unchanged unless --normalize; voxels within --tolerance of the background (0) become
+// inactive and the tree is pruned (src/io/vdb/grid_to_vdb.h).
 // The source's extent is recorded in the grid's metadata, so the converted grid renders
 // exactly like its source. This file reads the input and places the output; the grid itself is
 // made and written by the VDB module (vdb_module.h).

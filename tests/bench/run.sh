@@ -104,14 +104,16 @@ printf '\n'
 PYTHONPATH="$root/build/python" /usr/bin/python3 "$root/tests/bench/python_bench.py" "$root/build/fieldray"
 
 # Issue #16: process start. OpenImageIO is opened only by commands that write or read a format
-# other than PNG (the image module); `oiiotool --version` is the cost of loading it, the peer.
+# other than PNG (the image module), OpenVDB only by commands that read or write a VDB (the VDB
+# module); `oiiotool --version` and `vdb_print -version` are the costs of loading them, the peers.
 fr() { "$root/build/fieldray" "$@"; }
 scene=$root/scenes/two-charges.json
 small=(--set image.width=64 --set image.height=64)
 printf '\nprocess start and small renders (best of 5, whole process):\n'
 printf '  oiiotool --version          %6.3f s   (loading OpenImageIO and its libraries)\n' "$(best oiiotool --version)"
+printf '  vdb_print -version          %6.3f s   (loading OpenVDB)\n' "$(best vdb_print -version)"
 printf '  fieldray --version          %6.3f s\n' "$(best fr --version)"
-printf '  fieldray info sphere.vdb    %6.3f s\n' "$(best fr info "$root/../shared/data/vdb/sphere.vdb")"
+printf '  fieldray info sphere.vdb    %6.3f s   (opens the VDB module)\n' "$(best fr info "$root/../shared/data/vdb/sphere.vdb")"
 printf '  fieldray info two-charges   %6.3f s\n' "$(best fr info "$scene")"
 printf '  render two-charges 64^2 PNG %6.3f s\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.png")"
 printf '  render two-charges 64^2 EXR %6.3f s   (opens the image module)\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
