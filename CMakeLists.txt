@@ -11,6 +11,18 @@ endif()
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
+# This build tree's token (fieldray/util/plugin_module.h): made once, kept in the cache, so a
+# module from another build or install is refused instead of sharing types it lays out otherwise.
+if(NOT FIELDRAY_BUILD_TOKEN)
+  string(RANDOM LENGTH 16 token)
+  string(TIMESTAMP now "%Y%m%dT%H%M%SZ" UTC)
+  set(FIELDRAY_BUILD_TOKEN "${PROJECT_VERSION}-${now}-${token}" CACHE INTERNAL "")
+endif()
+configure_file(cmake/build_token.h.in ${CMAKE_BINARY_DIR}/generated/fieldray/build_token.h)
+# Only the loader and the modules' entry points read it.
+set_source_files_properties(src/util/plugin_module.cpp src/io/image/image_codec_oiio.cpp
+  src/io/vdb/vdb_module.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
+
 # The library: everything but the command line, so tests link it directly.
 add_library(fieldray_core STATIC
   src/color/color_map.cpp
@@ -66,7 +78,7 @@ add_library(fieldray_core STATIC
 target_include_directories(fieldray_core PUBLIC include PRIVATE src)
 # OpenVDB's header-only math (Vec3d, Ray, BBox, Mat) without libopenvdb: the library is the VDB
 # module's (below), and the binaries drop the few inline map functions that name it
-# (--gc-sections in fieldray_binary_options).
+# (--gc-sections in fieldray_target_options, cmake/Warnings.cmake).
 add_library(fieldray_openvdb_headers INTERFACE)
 target_include_directories(fieldray_openvdb_headers SYSTEM INTERFACE
   $<TARGET_PROPERTY:OpenVDB::openvdb,INTERFACE_INCLUDE_DIRECTORIES>)

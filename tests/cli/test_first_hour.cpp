@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "fieldray/io/image/image_io.h"
+#include "fieldray/io/vdb/vdb_module.h"
+#include "fieldray/util/plugin_module.h"
 #include "mesh_util.h"
 #include "test_util.h"
 
@@ -325,6 +327,35 @@ bool loadsLibrary(const std::string& args, const std::string& library) {
 }
 bool loadsOpenImageIo(const std::string& args) { return loadsLibrary(args, "libOpenImageIO.so"); }
 bool loadsOpenVdb(const std::string& args) { return loadsLibrary(args, "libopenvdb.so"); }
+
+TEST(StartUp, AModuleAcceptsOnlyTheCoreOfItsOwnBuild) {
+  // fieldray's types cross into the modules, so a module from another build or install must be
+  // refused (plugin_module.h): the real VDB module, asked with another token, answers null, and
+  // the loader says so; with this build's token it opens. A missing module names where it looked.
+  auto ask = [](const char* token) {
+    return [token](void* entry, const char* ownToken) {
+      using Entry = const VdbModule* (*)(const char*);
+      return static_cast<const void*>(reinterpret_cast<Entry>(entry)(token ? token : ownToken));
+    };
+  };
+  try {
+    openPluginModule(kVdbModuleFile, kVdbModuleEntry, ask("0.1.0-another-build"));
+    ADD_FAILURE() << "a module of another build was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("libfieldray_vdb.so is from another fieldray build"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(openPluginModule(kVdbModuleFile, kVdbModuleEntry, ask(nullptr)), nullptr);
+  try {
+    openPluginModule("libfieldray_absent.so", kVdbModuleEntry, ask(nullptr));
+    ADD_FAILURE() << "a missing module was opened";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot load the module libfieldray_absent.so"),
+              std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("; not in /"), std::string::npos) << e.what();
+  }
+}
 
 TEST(StartUp, OnlyCommandsThatTouchAVdbLoadOpenVdb) {
   // Item 7: libopenvdb (~69k symbols bound at load) lives behind the VDB module, opened by the

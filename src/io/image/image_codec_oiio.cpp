@@ -5,8 +5,10 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstring>
 #include <exception>
 
+#include "fieldray/build_token.h"
 #include "fieldray/io/image/image_codec.h"
 
 namespace fieldray {
@@ -125,7 +127,7 @@ class OiioCodec final : public ImageCodec {
 }  // namespace fieldray
 
 extern "C" __attribute__((visibility("default"))) const fieldray::ImageCodec* fieldray_image_codec(
-    int abi) {
+    const char* buildToken) {
   static const fieldray::OiioCodec codec;  // stateless; lives as long as the loaded module
-  return abi == fieldray::kImageCodecAbi ? &codec : nullptr;
+  return std::strcmp(buildToken, fieldray::kBuildToken) == 0 ? &codec : nullptr;
 }

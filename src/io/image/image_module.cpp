@@ -5,7 +5,7 @@
 namespace fieldray {
 
 const ImageCodec& imageCodec() {
-  return pluginModule<ImageCodec>(kImageModuleFile, kImageCodecEntry, kImageCodecAbi);
+  return pluginModule<ImageCodec>(kImageModuleFile, kImageCodecEntry);
 }
 
 }  // namespace fieldray

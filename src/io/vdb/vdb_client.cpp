@@ -1,5 +1,6 @@
 // The core's side of the VDB module (vdb_module.h): opening it, and the loaders and checks the
 // rest of the core calls, each one call into the module.
+#include <new>
 #include <stdexcept>
 
 #include "fieldray/io/vdb/vdb_check.h"
@@ -9,9 +10,7 @@
 
 namespace fieldray {
 
-const VdbModule& vdbModule() {
-  return pluginModule<VdbModule>(kVdbModuleFile, kVdbModuleEntry, kVdbModuleAbi);
-}
+const VdbModule& vdbModule() { return pluginModule<VdbModule>(kVdbModuleFile, kVdbModuleEntry); }
 
 void throwIfFailed(const VdbStatus& status) {
   switch (status.kind) {
@@ -19,6 +18,8 @@ void throwIfFailed(const VdbStatus& status) {
       return;
     case VdbStatus::Kind::Input:
       throw InputError(status.file, status.jsonPath, status.message);
+    case VdbStatus::Kind::OutOfMemory:
+      throw std::bad_alloc();
     case VdbStatus::Kind::Internal:
       throw std::runtime_error(status.message);
   }

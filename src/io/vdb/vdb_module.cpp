@@ -1,7 +1,10 @@
 // The VDB module's entry point (vdb_module.h): each call runs its vdb_impl.h function and turns
 // whatever it throws into a VdbStatus, so no exception crosses into the core.
+#include <cstring>
 #include <exception>
+#include <new>
 
+#include "fieldray/build_token.h"
 #include "fieldray/util/error.h"
 #include "vdb_impl.h"
 
@@ -18,6 +21,8 @@ VdbStatus guarded(F&& body) noexcept {
     status.file = e.file();
     status.jsonPath = e.jsonPath();
     status.message = e.message();
+  } catch (const std::bad_alloc&) {
+    status.kind = VdbStatus::Kind::OutOfMemory;
   } catch (const std::exception& e) {
     status.kind = VdbStatus::Kind::Internal;
     status.message = e.what();
@@ -66,7 +71,7 @@ class OpenVdbModule final : public VdbModule {
 }  // namespace fieldray::vdb
 
 extern "C" __attribute__((visibility("default"))) const fieldray::VdbModule* fieldray_vdb_module(
-    int abi) {
+    const char* buildToken) {
   static const fieldray::vdb::OpenVdbModule module;
-  return abi == fieldray::kVdbModuleAbi ? &module : nullptr;
+  return std::strcmp(buildToken, fieldray::kBuildToken) == 0 ? &module : nullptr;
 }

@@ -15,9 +15,6 @@
 
 namespace fieldray {
 
-/// Bumped whenever this interface changes; the loader refuses a module built with another.
-inline constexpr int kImageCodecAbi = 2;
-
 /// An image's layout and attributes, as written or as read. Pixels are interleaved, top row
 /// first, `channels` per pixel.
 struct CodecImage {
@@ -56,9 +53,9 @@ class ImageCodec {
   virtual void drawText(float* rgb, int width, int height, const CodecText& text) const = 0;
 };
 
-/// The module's entry point (extern "C", so dlsym finds it by this name): the codec when
-/// `abi` is kImageCodecAbi, else null.
-using ImageCodecEntry = const ImageCodec* (*)(int abi);
+/// The module's entry point, `extern "C" const ImageCodec* fieldray_image_codec(const char*
+/// buildToken)`: the codec when the token is the module's own build's, else null
+/// (util/plugin_module.h).
 inline constexpr const char* kImageCodecEntry = "fieldray_image_codec";
 inline constexpr const char* kImageModuleFile = "libfieldray_image.so";
 

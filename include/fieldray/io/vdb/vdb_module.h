@@ -6,10 +6,11 @@
 // cost every process (`--version`, `info`, a charges render) ~50 ms before `main`.
 //
 // What crosses: fieldray's own plain types (FieldDesc, GridField, SparseGridField, TetMeshField,
-// VdbTopology) and ActiveSpans objects, whose code stays in the module, which is never closed.
-// The module links its own copy of the core code it uses, hidden, and never throws: each call
-// returns a VdbStatus, which the core turns back into its own errors (vdbModule()'s callers
-// use throwIfFailed).
+// VdbTopology) and ActiveSpans objects, whose code stays in the module, which is never closed;
+// so the module accepts only the core of its own build (util/plugin_module.h). It links its own
+// copy of the core code it uses, hidden. Its calls below never throw: each returns a VdbStatus,
+// which the core turns back into its own errors (throwIfFailed). Only the span walker's calls
+// (ActiveSpans, one per ray interval) are direct, and they can throw only std::bad_alloc.
 #pragma once
 
 #include <optional>
@@ -19,20 +20,16 @@
 
 namespace fieldray {
 
-/// Bumped whenever this interface or a type crossing it changes; the loader refuses a module
-/// built with another.
-inline constexpr int kVdbModuleAbi = 1;
-
-/// What a module call did: nothing failed (`ok`), an InputError (file, JSON path, message), or
-/// another failure (`internal`: message only).
+/// What a module call did: nothing failed (`Ok`), an InputError (file, JSON path, message),
+/// std::bad_alloc, or another failure (`Internal`: message only).
 struct VdbStatus {
-  enum class Kind { Ok, Input, Internal };
+  enum class Kind { Ok, Input, OutOfMemory, Internal };
   Kind kind = Kind::Ok;
   std::string file, jsonPath, message;
   bool ok() const { return kind == Kind::Ok; }
 };
 
-/// Rethrows a failed status as InputError (Input) or std::runtime_error (Internal).
+/// Rethrows a failed status as InputError, std::bad_alloc or std::runtime_error.
 void throwIfFailed(const VdbStatus& status);
 
 /// `fieldray convert`'s output grid (grid_to_vdb.h, mesh_to_vdb.h): values unchanged unless
@@ -88,9 +85,8 @@ class VdbModule {
                                 VdbWritten& out) const = 0;
 };
 
-/// The module's entry point (extern "C", so dlsym finds it by this name): the module when
-/// `abi` is kVdbModuleAbi, else null.
-using VdbModuleEntry = const VdbModule* (*)(int abi);
+/// The module's entry point, `extern "C" const VdbModule* fieldray_vdb_module(const char*
+/// buildToken)`: the module when the token is its own build's, else null.
 inline constexpr const char* kVdbModuleEntry = "fieldray_vdb_module";
 inline constexpr const char* kVdbModuleFile = "libfieldray_vdb.so";
 
