@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Start-up A/B (README "Performance", issue #16): two fieldray binaries alternating, whole
+# process, best of 7, with the peers that only load OpenVDB and OpenImageIO. Usage:
+#   tests/bench/ab_startup.sh OLD_FIELDRAY [NEW_FIELDRAY]   (NEW defaults to build/fieldray)
+set -u
+root=$(cd "$(dirname "$0")/../.." && pwd)
+data=$root/../shared/data
+old=$1
+new=${2:-$root/build/fieldray}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+best() {  # best wall time of 7 runs of "$@", in seconds
+  local b=999
+  for _ in 1 2 3 4 5 6 7; do
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$@" >/dev/null 2>&1
+    t1=$(date +%s.%N)
+    b=$(echo "$t1 - $t0" | bc -l | awk -v b="$b" '{print ($1 < b) ? $1 : b}')
+  done
+  echo "$b"
+}
+row() {
+  local label=$1
+  shift
+  printf '%-32s old %6.3f  new %6.3f\n' "$label" "$(best "$old" "$@")" "$(best "$new" "$@")"
+}
+scene=$root/scenes/two-charges.json
+printf '%-32s %6.3f   (loading OpenVDB)\n' "vdb_print -version" "$(best vdb_print -version)"
+printf '%-32s %6.3f\n' "vdb_print sphere.vdb" "$(best vdb_print "$data/vdb/sphere.vdb")"
+printf '%-32s %6.3f   (loading OpenImageIO)\n' "oiiotool --version" "$(best oiiotool --version)"
+row "--version" --version
+row "info two-charges.json" info "$scene"
+row "info ironProt.vtk" info "$data/dense/ironProt.vtk"
+row "info sphere.vdb" info "$data/vdb/sphere.vdb"
+row "render two-charges 64^2 PNG" render "$scene" --set image.width=64 --set image.height=64 \
+  -q -o "$tmp/a.png"
+row "render two-charges 512^2 PNG" render "$scene" -q -o "$tmp/q.png"
+# The render phase of smoke.json (render --stats), 7 alternating runs each.
+for _ in 1 2 3 4 5 6 7; do
+  for which in old new; do
+    "${!which}" render "$root/scenes/smoke.json" -q --stats -o "$tmp/s.png" 2>&1 |
+      sed -nE "s/.*render and colour ([0-9.]+) s.*/$which \1/p"
+  done
+done | sort -k1,1 -k2,2n | awk '{v[$1] = v[$1] " " $2} END {for (k in v) print "smoke render phase, sorted, " k ":" v[k]}'
