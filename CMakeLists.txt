@@ -110,7 +110,8 @@ endfunction()
 
 # The VDB module (include/fieldray/io/vdb/vdb_module.h): everything that calls into libopenvdb,
 # whose ~69k symbol relocations are bound at load, opened like the image module. It links its
-# own copy of the core code it uses, hidden (--exclude-libs), and exports only its entry point.
+# own copy of the core code it uses and exports only its entry point (vdb_module.map), so all
+# of it stays local.
 add_library(fieldray_vdb MODULE
   src/io/vdb/grid_to_vdb.cpp
   src/io/vdb/mesh_to_vdb.cpp
@@ -122,11 +123,11 @@ add_library(fieldray_vdb MODULE
   src/io/vdb/vdb_module.cpp)
 target_include_directories(fieldray_vdb PRIVATE include src)
 target_link_libraries(fieldray_vdb PRIVATE fieldray_core OpenVDB::openvdb TBB::tbb)
-target_link_options(fieldray_vdb PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed
+target_link_options(fieldray_vdb PRIVATE -Wl,--as-needed
                     -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map)
-set_target_properties(fieldray_vdb PROPERTIES LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map)
 set_target_properties(fieldray_vdb PROPERTIES OUTPUT_NAME fieldray_vdb PREFIX lib
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 fieldray_target_options(fieldray_vdb)
 

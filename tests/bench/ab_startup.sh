@@ -9,26 +9,16 @@ old=$1
 new=${2:-$root/build/fieldray}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-best() {  # best wall time of 7 runs of "$@", in seconds
-  local b=999
-  for _ in 1 2 3 4 5 6 7; do
-    local t0 t1
-    t0=$(date +%s.%N)
-    "$@" >/dev/null 2>&1
-    t1=$(date +%s.%N)
-    b=$(echo "$t1 - $t0" | bc -l | awk -v b="$b" '{print ($1 < b) ? $1 : b}')
-  done
-  echo "$b"
-}
+source "$root/tests/bench/best.sh"
 row() {
   local label=$1
   shift
-  printf '%-32s old %6.3f  new %6.3f\n' "$label" "$(best "$old" "$@")" "$(best "$new" "$@")"
+  printf '%-32s old %6.3f  new %6.3f\n' "$label" "$(best 7 "$old" "$@")" "$(best 7 "$new" "$@")"
 }
 scene=$root/scenes/two-charges.json
-printf '%-32s %6.3f   (loading OpenVDB)\n' "vdb_print -version" "$(best vdb_print -version)"
-printf '%-32s %6.3f\n' "vdb_print sphere.vdb" "$(best vdb_print "$data/vdb/sphere.vdb")"
-printf '%-32s %6.3f   (loading OpenImageIO)\n' "oiiotool --version" "$(best oiiotool --version)"
+printf '%-32s %6.3f   (loading OpenVDB)\n' "vdb_print -version" "$(best 7 vdb_print -version)"
+printf '%-32s %6.3f\n' "vdb_print sphere.vdb" "$(best 7 vdb_print "$data/vdb/sphere.vdb")"
+printf '%-32s %6.3f   (loading OpenImageIO)\n' "oiiotool --version" "$(best 7 oiiotool --version)"
 row "--version" --version
 row "info two-charges.json" info "$scene"
 row "info ironProt.vtk" info "$data/dense/ironProt.vtk"

@@ -18,17 +18,7 @@ data=$root/../shared/data/vdb/smoke.vdb
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-best() {  # best wall time of 5 runs of "$@", in seconds
-  local best=999
-  for _ in 1 2 3 4 5; do
-    local t0 t1
-    t0=$(date +%s.%N)
-    "$@" >/dev/null 2>&1
-    t1=$(date +%s.%N)
-    best=$(echo "$t1 - $t0" | bc -l | awk -v b="$best" '{print ($1 < b) ? $1 : b}')
-  done
-  echo "$best"
-}
+source "$root/tests/bench/best.sh"
 
 # The fitted camera of the benchmark scene, eye (0, 0, 2.2) looking at the extent's centre,
 # in smoke.vdb's world units: centre (-7.381, 40.476, 0.476), longest side 105.24.
@@ -37,10 +27,10 @@ cat > "$tmp/smoke.json" <<JSON
  "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
  "image": {"width": 512, "height": 512}, "model": {"tau": 2, "gamma": 5, "step": 1}}
 JSON
-fr=$(best "$root/build/fieldray" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
-vr=$(best vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
+fr=$(best 5 "$root/build/fieldray" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
+vr=$(best 5 vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
   -lookat -7.381,40.476,0.476 -fov 40 -step 1)
-load=$(best "$root/build/fieldray" --version)
+load=$(best 5 "$root/build/fieldray" --version)
 printf 'whole process, smoke 512^2 step 1 (best of 5):\n'
 printf '  vdb_render            %6.3f s\n' "$vr"
 printf '  fieldray render       %6.3f s   (vdb_render / fieldray = %.1f)\n' "$fr" "$(echo "$vr / $fr" | bc -l)"
@@ -57,9 +47,9 @@ cat > "$tmp/v256.json" <<JSON
  "animation": {"frames": 20, "orbit": {"axis": [0, 1, 0], "degrees": 90},
                "keys": {"model.tau": [[0, 1], [19, 4]], "field.range": [[0, [0, 1]], [19, [0, 0.5]]]}}}
 JSON
-one=$(best "$root/build/fieldray" render "$tmp/v256.json" --frames 0 -q -o "$tmp/f.exr")
-all=$(best "$root/build/fieldray" render "$tmp/v256.json" -q -o "$tmp/f.exr")
-sweep=$(best "$root/build/fieldray" sweep "$tmp/v256.json" --set-grid model.tau=1,2,3 \
+one=$(best 5 "$root/build/fieldray" render "$tmp/v256.json" --frames 0 -q -o "$tmp/f.exr")
+all=$(best 5 "$root/build/fieldray" render "$tmp/v256.json" -q -o "$tmp/f.exr")
+sweep=$(best 5 "$root/build/fieldray" sweep "$tmp/v256.json" --set-grid model.tau=1,2,3 \
   --set-grid model.gamma=1,2,5 -o "$tmp/sheet.png")
 printf '\nload once, 256^3 float32 raw (64 MiB) at 64^2 (best of 5):\n'
 printf '  one frame             %6.3f s\n' "$one"
@@ -110,11 +100,11 @@ fr() { "$root/build/fieldray" "$@"; }
 scene=$root/scenes/two-charges.json
 small=(--set image.width=64 --set image.height=64)
 printf '\nprocess start and small renders (best of 5, whole process):\n'
-printf '  oiiotool --version          %6.3f s   (loading OpenImageIO and its libraries)\n' "$(best oiiotool --version)"
-printf '  vdb_print -version          %6.3f s   (loading OpenVDB)\n' "$(best vdb_print -version)"
-printf '  fieldray --version          %6.3f s\n' "$(best fr --version)"
-printf '  fieldray info sphere.vdb    %6.3f s   (opens the VDB module)\n' "$(best fr info "$root/../shared/data/vdb/sphere.vdb")"
-printf '  fieldray info two-charges   %6.3f s\n' "$(best fr info "$scene")"
-printf '  render two-charges 64^2 PNG %6.3f s\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.png")"
-printf '  render two-charges 64^2 EXR %6.3f s   (opens the image module)\n' "$(best fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
-printf '  render two-charges 512^2 PNG%6.3f s   (the Quick start)\n' "$(best fr render "$scene" -q -o "$tmp/q.png")"
+printf '  oiiotool --version          %6.3f s   (loading OpenImageIO and its libraries)\n' "$(best 5 oiiotool --version)"
+printf '  vdb_print -version          %6.3f s   (loading OpenVDB)\n' "$(best 5 vdb_print -version)"
+printf '  fieldray --version          %6.3f s\n' "$(best 5 fr --version)"
+printf '  fieldray info sphere.vdb    %6.3f s   (opens the VDB module)\n' "$(best 5 fr info "$root/../shared/data/vdb/sphere.vdb")"
+printf '  fieldray info two-charges   %6.3f s\n' "$(best 5 fr info "$scene")"
+printf '  render two-charges 64^2 PNG %6.3f s\n' "$(best 5 fr render "$scene" "${small[@]}" -q -o "$tmp/s.png")"
+printf '  render two-charges 64^2 EXR %6.3f s   (opens the image module)\n' "$(best 5 fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
+printf '  render two-charges 512^2 PNG%6.3f s   (the Quick start)\n' "$(best 5 fr render "$scene" -q -o "$tmp/q.png")"
