@@ -132,7 +132,7 @@ set_target_properties(fieldray_vdb PROPERTIES OUTPUT_NAME fieldray_vdb PREFIX li
 fieldray_target_options(fieldray_vdb)
 
 # The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's
-# cpp-httplib) and the page's assets, compiled in from src/viewer/web.
+# libmicrohttpd) and the page's assets, compiled in from src/viewer/web.
 set(FIELDRAY_WEB_FILES
   ${PROJECT_SOURCE_DIR}/src/viewer/web/index.html
   ${PROJECT_SOURCE_DIR}/src/viewer/web/viewer.css
@@ -146,11 +146,11 @@ add_custom_command(OUTPUT ${FIELDRAY_ASSETS_CPP}
   COMMENT "Embedding the viewer's page")
 add_library(fieldray_viewer STATIC
   src/viewer/view_session.cpp
+  src/viewer/request_policy.cpp
   src/viewer/viewer_server.cpp
   ${FIELDRAY_ASSETS_CPP})
-target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${HTTPLIB_INCLUDE_DIRS})
-target_compile_options(fieldray_viewer PRIVATE ${HTTPLIB_CFLAGS_OTHER})
-target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${HTTPLIB_LINK_LIBRARIES})
+target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${MICROHTTPD_INCLUDE_DIRS})
+target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${MICROHTTPD_LINK_LIBRARIES})
 fieldray_target_options(fieldray_viewer)
 
 add_executable(fieldray

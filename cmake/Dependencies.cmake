@@ -16,7 +16,7 @@ find_library(TEEM_LIBRARY teem REQUIRED)
 find_library(SEGYIO_LIBRARY segyio REQUIRED)
 # FFTW (Debian libfftw3-dev): the SEG-Y envelope (Hilbert transform per trace)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
-# cpp-httplib (Debian libcpp-httplib-dev: a compiled library; its header's declarations
-# depend on the feature macros in the .pc file's Cflags): the viewer's server.
+# libmicrohttpd (Debian libmicrohttpd-dev): the viewer's HTTP server. It bounds what a client
+# can make it hold (docs/design.md §11); Debian's cpp-httplib 0.11 read chunked bodies whole.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED cpp-httplib)
+pkg_check_modules(MICROHTTPD REQUIRED libmicrohttpd)

@@ -69,6 +69,16 @@ if(FIELDRAY_PYTHON)
   set_tests_properties(Python.Module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
 endif()
 
+# The viewer's server under attack (tests/viewer/hostile_viewer.py): raw requests from a
+# second process, each attack with the refusal it must get.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Viewer.HostileRequests
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/hostile_viewer.py
+            $<TARGET_FILE:fieldray> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Viewer.HostileRequests PROPERTIES TIMEOUT 300)
+endif()
+
 # The viewer in a real browser: Debian's Chromium, headless, driven by playwright-core from
 # tests/browser/node_modules (`cmake/bootstrap.sh --tests` runs `npm ci` there). Its figures
 # (round trips, colour re-map time) land in build/tests/browser/figures.json.

@@ -122,7 +122,7 @@ void TetMeshField::buildLocator() {
   gridMin_ = lo;
   const std::size_t cells = std::size_t(gridRes_[0]) * gridRes_[1] * gridRes_[2];
   auto cellRange = [&](std::size_t t, int lo3[3], int hi3[3]) {
-    Vec3d a(1e300, 1e300, 1e300), b = -a;
+    Vec3d a(HUGE_VAL, HUGE_VAL, HUGE_VAL), b = -a;
     for (std::int32_t id : mesh.tets[t])
       for (int k = 0; k < 3; ++k) {
         a[k] = std::min(a[k], mesh.nodes[id][k]);

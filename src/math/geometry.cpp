@@ -1,6 +1,7 @@
 #include "fieldray/math/geometry.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace fieldray {
 
@@ -24,7 +25,7 @@ void meshBounds(const TriangleMesh& mesh, Vec3d& lo, Vec3d& hi) {
 }
 
 void pointBounds(const std::vector<Vec3d>& points, Vec3d& lo, Vec3d& hi) {
-  lo = Vec3d(1e300, 1e300, 1e300);
+  lo = Vec3d(HUGE_VAL, HUGE_VAL, HUGE_VAL);  // coordinates may exceed any finite sentinel
   hi = -lo;
   for (const Vec3d& v : points)
     for (int a = 0; a < 3; ++a) {

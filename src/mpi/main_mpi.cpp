@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <new>
@@ -25,6 +26,7 @@
 #include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/memory_budget.h"
 
 namespace fieldray::mpi {
 namespace {
@@ -64,6 +66,9 @@ class Stages {
       fn();
     } catch (const InputError& e) {
       status = 2, message = e.what();
+    } catch (const std::bad_alloc&) {
+      status = 2, message = "out of memory on rank " + std::to_string(mpi_.rank()) +
+                            " (a smaller image, or more ranks for the data)";
     } catch (const std::exception& e) {
       status = 1, message = std::string("internal: ") + e.what();
     }
@@ -96,6 +101,19 @@ class Stages {
  private:
   const MpiSession& mpi_;
 };
+
+/// FNV-1a, 64 bits: a hash that is the same on every rank and build.
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::uint64_t allReduce(std::uint64_t value, MPI_Op op) {
+  std::uint64_t out = 0;
+  MPI_Allreduce(&value, &out, 1, MPI_UINT64_T, op, MPI_COMM_WORLD);
+  return out;
+}
 
 struct Options {
   std::string scene;
@@ -147,7 +165,11 @@ int renderNearestHitFrame(const MpiSession& mpi, Stages& stages,
     for (std::size_t c = 0; c < image.channels.size(); ++c)
       mine[i * values + 3 + c] = image.channels[c].second[i];
   }
-  std::vector<float> all(mpi.rank() == 0 ? mine.size() * std::size_t(mpi.size()) : 0);
+  std::vector<float> all;
+  status = stages.run([&] {
+    if (mpi.rank() == 0) all.resize(mine.size() * std::size_t(mpi.size()));
+  });
+  if (status) return status;
   MPI_Gather(mine.data(), int(mine.size()), MPI_FLOAT, all.data(), int(mine.size()), MPI_FLOAT, 0,
              MPI_COMM_WORLD);
   status = stages.run([&] {
@@ -247,7 +269,18 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
     MPI_Allreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
     viewDesc.field.range = ValueRange{global[0], -global[1]};
   }
-  status = stages.run([&] { view = makeView(*data, viewDesc); });
+  status = stages.run([&] {
+    view = makeView(*data, viewDesc);
+    // Rank 0 gathers every rank's part of every pixel: refuse what it cannot hold before any
+    // rank traces (a surface mode sends R, G, B and five channels a pixel).
+    const bool surfaces = view.mode == Mode::Threshold || view.mode == Mode::Slice;
+    const double perPixel = surfaces ? 8 * sizeof(float) : sizeof(RayPartial);
+    if (mpi.rank() == 0)
+      checkMemoryBudget(
+          double(view.image.width) * view.image.height * mpi.size() * perPixel,
+          "rank 0's gather buffer (pixels × ranks × " + std::to_string(int(perPixel)) + " bytes)",
+          desc.file, "image");
+  });
   if (status) return status;
   const auto t1 = Clock::now();
   if (view.mode == Mode::Threshold || view.mode == Mode::Slice)
@@ -264,10 +297,13 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   struct RawDelete {
     void operator()(RayPartial* p) const { ::operator delete[](p); }
   };
-  std::unique_ptr<RayPartial[], RawDelete> all(
-      mpi.rank() == 0
-          ? static_cast<RayPartial*>(::operator new[](sizeof(RayPartial) * pixels * mpi.size()))
-          : nullptr);
+  std::unique_ptr<RayPartial[], RawDelete> all;
+  status = stages.run([&] {
+    if (mpi.rank() == 0)
+      all.reset(
+          static_cast<RayPartial*>(::operator new[](sizeof(RayPartial) * pixels * mpi.size())));
+  });
+  if (status) return status;
   MPI_Gather(parts.data(), int(pixels), partType.get(), all.get(), int(pixels), partType.get(), 0,
              MPI_COMM_WORLD);
   const auto t3 = Clock::now();
@@ -303,8 +339,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   return 0;
 }
 
-int run(const MpiSession& mpi, const Options& options) {
-  Stages stages(mpi);
+int run(const MpiSession& mpi, Stages& stages, const Options& options) {
   nlohmann::json json;
   SceneDesc desc;
   std::vector<std::string> outputs = options.outputs;
@@ -323,6 +358,17 @@ int run(const MpiSession& mpi, const Options& options) {
       throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
     if (mpi.rank() == 0)
       for (const std::string& out : outputs) checkOutputPath(out);
+  });
+  if (status) return status;
+  // Ranks started with different arguments, or reading scene files that differ (node-local
+  // copies), would hang in a collective or composite a wrong image: agree first.
+  status = stages.run([&] {
+    const std::uint64_t mine = fnv1a(json.dump()), low = allReduce(mine, MPI_MIN),
+                        high = allReduce(mine, MPI_MAX);
+    if (low != high)
+      throw InputError(options.scene, "",
+                       "the ranks parsed different scenes (started with different arguments, or "
+                       "reading scene files that differ): every rank must see the same scene");
   });
   if (status) return status;
   Loaded loaded;  // reused by frames while the data keys stay
@@ -359,18 +405,39 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   render->add_flag("-q,--quiet", options.quiet, "no messages but errors");
   render->add_flag("--stats", options.stats, "times and peak memory per rank on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (session.rank() == 0) {
-      if (e.get_exit_code() == 0) return app.exit(e);
-      std::fprintf(stderr, "fieldray: error: %s (see fieldray-mpi --help)\n", e.what());
+  // Every rank parses, then all agree before anything else: a rank whose command line fails
+  // (an MPMD launch, a typo in one app context) must not leave the others waiting.
+  mpi::Stages stages(session);
+  int help = 0;  // --help (or --version) on this rank
+  std::string helpText;
+  const int parsed = stages.run([&] {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      if (e.get_exit_code() != 0)
+        throw InputError("", "", std::string(e.what()) + " (see fieldray-mpi --help)");
+      help = 1;
+      helpText = app.help();
     }
-    return e.get_exit_code() == 0 ? 0 : 2;
+  });
+  if (parsed) return parsed;
+  int helpEverywhere = 0, helpSomewhere = 0;
+  MPI_Allreduce(&help, &helpEverywhere, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&help, &helpSomewhere, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (helpSomewhere) {
+    if (session.rank() != 0) return helpEverywhere ? 0 : 2;
+    if (helpEverywhere) {
+      std::fputs(helpText.c_str(), stdout);
+      return 0;
+    }
+    std::fprintf(stderr,
+                 "fieldray: error: --help on some ranks only: the ranks were started with "
+                 "different command lines\n");
+    return 2;
   }
   std::unique_ptr<tbb::global_control> parallelism;
   if (options.threads > 0)
     parallelism = std::make_unique<tbb::global_control>(
         tbb::global_control::max_allowed_parallelism, options.threads);
-  return mpi::run(session, options);
+  return mpi::run(session, stages, options);
 }

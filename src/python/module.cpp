@@ -10,10 +10,13 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <mutex>
+#include <thread>
 #include <variant>
 
+#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/io/volume/memory_field.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -46,6 +49,27 @@ nlohmann::json parseJsonText(const std::string& text, const std::string& what) {
 /// grid share its borrowed samples). Sparse grids are never handed over, so Field itself,
 /// which holds move-only bricks, is not needed here.
 using GivenField = std::variant<std::monostate, GridField, TetMeshField>;
+
+/// Thrown out of a render when Python has a pending KeyboardInterrupt (or another signal's
+/// exception); the binding re-raises it once the GIL is back.
+struct PythonInterrupted {};
+
+/// A progress callback that, on the thread that started the render (which runs tiles too),
+/// takes the GIL at most every 20 ms and runs Python's signal handlers: Ctrl-C (a notebook's
+/// "interrupt kernel") stops the render within a tile instead of when it returns.
+ProgressFn interruptible() {
+  const std::thread::id caller = std::this_thread::get_id();
+  auto last =
+      std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [caller, last](double) {
+    if (std::this_thread::get_id() != caller) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::milliseconds(20)) return;
+    *last = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw PythonInterrupted{};
+  };
+}
 
 /// A scene: its JSON, and the data loaded from it (or the field handed over in memory).
 class SceneHandle {
@@ -110,7 +134,7 @@ class SceneHandle {
       data = data_;
     }
     const View view = makeView(*data, desc);
-    auto image = std::make_shared<RenderedImage>(renderImage(*data, view));
+    auto image = std::make_shared<RenderedImage>(renderImage(*data, view, interruptible()));
     return std::make_shared<Rendered>(std::move(image), json, file_, desc.mode);
   }
 
@@ -148,7 +172,10 @@ std::string sceneFileIn(const std::string& folder) {
 /// Copies the view keys of a `field` block given with arrays (range, transfer) into the field
 /// block the arrays make; any other key is an error, since the arrays are the field.
 void addFieldViewKeys(const nlohmann::json& given, nlohmann::json& field, const char* file) {
-  if (!given.is_object()) return;
+  if (given.is_null()) return;
+  if (!given.is_object())
+    throw InputError(file, "field",
+                     "expected an object such as {\"range\": [lo, hi]}, got " + given.dump());
   for (const auto& [key, value] : given.items()) {
     bool viewKey = false;
     for (const char* name : kFieldViewKeys) viewKey |= key == name;
@@ -188,19 +215,29 @@ SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array
         kArrayFile, "",
         std::string("expected a real dtype (float, int, uint), got kind '") + kind + "'");
   const bool xyz = axes == "xyz";
+  // The shape against the limits before numpy converts anything: a broadcast view of one
+  // value can stand for a 1200³ copy (6.9 GB) that would be made only to be refused.
+  double count = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (array.shape(a) > (1 << 20))
+      throw InputError(kArrayFile, "", "an axis longer than 2^20 samples");
+    count *= double(array.shape(a));
+  }
+  checkGridSamples(count, kArrayFile, "field");
   // numpy's own conversion to float32 in x-fastest order: a no-op (same buffer) when the
   // array already is that, else one converted copy.
-  py::array_t<float> samples =
-      xyz ? py::array_t<float>(
-                py::array_t<float, py::array::f_style | py::array::forcecast>::ensure(array))
-          : py::array_t<float>(
+  py::object converted =
+      xyz ? py::object(py::array_t<float, py::array::f_style | py::array::forcecast>::ensure(array))
+          : py::object(
                 py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array));
-  if (!samples) throw py::error_already_set();
-  auto dim = [&](int axis) {
-    const py::ssize_t n = samples.shape(xyz ? axis : 2 - axis);
-    if (n > (1 << 20)) throw InputError(kArrayFile, "", "an axis longer than 2^20 samples");
-    return int(n);
-  };
+  if (!converted) {  // numpy could not make the copy (ensure() clears its error)
+    char text[96];
+    std::snprintf(text, sizeof text, "numpy cannot make the float32 copy of %.0f samples", count);
+    PyErr_SetString(PyExc_MemoryError, text);
+    throw py::error_already_set();
+  }
+  py::array_t<float> samples = py::reinterpret_borrow<py::array_t<float>>(converted);
+  auto dim = [&](int axis) { return int(samples.shape(xyz ? axis : 2 - axis)); };
   const int nx = dim(0), ny = dim(1), nz = dim(2);
   const Vec3d spacing(h[0], h[1], h[2]), origin(o[0], o[1], o[2]);
   nlohmann::json scene = sceneOf(sceneText, kArrayFile);
@@ -216,13 +253,20 @@ SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array
   return new SceneHandle(std::move(scene), file, GivenField(std::move(field)));
 }
 
-SceneHandle* sceneFromMesh(
-    py::array_t<double, py::array::c_style | py::array::forcecast> points,
-    py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> tets,
-    py::array_t<double, py::array::c_style | py::array::forcecast> values,
-    const std::string& sceneText, const std::string& folder) {
+SceneHandle* sceneFromMesh(py::array_t<double, py::array::c_style | py::array::forcecast> points,
+                           py::array tetsGiven,
+                           py::array_t<double, py::array::c_style | py::array::forcecast> values,
+                           const std::string& sceneText, const std::string& folder) {
   if (points.ndim() != 2 || points.shape(1) != 3)
     throw InputError(kMeshFile, "points", "expected an (N, 3) array of node coordinates");
+  // Node indices are integers: a float array would be truncated without a word.
+  const char kind = tetsGiven.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw py::type_error(std::string("tets: expected integer node indices, got dtype kind '") +
+                         kind + "'");
+  const auto tets =
+      py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(tetsGiven);
+  if (!tets) throw py::error_already_set();
   if (tets.ndim() != 2 || tets.shape(1) != 4)
     throw InputError(kMeshFile, "tets", "expected an (M, 4) array of node indices");
   if (values.ndim() != 1 || values.shape(0) != points.shape(0))
@@ -287,9 +331,11 @@ PYBIND11_MODULE(_core, m) {
            [](SceneHandle& s, const std::string& patch, const std::vector<std::string>& sets) {
              std::vector<std::string> warnings;
              std::shared_ptr<Rendered> out;
-             {
+             try {
                py::gil_scoped_release release;
                out = s.render(s.withOverrides(patch, sets), warnings);
+             } catch (const PythonInterrupted&) {
+               throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
              }
              return py::make_tuple(out, warnings);
            })

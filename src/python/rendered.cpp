@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "fieldray/color/recolor.h"
+#include "fieldray/io/image/image_io.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
 
@@ -125,6 +126,10 @@ std::shared_ptr<Rendered> Rendered::recolor(const std::string& colorPatch) const
 }
 
 void Rendered::save(const std::vector<std::string>& paths) const {
+  // An unknown extension is a wrong argument (ValueError), not a missing file.
+  for (const std::string& path : paths)
+    if (!isOutputFormat(path))
+      throw py::value_error(path + ": the format follows the extension: .exr, .png, .tif or .jpg");
   std::vector<NamedChannel> channels;
   for (const auto& [name, values] : image_->channels) channels.push_back({name, &values});
   py::gil_scoped_release release;

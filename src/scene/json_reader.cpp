@@ -1,5 +1,6 @@
 #include "fieldray/scene/json_reader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fieldray/util/error.h"
@@ -79,7 +80,12 @@ openvdb::math::Vec3d JsonNode::vec3() const {
 
 openvdb::math::Vec3d JsonNode::unitVec3() const {
   openvdb::math::Vec3d v = vec3();
-  if (v.length() == 0) fail("must not be the zero vector");
+  const double largest = std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])});
+  if (!(largest > 0)) fail("must not be the zero vector");
+  // |v| overflows for a component above ~1.3e154 (and the unit vector would be 0): scale the
+  // largest component to 1 first. Vectors with components within [1e-150, 1e150] are
+  // normalised as before, to the bit.
+  if (largest > 1e150 || largest < 1e-150) v /= largest;
   v.normalize();
   return v;
 }

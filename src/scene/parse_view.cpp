@@ -125,6 +125,8 @@ CameraDesc parseCamera(const JsonNode& node) {
   if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
   if (auto h = obj.get("height")) c.height = h->positive();
   const Vec3d forward = c.target - c.eye;
+  if (!std::isfinite(forward.length()) || !std::isfinite(c.up.length()))
+    node.fail("eye, target and up must be within ~1e154 of each other (their lengths overflow)");
   // OpenVDB's normalize() leaves vectors shorter than 1e-7 as they are: refuse well above that.
   if (!(forward.length() > 1e-6 * (1 + c.eye.length())))
     node.fail("eye and target (nearly) coincide");

@@ -56,6 +56,21 @@ void checkIndexMap(const Field& field, const FieldDesc& desc) {
       throw InputError(desc.file, desc.path + ".file",
                        "degenerate voxel spacing or origin (the index → world map is singular or "
                        "not finite)");
+    // The fit scales every axis by one factor: axes whose voxels differ by more than this
+    // leave the shortest below double precision beside the longest (1, 1e300, 1e-300).
+    double shortest = HUGE_VAL, longest = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double length = Vec3d(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a),
+                                  worldFromIndex.linear(2, a))
+                                .length();
+      shortest = std::min(shortest, length);
+      longest = std::max(longest, length);
+    }
+    if (!(longest <= 1e9 * shortest))
+      throw InputError(desc.file, desc.path + ".spacing",
+                       "voxel spacings that differ by more than 1e9 times (" +
+                           std::to_string(shortest) + " to " + std::to_string(longest) +
+                           ") cannot share one fitted world");
   };
   if (const auto* grid = std::get_if<GridField>(&field)) check(grid->worldFromIndex);
   if (const auto* sparse = std::get_if<SparseGridField>(&field)) check(sparse->worldFromIndex);
@@ -83,6 +98,15 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
     if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !std::isfinite(hi[a] - lo[a]))
       throw InputError(desc.field.file, desc.field.path,
                        "the field's extent is not finite in world units");
+  // An extent tiny beside its distance from zero (origin 1e308, spacing 1) has corners that
+  // double precision cannot tell apart, so it cannot be fitted or traced.
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] - lo[a] > 1e-9 * std::max(std::abs(lo[a]), std::abs(hi[a]))) &&
+        !(hi[a] == lo[a] && hi[a] == 0))
+      throw InputError(desc.field.file, desc.field.path + ".origin",
+                       "the field's extent is too small for its distance from the origin (axis " +
+                           std::to_string(a) + " spans [" + std::to_string(lo[a]) + ", " +
+                           std::to_string(hi[a]) + "]): shift its origin");
   if (desc.fit == Fit::Unit) {
     const Vec3d size = hi - lo;
     const double longest = std::max({size.x(), size.y(), size.z()});
@@ -92,6 +116,15 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
   const double s = data->fitScale;
   data->fittedFromWorld = Affine::scaleTranslate(Vec3d(s, s, s), -data->fitCentre * s);
   fitField(data->field, data->fittedFromWorld, s);
+  // Embree traces in single precision (its rays must stay below ~1.8e19): only `fit: none`
+  // can leave coordinates this large.
+  for (int a = 0; a < 3; ++a)
+    if (!(std::max(std::abs(lo[a] - data->fitCentre[a]), std::abs(hi[a] - data->fitCentre[a])) *
+              s <=
+          1e15))
+      throw InputError(desc.field.file, "fit",
+                       "the field's coordinates exceed 1e15, beyond what can be traced in single "
+                       "precision: use \"fit\": \"unit\"");
 
   data->boundary = std::make_unique<BoundaryScene>();
   TriangleMesh extent;

@@ -145,6 +145,10 @@ std::optional<ValueRange> parseRange(ObjectReader& obj) {
   if (!node) return std::nullopt;
   const auto v = node->numbers(2);
   if (!(v[1] > v[0])) node->fail("range must be [lo, hi] with hi > lo");
+  // ρ = (v − lo)/(hi − lo): a width that overflows, or whose inverse does, maps every value
+  // to 0 or NaN.
+  if (!std::isfinite(v[1] - v[0]) || !std::isfinite(1 / (v[1] - v[0])))
+    node->fail("range is too wide or too narrow: hi − lo and its inverse must be finite doubles");
   return ValueRange{v[0], v[1]};
 }
 

@@ -3,8 +3,33 @@
 #include <cmath>
 
 #include "fieldray/trace/camera.h"
+#include "fieldray/util/error.h"
 
 namespace fieldray {
+
+namespace {
+
+/// Embree traces in single precision and asserts that every ray's origin is below ~1.8e19:
+/// a camera much farther from the data than the data is large (an eye at 1e19, an
+/// orthographic height of 1e300) would abort the process, and long before that it resolves
+/// nothing of the data. Such cameras are bad input.
+constexpr double kMaxCameraReach = 1e6;  ///< in extent diagonals from the extent's centre
+
+void checkTraceable(const CameraDesc& camera, const Vec3d& lo, const Vec3d& hi,
+                    const std::string& file) {
+  const double diagonal = (hi - lo).length();
+  const double reach = kMaxCameraReach * diagonal;
+  if (!((camera.eye - 0.5 * (lo + hi)).length() <= reach))
+    throw InputError(file, "camera.eye",
+                     "the eye is more than 1e6 extent diagonals (" + std::to_string(reach) +
+                         " fitted units) from the data: nothing of it could be resolved");
+  if (camera.projection == Projection::Orthographic && !(camera.height <= reach))
+    throw InputError(file, "camera.height",
+                     "an orthographic height over 1e6 extent diagonals (" + std::to_string(reach) +
+                         " fitted units) resolves nothing of the data");
+}
+
+}  // namespace
 
 View makeView(const SceneData& data, const SceneDesc& desc) {
   View view;
@@ -36,6 +61,8 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
     view.camera.eye = view.camera.target + rotate(view.camera.eye - view.camera.target);
     view.camera.up = rotate(view.camera.up);
   }
+
+  checkTraceable(view.camera, flo, fhi, desc.file);
 
   // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
   for (std::size_t i = 0; i < desc.clips.size(); ++i) {

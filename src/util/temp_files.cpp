@@ -3,9 +3,14 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "fieldray/util/error.h"
 
 namespace fieldray {
 namespace {
@@ -50,6 +55,20 @@ void removeTemporaryFilesOnSignal() {
     sigemptyset(&action.sa_mask);
     ::sigaction(signal, &action, nullptr);
   }
+}
+
+PrivateFolder::PrivateFolder() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "fieldray-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    throw InputError(
+        pattern, "",
+        std::string("cannot make a private temporary folder: ") + std::strerror(errno));
+  path_ = pattern;
+}
+
+PrivateFolder::~PrivateFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
 }
 
 }  // namespace fieldray

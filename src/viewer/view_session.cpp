@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -119,32 +120,52 @@ json unitsJson(const LegendUnits& u) {
           {"worldPerFitted", u.worldPerFitted}};
 }
 
-/// A file under the system's temporary folder, removed when this goes out of scope.
-class TempFile {
- public:
-  explicit TempFile(const std::string& extension) {
-    static_assert(sizeof(pid_t) <= sizeof(long));
-    path_ = fs::temp_directory_path() /
-            ("fieldray-view-" + std::to_string(long(::getpid())) + "-" +
-             std::to_string(reinterpret_cast<std::uintptr_t>(this)) + extension);
-  }
-  ~TempFile() {
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  std::string path() const { return path_.string(); }
-  std::string read() const {
-    std::ifstream in(path_, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return bytes.str();
-  }
+/// Reads a whole file (an export just written into the session's private folder).
+std::string readWholeFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
 
- private:
-  fs::path path_;
-};
+/// The most lights and transfer knots one request may carry, and the most work it may ask
+/// for: pixels × lattice samples along the extent's diagonal × (1 + lights), about a minute
+/// of two cores. A page (any page the user opens can reach the server) must not be able to
+/// start a render of days; `fieldray render` has no such bound.
+constexpr std::size_t kMaxLights = 64;
+constexpr std::size_t kMaxKnots = 1024;
+constexpr double kMaxRequestWork = 2e10;
+
+void checkRequestWork(const SceneData& data, const View& view, const std::string& file) {
+  if (view.lights.size() > kMaxLights)
+    throw InputError(file, "lights",
+                     "at most " + std::to_string(kMaxLights) + " lights in the viewer, not " +
+                         std::to_string(view.lights.size()));
+  if (view.normalization.knotValue.size() > kMaxKnots)
+    throw InputError(file, "field.transfer",
+                     "at most " + std::to_string(kMaxKnots) + " knots in the viewer, not " +
+                         std::to_string(view.normalization.knotValue.size()));
+  const double pixels = double(view.image.width) * view.image.height;
+  const double perRay = (data.extentMax - data.extentMin).length() / view.step + 2;
+  const double work = pixels * perRay * double(1 + view.lights.size());
+  if (!(work <= kMaxRequestWork)) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "this view asks for %.3g samples (pixels × samples per ray × (1 + lights)), "
+                  "over the viewer's %.0e per request: a coarser step or a smaller image, or "
+                  "fieldray render",
+                  work, kMaxRequestWork);
+    throw InputError(file, "model.step", text);
+  }
+}
+
+/// Polls `cancelled` once per tile; the render stops with RenderCancelled when it answers true.
+ProgressFn cancellation(const std::function<bool()>& cancelled) {
+  if (!cancelled) return {};
+  return [cancelled](double) {
+    if (cancelled()) throw RenderCancelled{};  // TBB cancels the other tiles
+  };
+}
 
 void checkImageSize(const SceneDesc& desc, const std::string& file) {
   if (double(desc.image.width) * desc.image.height > kMaxPixels)
@@ -174,7 +195,7 @@ std::string ViewFrame::encode() const {
   full["sparse"] = json::array();
   for (std::size_t c = 0; c < channels.size(); ++c)
     if (sparse[c]) full["sparse"].push_back(names[c]);
-  std::string text = full.dump();
+  std::string text = full.dump(-1, ' ', false, json::error_handler_t::replace);
   text.append((4 - text.size() % 4) % 4, ' ');
 
   std::string out;
@@ -235,7 +256,8 @@ json ViewSession::exportScene(const json& patch) const {
   scene.erase("output");
   if (propertiesOnly()) return scene;
   const SceneDesc desc = parseScene(scene, file_);
-  scene["field"]["file"] = fs::absolute(desc.field.file).lexically_normal().string();
+  if (!desc.field.file.empty())  // analytic fields (charges) name no file
+    scene["field"]["file"] = fs::absolute(desc.field.file).lexically_normal().string();
   for (std::size_t i = 0; i < desc.bounds.size(); ++i)
     scene["bounds"][i]["mesh"] = fs::absolute(desc.bounds[i].file).lexically_normal().string();
   return scene;
@@ -270,7 +292,7 @@ json ViewSession::info() const {
   return out;
 }
 
-ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& superseded) const {
+ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& cancelled) const {
   const json scene = patchedScene(patch);
   const SceneDesc desc = parseScene(scene, file_);
   ViewFrame frame;
@@ -296,12 +318,9 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& su
                     {"units", unitsJson(legendUnitsOf(saved_->kept, desc))}};
   } else {
     View view = makeView(*data_, desc);
+    checkRequestWork(*data_, view, file_);
     view.color.legend = false;  // the page draws its own legend beside the canvas
-    ProgressFn progress;
-    if (superseded)
-      progress = [&](double) {
-        if (superseded()) throw RenderSuperseded{};  // TBB cancels the other tiles
-      };
+    const ProgressFn progress = cancellation(cancelled);
     // Threshold and slice images are shaded by the server; the page shows their RGB as is.
     // The emitter's and the x-ray's colour is the page's: their film is all it needs.
     const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
@@ -343,22 +362,29 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& su
   return frame;
 }
 
-std::string ViewSession::exportImage(const json& patch, const std::string& format) const {
+std::string ViewSession::exportImage(const json& patch, const std::string& format,
+                                     const std::function<bool()>& cancelled) const {
   if (format != "png" && format != "exr")
     throw InputError(file_, "", "export format is png or exr, not \"" + format + "\"");
-  TempFile out("." + format);
+  // Into the session's own folder (mode 0700): no other user can plant a link at the name.
+  const fs::path out =
+      fs::path(exportFolder_.path()) / ("export-" + std::to_string(++exports_) + "." + format);
   if (propertiesOnly()) {
     const json scene = patchedScene(patch);
     ColoredImage colored = recolor(saved_->properties, scene, file_, saved_->kept);
     const PropertyImage& p = saved_->properties;
-    writeImages({out.path()}, p.width, p.height, colored.rgb, propertyChannels(p),
+    writeImages({out.string()}, p.width, p.height, colored.rgb, propertyChannels(p),
                 colored.metadata);
   } else {
     const SceneDesc desc = parseScene(exportScene(patch), file_);
     const View view = makeView(*data_, desc);
-    writeRendered(fieldray::renderImage(*data_, view), {out.path()});
+    checkRequestWork(*data_, view, file_);
+    writeRendered(fieldray::renderImage(*data_, view, cancellation(cancelled)), {out.string()});
   }
-  return out.read();
+  std::string bytes = readWholeFile(out);
+  std::error_code ec;
+  fs::remove(out, ec);
+  return bytes;
 }
 
 }  // namespace fieldray

@@ -27,8 +27,8 @@ function startViewer(file) {
     const timer = setTimeout(() => reject(new Error('viewer did not start: ' + stderr)), 60000);
     child.stderr.on('data', (d) => {
       stderr += d;
-      const m = stderr.match(/at (http:\/\/127\.0\.0\.1:\d+\/)/);
-      if (m) { clearTimeout(timer); resolve({ child, url: m[1], stderr: () => stderr }); }
+      const m = stderr.match(/at (http:\/\/127\.0\.0\.1:\d+\/)\?token=([0-9a-f]{32})/);
+      if (m) { clearTimeout(timer); resolve({ child, url: m[1], token: m[2], page: m[1] + '?token=' + m[2], stderr: () => stderr }); }
     });
     child.on('exit', (code) => reject(new Error(`viewer exited ${code}: ${stderr}`)));
   });
@@ -85,10 +85,10 @@ async function clickDownload(page, button, file) {
   await download.saveAs(path.join(outDir, file));
   return path.join(outDir, file);
 }
-function rawGet(url, requestPath) {  // a request line exactly as given (fetch would normalise "..")
-  const { hostname, port } = new URL(url);
+function rawGet(viewer, requestPath) {  // a request line exactly as given (fetch would normalise "..")
+  const { hostname, port } = new URL(viewer.url);
   return new Promise((resolve, reject) => {
-    const socket = net.connect(Number(port), hostname, () => socket.write(`GET ${requestPath} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n`));
+    const socket = net.connect(Number(port), hostname, () => socket.write(`GET ${requestPath} HTTP/1.1\r\nHost: ${hostname}:${port}\r\nX-Fieldray-Token: ${viewer.token}\r\nConnection: close\r\n\r\n`));
     let data = '';
     socket.on('data', (d) => { data += d; });
     socket.on('end', () => resolve(Number(data.split(' ')[1])));
@@ -109,7 +109,7 @@ try {
   page.on('request', (r) => { if (r.url().endsWith('/api/render')) renders.push(r.url()); });
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
-  await page.goto(viewer.url + '?width=256&height=256');
+  await page.goto(viewer.page + '&width=256&height=256');
   await page.evaluate(() => window.fieldrayViewer.ready);
   await settle(page);
   // Legend tick labels stay short: exponent form for small and large values.
@@ -197,15 +197,15 @@ try {
   assert.ok(maxDifference(await canvasRgb(page), readRgb(savedPng)) <= 1, 'the saved PNG is the canvas');
 
   // 6. Refusals: malformed body, a data-bearing key, paths outside the assets; the server lives.
-  const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body }).then((r) => r.status);
+  const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body, headers: { 'X-Fieldray-Token': viewer.token } }).then((r) => r.status);
   assert.equal(await post('{"patch":'), 400);
   assert.equal(await post('{"patch":{"field":{"file":"/etc/passwd"}}}'), 400);
   assert.equal(await post('{"patch":{"output":"/tmp/x.png"}}'), 400);
   assert.equal(await post('{"patch":{"image":{"width":100000,"height":100000}}}'), 400);
   assert.equal(await post('[' .repeat(100000)), 400);
-  assert.ok([400, 404].includes(await rawGet(viewer.url, '/../../etc/passwd')), '.. path');
-  assert.ok([400, 404].includes(await rawGet(viewer.url, '/%2e%2e/%2e%2e/etc/passwd')), 'encoded .. path');
-  assert.equal(await rawGet(viewer.url, '/api/info'), 200, 'the server is alive');
+  assert.ok([400, 404].includes(await rawGet(viewer, '/../../etc/passwd')), '.. path');
+  assert.ok([400, 404].includes(await rawGet(viewer, '/%2e%2e/%2e%2e/etc/passwd')), 'encoded .. path');
+  assert.equal(await rawGet(viewer, '/api/info'), 200, 'the server is alive');
 
   assert.deepEqual(pageErrors, []);
   assert.equal(await stopViewer(viewer), 0, 'SIGINT stops the server cleanly');
@@ -215,7 +215,7 @@ try {
   const props = await browser.newPage();
   const propRenders = [];
   props.on('request', (r) => { if (r.url().endsWith('/api/render')) propRenders.push(1); });
-  await props.goto(viewer.url);
+  await props.goto(viewer.page);
   await props.evaluate(() => window.fieldrayViewer.ready);
   await settle(props);
   assert.ok(await props.locator('#camera-controls').isHidden(), 'no camera for a property image');

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "fieldray/io/image/image_codec.h"
+#include "fieldray/io/image/image_io.h"
 #include "test_util.h"
 
 // Under AddressSanitizer the address space is mostly shadow, so `ulimit -v` cannot bound it.
@@ -55,6 +56,52 @@ TEST_F(Hostile, ProjectionSwitchKeepsTheOtherProjectionsKey) {
               0)
         << err;
   }
+}
+
+TEST_F(Hostile, CamerasWhoseRaysCannotBeTracedAreRefused) {
+  // An orthographic height of 1e300 or an eye at 1e19 tripped Embree's ray.valid() assertion
+  // (SIGABRT, exit 134).
+  const std::string render = "render " + dir.file("s.json") + " -q -o " + dir.file("o.png");
+  expectRejected(render + " --set camera.height=1e300", {"s.json", "camera.height"});
+  expectRejected(render + " --set camera.eye=[0,0,1e19]", {"s.json", "camera.eye"});
+  expectRejected(render + " --set camera.projection=\"perspective\" --set camera.eye=[0,0,1e19]",
+                 {"s.json", "camera.eye"});
+  expectRejected(render + " --set camera.eye=[1e308,0,0] --set camera.target=[-1e308,0,0]",
+                 {"s.json", "camera", "overflow"});
+  expectRejected(render + " --set camera.up=[1e200,1e200,0]", {"s.json", "camera", "overflow"});
+  EXPECT_FALSE(test::fs::exists(dir.file("o.png")));
+  // Far, but within a million extents: traced (and the point-sized data is still there).
+  std::string err;
+  EXPECT_EQ(runFieldray(render + " --set camera.eye=[0,0,1e5] --set camera.height=2", &err), 0)
+      << err;
+}
+
+TEST_F(Hostile, HugeVectorComponentsNormaliseInsteadOfVanishing) {
+  // |[1e308, 0, 0]| overflows: the clip normal normalised to 0 and the plane was ignored.
+  const std::string render = "render " + dir.file("s.json") + " -q -o " + dir.file("o.exr");
+  auto peaks = [&](const std::string& sets) {
+    EXPECT_EQ(runFieldray(render + sets), 0) << sets;
+    ImageMetadata meta;
+    return readPropertyImage(dir.file("o.exr"), meta).M;
+  };
+  const std::vector<float> whole = peaks("");
+  const std::vector<float> huge =
+      peaks(" --set clip='[{\"point\":[1.5,0,0],\"normal\":[1e308,0,0]}]'");
+  const std::vector<float> unit = peaks(" --set clip='[{\"point\":[1.5,0,0],\"normal\":[1,0,0]}]'");
+  EXPECT_EQ(huge, unit);   // the same plane
+  EXPECT_NE(huge, whole);  // and it cuts
+}
+
+TEST_F(Hostile, RangesAndLatticesBeyondDoublePrecisionAreBadInput) {
+  const std::string render = "render " + dir.file("s.json") + " -q -o " + dir.file("o.png");
+  expectRejected(render + " --set field.range=[-1e308,1e308]", {"s.json", "field.range", "finite"});
+  // A mixed spacing, an origin at 1e308: "internal: ArithmeticError: Inversion of singular
+  // 3x3 matrix" (exit 1) before.
+  expectRejected(render + " --set field.spacing=[1,1e300,1e-300]", {"c.raw", "field.spacing"});
+  expectRejected(render + " --set field.origin=[1e308,0,0]", {"c.raw", "field.origin"});
+  expectRejected(
+      render + " --set fit=\"none\" --set field.origin=[1e17,0,0] --set field.spacing=1e15",
+      {"c.raw", "fit"});
 }
 
 TEST_F(Hostile, InvalidUtf8InSetIsBadInput) {

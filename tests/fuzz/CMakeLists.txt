@@ -33,6 +33,8 @@ foreach(entry ${FUZZ_READERS})
 endforeach()
 fieldray_fuzz_target(exr fuzz_exr.cpp)
 fieldray_fuzz_target(scene fuzz_scene.cpp)
+fieldray_fuzz_target(viewer fuzz_viewer.cpp)
+target_link_libraries(fuzz_viewer PRIVATE fieldray_viewer)
 
 set(FUZZ_DIR ${CMAKE_CURRENT_BINARY_DIR})
 find_program(FUZZ_PYTHON NAMES python3 REQUIRED)

@@ -128,6 +128,17 @@ put("scene", "set.json", charges % "emitter" + '\n--set camera.view="iso"')
 put("scene", "threshold.json", charges % "threshold" + '\n--set threshold.value=0.5')
 put("scene", "xray.json", charges % "xray")
 
+# Viewer requests: Host, Origin ("-": none), token, "METHOD PATH", then the body.
+token = "0123456789abcdef0123456789abcdef"
+for i, (path, body) in enumerate([
+        ("/api/render", '{"patch": {"camera": {"view": "iso"}, "model": {"tau": 3}}}'),
+        ("/api/render", '{"patch": {"mode": "threshold", "threshold": {"value": 0.4}}}'),
+        ("/api/render", '{"patch": {"lights": [{"direction": [1, 1, 0]}], "field": {"range": [0, 2]}}}'),
+        ("/api/export", '{"patch": {"color": {"map": "magma"}, "clip": [{"point": [0, 0, 0], "normal": [1, 0, 0]}]}}'),
+        ("/api/render", '{"patch": {"camera": {"projection": "orthographic", "eye": [0, 0, 3], "height": 2}}}')]):
+    put("viewer", f"request{i}.txt", f"127.0.0.1:8765\n-\n{token}\nPOST {path}\n{body}".encode())
+put("viewer", "info.txt", f"localhost:8765\nhttp://localhost:8765\n{token}\nGET /api/info\n".encode())
+
 # Real VDBs, a small one from `fieldray convert`, and property images from `fieldray render`.
 real("vdb", "vdb/sphere.vdb")
 real("vdb", "vdb/smoke.vdb")

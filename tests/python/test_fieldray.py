@@ -288,3 +288,53 @@ def test_a_legend_sits_below_the_data_and_survives_a_recolour(tmp_path):
     run_cli("color", saved, "-o", out)
     assert np.array_equal(fieldray.open_image(out).rgb, legend.rgb)
     assert np.array_equal(plain.M, legend.M)
+
+
+# ---- hostile input (docs/design.md §13) ----------------------------------------------------
+
+def test_a_huge_broadcast_array_is_refused_before_numpy_copies_it():
+    # A 1200³ view of one float: the 6.9 GB copy was made first, then refused.
+    view = np.broadcast_to(np.float32(1), (1200,) * 3)
+    with pytest.raises(ValueError, match=r"1728000000 samples exceeds the limit of 1.5e9"):
+        fieldray.Scene.from_array(view)
+    with pytest.raises(ValueError, match=r"samples exceeds the limit"):
+        fieldray.Scene.from_array(np.broadcast_to(np.float32(1), (4096,) * 3))
+
+
+def test_wrong_argument_types_are_errors_not_silence():
+    a = blobs().astype(np.float32)
+    with pytest.raises(ValueError, match="field"):
+        fieldray.Scene.from_array(a, field=5)
+    points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    values = np.array([0.0, 1.0, 0.5, 0.2])
+    with pytest.raises(TypeError, match="integer node indices"):
+        fieldray.Scene.from_mesh(points, np.array([[0.0, 1.0, 2.0, 3.9]]), values)
+    fieldray.Scene.from_mesh(points, np.array([[0, 1, 2, 3]], dtype=np.int32), values)
+    props = fieldray.Scene.from_array(a, **VIEW).render()
+    with pytest.raises(ValueError, match="extension"):
+        props.save("noext")
+
+
+def test_cameras_that_cannot_be_traced_raise_value_error():
+    scene = fieldray.Scene.from_array(blobs().astype(np.float32), **VIEW)
+    with pytest.raises(ValueError, match="camera.height"):
+        scene.render(camera={"projection": "orthographic", "eye": [0, 0, 3], "height": 1e300})
+    with pytest.raises(ValueError, match="camera.eye"):
+        scene.render(camera={"eye": [0, 0, 1e19], "target": [0, 0, 0]})
+
+
+def test_ctrl_c_interrupts_a_render_promptly():
+    # A notebook's "interrupt kernel" is SIGINT to the interpreter: the render must notice
+    # within a tile, not when it returns.
+    import _thread
+    scene = fieldray.Scene.from_array(blobs().astype(np.float32),
+                                      image={"width": 1024, "height": 1024}, model={"step": 0.002})
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    t0 = __import__("time").monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        scene.render()
+    elapsed = __import__("time").monotonic() - t0
+    timer.join()
+    assert elapsed < 3.0, f"the interrupt took {elapsed:.2f} s"
+    scene.render(image={"width": 8, "height": 8})  # and the scene still renders

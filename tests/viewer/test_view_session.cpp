@@ -12,6 +12,7 @@
 #include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/temp_files.h"
 #include "fieldray/viewer/view_session.h"
 #include "test_util.h"
 
@@ -166,8 +167,50 @@ TEST(ViewSession, ASavedSceneReproducesTheViewFromAnotherFolder) {
 TEST(ViewSession, ASupersededRenderStops) {
   TempDir dir;
   const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
-  EXPECT_THROW(session->render(json::object(), [] { return true; }), RenderSuperseded);
+  EXPECT_THROW(session->render(json::object(), [] { return true; }), RenderCancelled);
   EXPECT_NO_THROW(session->render(json::object(), [] { return false; }));
+}
+
+TEST(ViewSession, ExportsStopWhenCancelledAndAnalyticScenesExport) {
+  const auto session = ViewSession::openScene(
+      json::parse(R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0],
+                      "charge": 1}], "box": [[-1, -1, -1], [1, 1, 1]], "range": [0, 4]},
+                      "image": {"width": 16, "height": 16}})"),
+      "charges.json");
+  EXPECT_FALSE(session->exportScene(json::object())["field"].contains("file"));
+  EXPECT_EQ(session->exportImage(json::object(), "png").substr(1, 3), "PNG");
+  EXPECT_THROW(session->exportImage(json::object(), "png", [] { return true; }), RenderCancelled);
+}
+
+TEST(ViewSession, ARequestsWorkIsBounded) {
+  TempDir dir;
+  const auto session = ViewSession::openScene(gridScene(dir), dir.file("scene.json"));
+  // 4096² pixels at a step of 1e-4 voxels: ~1e15 samples, days of CPU.
+  const json huge = json::parse(R"({"image": {"width": 4096, "height": 4096},
+                                    "model": {"step": 1e-4}})");
+  EXPECT_NE(errorOf([&] { session->render(huge); }).find("model.step"), std::string::npos);
+  EXPECT_NE(errorOf([&] { session->exportImage(huge, "png"); }).find("model.step"),
+            std::string::npos);
+  json lights = json::array();
+  for (int i = 0; i < 65; ++i) lights.push_back({{"direction", {0, 0, 1}}});
+  EXPECT_NE(errorOf([&] {
+              session->render({{"lights", lights}});
+            }).find("lights"),
+            std::string::npos);
+  lights.erase(lights.begin());  // 64: within the bound
+  EXPECT_EQ(errorOf([&] { session->render({{"lights", lights}}); }), "");
+}
+
+TEST(PrivateFolder, IsOnlyItsOwnersAndGoesAwayWithItsContents) {
+  std::string path;
+  {
+    const PrivateFolder folder;
+    path = folder.path();
+    const auto perms = std::filesystem::status(path).permissions();
+    EXPECT_EQ(perms & std::filesystem::perms::all, std::filesystem::perms::owner_all);
+    std::ofstream(path + "/x.png") << "x";
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(ViewSession, APropertyImageChangesColourOnly) {

@@ -26,6 +26,22 @@ class TemporaryFileGuard {
   int slot_ = -1;  ///< index in the table, or -1 when the table was full
 };
 
+/// A folder of this process's own under the system's temporary folder, made by mkdtemp (mode
+/// 0700, a random name) and removed with its contents when this goes out of scope. Files
+/// written into it cannot be redirected by another user: a predictable name in the shared
+/// /tmp can be a planted symbolic link.
+class PrivateFolder {
+ public:
+  PrivateFolder();
+  ~PrivateFolder();
+  PrivateFolder(const PrivateFolder&) = delete;
+  PrivateFolder& operator=(const PrivateFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 /// Installs the handler for SIGINT, SIGTERM and SIGHUP (the command line does, once, in main;
 /// a library user keeps its own handlers). Signals that are ignored stay ignored.
 void removeTemporaryFilesOnSignal();

@@ -14,11 +14,13 @@
 
 #include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_data.h"
+#include "fieldray/util/temp_files.h"
 
 namespace fieldray {
 
-/// A render dropped because a newer request arrived (the viewer maps it to 409).
-struct RenderSuperseded {};
+/// A render stopped because its `cancelled` predicate answered true (a newer request, a
+/// client that left, the server stopping).
+struct RenderCancelled {};
 
 /// One frame for the page: a JSON header and float32 channels, planar, row-major, y down.
 struct ViewFrame {
@@ -54,12 +56,15 @@ class ViewSession {
   /// `fieldray render saved.json -o F` reproduces the view from any folder.
   nlohmann::json exportScene(const nlohmann::json& patch) const;
 
-  /// The frame of the view `patch` asks for. `superseded` is polled per tile; when it turns
-  /// true the render stops with RenderSuperseded.
-  ViewFrame render(const nlohmann::json& patch, const std::function<bool()>& superseded = {}) const;
+  /// The frame of the view `patch` asks for. `cancelled` is polled per tile; when it turns
+  /// true the render stops with RenderCancelled. A view that asks for more work than one
+  /// request may (pixels × samples, lights, knots) is an InputError.
+  ViewFrame render(const nlohmann::json& patch, const std::function<bool()>& cancelled = {}) const;
 
-  /// The bytes of the image `fieldray render` writes for this view: format "png" or "exr".
-  std::string exportImage(const nlohmann::json& patch, const std::string& format) const;
+  /// The bytes of the image `fieldray render` writes for this view: format "png" or "exr";
+  /// written into the session's private folder, read back and removed.
+  std::string exportImage(const nlohmann::json& patch, const std::string& format,
+                          const std::function<bool()>& cancelled = {}) const;
 
   bool propertiesOnly() const { return saved_ != nullptr; }
   const std::string& file() const { return file_; }
@@ -70,6 +75,8 @@ class ViewSession {
   std::string file_;
   std::shared_ptr<const SceneData> data_;   ///< scene sessions
   std::unique_ptr<SavedProperties> saved_;  ///< property sessions
+  PrivateFolder exportFolder_;              ///< mode 0700, removed with the session
+  mutable std::atomic<unsigned long> exports_{0};
 };
 
 }  // namespace fieldray

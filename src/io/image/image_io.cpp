@@ -35,10 +35,15 @@ std::string oneLine(std::string message) {
 
 bool isPropertyFormat(const std::string& path) { return lowerExtension(path) == ".exr"; }
 
+bool isOutputFormat(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".exr" || ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" ||
+         ext == ".jpeg";
+}
+
 void checkOutputPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
-      ext != ".jpeg")
+  if (!isOutputFormat(path))
     throw InputError(path, "",
                      "unsupported output format \"" + ext + "\" (use .exr, .png, .tif or .jpg)");
   const fs::path folder = fs::path(path).parent_path();

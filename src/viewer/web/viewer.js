@@ -11,6 +11,10 @@
 
   // ---- state -------------------------------------------------------------------------------
   const params = new URLSearchParams(location.search);
+  // The session's secret, from the address the server printed: every /api/ request carries it
+  // in a header, which a cross-origin page cannot add without a preflight the server refuses.
+  const token = params.get('token') || '';
+  const api = (path, options = {}) => fetch(path, { ...options, headers: { 'X-Fieldray-Token': token } });
   let info = null;     // GET /api/info
   let camera = null;   // fitted world: eye, target, up, projection, fov | height
   let color = null;    // the scene's colour block, every key spelled out
@@ -158,7 +162,7 @@
     stats.renderRequests++;
     const sent = performance.now();
     try {
-      const response = await fetch('/api/render', { method: 'POST', body: JSON.stringify({ patch: want.patch }), signal: controller.signal });
+      const response = await api('/api/render', { method: 'POST', body: JSON.stringify({ patch: want.patch }), signal: controller.signal });
       if (response.status === 409) return;  // superseded on the server by our own newer request
       if (!response.ok) throw new Error((await response.json()).error);
       const buffer = await response.arrayBuffer();
@@ -491,7 +495,7 @@
 
   // ---- keep what you found -----------------------------------------------------------------
   async function download(format) {
-    const response = await fetch('/api/export?format=' + format, { method: 'POST', body: JSON.stringify({ patch: viewPatch(1) }) });
+    const response = await api('/api/export?format=' + format, { method: 'POST', body: JSON.stringify({ patch: viewPatch(1) }) });
     if (!response.ok) { status((await response.json()).error, true); return; }
     const url = URL.createObjectURL(await response.blob());
     const a = document.createElement('a');
@@ -506,7 +510,7 @@
 
   // ---- start -------------------------------------------------------------------------------
   async function start() {
-    const response = await fetch('/api/info');
+    const response = await api('/api/info');
     info = await response.json();
     if (!response.ok) throw new Error(info.error);
     color = structuredClone(info.color);

@@ -18,6 +18,8 @@ using ImageMetadata = std::vector<std::pair<std::string, std::string>>;
 
 /// Throws InputError unless `path` has a supported extension and a folder that exists.
 void checkOutputPath(const std::string& path);
+/// Whether the extension names a format fieldray writes (.exr, .png, .tif(f), .jp(e)g).
+bool isOutputFormat(const std::string& path);
 
 /// The file an output path names: the target of a symbolic link (so the link survives). Throws
 /// InputError when it exists and is not a regular file (a device or a folder is never renamed
