@@ -63,6 +63,7 @@ add_library(fieldray_core STATIC
   src/scene/scene_data.cpp
   src/scene/scene_parse.cpp
   src/scene/view.cpp
+  src/session/session.cpp
   src/trace/boundary_scene.cpp
   src/trace/camera.cpp
   src/trace/emitter_integrator.cpp

@@ -63,6 +63,9 @@ if(FIELDRAY_PYTHON)
   add_test(NAME Python.Module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIELDRAY_BINARY=$<TARGET_FILE:fieldray>;FIELDRAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(TARGET fieldray-mpi)
+    string(APPEND python_env ";FIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>")
+  endif()
   if(FIELDRAY_PYTHON_PRELOAD)
     string(APPEND python_env ";LD_PRELOAD=${FIELDRAY_PYTHON_PRELOAD};ASAN_OPTIONS=detect_leaks=0")
   endif()
@@ -120,9 +123,9 @@ if(TARGET fieldray-mpi)
       add_test(NAME MPI.${name}.np${np}
         COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
                 -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=${np}
-                -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi "-DSETS=${parts}"
+                -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi "-DSETS=${parts}" -DDATA=${data}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
-      set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600
+      set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "skipped: "
         ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")
     endforeach()
   endforeach()

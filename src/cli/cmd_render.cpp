@@ -13,6 +13,7 @@
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/session.h"
 #include "fieldray/util/error.h"
 #include "render_image.h"
 
@@ -76,109 +77,41 @@ void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
 
 }  // namespace
 
-RenderedImage renderImage(const SceneDesc& desc, const RenderOptions& options,
-                          SceneDataCache& cache) {
+RenderedImage renderImage(Session& session, const SceneDesc& desc, const RenderOptions& options) {
   const auto t0 = Clock::now();
-  bool loaded = false;
   const bool terminal = !options.quiet && ::isatty(STDERR_FILENO);
   if (terminal) std::fprintf(stderr, "\rfieldray: loading %s", desc.field.file.c_str());
-  const std::shared_ptr<const SceneData> data = cache.get(desc, &loaded);
+  std::vector<std::string> loadWarnings;
+  bool loaded = false;
+  session.data(desc, &loadWarnings, &loaded);
   if (terminal) std::fprintf(stderr, "\r\033[K");  // the line is the progress's from here
-  if (loaded)
-    for (const std::string& w : data->warnings)
-      std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
-  const View view = makeView(*data, desc);
-  for (const std::string& w : view.warnings)
+  for (const std::string& w : loadWarnings)
     std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   const auto t1 = Clock::now();
-  RenderStats stats;
-  RenderedImage out;
+  Rendering rendering;
   {
     ProgressReporter reporter(terminal, t0);
-    out = fieldray::renderImage(
-        *data, view, [&](double f) { reporter(f); }, &stats);
+    rendering = session.render(desc, [&](double f) { reporter(f); });
   }
-  const auto t2 = Clock::now();
-  const bool emitterLike = view.mode == Mode::Emitter || view.mode == Mode::Xray;
-  for (const auto& [name, values] : out.channels)
-    if (emitterLike && name == "A" &&
-        std::none_of(values.begin(), values.end(), [](float a) { return a > 0; }))
-      std::fprintf(stderr,
-                   "fieldray: warning: %s: no pixel sees any density (check field.range, the "
-                   "camera, clip planes and bounds)\n",
-                   desc.file.c_str());
+  for (const std::string& w : rendering.warnings)
+    std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
   if (options.stats) {
-    const double render = seconds(t2 - t1);
+    const double render = rendering.renderSeconds;
     std::fprintf(stderr, "fieldray: %s %.3f s, render and colour %.3f s",
-                 loaded ? "load" : "view (data reused)", seconds(t1 - t0), render);
-    if (stats.rays)
-      std::fprintf(stderr, " (%.2f Mrays/s, %.1f Msamples/s)", stats.rays / render / 1e6,
-                   stats.samples / render / 1e6);
+                 loaded ? "load" : "view (data reused)", seconds(t1 - t0) + rendering.loadSeconds,
+                 render);
+    if (rendering.stats.rays)
+      std::fprintf(stderr, " (%.2f Mrays/s, %.1f Msamples/s)", rendering.stats.rays / render / 1e6,
+                   rendering.stats.samples / render / 1e6);
     std::fprintf(stderr, "\n");
   }
-  return out;
+  return std::move(rendering.image);
 }
-
-nlohmann::json readSceneWithOverrides(const std::string& file,
-                                      const std::vector<std::string>& overrides) {
-  nlohmann::json json = readJsonFile(file);
-  for (const std::string& assignment : overrides) {
-    try {
-      applyOverride(json, assignment);
-    } catch (const InputError& e) {
-      throw InputError(file, e.jsonPath(), e.message());
-    }
-  }
-  return json;
-}
-
-/// The scene of a quick look at a field file: the field by its extension, a framing camera,
-/// everything else at its defaults. The path is made absolute so that a saved scene renders
-/// from anywhere.
-nlohmann::json quickLookScene(const std::string& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw InputError(file, "", "is a directory, not a scene or field file");
-  const std::string absolute = std::filesystem::absolute(file, ec).lexically_normal().string();
-  return {{"description", "quick look at " + file + " (fieldray render FILE)"},
-          {"field", {{"type", "auto"}, {"file", ec ? file : absolute}}},
-          {"camera", {{"view", "auto"}}}};
-}
-
-namespace {
-
-/// --size WxH, --view V: shorthands for --set image.* and camera.view.
-void applyShorthands(nlohmann::json& json, const RenderOptions& options) {
-  if (!options.size.empty()) {
-    int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(options.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 ||
-        (x != 'x' && x != 'X'))
-      throw InputError("", "--size", "expected WxH, e.g. 800x600, got \"" + options.size + "\"");
-    json["image"]["width"] = w;
-    json["image"]["height"] = h;
-  }
-  if (!options.view.empty()) {
-    if (!json.contains("camera") || !json["camera"].is_object() || json["camera"].contains("eye"))
-      json["camera"] = nlohmann::json::object();  // the view replaces a placed camera
-    json["camera"]["view"] = options.view;
-  }
-}
-
-}  // namespace
 
 int runRender(const RenderOptions& options) {
-  const bool quickLook = lowerExtension(options.scene) != ".json" && formatOfFile(options.scene);
-  nlohmann::json json =
-      quickLook ? quickLookScene(options.scene) : readSceneWithOverrides(options.scene, {});
-  applyShorthands(json, options);
-  for (const std::string& assignment : options.overrides) {
-    try {
-      applyOverride(json, assignment);
-    } catch (const InputError& e) {
-      throw InputError(options.scene, e.jsonPath(), e.message());
-    }
-  }
+  const std::unique_ptr<Session> session = Session::open(options.scene);
+  const nlohmann::json json =
+      session->withOverrides({}, options.overrides, {options.size, options.view});
   const SceneDesc desc = parseScene(json, options.scene);
   std::vector<std::string> outputs = options.outputs;
   if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
@@ -190,21 +123,20 @@ int runRender(const RenderOptions& options) {
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
-    SceneDataCache cache;
-    writeRendered(renderImage(desc, options, cache), outputs);
+    writeRendered(renderImage(*session, desc, options), outputs);
     if (!options.quiet)
       for (const std::string& out : outputs)
         std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
     return 0;
   }
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
-  SceneDataCache cache;  // a frame reloads only when a keyframed data-bearing key changes
+  // A frame reloads only when a keyframed data-bearing key changes (the session's cache).
   for (int k = range.first; k <= range.last; ++k) {
     const SceneDesc frame = frameScene(json, desc, k);
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    writeRendered(renderImage(frame, options, cache), named);
+    writeRendered(renderImage(*session, frame, options), named);
     if (!options.quiet)
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames,
                    named.front().c_str());

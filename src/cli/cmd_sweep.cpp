@@ -66,7 +66,8 @@ int runSweep(const SweepOptions& options) {
                      "sweep of " + std::to_string(count) + " images exceeds the limit of 400");
   for (const std::string& out : options.outputs) checkOutputPath(out);
 
-  const nlohmann::json base = readSceneWithOverrides(options.scene, options.overrides);
+  const std::unique_ptr<Session> session = Session::open(options.scene);
+  const nlohmann::json base = session->withOverrides({}, options.overrides);
   const std::size_t columns = axes.back().values.size(), rows = count / columns;
   const int pad = 4;
   std::vector<float> sheet;  // RGB, sheetW × sheetH, black between the tiles
@@ -74,7 +75,7 @@ int runSweep(const SweepOptions& options) {
   const std::string font = labelFont();
   RenderOptions quiet;
   quiet.quiet = true;
-  SceneDataCache cache;  // the tiles share one load unless a grid key is data-bearing
+  // The tiles share one load (the session's) unless a grid key is data-bearing.
   for (std::size_t index = 0; index < count; ++index) {
     // Mixed-radix digits of `index`, last axis fastest.
     nlohmann::json scene = base;
@@ -90,7 +91,7 @@ int runSweep(const SweepOptions& options) {
       label += (label.empty() ? "" : "  ") + shortKey(axes[a].key) + "=" + axes[a].values[digit[a]];
     }
     scene.erase("animation");
-    const RenderedImage tile = renderImage(parseScene(scene, options.scene), quiet, cache);
+    const RenderedImage tile = renderImage(*session, session->parse(scene), quiet);
     const int tileRows = int(tile.rgb.size() / (3 * std::size_t(tile.width)));  // legend too
     if (index == 0) {
       tileW = tile.width;

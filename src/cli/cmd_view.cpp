@@ -12,14 +12,9 @@ namespace fieldray::cli {
 int runView(const ViewOptions& options) {
   viewer::StopSignals signals;  // first: the load's threads inherit the blocked signals
   const std::string ext = lowerExtension(options.file);
-  std::unique_ptr<ViewSession> session;
-  if (ext == ".exr") {
-    session = ViewSession::openProperties(options.file);
-  } else {
-    const bool quickLook = ext != ".json" && formatOfFile(options.file);
-    session = ViewSession::openScene(
-        quickLook ? quickLookScene(options.file) : readJsonFile(options.file), options.file);
-  }
+  const std::unique_ptr<ViewSession> session = ext == ".exr"
+                                                   ? ViewSession::openProperties(options.file)
+                                                   : ViewSession::open(Session::open(options.file));
   viewer::ServerOptions server;
   server.bind = options.bind;
   server.port = options.port;

@@ -24,6 +24,7 @@
 #include "fieldray/scene/decomposition.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/memory_budget.h"
@@ -200,24 +201,26 @@ int renderNearestHitFrame(const MpiSession& mpi, Stages& stages,
   return 0;
 }
 
-/// The data loaded on this rank and the slabs it was split into (kept while frames share it).
+/// The slabs this rank's data was split into (kept while frames share the session's load).
 struct Loaded {
-  std::shared_ptr<const SceneData> data;
   Decomposition decomposition;
 };
 
-int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
+int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const SceneDesc& desc,
                 const std::vector<std::string>& outputs, const Options& options, Loaded& loaded) {
   const auto t0 = Clock::now();
   View view;
-  std::shared_ptr<const SceneData>& data = loaded.data;
+  std::shared_ptr<const SceneData> data;
   Decomposition& decomposition = loaded.decomposition;
+  std::vector<std::string> warnings;  // rank 0 prints them, as `fieldray render` would
   int status = stages.run([&] {
     if (desc.mode == Mode::Slice && desc.slices.emitter)
       throw InputError(desc.file, "slices.emitter",
                        "fieldray-mpi does not composite slices over the emitter (render it with "
                        "fieldray render, or without \"emitter\")");
-    if (!data || data->key != dataKey(desc) || dataKey(desc).empty()) {
+    // The session's cache keeps the slab while the data keys stay; a new load reads only it.
+    data = session.data(desc, &warnings, nullptr, [&](const SceneDesc&) {
+      std::shared_ptr<const SceneData> part;
       // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
       // only its slab's byte range; anything else is read whole.
       SceneDesc samples = desc;
@@ -227,7 +230,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
       }
       if (const auto planes = decomposeRawField(samples, mpi.size())) {
         const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
-        data = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)));
+        part = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)));
         decomposition = *planes;
       } else if (const auto topology =
                      desc.field.type == FieldDesc::Type::Vdb && !desc.field.denseVdb
@@ -236,7 +239,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
         // A sparse VDB: planes from its topology, then a clipped read of the slab and ghost.
         decomposition = decomposeSparseVdb(desc, *topology, mpi.size());
         const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
-        data = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
+        part = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
       } else if (desc.field.type == FieldDesc::Type::Segy) {
         // SEG-Y: the headers give the cube; only the slab's traces (or samples) are read.
         std::optional<LatticeSlab> slab;
@@ -249,16 +252,17 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
               if (!slab) return std::nullopt;
               return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
             });
-        data = buildSceneData(desc, Field(std::move(grid)));
-        decomposition = slab ? slab->decomposition : decompose(*data, mpi.size());
+        part = buildSceneData(desc, Field(std::move(grid)));
+        decomposition = slab ? slab->decomposition : decompose(*part, mpi.size());
       } else {
         // Read whole; a dense grid is then cropped to the slab (the rest is freed).
         Field field = loadField(desc.field);
         const auto cropped = cropDenseGrid(desc, field, mpi.size(), mpi.rank());
-        data = buildSceneData(desc, std::move(field));
-        decomposition = cropped ? *cropped : decompose(*data, mpi.size());
+        part = buildSceneData(desc, std::move(field));
+        decomposition = cropped ? *cropped : decompose(*part, mpi.size());
       }
-    }
+      return part;
+    });
   });
   if (status) return status;
   // The default normalisation is the whole data's range; a rank may hold only its slab.
@@ -271,6 +275,10 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
   }
   status = stages.run([&] {
     view = makeView(*data, viewDesc);
+    warnings.insert(warnings.end(), view.warnings.begin(), view.warnings.end());
+    if (mpi.rank() == 0)
+      for (const std::string& w : warnings)
+        std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
     // Rank 0 gathers every rank's part of every pixel: refuse what it cannot hold before any
     // rank traces (a surface mode sends R, G, B and five channels a pixel).
     const bool surfaces = view.mode == Mode::Threshold || view.mode == Mode::Slice;
@@ -316,7 +324,10 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
       parts[i] = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
     }
     composite = seconds(Clock::now() - t3);
-    writeRendered(developPartials(*data, view, parts), outputs);
+    const RenderedImage image = developPartials(*data, view, parts);
+    if (const std::string empty = emptyImageWarning(desc, image); !empty.empty())
+      std::fprintf(stderr, "fieldray: warning: %s\n", empty.c_str());
+    writeRendered(image, outputs);
   });
   if (status) return status;
   if (options.stats) {
@@ -342,17 +353,12 @@ int renderFrame(const MpiSession& mpi, Stages& stages, const SceneDesc& desc,
 int run(const MpiSession& mpi, Stages& stages, const Options& options) {
   nlohmann::json json;
   SceneDesc desc;
+  std::unique_ptr<Session> session;  // a scene file or a bare data file, as the CLI opens them
   std::vector<std::string> outputs = options.outputs;
   int status = stages.run([&] {
-    json = readJsonFile(options.scene);
-    for (const std::string& assignment : options.overrides) {
-      try {
-        applyOverride(json, assignment);
-      } catch (const InputError& e) {
-        throw InputError(options.scene, e.jsonPath(), e.message());
-      }
-    }
-    desc = parseScene(json, options.scene);
+    session = Session::open(options.scene);
+    json = session->withOverrides({}, options.overrides);
+    desc = session->parse(json);
     if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
     if (outputs.empty())
       throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
@@ -372,7 +378,8 @@ int run(const MpiSession& mpi, Stages& stages, const Options& options) {
   });
   if (status) return status;
   Loaded loaded;  // reused by frames while the data keys stay
-  if (desc.animation.frames == 0) return renderFrame(mpi, stages, desc, outputs, options, loaded);
+  if (desc.animation.frames == 0)
+    return renderFrame(mpi, stages, *session, desc, outputs, options, loaded);
   for (int k = 0; k < desc.animation.frames; ++k) {
     SceneDesc frame;
     status = stages.run([&] { frame = frameScene(json, desc, k); });
@@ -380,7 +387,7 @@ int run(const MpiSession& mpi, Stages& stages, const Options& options) {
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    if ((status = renderFrame(mpi, stages, frame, named, options, loaded))) return status;
+    if ((status = renderFrame(mpi, stages, *session, frame, named, options, loaded))) return status;
   }
   return 0;
 }
@@ -396,7 +403,8 @@ int main(int argc, char** argv) {
   mpi::Options options;
   auto* render = app.add_subcommand(
       "render", "render a scene (emitter, x-ray, threshold or slices) split across the ranks");
-  render->add_option("scene", options.scene, "scene JSON file")->required();
+  render->add_option("scene", options.scene, "scene JSON file, or a data file (a quick look)")
+      ->required();
   render->add_option("-o,--output", options.outputs, "output image; repeatable")
       ->allow_extra_args(false);
   render->add_option("--set", options.overrides, "override a scene value: KEY=VALUE")

@@ -20,6 +20,7 @@
 #include "fieldray/io/volume/memory_field.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
 #include "rendered.h"
@@ -48,7 +49,6 @@ nlohmann::json parseJsonText(const std::string& text, const std::string& what) {
 /// A field handed over in memory, kept unfitted so that every load fits a copy (copies of a
 /// grid share its borrowed samples). Sparse grids are never handed over, so Field itself,
 /// which holds move-only bricks, is not needed here.
-using GivenField = std::variant<std::monostate, GridField, TetMeshField>;
 
 /// Thrown out of a render when Python has a pending KeyboardInterrupt (or another signal's
 /// exception); the binding re-raises it once the GIL is back.
@@ -72,88 +72,45 @@ ProgressFn interruptible() {
 }
 
 /// A scene: its JSON, and the data loaded from it (or the field handed over in memory).
+/// A scene for Python: a Session (docs/design.md §5b) and the GIL-free render of its views.
 class SceneHandle {
  public:
-  SceneHandle(nlohmann::json scene, std::string file, GivenField given = {})
-      : scene_(std::move(scene)), file_(std::move(file)), given_(std::move(given)) {
-    if (!scene_.is_object()) throw InputError(file_, "", "a scene is a JSON object");
-    parseScene(scene_, file_);  // validate now: errors belong to the constructor
+  explicit SceneHandle(std::unique_ptr<Session> session) : session_(std::move(session)) {
+    session_->parse(session_->scene());  // validate now: errors belong to the constructor
   }
 
-  const nlohmann::json& scene() const { return scene_; }
-  const std::string& file() const { return file_; }
-  /// The first sample of a lattice handed over in memory (0 otherwise), and whether it is
-  /// borrowed rather than copied: the Python tests check that no copy was made.
+  const nlohmann::json& scene() const { return session_->scene(); }
+  const std::string& file() const { return session_->file(); }
   std::uintptr_t samplesAddress() const {
-    const GridField* grid = std::get_if<GridField>(&given_);
+    const GridField* grid = givenGrid();
     return grid ? std::uintptr_t(grid->samples.data()) : 0;
   }
   bool samplesBorrowed() const {
-    const GridField* grid = std::get_if<GridField>(&given_);
+    const GridField* grid = givenGrid();
     return grid && grid->samples.borrowed();
   }
 
-  /// The scene with a merge patch (RFC 7386) and `--set` assignments applied.
   nlohmann::json withOverrides(const std::string& patchText,
                                const std::vector<std::string>& assignments) const {
-    nlohmann::json json = scene_;
-    json.merge_patch(parseJsonText(patchText, file_));
-    for (const std::string& assignment : assignments) {
-      try {
-        applyOverride(json, assignment);
-      } catch (const InputError& e) {
-        throw InputError(file_, e.jsonPath(), e.message());
-      }
-    }
-    if (hasGivenField()) {
-      // The field came from memory: only its view keys (range, transfer) may change.
-      auto dataOf = [](nlohmann::json field) {
-        if (field.is_object())
-          for (const char* viewKey : kFieldViewKeys) field.erase(viewKey);
-        return field;
-      };
-      if (dataOf(json.value("field", nlohmann::json())) != dataOf(scene_["field"]))
-        throw InputError(file_, "field",
-                         "a scene made from arrays keeps its field; only field.range and "
-                         "field.transfer may change");
-    }
-    return json;
+    return session_->withOverrides(parseJsonText(patchText, file()), assignments);
   }
 
-  /// Renders the scene with overrides; `warnings` receives the load's warnings when this call
-  /// loaded. Thread-safe: the data cache is locked, the render runs on immutable data.
   std::shared_ptr<Rendered> render(const nlohmann::json& json, std::vector<std::string>& warnings) {
-    const SceneDesc desc = parseScene(json, file_);
-    std::shared_ptr<const SceneData> data;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!data_ || data_->key != dataKey(desc)) {
-        data_ = hasGivenField() ? buildSceneData(desc, givenCopy()) : loadSceneData(desc);
-        warnings = data_->warnings;
-      }
-      data = data_;
-    }
-    const View view = makeView(*data, desc);
-    auto image = std::make_shared<RenderedImage>(renderImage(*data, view, interruptible()));
-    return std::make_shared<Rendered>(std::move(image), json, file_, desc.mode);
+    const SceneDesc desc = session_->parse(json);
+    Rendering rendering = session_->render(desc, interruptible());
+    warnings = std::move(rendering.warnings);
+    auto image = std::make_shared<RenderedImage>(std::move(rendering.image));
+    return std::make_shared<Rendered>(std::move(image), json, file(), desc.mode);
   }
 
  private:
-  bool hasGivenField() const { return given_.index() != 0; }
-  Field givenCopy() const {
-    if (const auto* grid = std::get_if<GridField>(&given_)) return *grid;
-    return std::get<TetMeshField>(given_);
+  const GridField* givenGrid() const {
+    const Field* given = session_->givenField();
+    return given ? std::get_if<GridField>(given) : nullptr;
   }
-
-  nlohmann::json scene_;
-  std::string file_;
-  GivenField given_;
-  std::mutex mutex_;
-  std::shared_ptr<const SceneData> data_;
+  std::unique_ptr<Session> session_;
 };
 
-/// Keeps a Python object alive from C++ (borrowed samples); the GIL is taken to let it go,
-/// since the last owner may be dropped on a thread that released it.
 std::shared_ptr<const void> holdPython(py::object object) {
   return std::shared_ptr<const void>(new py::object(std::move(object)), [](const void* p) {
     py::gil_scoped_acquire gil;
@@ -250,7 +207,7 @@ SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array
   const float* data = samples.data();
   GridField field =
       gridFieldFromMemory(nx, ny, nz, data, holdPython(samples), spacing, origin, desc);
-  return new SceneHandle(std::move(scene), file, GivenField(std::move(field)));
+  return new SceneHandle(Session::fromField(std::move(scene), file, Field(std::move(field))));
 }
 
 SceneHandle* sceneFromMesh(py::array_t<double, py::array::c_style | py::array::forcecast> points,
@@ -285,7 +242,8 @@ SceneHandle* sceneFromMesh(py::array_t<double, py::array::c_style | py::array::f
     return tetMeshFieldFromMemory(points.data(), std::size_t(points.shape(0)), tets.data(),
                                   std::size_t(tets.shape(0)), values.data(), desc);
   }();
-  return new SceneHandle(std::move(scene), sceneFileIn(folder), GivenField(std::move(mesh)));
+  return new SceneHandle(
+      Session::fromField(std::move(scene), sceneFileIn(folder), Field(std::move(mesh))));
 }
 
 /// InputError → FileNotFoundError when it names a file that does not exist, else ValueError;
@@ -313,14 +271,13 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<SceneHandle>(m, "SceneHandle")
       .def_static(
-          "from_file",
-          [](const std::string& path) { return new SceneHandle(readJsonFile(path), path); },
+          "from_file", [](const std::string& path) { return new SceneHandle(Session::open(path)); },
           py::call_guard<py::gil_scoped_release>())
       .def_static(
           "from_json",
           [](const std::string& text, const std::string& folder) {
             const std::string file = sceneFileIn(folder);
-            return new SceneHandle(parseJsonText(text, file), file);
+            return new SceneHandle(Session::fromJson(parseJsonText(text, file), file));
           },
           py::call_guard<py::gil_scoped_release>())
       .def_static("from_array", &sceneFromArray)

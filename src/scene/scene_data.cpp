@@ -179,12 +179,4 @@ std::string dataKey(const SceneDesc& desc) {
   return key.dump();
 }
 
-std::shared_ptr<const SceneData> SceneDataCache::get(const SceneDesc& desc, bool* loaded) {
-  const std::string key = dataKey(desc);
-  const bool reuse = data_ && !key.empty() && data_->key == key;
-  if (!reuse) data_ = loadSceneData(desc);
-  if (loaded) *loaded = !reuse;
-  return data_;
-}
-
 }  // namespace fieldray

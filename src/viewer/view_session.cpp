@@ -220,14 +220,19 @@ std::string ViewFrame::encode() const {
   return out;
 }
 
-std::unique_ptr<ViewSession> ViewSession::openScene(const json& scene, const std::string& file) {
+std::unique_ptr<ViewSession> ViewSession::open(std::unique_ptr<Session> session) {
   std::unique_ptr<ViewSession> s(new ViewSession);
-  s->scene_ = scene;
-  s->file_ = file;
-  const SceneDesc desc = parseScene(scene, file);
-  checkImageSize(desc, file);
-  s->data_ = loadSceneData(desc);
+  s->scene_ = session->scene();
+  s->file_ = session->file();
+  const SceneDesc desc = session->parse(s->scene_);
+  checkImageSize(desc, s->file_);
+  s->data_ = session->data(desc, &s->loadWarnings_);
+  s->session_ = std::move(session);
   return s;
+}
+
+std::unique_ptr<ViewSession> ViewSession::openScene(const json& scene, const std::string& file) {
+  return open(Session::fromJson(scene, file));
 }
 
 std::unique_ptr<ViewSession> ViewSession::openProperties(const std::string& exrFile) {
@@ -335,6 +340,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
       for (const NamedChannel& c : propertyChannels(p))
         image.channels.emplace_back(c.name, *c.values);
     }
+    const std::string empty = emptyImageWarning(desc, image);
     for (auto& [name, values] : image.channels) {
       names.push_back(name);
       frame.owned.push_back(std::move(values));
@@ -348,6 +354,10 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
         frame.owned.push_back(std::move(plane));
       }
     }
+    // What the command line would print for this view: the load's, the view's, an empty image.
+    std::vector<std::string> frameWarnings = loadWarnings_;
+    frameWarnings.insert(frameWarnings.end(), view.warnings.begin(), view.warnings.end());
+    if (!empty.empty()) frameWarnings.push_back(empty);
     for (const auto& values : frame.owned) frame.channels.push_back(&values);
     LegendUnits units;
     units.fieldLo = view.normalization.lo;
@@ -356,7 +366,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     units.worldPerFitted = 1 / data_->fitScale;
     frame.header = {{"width", image.width},        {"height", image.height},
                     {"mode", modeName(view.mode)}, {"camera", cameraJson(view.camera)},
-                    {"units", unitsJson(units)},   {"warnings", view.warnings}};
+                    {"units", unitsJson(units)},   {"warnings", frameWarnings}};
   }
   frame.header["channels"] = names;
   return frame;

@@ -1,7 +1,8 @@
 # ctest: `mpirun -np NP fieldray-mpi render SCENE` equals `fieldray render SCENE` on every
 # channel to 1e-6 relative (compare_images says whether bit-identical). Arguments: FIELDRAY,
 # FIELDRAY_MPI, MPIEXEC, COMPARE, NP, SCENE, OUT (a folder), SETS (a ;-list of --set values).
-# Skips (exit code 77 via a marker) when a data file the scene names is absent.
+# Skips (ctest's SKIP_REGULAR_EXPRESSION "skipped: ") when a data file the scene names is
+# absent: DATA is ../shared/data, which a clone of the repository alone does not have.
 set(sets "")
 foreach(s ${SETS})
   list(APPEND sets --set "${s}")
@@ -12,7 +13,8 @@ set(single ${OUT}/${name}-single.exr)
 set(split ${OUT}/${name}-np${NP}.exr)
 execute_process(COMMAND ${FIELDRAY} render ${SCENE} ${sets} -q -o ${single}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(err MATCHES "No such file|does not exist|cannot open")
+if(NOT rc EQUAL 0 AND (err MATCHES "No such file|does not exist|cannot open|cannot read" OR
+                       NOT EXISTS "${DATA}"))
   message("skipped: ${err}")
   return()
 endif()

@@ -7,6 +7,7 @@
 #include "fieldray/field/field.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/trace/tile_integrator.h"
 #include "test_util.h"
@@ -45,10 +46,18 @@ void expectSameImage(const PropertyImage& a, const PropertyImage& b) {
   }
 }
 
+/// The session's one cache of loaded data, as these tests of the load-once rule use it.
+struct SessionCache {
+  std::unique_ptr<Session> session = Session::fromJson(json::object(), "cache");
+  std::shared_ptr<const SceneData> get(const SceneDesc& desc, bool* loaded = nullptr) {
+    return session->data(desc, nullptr, loaded);
+  }
+};
+
 TEST(SceneData, ViewKeysReuseTheLoadDataKeysReload) {
   TempDir dir;
   const json base = linearScene(dir);
-  SceneDataCache cache;
+  SessionCache cache;
   bool loaded = false;
   const auto first = cache.get(parse(base, dir), &loaded);
   EXPECT_TRUE(loaded);
@@ -189,7 +198,7 @@ TEST(SceneData, FileSequencesLoadFrameKsFile) {
   s["field"]["range"] = {0, 60};
   s["animation"] = {{"frames", 3}};
   const SceneDesc desc = parse(s, dir);
-  SceneDataCache cache;
+  SessionCache cache;
   for (int k = 0; k < 3; ++k) {
     const SceneDesc frame = frameScene(s, desc, k);
     bool loaded = false;

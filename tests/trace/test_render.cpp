@@ -317,7 +317,12 @@ TEST(BundledScenes, EveryScenePassesAndShowsSomething) {
     applyOverride(scene, "image.width=24");
     applyOverride(scene, "image.height=24");
     const SceneDesc desc = parseScene(scene, file);
+    // Without ../shared/data beside the checkout, scenes of its files (fields or bounding
+    // meshes) are skipped; the analytic ones still render.
     if (!desc.field.file.empty() && !test::fs::exists(desc.field.file)) continue;
+    if (std::any_of(desc.bounds.begin(), desc.bounds.end(),
+                    [](const BoundDesc& b) { return !test::fs::exists(b.file); }))
+      continue;
     const auto built = buildScene(desc);
     const RenderedImage image = renderImage(*built->data, built->view);
     const auto [lo, hi] = std::minmax_element(image.rgb.begin(), image.rgb.end());

@@ -181,10 +181,16 @@ try:
     time.sleep(0.5)
     check(v.cpu_seconds() - busy0 > 0.3, "the large export is rendering")
     s.close()
-    time.sleep(0.5)
-    idle0 = v.cpu_seconds()
-    time.sleep(1.0)
-    check(v.cpu_seconds() - idle0 < 0.2, f"it stops once its client has left ({v.cpu_seconds() - idle0:.2f} s CPU in 1 s)")
+    # The render (minutes of CPU) must stop within a few tiles; under a loaded machine (ctest
+    # -j) a tile takes longer, so wait for the first quiet half second, up to 5 s.
+    closed_at, idle_after = time.monotonic(), None
+    while time.monotonic() - closed_at < 5:
+        busy0 = v.cpu_seconds()
+        time.sleep(0.5)
+        if v.cpu_seconds() - busy0 < 0.1:
+            idle_after = time.monotonic() - closed_at
+            break
+    check(idle_after is not None, f"it stops once its client has left (idle within {idle_after} s)")
 
     # Slow clients: sixteen that trickle their headers do not block the page.
     slow = []

@@ -66,14 +66,4 @@ inline constexpr const char* kFieldViewKeys[] = {"range", "transfer"};
 /// description carries no source JSON (never shared).
 std::string dataKey(const SceneDesc& desc);
 
-/// The last load, reused while the data-bearing keys stay the same (animation, sweep).
-class SceneDataCache {
- public:
-  /// The data for desc; `loaded` tells whether this call opened the files.
-  std::shared_ptr<const SceneData> get(const SceneDesc& desc, bool* loaded = nullptr);
-
- private:
-  std::shared_ptr<const SceneData> data_;
-};
-
 }  // namespace fieldray

@@ -14,6 +14,7 @@
 
 #include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_data.h"
+#include "fieldray/session/session.h"
 #include "fieldray/util/temp_files.h"
 
 namespace fieldray {
@@ -38,7 +39,9 @@ struct ViewFrame {
 
 class ViewSession {
  public:
-  /// A scene file (or a field file, as `fieldray render FILE` looks at it), loaded now.
+  /// The scene of a session (a scene file, a bare data file, …), its data loaded now.
+  static std::unique_ptr<ViewSession> open(std::unique_ptr<Session> session);
+  /// A scene given as JSON (`file` names it and anchors its paths), loaded now.
   static std::unique_ptr<ViewSession> openScene(const nlohmann::json& scene,
                                                 const std::string& file);
   /// A property image written by a render: colour only, no camera or model.
@@ -73,7 +76,9 @@ class ViewSession {
   ViewSession() = default;
   nlohmann::json scene_;  ///< as opened
   std::string file_;
-  std::shared_ptr<const SceneData> data_;   ///< scene sessions
+  std::unique_ptr<Session> session_;        ///< scene sessions: what was opened, and loaded
+  std::shared_ptr<const SceneData> data_;   ///< its data (a patch never changes a data key)
+  std::vector<std::string> loadWarnings_;   ///< the load's, sent with every frame
   std::unique_ptr<SavedProperties> saved_;  ///< property sessions
   PrivateFolder exportFolder_;              ///< mode 0700, removed with the session
   mutable std::atomic<unsigned long> exports_{0};

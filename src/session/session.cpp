@@ -1,0 +1,149 @@
+#include "fieldray/session/session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "fieldray/io/formats.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+void applyShorthands(json& scene, const Shorthands& s) {
+  if (!s.size.empty()) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(s.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X'))
+      throw InputError("", "--size", "expected WxH, e.g. 800x600, got \"" + s.size + "\"");
+    scene["image"]["width"] = w;
+    scene["image"]["height"] = h;
+  }
+  if (!s.view.empty()) {
+    if (!scene.contains("camera") || !scene["camera"].is_object() ||
+        scene["camera"].contains("eye"))
+      scene["camera"] = json::object();  // the view replaces a placed camera
+    scene["camera"]["view"] = s.view;
+  }
+}
+
+/// The field block without its view keys: what decides the load.
+json dataPart(json field) {
+  if (field.is_object())
+    for (const char* viewKey : kFieldViewKeys) field.erase(viewKey);
+  return field;
+}
+
+/// A copy of a field given in memory (a grid of arrays or a tet mesh): each load fits its own.
+Field copyOf(const Field& given) {
+  if (const auto* grid = std::get_if<GridField>(&given)) return *grid;
+  if (const auto* mesh = std::get_if<TetMeshField>(&given)) return *mesh;
+  if (const auto* charges = std::get_if<ChargesField>(&given)) return *charges;
+  throw std::logic_error("a sparse grid cannot be given in memory");
+}
+
+}  // namespace
+
+json Session::quickLookScene(const std::string& dataFile) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(dataFile, ec))
+    throw InputError(dataFile, "", "is a directory, not a scene or field file");
+  // Absolute, so that a saved scene (--save-scene, the viewer's export) renders from anywhere.
+  const std::string absolute = std::filesystem::absolute(dataFile, ec).lexically_normal().string();
+  return {{"description", "quick look at " + dataFile + " (fieldray render FILE)"},
+          {"field", {{"type", "auto"}, {"file", ec ? dataFile : absolute}}},
+          {"camera", {{"view", "auto"}}}};
+}
+
+std::unique_ptr<Session> Session::open(const std::string& path) {
+  const bool quickLook = lowerExtension(path) != ".json" && formatOfFile(path);
+  auto s = fromJson(quickLook ? quickLookScene(path) : readJsonFile(path), path);
+  s->quickLook_ = quickLook;
+  return s;
+}
+
+std::unique_ptr<Session> Session::fromJson(json scene, std::string file) {
+  std::unique_ptr<Session> s(new Session);
+  if (!scene.is_object()) throw InputError(file, "", "a scene is a JSON object");
+  s->scene_ = std::move(scene);
+  s->file_ = std::move(file);
+  return s;
+}
+
+std::unique_ptr<Session> Session::fromField(json scene, std::string file, Field field) {
+  auto s = fromJson(std::move(scene), std::move(file));
+  s->given_ = std::make_shared<const Field>(std::move(field));
+  return s;
+}
+
+json Session::withOverrides(const json& patch, const std::vector<std::string>& assignments,
+                            const Shorthands& shorthands) const {
+  json scene = scene_;
+  if (!patch.is_null()) scene.merge_patch(patch);
+  try {
+    applyShorthands(scene, shorthands);
+    for (const std::string& assignment : assignments) applyOverride(scene, assignment);
+  } catch (const InputError& e) {
+    throw InputError(file_, e.jsonPath(), e.message());
+  }
+  if (given_ && dataPart(scene.value("field", json())) != dataPart(scene_["field"]))
+    throw InputError(file_, "field",
+                     "a scene made from arrays keeps its field; only field.range and "
+                     "field.transfer may change");
+  return scene;
+}
+
+std::shared_ptr<const SceneData> Session::data(const SceneDesc& desc,
+                                               std::vector<std::string>* warnings, bool* loaded,
+                                               const Loader& load) {
+  const std::string key = dataKey(desc);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool reuse = data_ && !key.empty() && data_->key == key;
+  if (!reuse) {
+    data_.reset();  // the old load's memory is free before the new one is made
+    if (load)
+      data_ = load(desc);
+    else if (given_)
+      data_ = buildSceneData(desc, copyOf(*given_));  // copies share borrowed samples
+    else
+      data_ = loadSceneData(desc);
+    if (warnings) warnings->insert(warnings->end(), data_->warnings.begin(), data_->warnings.end());
+  }
+  if (loaded) *loaded = !reuse;
+  return data_;
+}
+
+Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
+  Rendering out;
+  const auto t0 = Clock::now();
+  const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);
+  const View view = makeView(*loaded, desc);
+  out.warnings.insert(out.warnings.end(), view.warnings.begin(), view.warnings.end());
+  out.mode = view.mode;
+  const auto t1 = Clock::now();
+  out.image = renderImage(*loaded, view, progress, &out.stats);
+  out.loadSeconds = seconds(t1 - t0);
+  out.renderSeconds = seconds(Clock::now() - t1);
+  if (std::string empty = emptyImageWarning(desc, out.image); !empty.empty())
+    out.warnings.push_back(std::move(empty));
+  return out;
+}
+
+std::string emptyImageWarning(const SceneDesc& desc, const RenderedImage& image) {
+  if (desc.mode != Mode::Emitter && desc.mode != Mode::Xray) return "";
+  for (const auto& [name, values] : image.channels)
+    if (name == "A" && std::none_of(values.begin(), values.end(), [](float a) { return a > 0; }))
+      return desc.file +
+             ": no pixel sees any density (check field.range, the camera, clip planes and bounds)";
+  return "";
+}
+
+}  // namespace fieldray
