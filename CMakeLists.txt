@@ -233,6 +233,44 @@ endif()
 
 # `cmake --install build [--prefix P]`: the binary, the bundled scenes and the docs.
 include(GNUInstallDirs)
+# The C++ package (README "C++"): libfieldray.so (the whole core, its private dependencies
+# linked in), the public headers with the umbrella <fieldray/fieldray.h>, and a CMake config,
+# so that find_package(fieldray CONFIG) gives the imported target fieldray::fieldray.
+add_library(fieldray_shared SHARED src/session/version.cpp)
+set_target_properties(fieldray_shared PROPERTIES OUTPUT_NAME fieldray EXPORT_NAME fieldray
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(fieldray_shared PRIVATE FIELDRAY_VERSION="${PROJECT_VERSION}")
+target_link_libraries(fieldray_shared PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,fieldray_core>"
+                      PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json)
+target_include_directories(fieldray_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The public headers use OpenVDB's header-only math: its definitions, not its library. Its
+# Ray.h brings Maps.h, whose unused inline map functions name libopenvdb: a consumer drops
+# them as fieldray's binaries do (--gc-sections), so it needs no libopenvdb either.
+get_target_property(FIELDRAY_OPENVDB_DEFINITIONS OpenVDB::openvdb INTERFACE_COMPILE_DEFINITIONS)
+target_compile_definitions(fieldray_shared INTERFACE ${FIELDRAY_OPENVDB_DEFINITIONS})
+target_link_options(fieldray_shared INTERFACE -Wl,--gc-sections)
+fieldray_target_options(fieldray_shared)
+fieldray_needs_modules(fieldray_shared)
+target_link_options(fieldray_shared PRIVATE
+                    -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/session/libfieldray.map)
+set_target_properties(fieldray_shared PROPERTIES
+                      LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/session/libfieldray.map)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/fieldrayConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/generated/fieldrayConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldray)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/fieldrayConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(TARGETS fieldray_shared EXPORT fieldrayTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/fieldray DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fieldrayTargets NAMESPACE fieldray:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldray)
+install(FILES ${CMAKE_BINARY_DIR}/generated/fieldrayConfig.cmake
+              ${CMAKE_BINARY_DIR}/generated/fieldrayConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldray)
+
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fieldray_image fieldray_vdb LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
 if(TARGET fieldray-mpi)

@@ -58,6 +58,20 @@ add_test(NAME Install.InstalledBinaryRendersAnInstalledScene
           "-DPYTHON=$<$<BOOL:${FIELDRAY_PYTHON}>:${Python_EXECUTABLE}>" "-DPYDIR=${FIELDRAY_PYTHON_DIR}"
           "-DPRELOAD=${FIELDRAY_PYTHON_PRELOAD}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 
+# The C++ package: a program outside the tree builds and runs against a real install.
+# (Under the sanitizers the consumer is built with the same compiler and runtime.)
+set(consumer_args "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}")
+if(FIELDRAY_SANITIZE)
+  list(APPEND consumer_args "-DCMAKE_CXX_FLAGS=-fsanitize=${FIELDRAY_SANITIZE}"
+       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${FIELDRAY_SANITIZE}")
+endif()
+string(REPLACE ";" "|" consumer_args "${consumer_args}")
+add_test(NAME Install.ACppProgramBuildsAgainstTheInstalledPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_BINARY_DIR}/install-package
+          -DSOURCE=${PROJECT_SOURCE_DIR} "-DCONSUMER_ARGS=${consumer_args}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_check.cmake)
+set_tests_properties(Install.ACppProgramBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 300)
+
 # The Python module, imported from the build tree by Debian's interpreter and pytest.
 if(FIELDRAY_PYTHON)
   add_test(NAME Python.Module

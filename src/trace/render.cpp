@@ -5,6 +5,7 @@
 #include <tbb/task_group.h>
 
 #include <atomic>
+#include <stdexcept>
 
 #include "fieldray/color/colorize.h"
 #include "fieldray/util/error.h"
@@ -49,6 +50,12 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
 }
 
 }  // namespace
+
+const std::vector<float>& RenderedImage::channel(const std::string& name) const {
+  for (const auto& [n, values] : channels)
+    if (n == name) return values;
+  throw std::out_of_range("no channel \"" + name + "\" in this image");
+}
 
 void writeRendered(const RenderedImage& image, const std::vector<std::string>& paths) {
   std::vector<NamedChannel> channels;

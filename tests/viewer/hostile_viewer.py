@@ -176,10 +176,14 @@ try:
     s = socket.create_connection(("127.0.0.1", v.port))
     s.sendall((f"POST /api/export?format=png HTTP/1.1\r\nHost: {v.host}\r\nX-Fieldray-Token: {v.token}\r\n"
                f"Content-Length: {len(big)}\r\n\r\n").encode() + big)
-    time.sleep(1.0)
-    busy0 = v.cpu_seconds()
-    time.sleep(0.5)
-    check(v.cpu_seconds() - busy0 > 0.3, "the large export is rendering")
+    rendering = False
+    for _ in range(10):  # a loaded machine (ctest -j) gives the server less of a core
+        busy0 = v.cpu_seconds()
+        time.sleep(0.5)
+        rendering = v.cpu_seconds() - busy0 > 0.2
+        if rendering:
+            break
+    check(rendering, "the large export is rendering")
     s.close()
     # The render (minutes of CPU) must stop within a few tiles; under a loaded machine (ctest
     # -j) a tile takes longer, so wait for the first quiet half second, up to 5 s.

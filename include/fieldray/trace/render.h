@@ -33,6 +33,9 @@ struct RenderedImage {
   std::vector<float> rgb;                                            ///< interleaved
   std::vector<std::pair<std::string, std::vector<float>>> channels;  ///< written to .exr
   ImageMetadata metadata;
+  /// The channel named `name` (M, D, I, C, A, …), row-major, y down; std::out_of_range when
+  /// the mode has none of that name.
+  const std::vector<float>& channel(const std::string& name) const;
 };
 
 /// Writes `image` (its colour, channels and metadata) to every path, all or nothing.
