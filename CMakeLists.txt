@@ -25,10 +25,10 @@ set_source_files_properties(src/util/plugin_module.cpp src/io/image/image_codec_
 
 # The library: everything but the command line, so tests link it directly.
 add_library(fieldray_core STATIC
+  src/color/color_desc.cpp
   src/color/color_map.cpp
   src/color/colorize.cpp
   src/color/named_maps.cpp
-  src/color/recolor.cpp
   src/field/brick_samples.cpp
   src/field/dense_samples.cpp
   src/field/grid_field.cpp
@@ -41,6 +41,7 @@ add_library(fieldray_core STATIC
   src/io/mesh/mesh_gmsh.cpp
   src/io/mesh/mesh_io.cpp
   src/io/mesh/mesh_ply.cpp
+  src/io/mesh/tet_mesh_files.cpp
   src/io/vdb/vdb_client.cpp
   src/io/volume/field_values.cpp
   src/io/volume/load_grid.cpp
@@ -56,6 +57,7 @@ add_library(fieldray_core STATIC
   src/io/vtk/vtk_xml.cpp
   src/math/geometry.cpp
   src/math/normalization.cpp
+  src/model/model_desc.cpp
   src/scene/animation.cpp
   src/scene/decomposition.cpp
   src/scene/json_reader.cpp
@@ -63,6 +65,7 @@ add_library(fieldray_core STATIC
   src/scene/scene_data.cpp
   src/scene/scene_parse.cpp
   src/scene/view.cpp
+  src/session/recolor.cpp
   src/session/session.cpp
   src/trace/boundary_scene.cpp
   src/trace/camera.cpp

@@ -1,10 +1,10 @@
 // `fieldray color`: a saved property image re-mapped into colour and written (the colour
-// phase itself is the library's color/recolor.h, shared with every render and with Python).
+// phase itself is the library's session/recolor.h, shared with every render and with Python).
 #include <filesystem>
 
 #include "commands.h"
-#include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/session/recolor.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray::cli {

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/image/image_io.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"

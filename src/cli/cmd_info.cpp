@@ -5,14 +5,15 @@
 #include <iostream>
 
 #include "commands.h"
-#include "fieldray/color/recolor.h"
 #include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/mesh/mesh_io.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/recolor.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray::cli {

@@ -77,7 +77,8 @@ void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
 
 }  // namespace
 
-RenderedImage renderImage(Session& session, const SceneDesc& desc, const RenderOptions& options) {
+RenderedImage renderReporting(Session& session, const SceneDesc& desc,
+                              const RenderOptions& options) {
   const auto t0 = Clock::now();
   const bool terminal = !options.quiet && ::isatty(STDERR_FILENO);
   if (terminal) std::fprintf(stderr, "\rfieldray: loading %s", desc.field.file.c_str());
@@ -123,7 +124,7 @@ int runRender(const RenderOptions& options) {
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
-    writeRendered(renderImage(*session, desc, options), outputs);
+    writeRendered(renderReporting(*session, desc, options), outputs);
     if (!options.quiet)
       for (const std::string& out : outputs)
         std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
@@ -136,7 +137,7 @@ int runRender(const RenderOptions& options) {
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    writeRendered(renderImage(*session, frame, options), named);
+    writeRendered(renderReporting(*session, frame, options), named);
     if (!options.quiet)
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames,
                    named.front().c_str());

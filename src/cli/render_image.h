@@ -15,6 +15,7 @@ namespace fieldray::cli {
 
 /// Loads (or reuses) the data of desc through the session and renders its view; warnings,
 /// progress and --stats on stderr.
-RenderedImage renderImage(Session& session, const SceneDesc& desc, const RenderOptions& options);
+RenderedImage renderReporting(Session& session, const SceneDesc& desc,
+                              const RenderOptions& options);
 
 }  // namespace fieldray::cli

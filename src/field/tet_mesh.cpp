@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 
-#include "fieldray/io/formats.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -329,21 +328,6 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
   if (chosen->perCell)
     mesh.notes.push_back("cell array \"" + chosen->name + "\" averaged onto the nodes");
   return mesh;
-}
-
-UnstructuredCells readMeshCells(const std::string& file, const std::string& jsonPath) {
-  if (const auto format = formatOfFile(file)) {
-    if (format->format == DataFormat::Vtu) return readVtu(file, jsonPath);
-    if (format->format == DataFormat::Gmsh) return readGmsh(file, jsonPath);
-    if (format->format == DataFormat::LegacyVtk) return readVtkUnstructured(file, jsonPath);
-  }
-  throw InputError(file, jsonPath,
-                   "unknown mesh format \"" + lowerExtension(file) + "\" (use .vtk, .vtu or .msh)");
-}
-
-TetMesh loadTetMesh(const std::string& file, const std::string& array,
-                    const std::string& jsonPath) {
-  return toTetMesh(readMeshCells(file, jsonPath), array, file, jsonPath);
 }
 
 }  // namespace fieldray

@@ -19,7 +19,8 @@ constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
 }  // namespace
 
-TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
+TetMeshField TetMeshField::fromMesh(TetMesh mesh, const std::string& file,
+                                    const std::string& jsonPath) {
   TetMeshField f;
   const std::size_t n = mesh.tets.size();
   f.tets.resize(n);
@@ -47,7 +48,7 @@ TetMeshField TetMeshField::fromMesh(TetMesh mesh, const FieldDesc& desc) {
     std::size_t j = i + 1;
     while (j < faces.size() && faces[j].key == faces[i].key) ++j;
     if (j - i > 2)
-      throw InputError(desc.file, desc.path + ".file",
+      throw InputError(file, jsonPath + ".file",
                        "a face is shared by " + std::to_string(j - i) + " tets (tets " +
                            std::to_string(faces[i].tet) + " and " +
                            std::to_string(faces[i + 1].tet) + " overlap)");
@@ -228,16 +229,6 @@ std::int32_t TetMeshField::locatePoint(const Vec3d& x) const {
     }
   });
   return found;
-}
-
-}  // namespace fieldray
-
-#include "fieldray/io/volume/field_loaders.h"
-
-namespace fieldray {
-
-TetMeshField loadMeshField(const FieldDesc& desc) {
-  return TetMeshField::fromMesh(loadTetMesh(desc.file, desc.array, desc.path + ".file"), desc);
 }
 
 }  // namespace fieldray

@@ -3,9 +3,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "fieldray/color/recolor.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/session/recolor.h"
 #include "fieldray/util/error.h"
 
 namespace py = pybind11;
@@ -32,7 +32,7 @@ const std::vector<float>* findChannel(const RenderedImage& image, const std::str
 
 PropertyImage propertiesOf(const RenderedImage& image, const std::string& file) {
   PropertyImage p(image.width, image.height);
-  std::vector<float>* property[5] = {&p.M, &p.D, &p.I, &p.C, &p.A};
+  const auto property = p.properties();
   for (int c = 0; c < 5; ++c) {
     const std::vector<float>* values = findChannel(image, kPropertyChannels[c]);
     if (!values)

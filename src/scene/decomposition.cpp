@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fieldray/scene/view.h"
+
 namespace fieldray {
 namespace {
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fieldray/io/mesh/mesh_io.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 

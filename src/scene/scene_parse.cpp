@@ -13,42 +13,6 @@
 namespace fieldray {
 namespace fs = std::filesystem;
 
-const char* propertyName(Property p) {
-  switch (p) {
-    case Property::M:
-      return "M";
-    case Property::D:
-      return "D";
-    case Property::I:
-      return "I";
-    case Property::C:
-      return "C";
-    case Property::A:
-      return "A";
-  }
-  return "?";
-}
-
-const char* modeName(Mode mode) {
-  switch (mode) {
-    case Mode::Threshold:
-      return "threshold";
-    case Mode::Slice:
-      return "slice";
-    case Mode::Xray:
-      return "xray";
-    case Mode::Emitter:
-      break;
-  }
-  return "emitter";
-}
-
-ColorDesc::ColorDesc() {
-  hue.property = Property::M;
-  saturation.property = Property::D;
-  value.property = Property::I;
-}
-
 void checkJsonNesting(const std::string& text, const std::string& file) {
   JsonScanner scanner;
   for (const char c : text)

@@ -104,7 +104,7 @@ PropertyImage propertiesFromFilm(Film& film) {
   PropertyImage image;
   image.width = film.width();
   image.height = film.height();
-  std::vector<float>* properties[] = {&image.M, &image.D, &image.I, &image.C, &image.A};
+  const auto properties = image.properties();
   for (int c = 0; c < 5; ++c) *properties[c] = film.take(kPropertyChannels[c]);
   if (film.has(kSurfaceChannels[0])) {
     std::vector<float>* surface[] = {&image.surfaceW, &image.surfaceT, &image.surfaceR,

@@ -304,7 +304,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
   json names = json::array();
   if (propertiesOnly()) {
     const PropertyImage& p = saved_->properties;
-    const std::vector<float>* channels[] = {&p.M, &p.D, &p.I, &p.C, &p.A};
+    const auto channels = p.properties();
     for (int c = 0; c < 5; ++c) {
       names.push_back(kPropertyChannels[c]);
       frame.channels.push_back(channels[c]);

@@ -1,10 +1,10 @@
-// fieldray_bench: render throughput beside its limit, in one process (issue #2 Performance).
+// fieldray_bench: render throughput beside its limit, in one process (README "Performance").
 //   (a) smoke.vdb, 512², step 1 voxel: fieldray's render (Embree extent + HDDA + integrator)
 //   (b) the limit: a bare dense trilinear loop over the same rays and steps (slab clip, no
 //       Embree, no HDDA, no output), with the same integrator math
 //   (c) the paper's workload: a 64×64×400 layered noise field at 512², all properties
 //   (d) 1 vs all threads; time against pixel count
-//   (f) the bracket mesh (issue #4): load time, and tet crossings per second at 512²
+//   (f) the bracket mesh: load time, and tet crossings per second at 512²
 // The whole-process comparison with vdb_render is tests/bench/run.sh.
 // Usage: fieldray_bench [SMOKE.vdb]   (default ../shared/data/vdb/smoke.vdb beside the checkout)
 #include <tbb/blocked_range2d.h>
@@ -21,6 +21,7 @@
 
 #include "../support/mesh_util.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/render.h"
 
@@ -208,7 +209,7 @@ int main(int argc, char** argv) {
       else
         std::printf("    speed-up 2 threads / 1 = %.2f (target >= 1.8)\n", oneThread / t);
     }
-    // (e) issue #3: the same view bounded by an 81,920-triangle sphere (smoke.vdb world units)
+    // (e) the same view bounded by an 81,920-triangle sphere (smoke.vdb world units)
     const fs::path sphere = fs::temp_directory_path() / "fieldray-bench-sphere.obj";
     test::writeObj(sphere.string(), test::icosphere(Vec3d(-7.381, 40.476, 0.476), 40, 6));
     nlohmann::json bounded = js;

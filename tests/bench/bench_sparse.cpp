@@ -1,4 +1,4 @@
-// Helpers of tests/bench/run.sh for sparse VDBs (issue #11): the scattered-blob cloud, and
+// Helpers of tests/bench/run.sh for sparse VDBs: the scattered-blob cloud, and
 // the agreement of two renders' alpha.
 #include <OpenImageIO/imageio.h>
 #include <openvdb/openvdb.h>

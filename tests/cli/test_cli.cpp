@@ -122,7 +122,7 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
 }
 
-// Inputs that crashed, hung or exited 1 before (issue #15): each is now exit 2 with one line.
+// Inputs that crashed, hung or exited 1 before: each is now exit 2 with one line.
 TEST_F(CliTest, HostileScenesExitTwo) {
   json s = constantScene();
   s["animation"] = {{"frames", 2}, {"keys", {{"model.tau", nullptr}}}};
@@ -222,7 +222,7 @@ TEST_F(CliTest, BadOutputsLeaveNothingBehind) {
 }
 
 // Writes are all or nothing, go through symbolic links, never replace a non-regular file, and
-// a write cut short by a file-size limit is an error (issue #15).
+// a write cut short by a file-size limit is an error.
 TEST_F(CliTest, OutputsAreAllOrNothing) {
   auto content = [&](const std::string& name) {
     std::ifstream in(dir.file(name), std::ios::binary);

@@ -1,4 +1,4 @@
-// The first hour of a new user (issue #16): `fieldray render FILE` (a quick look at a field
+// The first hour of a new user: `fieldray render FILE` (a quick look at a field
 // file, the framing camera, --size, --view, --save-scene), warnings, messages and info.
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Hostile input (issue #15): each case feeds what once crashed, hung, exited 1 or left a file
+// Hostile input: each case feeds what once crashed, hung, exited 1 or left a file
 // behind, and expects exit 2 with one `fieldray: error:` line naming the file and key — or,
 // for a signal, that no staged output survives.
 #include <gtest/gtest.h>

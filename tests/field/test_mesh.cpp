@@ -1,4 +1,4 @@
-// Finite-element meshes (issue #4): exact rendering of linear fields on tets against closed
+// Finite-element meshes: exact rendering of linear fields on tets against closed
 // forms, non-convex meshes, rays through vertices and edges, every reader on meshes the test
 // writes, malformed files, and the real data in ../shared/data/fem.
 #include <gtest/gtest.h>
@@ -7,7 +7,9 @@
 #include <cmath>
 
 #include "fem_util.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
@@ -399,7 +401,7 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
   const std::string zlib = test::vtu(good, test::VtuMode::Zlib);
   std::string badZlib = zlib;
   badZlib[badZlib.find("eJ") + 6] ^= 0x5;  // corrupts a compressed block
-  // Counts that overflow arithmetic (issue #15): a CELLS count whose triple wraps a 64-bit
+  // Counts that overflow arithmetic: a CELLS count whose triple wraps a 64-bit
   // integer, a NumberOfPoints near 2^64.
   std::string hugeCells = text;
   const auto cellsAt = hugeCells.find("CELLS ");
@@ -516,7 +518,7 @@ TEST(MeshRealData, PostAndBracketLoadWithTheirDocumentedSizes) {
   // The tet walk crosses the whole bracket: a render covers pixels and stays finite.
   FieldDesc desc;
   desc.file = bracket;
-  const TetMeshField field = TetMeshField::fromMesh(b, desc);
+  const TetMeshField field = TetMeshField::fromMesh(b, desc.file, desc.path);
   EXPECT_GT(field.boundaryFaces.size(), 1000u);
   std::string err;
   EXPECT_EQ(test::runFieldray("info " + bracket, &err), 0) << err;

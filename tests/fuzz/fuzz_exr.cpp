@@ -1,6 +1,6 @@
 // `fieldray color`: the input is a property image (.exr) with its recorded scene, read and
 // re-mapped into colour with the scene's own colour block.
-#include "fieldray/color/recolor.h"
+#include "fieldray/session/recolor.h"
 #include "fuzz_support.h"
 
 // A property image costs more time per byte than a field (decompression, conversion, the

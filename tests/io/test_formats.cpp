@@ -1,4 +1,4 @@
-// Volume readers (issue #5) against the same data written as raw by the test.
+// Volume readers against the same data written as raw by the test.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -123,7 +123,7 @@ TEST(Nrrd, MalformedFilesAreRefusedBeforeAllocating) {
               "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: "
               "raw\ndata file: nothere.raw\n",
               "nothere");
-  // Headers that crashed teem or fieldray's printf of the name format (issue #15).
+  // Headers that crashed teem or fieldray's printf of the name format.
   const std::string head =
       "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n";
   for (const char* format : {"s.%s", "s.%n", "s.%d%d", "s.%123d", "s.%"})
@@ -415,7 +415,7 @@ namespace fieldray {
 namespace {
 
 // Headers claiming 1000³ samples in a few hundred bytes are refused before the lattice is
-// allocated (they reached 3.85 GB before: issue #15).
+// allocated (they reached 3.85 GB before).
 TEST(Vtk, HeadersClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
   TempDir dir;
   test::writeText(dir.file("big.vtk"),

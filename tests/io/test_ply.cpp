@@ -1,4 +1,4 @@
-// fieldray's PLY reader (io/mesh/mesh_ply.h, issue #15): a mesh the test builds, written in
+// fieldray's PLY reader (io/mesh/mesh_ply.h): a mesh the test builds, written in
 // all three encodings with properties and elements the reader must skip, read back exactly;
 // then every truncation and single-byte change of a binary file, each of which must load or be
 // refused with an InputError (the sanitizer build runs this too).

@@ -1,4 +1,4 @@
-// Sparse VDBs (issue #11): the brick sampler against the dense lattice, the extent as the
+// Sparse VDBs: the brick sampler against the dense lattice, the extent as the
 // field's support, memory that follows the active voxels, truncated files refused.
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
@@ -11,6 +11,7 @@
 
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
 #include "test_util.h"
 

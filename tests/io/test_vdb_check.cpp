@@ -1,4 +1,4 @@
-// The VDB structure check (io/vdb/vdb_check.h, issue #15): a small grid written here by
+// The VDB structure check (io/vdb/vdb_check.h): a small grid written here by
 // OpenVDB, then every truncation and every single-byte change of it fed to the sparse loader
 // in this process. Each must load or be refused with an InputError — never crash, hang, read
 // out of bounds (the sanitizer build runs this too) or throw anything else — and no truncation

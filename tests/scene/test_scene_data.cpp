@@ -1,4 +1,4 @@
-// Loaded data vs view (issue #10): one load serves many views, a view key never reloads, a
+// Loaded data vs view: one load serves many views, a view key never reloads, a
 // data-bearing key always does, and a view rendered from shared data equals a fresh build.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include "fieldray/field/field.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/trace/tile_integrator.h"

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "fieldray/color/property_image.h"
+#include "fieldray/io/image/property_image.h"
 #include "fieldray/model/integrator.h"
 #include "fieldray/scene/scene_desc.h"
 #include "fieldray/trace/camera.h"

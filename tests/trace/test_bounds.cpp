@@ -1,4 +1,4 @@
-// Bounded solids (issue #3): fields shown inside or outside closed meshes, with exact chords
+// Bounded solids: fields shown inside or outside closed meshes, with exact chords
 // against polyhedra built here, on a constant field, so A = 1 − e^(−τ c^γ chord) per pixel.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/mesh/mesh_io.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"

@@ -1,4 +1,4 @@
-// The paper's other models and extensions (issue #6) against closed forms.
+// The paper's other models and extensions against closed forms.
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
 #include "test_truth.h"
 #include "test_util.h"

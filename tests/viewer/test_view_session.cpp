@@ -1,4 +1,4 @@
-// The viewer's session (issue #13) without HTTP: patches of view keys only, frames that are the
+// The viewer's session without HTTP: patches of view keys only, frames that are the
 // render of the patched scene bit for bit, saved scenes that reproduce the frame from another
 // folder, a render that stops when superseded, and property images re-mapped only.
 #include <gtest/gtest.h>

@@ -9,8 +9,8 @@
 
 #include <vector>
 
-#include "fieldray/color/property_image.h"
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/color/color_desc.h"
+#include "fieldray/io/image/property_image.h"
 
 namespace fieldray {
 

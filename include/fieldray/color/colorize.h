@@ -7,9 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "fieldray/color/color_desc.h"
 #include "fieldray/color/color_map.h"
 #include "fieldray/io/image/image_io.h"
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/model/mode_desc.h"
 
 namespace fieldray {
 

@@ -1,4 +1,4 @@
-// Named colour maps (issue #17): tables of RGB knots, evenly spaced over [0, 1], sampled
+// Named colour maps: tables of RGB knots, evenly spaced over [0, 1], sampled
 // linearly between knots. "hsv" is the paper's hue ramp (the default, color_map.h); the others
 // are written from their published definitions (src/color/named_maps.cpp cites each), not tuned
 // by hand: the perceptually uniform viridis, magma, inferno and cividis, Google's turbo,

@@ -1,4 +1,4 @@
-// Finite-element meshes as plain data (issue #4): what the mesh readers produce and the tet
+// Finite-element meshes as plain data: what the mesh readers produce and the tet
 // walk consumes. A reader fills UnstructuredCells with the file's points, cells (VTK cell
 // type numbers and node lists, Gmsh types mapped onto them) and named arrays; toTetMesh then
 // turns every 3D cell into linear tetrahedra and chooses one scalar at the nodes:
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/math/geometry.h"
 
 namespace fieldray {
 
@@ -53,18 +53,4 @@ struct TetMesh {
 /// inverted tets (negative volume in VTK's node order), non-finite coordinates.
 TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::string& file,
                   const std::string& jsonPath);
-
-/// Reads a mesh file by its extension: `.vtk` (legacy UNSTRUCTURED_GRID, ASCII or binary),
-/// `.vtu` (VTK XML: ascii, base64, zlib, appended), `.msh` (Gmsh 2.2 and 4.1, ASCII).
-UnstructuredCells readMeshCells(const std::string& file, const std::string& jsonPath);
-UnstructuredCells readVtkUnstructured(const std::string& file, const std::string& jsonPath);
-UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath);
-UnstructuredCells readGmsh(const std::string& file, const std::string& jsonPath);
-
-/// True when `file` is a legacy VTK file whose DATASET is UNSTRUCTURED_GRID.
-bool isVtkUnstructured(const std::string& file);
-
-/// readMeshCells + toTetMesh.
-TetMesh loadTetMesh(const std::string& file, const std::string& array, const std::string& jsonPath);
-
 }  // namespace fieldray

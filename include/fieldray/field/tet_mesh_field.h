@@ -1,4 +1,4 @@
-// A field on a mesh of linear tetrahedra (issue #4), rendered exactly: inside a tet the field
+// A field on a mesh of linear tetrahedra, rendered exactly: inside a tet the field
 // is linear, so along a ray it is linear within each tet and every segment integrates in
 // closed form, with no sampling step.
 //
@@ -57,7 +57,7 @@ class TetMeshField {
 
   /// Adjacency and boundary faces (InputError for a face shared by more than two tets), and
   /// the value range of the node values.
-  static TetMeshField fromMesh(TetMesh mesh, const FieldDesc& desc);
+  static TetMeshField fromMesh(TetMesh mesh, const std::string& file, const std::string& jsonPath);
 
   /// Maps the nodes by `fittedFromWorld` and builds the planes, gradients and locator.
   void finalize(const Affine& fittedFromWorld);

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/io/field_desc.h"
 
 namespace fieldray {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/model/model_desc.h"
 
 namespace fieldray {
 

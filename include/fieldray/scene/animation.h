@@ -1,4 +1,4 @@
-// Animation (issue #6): frame k of a scene is the scene with its keyframed values
+// Animation: frame k of a scene is the scene with its keyframed values
 // interpolated at k and its camera orbited by degrees·k/frames about the animation axis
 // through the target. Frames are independent, so frame k is identical whether rendered alone
 // (`--frames k`) or in a full run, and a render farm's job array can split the range.

@@ -1,7 +1,8 @@
-// The loaded part of a scene (docs/design.md §5): the field, the Embree scene of the extent
-// and bounding meshes, and the fit, built once from a scene's data-bearing keys (`field` but
-// its `range`, `fit`, `bounds`) and immutable afterwards, so any number of views (animation
-// frames, sweep tiles, a viewer's requests, Python calls) render from one load.
+// Loading the part of a scene its data-bearing keys decide (docs/design.md §5: `field` but its
+// `range`, `fit`, `bounds`): the field, the Embree scene of the extent and bounding meshes, and
+// the fit, as a SceneData (trace/render_inputs.h), built once and immutable afterwards, so any
+// number of views (animation frames, sweep tiles, a viewer's requests, Python calls) render
+// from one load.
 #pragma once
 
 #include <memory>
@@ -9,44 +10,10 @@
 #include <variant>
 #include <vector>
 
-#include "fieldray/field/charges_field.h"
-#include "fieldray/field/grid_field.h"
-#include "fieldray/field/tet_mesh_field.h"
-#include "fieldray/math/affine.h"
 #include "fieldray/scene/scene_desc.h"
-#include "fieldray/trace/boundary_scene.h"
+#include "fieldray/trace/render_inputs.h"
 
 namespace fieldray {
-
-/// The closed set of field types; the tile loop dispatches on it once per tile.
-using Field = std::variant<GridField, SparseGridField, ChargesField, TetMeshField>;
-FIELDRAY_CHECK_FIELD(GridField);
-FIELDRAY_CHECK_FIELD(SparseGridField);
-FIELDRAY_CHECK_FIELD(ChargesField);
-FIELDRAY_CHECK_FIELD(TetMeshField);
-
-/// How a bounding mesh's surface is drawn; indexed by BoundaryScene mesh id.
-struct SurfaceStyle {
-  bool draw = false;
-  double opacity = 0;
-  Vec3d color{0, 0, 0};
-};
-
-struct SceneData {
-  Field field;                              ///< in the fitted world
-  std::unique_ptr<BoundaryScene> boundary;  ///< mesh 0: the extent; then the bounding meshes
-  std::vector<SurfaceStyle> surfaces;       ///< per boundary mesh
-  bool drawsSurfaces = false;
-  std::vector<std::string> warnings;  ///< for the user, once per load
-  double fitScale = 1;                ///< fitted = fitScale · (world − fitCentre)
-  Vec3d fitCentre{0, 0, 0};
-  Affine fittedFromWorld;
-  Vec3d extentMin, extentMax;  ///< bounding box of the extent, fitted world
-  std::string key;             ///< dataKey() of the description it was loaded from
-
-  /// The data's own value range: the normalisation when the view gives no field.range.
-  ValueRange valueRange() const;
-};
 
 /// The field of desc read from its files, in its data's own world (not yet fitted).
 Field loadField(const FieldDesc& desc);

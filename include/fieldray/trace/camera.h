@@ -5,7 +5,7 @@
 #pragma once
 
 #include "fieldray/math/geometry.h"
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/trace/camera_desc.h"
 
 namespace fieldray {
 

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "fieldray/io/image/property_image.h"
+
 namespace fieldray {
 
 class Film {
@@ -37,5 +39,9 @@ class Film {
   int width_, height_;
   std::vector<std::pair<std::string, std::vector<float>>> channels_;
 };
+
+/// The emitter's channels (M, D, I, C, A, and surface.W/T/R/G/B when present) moved out of
+/// a film.
+PropertyImage propertiesFromFilm(Film& film);
 
 }  // namespace fieldray

@@ -12,8 +12,8 @@
 
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/model/integrator.h"
-#include "fieldray/scene/view.h"
 #include "fieldray/trace/film.h"
+#include "fieldray/trace/render_inputs.h"
 
 namespace fieldray {
 

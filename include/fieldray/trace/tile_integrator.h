@@ -7,9 +7,9 @@
 
 #include <memory>
 
-#include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/film.h"
+#include "fieldray/trace/render_inputs.h"
 
 namespace fieldray {
 

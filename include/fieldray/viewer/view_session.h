@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/color/recolor.h"
 #include "fieldray/scene/scene_data.h"
+#include "fieldray/session/recolor.h"
 #include "fieldray/session/session.h"
 #include "fieldray/util/temp_files.h"
 

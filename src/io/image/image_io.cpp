@@ -319,7 +319,7 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   if (legendRows < 0 || legendRows >= spec.height)
     throw InputError(path, "", std::string(kLegendRowsKey) + " out of range");
   PropertyImage image(spec.width, spec.height - legendRows);  // the legend's rows hold no data
-  std::vector<float>* channels[5] = {&image.M, &image.D, &image.I, &image.C, &image.A};
+  const auto channels = image.properties();
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
     for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.channels + index[c]];
   int surface[5];

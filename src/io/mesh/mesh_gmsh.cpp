@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "fieldray/field/tet_mesh.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {

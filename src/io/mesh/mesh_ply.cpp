@@ -1,7 +1,7 @@
 // PLY meshes (ASCII and both binary byte orders) read by fieldray itself, not by assimp.
 // Written by hand because assimp's PLY importer trusts the file: damaged binary PLYs that pass
-// every header check still abort the process inside its post-processing (found by fuzzing,
-// issue #15), and no other Debian package reads PLY. The format is small (Bourke's 1994
+// every header check still abort the process inside its post-processing (found by fuzzing),
+// and no other Debian package reads PLY. The format is small (Bourke's 1994
 // description): a text header of elements and their properties, then the elements in order.
 // Every count and index is checked against the bytes that are left before it is used.
 #include "fieldray/io/mesh/mesh_ply.h"

@@ -1,4 +1,4 @@
-// Private to the VDB module. Grids to OpenVDB float grids for `fieldray convert` (issue #5). Values
+// Private to the VDB module. Grids to OpenVDB float grids for `fieldray convert`. Values
 // are stored unchanged unless `normalize` asks for ρ = clamp((v − lo)/(hi − lo), 0, 1); voxels
 // within `tolerance` of the background 0 become inactive and the tree is pruned. Three routes:
 //  - a dense GridField (every reader), copied with OpenVDB's copyFromDense;
@@ -12,7 +12,7 @@
 #include <optional>
 
 #include "fieldray/field/grid_field.h"
-#include "fieldray/scene/scene_desc.h"
+#include "fieldray/io/field_desc.h"
 
 namespace fieldray::vdb {
 

@@ -80,7 +80,8 @@ TetMeshField tetMeshFieldFromMemory(const double* points, std::size_t nodeCount,
     if (volume < 0) std::swap(q[2], q[3]);
   }
   cells.arrays.push_back({"values", false, std::vector<double>(values, values + nodeCount)});
-  return TetMeshField::fromMesh(toTetMesh(std::move(cells), "", desc.file, desc.path), desc);
+  return TetMeshField::fromMesh(toTetMesh(std::move(cells), "", desc.file, desc.path), desc.file,
+                                desc.path);
 }
 
 }  // namespace fieldray

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fieldray/field/tet_mesh.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/util/error.h"
 #include "vtk_legacy_io.h"
 

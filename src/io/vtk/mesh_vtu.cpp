@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fieldray/field/tet_mesh.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 #include "vtk_xml.h"
 
 namespace fieldray {

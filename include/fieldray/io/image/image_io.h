@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "fieldray/color/property_image.h"
+#include "fieldray/io/image/property_image.h"
 
 namespace fieldray {
 

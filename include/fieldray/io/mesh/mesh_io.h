@@ -1,4 +1,4 @@
-// Closed triangle meshes for bounding solids (issue #3): loading (PLY by fieldray's own
+// Closed triangle meshes for bounding solids: loading (PLY by fieldray's own
 // reader, mesh_ply.h; OBJ, STL, glTF and the other formats assimp reads through assimp) and the
 // checks a bounding surface must pass.
 #pragma once

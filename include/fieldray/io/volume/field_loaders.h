@@ -12,6 +12,7 @@
 #include "fieldray/field/charges_field.h"
 #include "fieldray/field/grid_field.h"
 #include "fieldray/field/tet_mesh_field.h"
+#include "fieldray/io/mesh/tet_mesh_files.h"
 
 namespace fieldray {
 
@@ -132,10 +133,6 @@ struct VdbTopology {
   std::vector<double> leafWeights;  ///< active voxels
 };
 std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc);
-
-/// A finite-element mesh (`.vtk` UNSTRUCTURED_GRID, `.vtu`, `.msh`) as linear tets with the
-/// point scalar desc.array (tet_mesh.h says how other cells and cell data are converted).
-TetMeshField loadMeshField(const FieldDesc& desc);
 
 /// The analytic point-charge potential in its box. Default range: the finite min and max of
 /// the potential on a 65³ lattice over the box.

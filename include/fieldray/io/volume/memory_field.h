@@ -11,6 +11,7 @@
 
 #include "fieldray/field/grid_field.h"
 #include "fieldray/field/tet_mesh_field.h"
+#include "fieldray/io/field_desc.h"
 
 namespace fieldray {
 

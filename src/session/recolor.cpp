@@ -1,4 +1,4 @@
-#include "fieldray/color/recolor.h"
+#include "fieldray/session/recolor.h"
 
 #include <cmath>
 #include <sstream>

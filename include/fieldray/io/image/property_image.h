@@ -1,10 +1,12 @@
-// Per-pixel float channels of the ray properties (docs/design.md §1), planar, row-major, y down.
+// Per-pixel float channels of the ray properties (docs/design.md §1), planar, row-major, y down:
+// what an .exr holds (io/image/image_io.h reads and writes it) and what the colour phase maps
+// (color/). The renderer's film turns into one (trace/film.h, propertiesFromFilm).
 #pragma once
 
+#include <array>
 #include <vector>
 
-#include "fieldray/scene/scene_desc.h"
-#include "fieldray/trace/film.h"
+#include "fieldray/model/model_desc.h"
 
 namespace fieldray {
 
@@ -33,6 +35,9 @@ struct PropertyImage {
         C(M.size()),
         A(M.size()) {}
 
+  /// M, D, I, C, A in kPropertyChannels' order: the one list every loop over them uses.
+  std::array<std::vector<float>*, 5> properties() { return {&M, &D, &I, &C, &A}; }
+  std::array<const std::vector<float>*, 5> properties() const { return {&M, &D, &I, &C, &A}; }
   std::size_t pixelCount() const { return M.size(); }
   bool hasSurfaces() const { return !surfaceW.empty(); }
   void addSurfaceChannels() {
@@ -58,9 +63,5 @@ struct PropertyImage {
     return A;
   }
 };
-
-/// The emitter's channels (M, D, I, C, A, and surface.W/T/R/G/B when present) moved out of
-/// a film.
-PropertyImage propertiesFromFilm(Film& film);
 
 }  // namespace fieldray

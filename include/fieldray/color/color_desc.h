@@ -1,0 +1,32 @@
+// The colour block as a scene gives it (docs/design.md §3): which property (or constant)
+// drives hue, saturation and value, over which range, through which map.
+#pragma once
+
+#include "fieldray/color/named_maps.h"
+#include "fieldray/math/geometry.h"
+#include "fieldray/model/model_desc.h"
+
+namespace fieldray {
+
+struct ChannelDesc {
+  enum class Source { Property, Constant };
+  enum class RangeMode { Image, Fixed, Percentile };
+  Source source = Source::Property;
+  Property property = Property::M;
+  double constant = 0;  ///< hue in degrees, saturation and value in [0, 1]
+  RangeMode rangeMode = RangeMode::Image;
+  ValueRange range;  ///< Fixed: property values; Percentile: percentiles in [0, 100]
+  bool invert = false;
+  bool logScale = false;  ///< x̂ from log x over the range (values <= 0 map to 0)
+};
+
+struct ColorDesc {
+  ChannelDesc hue, saturation, value;
+  NamedMap map = NamedMap::Hsv;      ///< the hue channel's colours: the hue ramp, or a table
+  double hueLow = 240, hueHigh = 0;  ///< degrees for normalised 0 and 1
+  Vec3d background{0, 0, 0};
+  bool legend = false;  ///< draw a hue scale with the hue property's range on the image
+  ColorDesc();
+};
+
+}  // namespace fieldray

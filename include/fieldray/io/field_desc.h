@@ -1,0 +1,47 @@
+// FieldDesc: the plain-data description of a field block (docs/design.md §5): its type, its
+// file and how to read it, or the analytic definition. Parsed by scene/scene_parse, read by
+// the loaders of io/.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fieldray/math/geometry.h"
+
+namespace fieldray {
+
+enum class SampleType { UInt8, Int16, UInt16, Int32, Float32, Float64 };
+
+struct PointCharge {
+  Vec3d position;
+  double charge = 1;
+};
+
+struct FieldDesc {
+  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Mesh };
+  enum class SegyValue { Raw, Abs, Envelope };
+  Type type = Type::Charges;
+  std::string path = "field";            ///< JSON path of the block, for errors
+  std::string file;                      ///< resolved against the scene's folder (vdb, raw)
+  std::string grid;                      ///< vdb: grid name; empty = first float grid
+  std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
+  SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
+  bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default sparse bricks)
+  std::optional<ValueRange> range;
+  /// Knots (v, ρ) of a piecewise-linear transfer function; replaces the range when given.
+  std::vector<std::pair<double, double>> transfer;
+  // raw
+  std::array<long long, 3> dims{0, 0, 0};
+  SampleType sampleType = SampleType::Float32;
+  bool bigEndian = false;
+  std::uintmax_t byteOffset = 0;  ///< raw: bytes before the first sample (MetaImage .mha)
+  Vec3d spacing{1, 1, 1}, origin{0, 0, 0};
+  // charges
+  std::vector<PointCharge> charges;
+  Vec3d boxMin{-1, -1, -1}, boxMax{1, 1, 1};
+};
+
+}  // namespace fieldray

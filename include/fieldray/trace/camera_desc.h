@@ -1,0 +1,27 @@
+// The camera and image size as a scene gives them (docs/design.md §2): plain data, resolved
+// against the loaded extent by scene/view (a framing camera when none is placed).
+#pragma once
+
+#include "fieldray/math/geometry.h"
+
+namespace fieldray {
+
+enum class Projection { Perspective, Orthographic };
+
+/// Where a framing camera looks from: `auto` faces the extent's broadest side.
+enum class CameraView { Auto, Front, Back, Left, Right, Top, Bottom, Iso };
+
+struct CameraDesc {
+  bool given = false;                  ///< false: frame the extent (build chooses eye and target)
+  CameraView view = CameraView::Auto;  ///< the framing camera's direction (when not given)
+  Projection projection = Projection::Perspective;
+  Vec3d eye{0, 0, 2}, target{0, 0, 0}, up{0, 1, 0};
+  double fovDegrees = 40;  ///< perspective: vertical field of view
+  double height = 1;       ///< orthographic: world height of the view
+};
+
+struct ImageDesc {
+  int width = 512, height = 512;
+};
+
+}  // namespace fieldray
