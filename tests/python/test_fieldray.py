@@ -327,8 +327,10 @@ def test_ctrl_c_interrupts_a_render_promptly():
     # A notebook's "interrupt kernel" is SIGINT to the interpreter: the render must notice
     # within a tile, not when it returns.
     import _thread
+    # Many short tiles (2048², 400 samples a ray: seconds in all, well under a millisecond a
+    # tile), so the time to notice is the polling's, not a tile's, even under the sanitizers.
     scene = fieldray.Scene.from_array(blobs().astype(np.float32),
-                                      image={"width": 1024, "height": 1024}, model={"step": 0.002})
+                                      image={"width": 2048, "height": 2048}, model={"step": 0.1})
     timer = threading.Timer(0.5, _thread.interrupt_main)
     timer.start()
     t0 = __import__("time").monotonic()
