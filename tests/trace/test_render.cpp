@@ -332,7 +332,8 @@ TEST(BundledScenes, EveryScenePassesAndShowsSomething) {
   }
   const bool haveData =
       test::fs::exists(test::fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data");
-  EXPECT_GE(rendered, haveData ? 17 : 2);
+  // Without ../shared/data only the analytic scene without a bounding mesh (two-charges).
+  EXPECT_GE(rendered, haveData ? 17 : 1);
 }
 
 }  // namespace
