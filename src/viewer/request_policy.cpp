@@ -43,10 +43,18 @@ RequestPolicy::RequestPolicy(const std::string& bind, int port, std::string toke
   // explicit choice to expose the page) also to its own address.
   hosts_ = {"127.0.0.1" + p, "localhost" + p, "[::1]" + p};
   if (!isLoopback(bind)) hosts_.push_back(lower(printedHost_));
+  // A wildcard address (0.0.0.0, ::) is reached by names no list can hold (the machine's
+  // addresses and host names): any Host with our port is served, the token then being what
+  // keeps a rebinding page out, and an Origin must still name the Host it was sent to.
+  anyHost_ = bind == "0.0.0.0" || bind == "::";
+  port_ = p;
 }
 
 bool RequestPolicy::hostAllowed(const std::string& host) const {
-  return std::find(hosts_.begin(), hosts_.end(), lower(host)) != hosts_.end();
+  const std::string h = lower(host);
+  if (anyHost_)
+    return h.size() > port_.size() && h.compare(h.size() - port_.size(), port_.size(), port_) == 0;
+  return std::find(hosts_.begin(), hosts_.end(), h) != hosts_.end();
 }
 
 std::string RequestPolicy::pageUrl() const {
@@ -63,7 +71,8 @@ std::optional<Refusal> RequestPolicy::screen(const std::string& method, const st
   // A cross-origin request (from any page the user has open) names the page's origin.
   if (origin) {
     const std::string o = lower(origin);
-    if (o.rfind("http://", 0) != 0 || !hostAllowed(o.substr(7)))
+    if (o.rfind("http://", 0) != 0 || !hostAllowed(o.substr(7)) ||
+        (anyHost_ && o.substr(7) != lower(host)))
       return Refusal{403, "cross-origin requests are refused (Origin header)"};
   }
   const bool api = path.rfind("/api/", 0) == 0;

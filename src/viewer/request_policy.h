@@ -43,6 +43,8 @@ class RequestPolicy {
   std::vector<std::string> hosts_;  ///< "127.0.0.1:8765", "localhost:8765", ... (lower case)
   std::string printedHost_;
   std::string token_;
+  bool anyHost_ = false;  ///< bound to a wildcard address: any Host with our port
+  std::string port_;      ///< ":PORT"
 };
 
 /// A random token for a session: 128 bits from the system's entropy source, in hex.

@@ -15,6 +15,7 @@
 #include "fieldray/util/temp_files.h"
 #include "fieldray/viewer/view_session.h"
 #include "test_util.h"
+#include "viewer/request_policy.h"
 
 namespace fieldray {
 namespace {
@@ -199,6 +200,31 @@ TEST(ViewSession, ARequestsWorkIsBounded) {
             std::string::npos);
   lights.erase(lights.begin());  // 64: within the bound
   EXPECT_EQ(errorOf([&] { session->render({{"lights", lights}}); }), "");
+}
+
+TEST(RequestPolicy, HostOriginAndTokenDecideWhatIsServed) {
+  const std::string token = "0123456789abcdef0123456789abcdef";
+  auto status = [](const viewer::RequestPolicy& p, const char* host, const char* origin,
+                   const char* token) {
+    const auto refusal = p.screen("GET", "/api/info", host, origin, token, nullptr, -1);
+    return refusal ? refusal->status : 200;
+  };
+  const viewer::RequestPolicy loopback("127.0.0.1", 8765, token);
+  EXPECT_EQ(status(loopback, "127.0.0.1:8765", nullptr, token.c_str()), 200);
+  EXPECT_EQ(status(loopback, "LOCALHOST:8765", "http://localhost:8765", token.c_str()), 200);
+  EXPECT_EQ(status(loopback, "attacker.example", nullptr, token.c_str()), 403);
+  EXPECT_EQ(status(loopback, "192.168.1.5:8765", nullptr, token.c_str()), 403);
+  EXPECT_EQ(status(loopback, "127.0.0.1:8765", "http://evil.example", token.c_str()), 403);
+  EXPECT_EQ(status(loopback, "127.0.0.1:8765", nullptr, "0"), 403);
+  EXPECT_EQ(status(loopback, "127.0.0.1:8765", nullptr, nullptr), 403);
+  // A wildcard bind answers to the machine's other names, still only with the token, and an
+  // Origin must be the Host it is sent to.
+  const viewer::RequestPolicy wildcard("0.0.0.0", 8765, token);
+  EXPECT_EQ(status(wildcard, "192.168.1.5:8765", nullptr, token.c_str()), 200);
+  EXPECT_EQ(status(wildcard, "192.168.1.5:8765", "http://192.168.1.5:8765", token.c_str()), 200);
+  EXPECT_EQ(status(wildcard, "192.168.1.5:8765", "http://evil.example:8765", token.c_str()), 403);
+  EXPECT_EQ(status(wildcard, "192.168.1.5:9999", nullptr, token.c_str()), 403);
+  EXPECT_EQ(status(wildcard, "192.168.1.5:8765", nullptr, nullptr), 403);
 }
 
 TEST(PrivateFolder, IsOnlyItsOwnersAndGoesAwayWithItsContents) {
