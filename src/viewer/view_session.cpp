@@ -226,8 +226,7 @@ std::unique_ptr<ViewSession> ViewSession::open(std::unique_ptr<Session> session)
   s->file_ = session->file();
   const SceneDesc desc = session->parse(s->scene_);
   checkImageSize(desc, s->file_);
-  s->data_ = session->data(desc, &s->loadWarnings_);
-  s->session_ = std::move(session);
+  s->data_ = session->data(desc, &s->loadWarnings_);  // views never change a data key
   return s;
 }
 

@@ -76,7 +76,6 @@ class ViewSession {
   ViewSession() = default;
   nlohmann::json scene_;  ///< as opened
   std::string file_;
-  std::unique_ptr<Session> session_;        ///< scene sessions: what was opened, and loaded
   std::shared_ptr<const SceneData> data_;   ///< its data (a patch never changes a data key)
   std::vector<std::string> loadWarnings_;   ///< the load's, sent with every frame
   std::unique_ptr<SavedProperties> saved_;  ///< property sessions
