@@ -1,5 +1,6 @@
 // `fieldray color`: a saved property image re-mapped into colour and written (the colour
 // phase itself is the library's session/recolor.h, shared with every render and with Python).
+#include <cstdio>
 #include <filesystem>
 
 #include "commands.h"
@@ -28,6 +29,8 @@ int runColor(const ColorOptions& options) {
       recolor(saved.properties, saved.scene, options.input, std::move(saved.kept));
   writeImages(options.outputs, saved.properties.width, saved.properties.height, colored.rgb,
               propertyChannels(saved.properties), colored.metadata);
+  for (const std::string& out : options.outputs)
+    std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include "commands.h"
@@ -27,15 +28,17 @@ namespace fieldray::cli {
 namespace {
 namespace fs = std::filesystem;
 
-/// The input as a field description, read once: a scene's field, or the file by its
-/// extension. A legacy VTK file holding an unstructured grid is a mesh.
-FieldDesc inputField(const std::string& input) {
+/// The input as a field description, read once: a scene's field (and its attributes), or the
+/// file by its extension. A legacy VTK file holding an unstructured grid is a mesh.
+FieldDesc inputField(const std::string& input, std::vector<AttributeDesc>* attributes) {
   const std::string ext = lowerExtension(input);
   FieldDesc desc;
   desc.file = input;
   desc.path = "";
   if (ext == ".json") {
-    desc = parseScene(readJsonFile(input), input).field;
+    const SceneDesc scene = parseScene(readJsonFile(input), input);
+    desc = scene.field;
+    *attributes = scene.attributes;
     if (desc.type == FieldDesc::Type::Charges)
       throw InputError(input, "field.type", "an analytic field has no samples to convert");
   } else if (const auto format = formatOfFile(input)) {
@@ -111,7 +114,13 @@ int runConvert(const ConvertOptions& options) {
   // A level set is converted only when asked (--fog): the values change meaning.
   if (lowerExtension(options.input) == ".vdb")
     throwIfFailed(vdbModule().checkLevelSet(options.input, options.fog));
-  const FieldDesc input = inputField(options.input);
+  std::vector<AttributeDesc> attributes;
+  const FieldDesc input = inputField(options.input, &attributes);
+  for (const AttributeDesc& a : attributes)
+    if (a.name == options.grid)
+      throw InputError(options.input, a.field.path,
+                       "the attribute's grid would have the density grid's name \"" + options.grid +
+                           "\" (rename it, or give --grid)");
 
   // Atomic: the module writes a temporary file beside the output, renamed into place.
   const fs::path target(outputTarget(options.output));
@@ -129,8 +138,49 @@ int runConvert(const ConvertOptions& options) {
   write.half = options.half;
   write.voxelSize = options.voxelSize;
   write.range = options.range;
-  const VdbWritten made = input.type == FieldDesc::Type::Mesh ? fromMesh(input, options, write)
-                                                              : fromGrid(input, write);
+  auto convertOne = [&](const FieldDesc& field, VdbWrite& w) {
+    return field.type == FieldDesc::Type::Mesh ? fromMesh(field, options, w) : fromGrid(field, w);
+  };
+  const VdbWritten made = convertOne(input, write);
+  // Attributes (docs/design.md §1b): one grid each, named as the attribute, raw values (no
+  // normalisation, no tolerance: a temperature of the background is still a temperature),
+  // then every grid written together.
+  std::vector<std::string> parts{temp.string()};
+  std::vector<std::unique_ptr<TemporaryFileGuard>> partGuards;
+  // The guards remove files on a signal only: every part goes when this scope ends, merged
+  // or not (the finished file has been renamed away by then).
+  struct RemoveParts {
+    const std::vector<std::string>& parts;
+    ~RemoveParts() {
+      std::error_code ignored;
+      for (const std::string& part : parts) fs::remove(part, ignored);
+    }
+  } removeParts{parts};
+  for (std::size_t k = 0; k < attributes.size(); ++k) {
+    const std::string part = temp.string() + ".attribute" + std::to_string(k);
+    partGuards.push_back(std::make_unique<TemporaryFileGuard>(part));
+    parts.push_back(part);
+    VdbWrite w = write;
+    w.file = part;
+    w.gridName = attributes[k].name;
+    w.tolerance = 0;
+    w.normalize = false;
+    w.range.reset();
+    FieldDesc field = attributes[k].field;
+    if (field.type == FieldDesc::Type::Vtk && isVtkUnstructured(field.file))
+      field.type = FieldDesc::Type::Mesh;
+    convertOne(field, w);
+  }
+  if (!attributes.empty()) {
+    const std::string merged = temp.string() + ".merged";
+    const TemporaryFileGuard mergedGuard(merged);
+    throwIfFailed(vdbModule().mergeFiles(parts, merged, options.output, options.half));
+    fs::rename(merged, temp, ec);
+    if (ec) {
+      fs::remove(merged, ec);
+      throw InputError(options.output, "", "cannot write the merged grids: " + ec.message());
+    }
+  }
   fs::rename(temp, target, ec);
   if (ec) {
     fs::remove(temp, ec);
@@ -143,6 +193,9 @@ int runConvert(const ConvertOptions& options) {
             << " active of " << made.denseVoxels << " voxels, memory "
             << made.memoryBytes / 1048576.0 << " MiB, file " << fileBytes / 1048576.0 << " MiB ("
             << denseBytes / fileBytes << "x smaller than dense float32)\n";
+  for (const AttributeDesc& a : attributes)
+    std::cout << options.output << ": grid \"" << a.name << "\" (attribute of " << options.input
+              << ")\n";
   return 0;
 }
 

@@ -81,6 +81,8 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
     if (lo != a.values.end()) std::cout << ", range " << *lo << " " << *hi;
     std::cout << "\n";
   }
+  std::cout << "  attributes    any point array beside the field: \"attributes\": {\"NAME\": "
+               "{\"array\": \"ARRAY\"}} (docs: field.attributes)\n";
 }
 
 /// A scene file: what its field became after loading (works for every field type).
@@ -113,6 +115,17 @@ void printScene(const std::string& path) {
   } else if (const auto* charges = std::get_if<ChargesField>(&data.field)) {
     std::cout << "  field         " << charges->charges.size() << " point charges, analytic\n"
               << "  step          " << view.step << " (fitted world units)\n";
+  }
+  for (std::size_t k = 0; k < data.attributes.size(); ++k) {
+    const FieldDesc& a = desc.attributes[k].field;
+    const ValueRange r =
+        std::visit([](const auto& f) { return f.valueRange; }, data.attributes[k].field);
+    std::cout << "  attribute     " << data.attributes[k].name << " ("
+              << (a.file.empty() ? "analytic" : a.file)
+              << (a.grid.empty() ? "" : ", grid \"" + a.grid + "\"")
+              << (a.array.empty() ? "" : ", array \"" + a.array + "\"") << "), range " << r.lo
+              << " " << r.hi << "; properties " << attributeChannel(data.attributes[k].name, false)
+              << ", " << attributeChannel(data.attributes[k].name, true) << "\n";
   }
   std::cout << "  range         " << view.normalization.lo << " " << view.normalization.hi() << "\n"
             << "  fit           scale " << data.fitScale << " about " << data.fitCentre << "\n"

@@ -8,4 +8,8 @@ ColorDesc::ColorDesc() {
   value.property = Property::I;
 }
 
+std::string channelPropertyName(const ChannelDesc& ch) {
+  return ch.attribute.empty() ? propertyName(ch.property) : ch.attribute;
+}
+
 }  // namespace fieldray

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fieldray {
 namespace {
@@ -9,7 +10,7 @@ namespace {
 ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
   if (ch.source == ChannelDesc::Source::Constant) return {ch.constant, ch.constant};
   if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) return ch.range;
-  const std::vector<float>& values = image.channel(ch.property);
+  const std::vector<float>& values = channelValues(ch, image);
   std::vector<float> covered;
   for (std::size_t i = 0; i < values.size(); ++i)
     if (image.A[i] > 0 && (!ch.logScale || values[i] > 0)) covered.push_back(values[i]);
@@ -46,6 +47,12 @@ double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
 }
 
 }  // namespace
+
+const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyImage& image) {
+  if (ch.attribute.empty()) return image.channel(ch.property);
+  if (const std::vector<float>* values = image.attributeProperty(ch.attribute)) return *values;
+  throw std::logic_error("the image has no attribute property " + ch.attribute);
+}
 
 void hsvToRgb(double h, double s, double v, float rgb[3]) {
   // Written out: OpenImageIO offers colour-space conversions through OCIO, not HSV.
@@ -95,8 +102,17 @@ ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& imag
 std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& ranges,
                                  const PropertyImage& image) {
   std::vector<float> rgb(image.pixelCount() * 3);
+  auto valuesOf = [&](const ChannelDesc& ch) {
+    return ch.source == ChannelDesc::Source::Constant ? nullptr : &channelValues(ch, image);
+  };
+  const std::vector<float>* const hueValues = valuesOf(color.hue);
+  const std::vector<float>* const saturationValues = valuesOf(color.saturation);
+  const std::vector<float>* const valueValues = valuesOf(color.value);
   auto channelValue = [&](const ChannelDesc& ch, const ValueRange& r, std::size_t i) {
-    return normalized(ch, r, image.channel(ch.property)[i]);
+    const std::vector<float>& values = &ch == &color.hue          ? *hueValues
+                                       : &ch == &color.saturation ? *saturationValues
+                                                                  : *valueValues;
+    return normalized(ch, r, values[i]);
   };
   for (std::size_t i = 0; i < image.pixelCount(); ++i) {
     float* out = &rgb[3 * i];

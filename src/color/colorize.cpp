@@ -97,6 +97,7 @@ double dataValue(const ChannelDesc& ch, const ValueRange& r, double x, const Leg
   if (ch.invert) x = 1 - x;
   const double p =
       ch.logScale && r.lo > 0 ? r.lo * std::pow(r.hi / r.lo, x) : r.lo + x * (r.hi - r.lo);
+  if (!ch.attribute.empty()) return p;  // attributes are raw values (docs/design.md §1b)
   switch (ch.property) {
     case Property::M:
       return units.transfer ? p : units.fieldLo + p * (units.fieldHi - units.fieldLo);
@@ -111,6 +112,11 @@ double dataValue(const ChannelDesc& ch, const ValueRange& r, double x, const Leg
 }
 
 std::string caption(const ChannelDesc& ch, const LegendUnits& units) {
+  if (!ch.attribute.empty()) {
+    const bool mean =
+        ch.attribute.size() > 5 && ch.attribute.compare(ch.attribute.size() - 5, 5, ".mean") == 0;
+    return ch.attribute + (mean ? " (light-weighted mean)" : " (at the density's peak)");
+  }
   switch (ch.property) {
     case Property::M:
       return units.transfer ? "M: peak density (transfer function)" : "M: peak value (data units)";

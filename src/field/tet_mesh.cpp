@@ -182,6 +182,16 @@ const std::vector<std::vector<int>> kWedgeFaces = {
 TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::string& file,
                   const std::string& jsonPath) {
   auto fail = [&](const std::string& why) -> InputError { return InputError(file, jsonPath, why); };
+  // The array's own errors name the block's "array" key (field.array, field.attributes.T.array).
+  const std::string suffix = ".file";
+  const std::string arrayPath =
+      jsonPath.size() > suffix.size() &&
+              jsonPath.compare(jsonPath.size() - suffix.size(), suffix.size(), suffix) == 0
+          ? jsonPath.substr(0, jsonPath.size() - suffix.size()) + ".array"
+          : jsonPath;
+  auto failArray = [&](const std::string& why) -> InputError {
+    return InputError(file, arrayPath, why);
+  };
   const std::size_t nPoints = cells.points.size(), nCells = cells.cellCount();
   if (cells.offsets.size() != nCells + 1)
     throw fail("cell offsets and cell types disagree in count");
@@ -203,14 +213,14 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
     std::string names;
     for (const auto& a : cells.arrays)
       names += (names.empty() ? "" : ", ") + ("\"" + a.name + "\"");
-    throw fail(array.empty() ? "the mesh has no scalar array"
-                             : "no array named \"" + array +
-                                   "\" (arrays: " + (names.empty() ? "none" : names) + ")");
+    throw failArray(array.empty() ? "the mesh has no scalar array"
+                                  : "no array named \"" + array +
+                                        "\" (arrays: " + (names.empty() ? "none" : names) + ")");
   }
   if (chosen->values.size() != (chosen->perCell ? nCells : nPoints))
-    throw fail("array \"" + chosen->name + "\" has " + std::to_string(chosen->values.size()) +
-               " values for " + std::to_string(chosen->perCell ? nCells : nPoints) +
-               (chosen->perCell ? " cells" : " points"));
+    throw failArray("array \"" + chosen->name + "\" has " + std::to_string(chosen->values.size()) +
+                    " values for " + std::to_string(chosen->perCell ? nCells : nPoints) +
+                    (chosen->perCell ? " cells" : " points"));
 
   // Check every cell first; then cell data onto the nodes (mean over the cells using a node).
   std::size_t skipped = 0, quadratic = 0, split = 0;

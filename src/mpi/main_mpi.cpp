@@ -130,12 +130,14 @@ double peakMiB() {
   return double(usage.ru_maxrss) / 1024.0;
 }
 
-/// One RayPartial as MPI sees it: its bytes (every rank runs this binary on one kind of host).
+/// One RayPartial (or AttributePartial) as MPI sees it: its bytes (every rank runs this binary
+/// on one kind of host).
+template <class Part>
 class PartType {
  public:
   PartType() {
-    static_assert(std::is_trivially_copyable_v<RayPartial>);
-    MPI_Type_contiguous(int(sizeof(RayPartial)), MPI_BYTE, &type_);
+    static_assert(std::is_trivially_copyable_v<Part>);
+    MPI_Type_contiguous(int(sizeof(Part)), MPI_BYTE, &type_);
     MPI_Type_commit(&type_);
   }
   ~PartType() { MPI_Type_free(&type_); }
@@ -221,6 +223,12 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
     // The session's cache keeps the slab while the data keys stay; a new load reads only it.
     data = session.data(desc, &warnings, nullptr, [&](const SceneDesc&) {
       std::shared_ptr<const SceneData> part;
+      // Attributes are read whole on every rank (a rank samples them only in its slab).
+      auto attributes = [&] {
+        std::vector<Field> fields;
+        for (const AttributeDesc& a : desc.attributes) fields.push_back(loadField(a.field));
+        return fields;
+      };
       // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
       // only its slab's byte range; anything else is read whole.
       SceneDesc samples = desc;
@@ -230,7 +238,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
       }
       if (const auto planes = decomposeRawField(samples, mpi.size())) {
         const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
-        part = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)));
+        part = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)), attributes());
         decomposition = *planes;
       } else if (const auto topology =
                      desc.field.type == FieldDesc::Type::Vdb && !desc.field.denseVdb
@@ -239,7 +247,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
         // A sparse VDB: planes from its topology, then a clipped read of the slab and ghost.
         decomposition = decomposeSparseVdb(desc, *topology, mpi.size());
         const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
-        part = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)));
+        part = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)), attributes());
       } else if (desc.field.type == FieldDesc::Type::Segy) {
         // SEG-Y: the headers give the cube; only the slab's traces (or samples) are read.
         std::optional<LatticeSlab> slab;
@@ -252,13 +260,13 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
               if (!slab) return std::nullopt;
               return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
             });
-        part = buildSceneData(desc, Field(std::move(grid)));
+        part = buildSceneData(desc, Field(std::move(grid)), attributes());
         decomposition = slab ? slab->decomposition : decompose(*part, mpi.size());
       } else {
         // Read whole; a dense grid is then cropped to the slab (the rest is freed).
         Field field = loadField(desc.field);
         const auto cropped = cropDenseGrid(desc, field, mpi.size(), mpi.rank());
-        part = buildSceneData(desc, std::move(field));
+        part = buildSceneData(desc, std::move(field), attributes());
         decomposition = cropped ? *cropped : decompose(*part, mpi.size());
       }
       return part;
@@ -282,7 +290,9 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
     // Rank 0 gathers every rank's part of every pixel: refuse what it cannot hold before any
     // rank traces (a surface mode sends R, G, B and five channels a pixel).
     const bool surfaces = view.mode == Mode::Threshold || view.mode == Mode::Slice;
-    const double perPixel = surfaces ? 8 * sizeof(float) : sizeof(RayPartial);
+    const double perPixel =
+        surfaces ? 8 * sizeof(float)
+                 : sizeof(RayPartial) + data->attributes.size() * sizeof(AttributePartial);
     if (mpi.rank() == 0)
       checkMemoryBudget(
           double(view.image.width) * view.image.height * mpi.size() * perPixel,
@@ -294,37 +304,58 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
   if (view.mode == Mode::Threshold || view.mode == Mode::Slice)
     return renderNearestHitFrame(mpi, stages, data, view, decomposition, outputs, options);
   std::vector<RayPartial> parts;
-  status = stages.run([&] { parts = renderPartials(*data, view, decomposition.slab(mpi.rank())); });
+  std::vector<AttributePartial> attributeParts;
+  const int attributeCount = int(data->attributes.size());
+  status = stages.run([&] {
+    parts = renderPartials(*data, view, decomposition.slab(mpi.rank()), nullptr,
+                           attributeCount ? &attributeParts : nullptr);
+  });
   if (status) return status;  // (the agreement is also the barrier: the gather times the exchange)
   const auto t2 = Clock::now();
 
   // Direct send: every rank's parts to rank 0, which composites each pixel by entry.
   const std::size_t pixels = parts.size();
-  const PartType partType;
+  const PartType<RayPartial> partType;
+  const PartType<AttributePartial> attributePartType;
   // Uninitialised storage (the gather writes every byte): no pass over 56 bytes a pixel a rank.
   struct RawDelete {
     void operator()(RayPartial* p) const { ::operator delete[](p); }
   };
   std::unique_ptr<RayPartial[], RawDelete> all;
+  std::vector<AttributePartial> allAttributes;
   status = stages.run([&] {
-    if (mpi.rank() == 0)
+    if (mpi.rank() == 0) {
       all.reset(
           static_cast<RayPartial*>(::operator new[](sizeof(RayPartial) * pixels * mpi.size())));
+      allAttributes.resize(attributeParts.size() * std::size_t(mpi.size()));
+    }
   });
   if (status) return status;
   MPI_Gather(parts.data(), int(pixels), partType.get(), all.get(), int(pixels), partType.get(), 0,
              MPI_COMM_WORLD);
+  if (attributeCount)
+    MPI_Gather(attributeParts.data(), int(attributeParts.size()), attributePartType.get(),
+               allAttributes.data(), int(attributeParts.size()), attributePartType.get(), 0,
+               MPI_COMM_WORLD);
   const auto t3 = Clock::now();
   double composite = 0;
   status = stages.run([&] {
     if (mpi.rank() != 0) return;
     std::vector<RayPartial> ray(std::size_t(mpi.size()));
+    std::vector<AttributePartial> rayAttributes(std::size_t(mpi.size()) * attributeCount);
+    const std::size_t rankStride = pixels * std::size_t(attributeCount);
     for (std::size_t i = 0; i < pixels; ++i) {
-      for (int r = 0; r < mpi.size(); ++r) ray[std::size_t(r)] = all[std::size_t(r) * pixels + i];
-      parts[i] = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
+      for (int r = 0; r < mpi.size(); ++r) {
+        ray[std::size_t(r)] = all[std::size_t(r) * pixels + i];
+        for (int k = 0; k < attributeCount; ++k)
+          rayAttributes[std::size_t(r) * attributeCount + k] =
+              allAttributes[std::size_t(r) * rankStride + i * attributeCount + k];
+      }
+      parts[i] = compositeByEntry(ray.data(), rayAttributes.data(), mpi.size(), attributeCount,
+                                  view.model.tau, attributeParts.data() + i * attributeCount);
     }
     composite = seconds(Clock::now() - t3);
-    const RenderedImage image = developPartials(*data, view, parts);
+    const RenderedImage image = developPartials(*data, view, parts, attributeParts);
     if (const std::string empty = emptyImageWarning(desc, image); !empty.empty())
       std::fprintf(stderr, "fieldray: warning: %s\n", empty.c_str());
     writeRendered(image, outputs);

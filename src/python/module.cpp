@@ -156,30 +156,26 @@ nlohmann::json arrayFieldBlock(const nlohmann::json& given, int nx, int ny, int 
   return field;
 }
 
-SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array<double, 3> h,
-                            std::array<double, 3> o, const std::string& sceneText,
-                            const std::string& folder) {
-  if (axes != "xyz" && axes != "zyx")
-    throw InputError(kArrayFile, "axes",
-                     "axes must be \"xyz\" (a[x, y, z]) or \"zyx\" (a[z, y, x])");
+/// One numpy array as float32 samples in x-fastest order: the array itself when it already is
+/// that (borrowed), else numpy's one converted copy. `jsonPath` names it in errors.
+py::array_t<float> floatSamples(py::array array, bool xyz, const std::string& jsonPath) {
   if (array.ndim() != 3)
-    throw InputError(kArrayFile, "",
+    throw InputError(kArrayFile, jsonPath,
                      "expected a 3-D array, got " + std::to_string(array.ndim()) + "-D");
   const char kind = array.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
     throw InputError(
-        kArrayFile, "",
+        kArrayFile, jsonPath,
         std::string("expected a real dtype (float, int, uint), got kind '") + kind + "'");
-  const bool xyz = axes == "xyz";
   // The shape against the limits before numpy converts anything: a broadcast view of one
   // value can stand for a 1200³ copy (6.9 GB) that would be made only to be refused.
   double count = 1;
   for (int a = 0; a < 3; ++a) {
     if (array.shape(a) > (1 << 20))
-      throw InputError(kArrayFile, "", "an axis longer than 2^20 samples");
+      throw InputError(kArrayFile, jsonPath, "an axis longer than 2^20 samples");
     count *= double(array.shape(a));
   }
-  checkGridSamples(count, kArrayFile, "field");
+  checkGridSamples(count, kArrayFile, jsonPath.empty() ? "field" : jsonPath);
   // numpy's own conversion to float32 in x-fastest order: a no-op (same buffer) when the
   // array already is that, else one converted copy.
   py::object converted =
@@ -192,7 +188,17 @@ SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array
     PyErr_SetString(PyExc_MemoryError, text);
     throw py::error_already_set();
   }
-  py::array_t<float> samples = py::reinterpret_borrow<py::array_t<float>>(converted);
+  return py::reinterpret_borrow<py::array_t<float>>(converted);
+}
+
+SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array<double, 3> h,
+                            std::array<double, 3> o, const std::string& sceneText,
+                            const std::string& folder, py::dict attributeArrays) {
+  if (axes != "xyz" && axes != "zyx")
+    throw InputError(kArrayFile, "axes",
+                     "axes must be \"xyz\" (a[x, y, z]) or \"zyx\" (a[z, y, x])");
+  const bool xyz = axes == "xyz";
+  py::array_t<float> samples = floatSamples(array, xyz, "");
   auto dim = [&](int axis) { return int(samples.shape(xyz ? axis : 2 - axis)); };
   const int nx = dim(0), ny = dim(1), nz = dim(2);
   const Vec3d spacing(h[0], h[1], h[2]), origin(o[0], o[1], o[2]);
@@ -206,13 +212,40 @@ SceneHandle* sceneFromArray(py::array array, const std::string& axes, std::array
   const float* data = samples.data();
   GridField field =
       gridFieldFromMemory(nx, ny, nz, data, holdPython(samples), spacing, origin, desc);
-  return new SceneHandle(Session::fromField(std::move(scene), file, Field(std::move(field))));
+  // Attributes on the density's lattice (docs/design.md §1b), described as raw files too.
+  std::vector<Field> attributes;
+  for (const auto& [key, value] : attributeArrays) {
+    const std::string name = py::str(key);
+    const std::string path = "field.attributes." + name;
+    py::array_t<float> values = floatSamples(py::array::ensure(value), xyz, path);
+    if (!values) throw py::error_already_set();
+    for (int a = 0; a < 3; ++a)
+      if (values.shape(a) != samples.shape(a))
+        throw InputError(kArrayFile, path,
+                         "an attribute array has the density array's shape (" +
+                             std::to_string(samples.shape(0)) + ", " +
+                             std::to_string(samples.shape(1)) + ", " +
+                             std::to_string(samples.shape(2)) + ")");
+    nlohmann::json block = arrayFieldBlock(nlohmann::json(), nx, ny, nz, spacing, origin);
+    block["file"] = "<numpy array " + name + ">";
+    scene["field"]["attributes"][name] = block;
+    FieldDesc attributeDesc;
+    attributeDesc.file = kArrayFile;
+    attributeDesc.path = path;
+    attributes.push_back(Field(gridFieldFromMemory(nx, ny, nz, values.data(), holdPython(values),
+                                                   spacing, origin, attributeDesc)));
+  }
+  // Parsed once here, so that a bad attribute name fails at the call that gave it.
+  parseScene(scene, file);
+  return new SceneHandle(
+      Session::fromField(std::move(scene), file, Field(std::move(field)), std::move(attributes)));
 }
 
 SceneHandle* sceneFromMesh(py::array_t<double, py::array::c_style | py::array::forcecast> points,
                            py::array tetsGiven,
                            py::array_t<double, py::array::c_style | py::array::forcecast> values,
-                           const std::string& sceneText, const std::string& folder) {
+                           const std::string& sceneText, const std::string& folder,
+                           py::dict attributeArrays) {
   if (points.ndim() != 2 || points.shape(1) != 3)
     throw InputError(kMeshFile, "points", "expected an (N, 3) array of node coordinates");
   // Node indices are integers: a float array would be truncated without a word.
@@ -233,16 +266,35 @@ SceneHandle* sceneFromMesh(py::array_t<double, py::array::c_style | py::array::f
   nlohmann::json given = scene.value("field", nlohmann::json());
   nlohmann::json field = {{"type", "mesh"}, {"file", kMeshFile}};
   addFieldViewKeys(given, field, kMeshFile);
+  // Attributes: one more value per node each, on the same mesh (docs/design.md §1b).
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> attributeValues;
+  for (const auto& [key, value] : attributeArrays) {
+    const std::string name = py::str(key);
+    auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!values) throw py::error_already_set();
+    if (values.ndim() != 1 || values.shape(0) != points.shape(0))
+      throw InputError(kMeshFile, "field.attributes." + name,
+                       "expected one value per node (" + std::to_string(points.shape(0)) + ")");
+    field["attributes"][name] = {{"array", name}};
+    attributeValues.push_back(values);
+  }
   scene["field"] = field;
+  const std::string file = sceneFileIn(folder);
+  parseScene(scene, file);  // a bad attribute name fails here
   FieldDesc desc;
   desc.file = kMeshFile;
+  std::vector<Field> attributes;
   TetMeshField mesh = [&] {
     py::gil_scoped_release release;
+    for (const auto& a : attributeValues)
+      attributes.push_back(
+          Field(tetMeshFieldFromMemory(points.data(), std::size_t(points.shape(0)), tets.data(),
+                                       std::size_t(tets.shape(0)), a.data(), desc)));
     return tetMeshFieldFromMemory(points.data(), std::size_t(points.shape(0)), tets.data(),
                                   std::size_t(tets.shape(0)), values.data(), desc);
   }();
   return new SceneHandle(
-      Session::fromField(std::move(scene), sceneFileIn(folder), Field(std::move(mesh))));
+      Session::fromField(std::move(scene), file, Field(std::move(mesh)), std::move(attributes)));
 }
 
 /// InputError → FileNotFoundError when it names a file that does not exist, else ValueError;

@@ -46,6 +46,12 @@ PropertyImage propertiesOf(const RenderedImage& image, const std::string& file) 
                                       &p.surfaceB};
     for (int c = 0; c < 5; ++c) *surface[c] = *findChannel(image, kSurfaceChannels[c]);
   }
+  for (const auto& [name, values] : image.channels) {  // attributes: name.peak with name.mean
+    const std::string attribute = attributeOfPeakChannel(name);
+    if (attribute.empty()) continue;
+    if (const std::vector<float>* mean = findChannel(image, attributeChannel(attribute, true)))
+      p.attributes.push_back({attribute, values, *mean});
+  }
   return p;
 }
 

@@ -25,13 +25,25 @@ std::vector<T> listOf(const JsonNode& node, ParseOne&& parseOne) {
   return out;
 }
 
-Property parseProperty(const JsonNode& node) {
-  const std::string s = node.choice({"M", "D", "I", "C", "A"});
-  return s == "M"   ? Property::M
-         : s == "D" ? Property::D
-         : s == "I" ? Property::I
-         : s == "C" ? Property::C
-                    : Property::A;
+/// M, D, I, C, A, or an attribute's property "name.peak" / "name.mean" (docs/design.md §1b;
+/// whether the scene has that attribute is checked where the view meets the data).
+void parseProperty(const JsonNode& node, ChannelDesc& ch) {
+  const std::string s = node.isString() ? node.string() : "";
+  const auto dot = s.rfind('.');
+  if (dot != std::string::npos && dot > 0) {
+    const std::string which = s.substr(dot + 1);
+    if (which != "peak" && which != "mean")
+      node.fail("an attribute's properties are name.peak and name.mean, not \"" + s + "\"");
+    ch.attribute = s;
+    return;
+  }
+  const std::string p = node.choice({"M", "D", "I", "C", "A"});
+  ch.attribute.clear();
+  ch.property = p == "M"   ? Property::M
+                : p == "D" ? Property::D
+                : p == "I" ? Property::I
+                : p == "C" ? Property::C
+                           : Property::A;
 }
 
 void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logScale) {
@@ -39,7 +51,7 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logSca
   const double maxConstant = isHue ? 360 : 1;
   if (node.isString()) {
     ch.source = ChannelDesc::Source::Property;
-    ch.property = parseProperty(node);
+    parseProperty(node, ch);
     return;
   }
   if (node.isNumber()) {
@@ -53,7 +65,7 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logSca
     ch.constant = c->number(0, maxConstant);
   } else {
     ch.source = ChannelDesc::Source::Property;
-    ch.property = parseProperty(obj.require("property"));
+    parseProperty(obj.require("property"), ch);
     auto range = obj.get("range");
     auto pct = obj.get("percentile");
     if (range && pct) pct->fail("give either \"range\" or \"percentile\", not both");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "fieldray/io/mesh/mesh_io.h"
 #include "fieldray/io/mesh/tet_mesh_files.h"
@@ -84,10 +85,46 @@ ValueRange SceneData::valueRange() const {
 }
 
 std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc) {
-  return buildSceneData(desc, loadField(desc.field));
+  Field field = loadField(desc.field);
+  std::vector<Field> attributes;
+  for (const AttributeDesc& a : desc.attributes) attributes.push_back(loadField(a.field));
+  return buildSceneData(desc, std::move(field), std::move(attributes));
 }
 
-std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field) {
+namespace {
+
+/// An attribute read outside its own lattice or mesh has no value there: its extent must hold
+/// the density's (a VDB grid and the analytic field are defined everywhere, by the background).
+void checkAttributeCovers(const Field& attribute, const AttributeDesc& desc,
+                          const SceneData& data) {
+  const bool bounded =
+      std::holds_alternative<TetMeshField>(attribute) ||
+      (std::holds_alternative<GridField>(attribute) && desc.field.type != FieldDesc::Type::Vdb);
+  if (!bounded) return;
+  Vec3d lo, hi;
+  std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, attribute);
+  const Vec3d size = data.extentMax - data.extentMin;
+  const double tolerance = 1e-6 * std::max({size.x(), size.y(), size.z()});
+  for (int a = 0; a < 3; ++a)
+    if (lo[a] > data.extentMin[a] + tolerance || hi[a] < data.extentMax[a] - tolerance) {
+      const double s = 1 / data.fitScale;
+      auto world = [&](double fitted, int axis) {
+        return std::to_string(fitted * s + data.fitCentre[axis]);
+      };
+      throw InputError(desc.field.file, desc.field.path,
+                       "the attribute's extent does not cover the field's: on axis " +
+                           std::to_string(a) + " it spans [" + world(lo[a], a) + ", " +
+                           world(hi[a], a) + "], the field [" + world(data.extentMin[a], a) + ", " +
+                           world(data.extentMax[a], a) + "] (data units)");
+    }
+}
+
+}  // namespace
+
+std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field,
+                                                std::vector<Field> attributes) {
+  if (attributes.size() != desc.attributes.size())
+    throw std::logic_error("buildSceneData: one field per attribute description");
   auto data = std::make_shared<SceneData>();
   data->key = dataKey(desc);
   // Loaded in the data's own world, then fitted (docs/design.md §2).
@@ -117,6 +154,15 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
   const double s = data->fitScale;
   data->fittedFromWorld = Affine::scaleTranslate(Vec3d(s, s, s), -data->fitCentre * s);
   fitField(data->field, data->fittedFromWorld, s);
+  TriangleMesh extent;
+  std::visit([&](const auto& f) { extent = f.extentMesh(); }, data->field);
+  meshBounds(extent, data->extentMin, data->extentMax);
+  for (std::size_t k = 0; k < attributes.size(); ++k) {
+    checkIndexMap(attributes[k], desc.attributes[k].field);
+    fitField(attributes[k], data->fittedFromWorld, s);
+    checkAttributeCovers(attributes[k], desc.attributes[k], *data);
+    data->attributes.push_back({desc.attributes[k].name, std::move(attributes[k])});
+  }
   // Embree traces in single precision (its rays must stay below ~1.8e19): only `fit: none`
   // can leave coordinates this large.
   for (int a = 0; a < 3; ++a)
@@ -128,9 +174,6 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
                        "precision: use \"fit\": \"unit\"");
 
   data->boundary = std::make_unique<BoundaryScene>();
-  TriangleMesh extent;
-  std::visit([&](const auto& f) { extent = f.extentMesh(); }, data->field);
-  meshBounds(extent, data->extentMin, data->extentMax);
   data->boundary->addMesh(extent, BoundaryScene::Side::Inside);
   data->surfaces.push_back({});
   for (const BoundDesc& b : desc.bounds) {

@@ -1,12 +1,14 @@
 #include "fieldray/scene/scene_parse.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "fieldray/io/formats.h"
+#include "fieldray/model/attribute_integrator.h"
 #include "fieldray/util/error.h"
 #include "scene_blocks.h"
 
@@ -140,7 +142,76 @@ SampleType parseSampleType(const JsonNode& node) {
   return SampleType::Float64;
 }
 
-FieldDesc parseField(const JsonNode& node, const std::string& folder) {
+FieldDesc parseField(const JsonNode& node, const std::string& folder,
+                     std::vector<AttributeDesc>* attributes = nullptr);
+
+/// `field.attributes` (docs/design.md §1b): {"name": {"grid": g} | {"array": a} | a field}.
+std::vector<AttributeDesc> parseAttributes(const JsonNode& node, const FieldDesc& density,
+                                           const std::string& folder) {
+  if (!node.isObject())
+    node.fail(
+        "expected an object of named attributes, {\"temperature\": {\"grid\": \"temperature\"}}");
+  std::vector<AttributeDesc> out;
+  for (auto it = node.json().begin(); it != node.json().end(); ++it) {
+    const JsonNode entry(*it, node.path() + "." + it.key(), node.file());
+    const std::string& name = it.key();
+    bool valid =
+        !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+    for (char c : name) valid &= std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    if (!valid)
+      entry.fail(
+          "an attribute's name is a letter or _ then letters, digits or _ (its properties "
+          "are name.peak and name.mean)");
+    if (out.size() == std::size_t(kMaxAttributes))
+      entry.fail("at most " + std::to_string(kMaxAttributes) + " attributes");
+    if (!entry.isObject())
+      entry.fail("expected {\"grid\": …}, {\"array\": …} or a field description");
+    AttributeDesc a;
+    a.name = name;
+    const auto& value = entry.json();
+    const bool grid = value.contains("grid") && !value.contains("type");
+    const bool array = value.contains("array") && !value.contains("type");
+    if (grid || array) {
+      ObjectReader obj(entry);
+      a.field = density;
+      a.field.range.reset();
+      a.field.transfer.clear();
+      if (grid) {
+        const JsonNode g = obj.require("grid");
+        if (density.type != FieldDesc::Type::Vdb)
+          g.fail(
+              "\"grid\" names another grid of the density's VDB file, and field.file is not "
+              "a VDB: give a whole field description (type, file, …)");
+        a.field.grid = g.string();
+        if (a.field.grid.empty()) g.fail("expected a grid name");
+      } else {
+        const JsonNode arr = obj.require("array");
+        const bool arrays = density.type == FieldDesc::Type::Mesh ||
+                            density.type == FieldDesc::Type::Vtk ||
+                            density.type == FieldDesc::Type::Vti;
+        if (!arrays)
+          arr.fail(
+              "\"array\" names another array of the density's mesh or VTK file, and "
+              "field.file has no named arrays: give a whole field description");
+        a.field.array = arr.string();
+        if (a.field.array.empty()) arr.fail("expected an array name");
+      }
+      obj.finish();
+    } else {
+      a.field = parseField(entry, folder);
+      if (a.field.range || !a.field.transfer.empty())
+        entry.fail(
+            "an attribute is read from its raw values: \"range\" and \"transfer\" "
+            "belong to the density field");
+    }
+    a.field.path = entry.path();
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+FieldDesc parseField(const JsonNode& node, const std::string& folder,
+                     std::vector<AttributeDesc>* attributes) {
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
@@ -231,6 +302,10 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder) {
   if (auto t = obj.get("transfer")) {
     if (f.range) t->fail("give either \"range\" or \"transfer\", not both");
     f.transfer = parseTransfer(*t);
+  }
+  if (auto a = obj.get("attributes")) {
+    if (!attributes) a->fail("an attribute's field has no attributes of its own");
+    *attributes = parseAttributes(*a, f, folder);
   }
   obj.finish();
   return f;
@@ -356,7 +431,7 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
   if (auto a = obj.get("animation")) d.animation = parseAnimation(*a);
   if (auto b = obj.get("bounds")) d.bounds = parseBounds(*b, d.folder);
   if (auto c = obj.get("clip")) d.clips = parseClips(*c);
-  d.field = parseField(obj.require("field"), d.folder);
+  d.field = parseField(obj.require("field"), d.folder, &d.attributes);
   if (auto f = obj.get("fit"))
     d.fit = f->choice({"unit", "none"}) == "unit" ? Fit::Unit : Fit::None;
   if (auto c = obj.get("camera")) d.camera = parseCamera(*c);

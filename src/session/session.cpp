@@ -78,9 +78,11 @@ std::unique_ptr<Session> Session::fromJson(json scene, std::string file) {
   return s;
 }
 
-std::unique_ptr<Session> Session::fromField(json scene, std::string file, Field field) {
+std::unique_ptr<Session> Session::fromField(json scene, std::string file, Field field,
+                                            std::vector<Field> attributes) {
   auto s = fromJson(std::move(scene), std::move(file));
   s->given_ = std::make_shared<const Field>(std::move(field));
+  s->givenAttributes_ = std::make_shared<const std::vector<Field>>(std::move(attributes));
   return s;
 }
 
@@ -111,9 +113,11 @@ std::shared_ptr<const SceneData> Session::data(const SceneDesc& desc,
     data_.reset();  // the old load's memory is free before the new one is made
     if (load)
       data_ = load(desc);
-    else if (given_)
-      data_ = buildSceneData(desc, copyOf(*given_));  // copies share borrowed samples
-    else
+    else if (given_) {
+      std::vector<Field> attributes;  // copies share borrowed samples
+      for (const Field& a : *givenAttributes_) attributes.push_back(copyOf(a));
+      data_ = buildSceneData(desc, copyOf(*given_), std::move(attributes));
+    } else
       data_ = loadSceneData(desc);
     if (warnings) warnings->insert(warnings->end(), data_->warnings.begin(), data_->warnings.end());
   }

@@ -1,9 +1,13 @@
 // The emitter (docs/design.md §1) as a tile integrator: camera ray → Embree intervals of S
 // → the field's spans → PropertyIntegrator, per pixel, on code specialised per field type.
+#include <algorithm>
 #include <atomic>
+#include <stdexcept>
 
+#include "attribute_sampling.h"
 #include "fieldray/field/owned_segments.h"
 #include "fieldray/field/ray_march.h"
+#include "fieldray/model/attribute_integrator.h"
 #include "fieldray/util/error.h"
 #include "tile_loop.h"
 
@@ -20,32 +24,60 @@ struct EmitterTracer {
   BoundaryScratch boundaryScratch;
   std::vector<RayInterval> intervals;
   PropertyIntegrator integrator;
+  // The attributes (docs/design.md §1b) ride on the integrator's samples; without attributes
+  // the integrator is driven directly, as before.
+  AttributeValuesAlongRay attributeValues;
+  AttributeSink<PropertyIntegrator, AttributeValuesAlongRay> attributeSink;
 
   EmitterTracer(const SceneData& d, const View& v, const FieldT& f)
       : data(d),
         view(v),
         field(f),
         fieldState(f.threadState()),
-        integrator(v.model.tau, v.model.gamma, v.phase.enabled()) {
+        integrator(v.model.tau, v.model.gamma, v.phase.enabled()),
+        attributeValues(d.attributes),
+        attributeSink(integrator, integrator, attributeValues, attributeValues.count()) {
     integrator.recordRunEnds(d.drawsSurfaces);
   }
 
-  PropertySet trace(const WorldRay& ray) {
-    integrator.reset();
-    data.boundary->intervals(ray, view.clips, boundaryScratch, intervals);
+  template <class Sink>
+  void integrate(const WorldRay& ray, Sink& sink) {
     if (view.phase.enabled()) {
       integrateEmitter<true>(field, ray, intervals, fieldState, view.step, view.normalization,
-                             view.phase, integrator);
+                             view.phase, sink);
     } else {
       integrateEmitter<false>(field, ray, intervals, fieldState, view.step, view.normalization,
-                              view.phase, integrator);
+                              view.phase, sink);
     }
-    return intervals.empty() ? PropertySet{} : integrator.finish();
   }
 
-  /// This slab owner's part of the ray (docs/design.md §12).
-  RayPartial tracePartial(const WorldRay& ray, const OwnedSlab& slab) {
+  /// The ray's properties; with `attributes`, also a.peak and a.mean of every attribute.
+  PropertySet trace(const WorldRay& ray, AttributeValues* attributes = nullptr) {
     integrator.reset();
+    data.boundary->intervals(ray, view.clips, boundaryScratch, intervals);
+    const int count = attributeValues.count();
+    if (attributes) std::fill(attributes, attributes + count, AttributeValues{});
+    if (intervals.empty()) return {};
+    if (attributes && count) {
+      attributeValues.setRay(ray);
+      attributeSink.reset();
+      integrate(ray, attributeSink);
+      const RayPartial whole = integrator.partial();
+      for (int k = 0; k < count; ++k)
+        attributes[k] = finishAttribute(whole, attributeSink.parts()[k]);
+    } else {
+      integrate(ray, integrator);
+    }
+    return integrator.finish();
+  }
+
+  /// This slab owner's part of the ray (docs/design.md §12), and with `attributes` the
+  /// attributes' parts.
+  RayPartial tracePartial(const WorldRay& ray, const OwnedSlab& slab,
+                          AttributePartial* attributes = nullptr) {
+    integrator.reset();
+    const int count = attributeValues.count();
+    if (attributes) std::fill(attributes, attributes + count, AttributePartial{});
     data.boundary->intervals(ray, view.clips, boundaryScratch, intervals);
     if (intervals.empty()) return {};
     const RaySlab raySlab{slab.normal.dot(ray.eye()), slab.normal.dot(ray.dir()), slab.lo, slab.hi};
@@ -60,12 +92,23 @@ struct EmitterTracer {
     }
     constexpr bool kSplit = FieldT::kSegmentPath == SegmentPath::ExactCells;
     OwnedSegments<PropertyIntegrator, kSplit> owned(integrator, raySlab);
-    if (view.phase.enabled()) {
-      integrateEmitter<true>(field, ray, intervals, fieldState, view.step, view.normalization,
-                             view.phase, owned, wa, wb);
+    auto march = [&](auto& sink) {
+      if (view.phase.enabled()) {
+        integrateEmitter<true>(field, ray, intervals, fieldState, view.step, view.normalization,
+                               view.phase, sink, wa, wb);
+      } else {
+        integrateEmitter<false>(field, ray, intervals, fieldState, view.step, view.normalization,
+                                view.phase, sink, wa, wb);
+      }
+    };
+    if (attributes && count) {
+      attributeValues.setRay(ray);
+      AttributeSink<decltype(owned), AttributeValuesAlongRay, SlabOwner> sink(
+          owned, integrator, attributeValues, count, SlabOwner{&raySlab});
+      march(sink);
+      std::copy(sink.parts(), sink.parts() + count, attributes);
     } else {
-      integrateEmitter<false>(field, ray, intervals, fieldState, view.step, view.normalization,
-                              view.phase, owned, wa, wb);
+      march(owned);
     }
     return integrator.partial();
   }
@@ -111,6 +154,13 @@ PropertyImage propertiesFromFilm(Film& film) {
                                      &image.surfaceG, &image.surfaceB};
     for (int c = 0; c < 5; ++c) *surface[c] = film.take(kSurfaceChannels[c]);
   }
+  for (const std::string& name : film.names()) {
+    const std::string attribute = attributeOfPeakChannel(name);
+    if (attribute.empty()) continue;
+    if (!film.has(attributeChannel(attribute, true))) continue;
+    image.attributes.push_back(
+        {attribute, film.take(name), film.take(attributeChannel(attribute, true))});
+  }
   return image;
 }
 
@@ -118,6 +168,10 @@ void EmitterIntegrator::addChannels(const RenderContext& context, Film& film) co
   for (const char* name : kPropertyChannels) film.add(name);
   if (context.data.drawsSurfaces)
     for (int c = 0; c < 5; ++c) film.add(kSurfaceChannels[c], c < 2 ? 1.f : 0.f);
+  for (const AttributeField& a : context.data.attributes) {
+    film.add(attributeChannel(a.name, false));
+    film.add(attributeChannel(a.name, true));
+  }
 }
 
 unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
@@ -127,12 +181,23 @@ unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
   float* surface[5] = {};
   if (context.data.drawsSurfaces)
     for (int c = 0; c < 5; ++c) surface[c] = film[kSurfaceChannels[c]].data();
+  const int attributeCount = int(context.data.attributes.size());
+  float* attributeChannels[2 * kMaxAttributes];
+  for (int k = 0; k < attributeCount; ++k)
+    for (int m = 0; m < 2; ++m)
+      attributeChannels[2 * k + m] =
+          film[attributeChannel(context.data.attributes[k].name, m == 1)].data();
   return visitField(context.data, [&](const auto& field) {
     EmitterTracer<std::decay_t<decltype(field)>> tracer(context.data, context.view, field);
+    AttributeValues attributes[kMaxAttributes];
     forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
-      const PropertySet p = tracer.trace(ray);
+      const PropertySet p = tracer.trace(ray, attributeCount ? attributes : nullptr);
       const double values[5] = {p.M, p.D, p.I, p.C, p.A};
       for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+      for (int k = 0; k < attributeCount; ++k) {
+        attributeChannels[2 * k][i] = float(attributes[k].peak);
+        attributeChannels[2 * k + 1][i] = float(attributes[k].mean);
+      }
       if (surface[0]) tracer.compositeSurfaces(ray, p, surface, i);
     });
     return tracer.integrator.samples();
@@ -165,20 +230,28 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   for (int c = 0; c < count; ++c)
     image.channels.emplace_back(c < 5 ? kPropertyChannels[c] : kSurfaceChannels[c - 5],
                                 std::move(*values[c]));
+  for (AttributeChannels& a : properties.attributes) {
+    image.channels.emplace_back(attributeChannel(a.name, false), std::move(a.peak));
+    image.channels.emplace_back(attributeChannel(a.name, true), std::move(a.mean));
+  }
 }
 
 std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
-                                       const OwnedSlab& slab, RenderStats* stats) {
+                                       const OwnedSlab& slab, RenderStats* stats,
+                                       std::vector<AttributePartial>* attributeParts) {
   if (data.drawsSurfaces)
     throw InputError("", "bounds", "drawn surfaces are not composited across ranks");
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
   std::vector<RayPartial> parts(std::size_t(view.image.width) * view.image.height);
+  const std::size_t attributeCount = attributeParts ? data.attributes.size() : 0;
+  if (attributeParts) attributeParts->assign(parts.size() * attributeCount, {});
   std::atomic<unsigned long long> samples{0};
   forEachTile(context, [&](const PixelTile& tile) {
     samples += visitField(data, [&](const auto& field) {
       EmitterTracer<std::decay_t<decltype(field)>> tracer(data, view, field);
       forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
-        parts[i] = tracer.tracePartial(ray, slab);
+        parts[i] = tracer.tracePartial(
+            ray, slab, attributeCount ? attributeParts->data() + i * attributeCount : nullptr);
       });
       return tracer.integrator.samples();
     });
@@ -188,17 +261,30 @@ std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
 }
 
 RenderedImage developPartials(const SceneData& data, const View& view,
-                              const std::vector<RayPartial>& parts) {
+                              const std::vector<RayPartial>& parts,
+                              const std::vector<AttributePartial>& attributeParts) {
   const RenderContext context{data, view, Camera(view.camera, view.image.width, view.image.height)};
   Film film(view.image.width, view.image.height);
   const EmitterIntegrator emitter;
   emitter.addChannels(context, film);
   float* property[5];
   for (int c = 0; c < 5; ++c) property[c] = film[kPropertyChannels[c]].data();
+  const std::size_t attributeCount = data.attributes.size();
+  if (attributeParts.size() != parts.size() * attributeCount)
+    throw std::logic_error("developPartials: one part per pixel and attribute");
+  std::vector<float*> attributeChannels;
+  for (const AttributeField& a : data.attributes)
+    for (bool mean : {false, true})
+      attributeChannels.push_back(film[attributeChannel(a.name, mean)].data());
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const PropertySet p = finishPartial(parts[i], view.model.tau, view.phase.enabled());
     const double values[5] = {p.M, p.D, p.I, p.C, p.A};
     for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+    for (std::size_t k = 0; k < attributeCount; ++k) {
+      const AttributeValues a = finishAttribute(parts[i], attributeParts[i * attributeCount + k]);
+      attributeChannels[2 * k][i] = float(a.peak);
+      attributeChannels[2 * k + 1][i] = float(a.mean);
+    }
   }
   return developFilm(context, emitter, film);
 }

@@ -74,7 +74,7 @@ json cameraJson(const CameraDesc& c) {
 
 json channelJson(const ChannelDesc& ch) {
   if (ch.source == ChannelDesc::Source::Constant) return {{"constant", ch.constant}};
-  json out = {{"property", propertyName(ch.property)},
+  json out = {{"property", channelPropertyName(ch)},
               {"invert", ch.invert},
               {"scale", ch.logScale ? "log" : "linear"}};
   if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) out["range"] = {ch.range.lo, ch.range.hi};
@@ -273,6 +273,15 @@ json ViewSession::info() const {
               {"scene", scene_},
               {"maps", mapTables()}};
   const SceneDesc desc = parseScene(scene_, file_);
+  // The attributes' properties (docs/design.md §1b), which may drive a colour channel too.
+  out["attributes"] = json::array();
+  std::vector<std::string> names;
+  if (propertiesOnly())
+    for (const AttributeChannels& a : saved_->properties.attributes) names.push_back(a.name);
+  else
+    for (const AttributeDesc& a : desc.attributes) names.push_back(a.name);
+  for (const std::string& name : names)
+    for (bool mean : {false, true}) out["attributes"].push_back(attributeChannel(name, mean));
   out["mode"] = modeName(desc.mode);
   out["model"] = {{"tau", desc.model.tau}, {"gamma", desc.model.gamma}, {"step", desc.model.step}};
   if (propertiesOnly()) {

@@ -222,6 +222,22 @@ int main(int argc, char** argv) {
     std::printf("    bounded / unbounded = %.2f (target <= 1.3)\n\n", withMesh / render);
     fs::remove(sphere);
 
+    // (f) attributes (docs/design.md §1b): the same view with one and two attributes, grids
+    // of the same file sampled at every sample (the density grid itself, read as raw values).
+    for (int count : {1, 2}) {
+      nlohmann::json attributed = js;
+      for (int k = 0; k < count; ++k)
+        attributed["field"]["attributes"]["a" + std::to_string(k)] = {{"grid", "density"}};
+      const auto attributedScene = sceneFrom(attributed, "bench.json");
+      RenderStats attributedStats;
+      const double t =
+          bestSeconds(repeats, [&] { renderProperties(*attributedScene, {}, &attributedStats); });
+      report(count == 1 ? "(f) same, one attribute" : "    same, two attributes", t,
+             attributedStats);
+      std::printf("    with %d / without = %.2f\n", count, t / render);
+    }
+    std::printf("\n");
+
     for (int size : {256, 512, 1024}) {
       nlohmann::json sized = js;
       sized["image"] = {{"width", size}, {"height", size}};

@@ -227,6 +227,28 @@ try {
   assert.ok(figures.propertiesMaxDifference <= 1);
   assert.equal(await stopViewer(viewer), 0);
   viewer = null;
+
+  // 8. Attributes (docs/design.md §1b): the fire's temperature can drive the hue, re-mapped on
+  // the GPU from the frame's own attribute channels, equal to `fieldray color`.
+  viewer = await startViewer(path.join(sourceDir, 'scenes/fire.json'));
+  const fire = await browser.newPage();
+  const fireRenders = [];
+  fire.on('request', (r) => { if (r.url().endsWith('/api/render')) fireRenders.push(1); });
+  await fire.goto(viewer.page);
+  await fire.evaluate(() => window.fieldrayViewer.ready);
+  await settle(fire);
+  const options = await fire.evaluate(() => [...document.querySelectorAll('#channel-hue .source option')].map((o) => o.value));
+  assert.ok(options.includes('temperature.peak') && options.includes('temperature.mean'), options.join());
+  const fireScene = await clickDownload(fire, '#save-json', 'fire-scene.json');
+  fieldray('render', fireScene, '-q', '-o', 'fire.exr');
+  const m = fireRenders.length;
+  await setControl(fire, '#channel-hue .source', 'temperature.peak');
+  assert.equal(fireRenders.length, m, 'choosing an attribute made a render request');
+  fieldray('color', 'fire.exr', '--set', 'color.hue={"property":"temperature.peak"}', '-o', 'reference-fire.png');
+  figures.attributeMaxDifference = maxDifference(await canvasRgb(fire), readRgb(path.join(outDir, 'reference-fire.png')));
+  assert.ok(figures.attributeMaxDifference <= 1, `attribute hue vs fieldray color: ${figures.attributeMaxDifference}/255`);
+  assert.equal(await stopViewer(viewer), 0);
+  viewer = null;
 } finally {
   await browser.close();
   if (viewer) viewer.child.kill('SIGKILL');

@@ -441,7 +441,9 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
     EXPECT_EQ(test::runFieldray("render " + scene + " -o " + dir.file("out.png"), &err), 2) << name;
     EXPECT_NE(err.find("fieldray: error: "), std::string::npos) << err;
     EXPECT_NE(err.find(name), std::string::npos) << err;
-    EXPECT_NE(err.find("field.file"), std::string::npos) << err;
+    // A missing array is the "array" key's fault, anything else the file's.
+    EXPECT_NE(err.find(name == "noarray.vtu" ? "field.array" : "field.file"), std::string::npos)
+        << err;
     EXPECT_NE(err.find(expect), std::string::npos) << name << ": " << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_FALSE(test::fs::exists(dir.file("out.png")));

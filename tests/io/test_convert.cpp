@@ -4,6 +4,9 @@
 #include <openvdb/openvdb.h>
 #include <zlib.h>
 
+#include <cmath>
+#include <iterator>
+
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "test_util.h"
@@ -193,6 +196,79 @@ TEST(Convert, RawToVdbKeepsValuesAndRendersLikeItsSource) {
   EXPECT_EQ(test::runFieldray("convert " + dir.file("v.vdb") + " " + dir.file("v.vdb"), &err), 2);
   EXPECT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("v.png"), &err),
             2);
+}
+
+// A scene with attributes converts to one VDB with a grid per attribute (raw values, named
+// as the attribute), which renders with `{"grid": …}` attributes, sparse or dense, to the
+// same a.peak and a.mean as the raw sources, and nothing is left beside the output.
+TEST(Convert, AttributesBecomeGridsOfOneVdbThatRenderLikeTheirSources) {
+  TempDir dir;
+  const int n = 14;
+  auto density = [](int i, int j, int k) {
+    const double r2 = (i - 6.5) * (i - 6.5) + (j - 7.2) * (j - 7.2) + (k - 6.1) * (k - 6.1);
+    return r2 < 30 ? std::exp(-r2 / 9) : 0.0;
+  };
+  auto temperature = [](int i, int j, int k) { return 300.0 + 40 * i + 7 * j - 3 * k; };
+  test::writeRawFloat(dir.file("rho.raw"), n, n, n, density);
+  test::writeRawFloat(dir.file("t.raw"), n, n, n, temperature);
+  const nlohmann::json lattice = {{"type", "raw"}, {"dims", {n, n, n}}, {"dtype", "float32"}};
+  nlohmann::json field = lattice;
+  field["file"] = "rho.raw";
+  field["attributes"]["T"] = lattice;
+  field["attributes"]["T"]["file"] = "t.raw";
+  const nlohmann::json view = {
+      {"image", {{"width", 24}, {"height", 20}}}, {"camera", {{"view", "iso"}}}, {"fit", "none"}};
+  nlohmann::json raw = view;
+  raw["field"] = field;
+  raw["field"]["range"] = {0, 1};
+  test::writeText(dir.file("raw.json"), raw.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("raw.json") + " " + dir.file("two.vdb"), &err),
+            0)
+      << err;
+  EXPECT_EQ(
+      std::distance(test::fs::directory_iterator(dir.file("")), test::fs::directory_iterator()), 4)
+      << "rho.raw, t.raw, raw.json and two.vdb only";
+  openvdb::initialize();
+  openvdb::io::File file(dir.file("two.vdb"));
+  file.open();
+  auto t = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid("T"));
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->getConstAccessor().getValue(openvdb::Coord(3, 4, 5)), float(temperature(3, 4, 5)));
+  EXPECT_EQ(t->activeVoxelCount(), openvdb::Index64(n * n * n)) << "no tolerance for attributes";
+  file.close();
+
+  ASSERT_EQ(test::runFieldray("render " + dir.file("raw.json") + " -q -o " + dir.file("a.exr")), 0);
+  ImageMetadata m;
+  const PropertyImage a = readPropertyImage(dir.file("a.exr"), m);
+  ASSERT_EQ(a.attributes.size(), 1u);
+  for (const char* storage : {"sparse", "dense"}) {
+    nlohmann::json vdb = view;
+    vdb["field"] = {{"type", "vdb"},     {"file", "two.vdb"},
+                    {"grid", "density"}, {"storage", storage},
+                    {"range", {0, 1}},   {"attributes", {{"T", {{"grid", "T"}}}}}};
+    test::writeText(dir.file("vdb.json"), vdb.dump());
+    ASSERT_EQ(
+        test::runFieldray("render " + dir.file("vdb.json") + " -q -o " + dir.file("b.exr"), &err),
+        0)
+        << err;
+    const PropertyImage b = readPropertyImage(dir.file("b.exr"), m);
+    ASSERT_EQ(b.attributes.size(), 1u);
+    int covered = 0;
+    for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+      covered += a.A[i] > 0;
+      EXPECT_NEAR(a.attributes[0].peak[i], b.attributes[0].peak[i], 1e-3) << storage << " " << i;
+      EXPECT_NEAR(a.attributes[0].mean[i], b.attributes[0].mean[i], 1e-2) << storage << " " << i;
+    }
+    EXPECT_GT(covered, 50);
+  }
+  // A grid the file does not have is refused naming the attribute's key.
+  nlohmann::json missing = view;
+  missing["field"] = {
+      {"type", "vdb"}, {"file", "two.vdb"}, {"attributes", {{"T", {{"grid", "temperature"}}}}}};
+  test::writeText(dir.file("missing.json"), missing.dump());
+  test::expectRejected("render " + dir.file("missing.json") + " -q -o " + dir.file("c.exr"),
+                       {"two.vdb", "field.attributes.T", "temperature"});
 }
 
 }  // namespace

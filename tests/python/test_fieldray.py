@@ -340,3 +340,51 @@ def test_ctrl_c_interrupts_a_render_promptly():
     timer.join()
     assert elapsed < 3.0, f"the interrupt took {elapsed:.2f} s"
     scene.render(image={"width": 8, "height": 8})  # and the scene still renders
+
+
+def test_attributes_from_arrays_equal_the_cli_and_leave_the_density_alone(tmp_path):
+    # A density and a temperature on the same lattice; the temperature linear in x, so
+    # T.peak is exactly 300 + 50·x at the density's peak (o + D·d, orthographic rays along z).
+    a = blobs()
+    x = np.arange(a.shape[0])[:, None, None] * 0.1 * np.ones_like(a)
+    temperature = 300 + 50 * x
+    view = {"image": {"width": 48, "height": 40}, "camera": {"view": "front"},
+            "color": {"hue": "T.peak", "saturation": 1, "value": "I"}}
+    scene = fieldray.Scene.from_array(a, spacing=0.1, attributes={"T": temperature}, **view)
+    props = scene.render()
+    assert {"T.peak", "T.mean"} <= set(props.channels)
+    plain = fieldray.Scene.from_array(a, spacing=0.1, image=view["image"],
+                                      camera=view["camera"]).render()
+    for c in CHANNELS:  # the density's properties do not change
+        assert np.array_equal(props[c], plain[c]), c
+    covered = props.A > 0
+    assert covered.sum() > 100
+    # Where the density is seen, the temperature it carries lies in the data's range.
+    assert props["T.peak"][covered].min() >= 300 - 1e-3
+    assert props["T.peak"][covered].max() <= 300 + 50 * 3.9 + 1e-3
+    assert np.all(props["T.peak"][~covered] == 0)
+    # The CLI renders the same scene from raw files to the same channels.
+    fields = as_raw_file(props, tmp_path, a)
+    t_raw = tmp_path / "t.raw"
+    np.ascontiguousarray(temperature.transpose(2, 1, 0), dtype="<f4").tofile(t_raw)
+    fields["field"]["attributes"]["T"]["file"] = str(t_raw)
+    truth = cli_render(tmp_path, fields)
+    assert_same_channels(props, truth, CHANNELS + ("T.peak", "T.mean"))
+    # Re-mapped by the attribute without re-tracing, from the saved image too.
+    again = truth.recolor(hue="T.mean")
+    assert again.rgb.shape == truth.rgb.shape
+
+
+def test_bad_attributes_raise_value_error_naming_their_path():
+    a = blobs()
+    with pytest.raises(ValueError, match=r"field\.attributes\.T.*shape"):
+        fieldray.Scene.from_array(a, attributes={"T": a[:-1]})
+    with pytest.raises(ValueError, match=r"field\.attributes\.a-b"):
+        fieldray.Scene.from_array(a, attributes={"a-b": a})
+    corners = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    with pytest.raises(ValueError, match=r"field\.attributes\.T.*one value per node"):
+        fieldray.Scene.from_mesh(corners, np.array([[0, 1, 2, 3]]), np.ones(4),
+                                 attributes={"T": np.ones(3)})
+    scene = fieldray.Scene.from_array(a, attributes={"T": a})
+    with pytest.raises(ValueError, match=r"color\.hue.*U\.peak"):
+        scene.render(color={"hue": "U.peak"})

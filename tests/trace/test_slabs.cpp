@@ -32,19 +32,30 @@ std::pair<double, std::size_t> slabDifference(const json& scene, const std::stri
   const RenderedImage whole = renderImage(*data, view);
   const Decomposition d = decompose(*data, ranks);
   std::vector<std::vector<RayPartial>> parts;
+  const int count = int(data->attributes.size());
+  std::vector<std::vector<AttributePartial>> attributeParts{std::size_t(ranks)};
   for (int r = 0; r < ranks; ++r) {
-    parts.push_back(renderPartials(*data, view, d.slab(r)));
+    parts.push_back(renderPartials(*data, view, d.slab(r), nullptr, &attributeParts[r]));
     std::size_t owned = 0;
     for (const RayPartial& p : parts.back()) owned += !p.empty() && p.Lambda > 0;
     EXPECT_GT(owned, 20u) << "slab " << r << " of " << ranks << " sees density: a real split";
   }
   std::vector<RayPartial> composite(parts[0].size());
+  std::vector<AttributePartial> attributeComposite(composite.size() * count);
   for (std::size_t i = 0; i < composite.size(); ++i) {
     std::vector<RayPartial> ray;
-    for (int r = 0; r < ranks; ++r) ray.push_back(parts[std::size_t(r)][i]);
-    composite[i] = compositeByEntry(ray.data(), ranks, view.model.tau);
+    std::vector<AttributePartial> rayAttributes;
+    for (int r = 0; r < ranks; ++r) {
+      ray.push_back(parts[std::size_t(r)][i]);
+      for (int k = 0; k < count; ++k) rayAttributes.push_back(attributeParts[r][i * count + k]);
+    }
+    composite[i] = compositeByEntry(ray.data(), rayAttributes.data(), ranks, count, view.model.tau,
+                                    attributeComposite.data() + i * count);
+    EXPECT_EQ(composite[i].M, compositeByEntry(ray.data(), ranks, view.model.tau).M);
   }
-  const RenderedImage split = developPartials(*data, view, composite);
+  const RenderedImage split = developPartials(*data, view, composite, attributeComposite);
+  EXPECT_EQ(whole.channels.size(), split.channels.size());
+  EXPECT_EQ(whole.channels.size(), 5u + 2u * count);
   double worst = 0;
   std::size_t differing = 0, covered = 0;
   for (std::size_t c = 0; c < whole.channels.size(); ++c) {
@@ -140,12 +151,25 @@ TEST(Slabs, ADenseGridSplitsExactly) {
   test::writeRawFloat(dir.file("v.raw"), 20, 16, 12, [](int i, int j, int k) {
     return std::sin(0.4 * i) * std::cos(0.3 * j) + 0.05 * k * k;
   });
+  // An attribute on its own, coarser lattice over the same extent (docs/design.md §1b).
+  test::writeRawFloat(dir.file("t.raw"), 11, 9, 7,
+                      [](int i, int j, int k) { return 300 + 40 * i - 25 * j + 3 * k * k; });
   test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(10, 8, 6), 7, 3));
-  json scene = {
-      {"field", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {20, 16, 12}}, {"dtype", "float32"}}},
-      {"camera", {{"view", "iso"}}},
-      {"image", {{"width", 48}, {"height", 40}}},
-      {"model", {{"tau", 3.0}, {"gamma", 2.0}, {"step", 0.37}}}};
+  json scene = {{"field",
+                 {{"type", "raw"},
+                  {"file", "v.raw"},
+                  {"dims", {20, 16, 12}},
+                  {"dtype", "float32"},
+                  {"attributes",
+                   {{"T",
+                     {{"type", "raw"},
+                      {"file", "t.raw"},
+                      {"dims", {11, 9, 7}},
+                      {"dtype", "float32"},
+                      {"spacing", {1.9, 1.875, 11.0 / 6}}}}}}}},
+                {"camera", {{"view", "iso"}}},
+                {"image", {{"width", 48}, {"height", 40}}},
+                {"model", {{"tau", 3.0}, {"gamma", 2.0}, {"step", 0.37}}}};
   scene = withClipAndBound(scene, "ball.obj");
   scene["clip"][0]["point"] = {10, 8, 7};
   for (int ranks : {2, 3}) {
@@ -165,8 +189,16 @@ TEST(Slabs, ATetMeshSplitsExactly) {
     return 1 + 2 * x[0] - x[1] + 0.5 * x[2] * x[2];
   });
   test::writeText(dir.file("m.vtk"), test::legacyVtk(mesh, false));
+  // An attribute on its own finer mesh over the same box (docs/design.md §1b).
+  const test::FemMesh other = test::kuhnMesh({8, 6, 6}, 0.125, Vec3d(0, 0, 0), [](const Vec3d& x) {
+    return 5 - 3 * x[0] + 4 * x[1] * x[2];
+  });
+  test::writeText(dir.file("t.vtk"), test::legacyVtk(other, false));
   test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(0.5, 0.4, 0.4), 0.45, 3));
-  json scene = {{"field", {{"type", "mesh"}, {"file", "m.vtk"}}},
+  json scene = {{"field",
+                 {{"type", "mesh"},
+                  {"file", "m.vtk"},
+                  {"attributes", {{"T", {{"type", "mesh"}, {"file", "t.vtk"}}}}}}},
                 {"camera", {{"view", "iso"}}},
                 {"image", {{"width", 40}, {"height", 36}}},
                 {"model", {{"tau", 2.0}, {"gamma", 3.0}}}};

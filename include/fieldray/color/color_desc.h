@@ -2,6 +2,8 @@
 // drives hue, saturation and value, over which range, through which map.
 #pragma once
 
+#include <string>
+
 #include "fieldray/color/named_maps.h"
 #include "fieldray/math/geometry.h"
 #include "fieldray/model/model_desc.h"
@@ -13,12 +15,18 @@ struct ChannelDesc {
   enum class RangeMode { Image, Fixed, Percentile };
   Source source = Source::Property;
   Property property = Property::M;
+  /// An attribute's property, "name.peak" or "name.mean" (docs/design.md §1b), which then
+  /// drives the channel instead of `property`; empty: `property` does.
+  std::string attribute;
   double constant = 0;  ///< hue in degrees, saturation and value in [0, 1]
   RangeMode rangeMode = RangeMode::Image;
   ValueRange range;  ///< Fixed: property values; Percentile: percentiles in [0, 100]
   bool invert = false;
   bool logScale = false;  ///< x̂ from log x over the range (values <= 0 map to 0)
 };
+
+/// The name of the property that drives a channel: M … A or an attribute's.
+std::string channelPropertyName(const ChannelDesc& ch);
 
 struct ColorDesc {
   ChannelDesc hue, saturation, value;

@@ -19,6 +19,10 @@ struct ColorRanges {
   ValueRange hue, saturation, value;
 };
 
+/// The values of the property that drives `ch` (M … A, or an attribute's); std::logic_error
+/// when the image lacks the attribute (views and the color command check it first).
+const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyImage& image);
+
 ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& image);
 
 /// Interleaved RGB in [0, 1], width × height × 3.

@@ -2,7 +2,9 @@
 // linearly between knots. "hsv" is the paper's hue ramp (the default, color_map.h); the others
 // are written from their published definitions (src/color/named_maps.cpp cites each), not tuned
 // by hand: the perceptually uniform viridis, magma, inferno and cividis, Google's turbo,
-// Moreland's diverging cool-warm, and linear grey.
+// Moreland's diverging cool-warm, linear grey, and blackbody: the emission colour of a black
+// body from 1000 K (x = 0) to 10000 K (x = 1), linear in kelvin, so a hue range of
+// [1000, 10000] gives a temperature in kelvin its own colour.
 #pragma once
 
 #include <optional>
@@ -10,8 +12,8 @@
 
 namespace fieldray {
 
-enum class NamedMap { Hsv, Viridis, Magma, Inferno, Cividis, Turbo, Coolwarm, Grey };
-constexpr int kNamedMapCount = int(NamedMap::Grey) + 1;
+enum class NamedMap { Hsv, Viridis, Magma, Inferno, Cividis, Turbo, Coolwarm, Grey, Blackbody };
+constexpr int kNamedMapCount = int(NamedMap::Blackbody) + 1;
 
 /// The scene file's names, in enum order ("hsv", "viridis", …).
 const char* namedMapName(NamedMap map);

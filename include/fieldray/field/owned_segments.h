@@ -31,6 +31,13 @@ struct RaySlab {
   }
 };
 
+/// The owner test of AttributeSink (model/attribute_integrator.h) for one slab: a segment's
+/// attributes belong to the slab that holds its start, even where OwnedSegments cuts it.
+struct SlabOwner {
+  const RaySlab* slab;
+  bool owns(double t) const { return slab->owns(t); }
+};
+
 /// A sink for marchSpan and the exact paths that forwards only this slab's segments to
 /// `inner` (a PropertyIntegrator). kSplit: split segments at the slab planes (exact cells).
 template <class Inner, bool kSplit>

@@ -44,4 +44,12 @@ struct FieldDesc {
   Vec3d boxMin{-1, -1, -1}, boxMax{1, 1, 1};
 };
 
+/// One entry of `field.attributes` (docs/design.md §1b): a further field sampled on the same
+/// rays, from its raw values. `{"grid": …}` and `{"array": …}` become the density's own
+/// description with that grid or array; a whole field description stands on its own lattice.
+struct AttributeDesc {
+  std::string name;  ///< the key: properties are name.peak and name.mean
+  FieldDesc field;   ///< field.path is the entry's JSON path (field.attributes.name)
+};
+
 }  // namespace fieldray

@@ -111,6 +111,17 @@ class PowerFunction {
   int halfInteger_;
 };
 
+/// ∫ ρ^γ over a segment of length h on which ρ is linear from a to b (aG1 = a^(γ+1), bG1 =
+/// b^(γ+1)): h (bG1 − aG1) / ((γ+1)(b − a)); near b = a the difference quotient cancels, and
+/// the trapezoid of ρ^γ is exact to O((b−a)²).
+[[gnu::always_inline]] inline double segmentLambda(double h, double a, double b, double aG1,
+                                                   double bG1, double gamma) {
+  const double diff = b - a, scale = a > b ? a : b;
+  if (std::abs(diff) > 1e-6 * scale) return h * (bG1 - aG1) / ((gamma + 1) * diff);
+  const double aG = a > 0 ? aG1 / a : 0, bG = b > 0 ? bG1 / b : 0;
+  return 0.5 * h * (aG + bG);
+}
+
 /// Accumulates PropertySet over linear segments. One instance per thread; reset per ray.
 class PropertyIntegrator {
  public:
@@ -154,16 +165,7 @@ class PropertyIntegrator {
     const double rhoG1 = powG1_(rho);
     if (h > 0) {
       const double a = rho_, b = rho;
-      // ∫ ρ^γ over the segment: h (b^(γ+1) − a^(γ+1)) / ((γ+1)(b − a)); near b = a the
-      // difference quotient cancels, and the trapezoid of ρ^γ is exact to O((b−a)²).
-      double lambda;
-      const double diff = b - a, scale = a > b ? a : b;
-      if (std::abs(diff) > 1e-6 * scale) {
-        lambda = h * (rhoG1 - rhoG1_) / ((gamma_ + 1) * diff);
-      } else {
-        const double aG = a > 0 ? rhoG1_ / a : 0, bG = b > 0 ? rhoG1 / b : 0;
-        lambda = 0.5 * h * (aG + bG);
-      }
+      const double lambda = segmentLambda(h, a, b, rhoG1_, rhoG1, gamma_);
       if (withPhase_) {
         const double t1 = transmittance_ * std::exp(-tau_ * lambda);
         p_.I += 0.5 * (j_ + j) * (transmittance_ - t1) / tau_;
@@ -193,6 +195,10 @@ class PropertyIntegrator {
   /// Samples taken since construction (all rays), for throughput figures.
   unsigned long long samples() const { return samples_; }
   double lastT() const { return t_; }
+  /// The running peak M and Λ (attribute_integrator.h follows them).
+  double peakValue() const { return p_.M; }
+  double peakT() const { return p_.D; }
+  double lambda() const { return p_.Lambda; }
 
   /// The sums so far, as one part of the ray.
   RayPartial partial() const {
@@ -208,6 +214,7 @@ class PropertyIntegrator {
   }
   PropertySet finish() const { return finishPartial(partial(), tau_, withPhase_); }
   double tau() const { return tau_; }
+  double gamma() const { return gamma_; }
   bool withPhase() const { return withPhase_; }
 
  private:

@@ -18,12 +18,14 @@ namespace fieldray {
 /// The field of desc read from its files, in its data's own world (not yet fitted).
 Field loadField(const FieldDesc& desc);
 
-/// Opens the data files of desc and builds the loaded part.
+/// Opens the data files of desc (the field and its attributes) and builds the loaded part.
 std::shared_ptr<const SceneData> loadSceneData(const SceneDesc& desc);
 
-/// The loaded part of desc around a field that is already in memory (in its data's own world,
-/// not yet fitted): the Python module's arrays. desc.field only names it in errors.
-std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field);
+/// The loaded part of desc around a field and attribute fields that are already in memory (in
+/// their data's own world, not yet fitted): the Python module's arrays. `attributes` holds one
+/// field per desc.attributes entry, in order; desc.field and desc.attributes name them in errors.
+std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field field,
+                                                std::vector<Field> attributes = {});
 
 /// The keys of the `field` block that are view keys: they change ρ, not the loaded data.
 inline constexpr const char* kFieldViewKeys[] = {"range", "transfer"};

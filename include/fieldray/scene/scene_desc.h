@@ -64,6 +64,7 @@ struct SceneDesc {
   std::string folder;     ///< relative paths resolve against it
   nlohmann::json source;  ///< the scene after --set overrides (written as image metadata)
   FieldDesc field;
+  std::vector<AttributeDesc> attributes;  ///< field.attributes, in name order
   Fit fit = Fit::Unit;
   CameraDesc camera;
   ImageDesc image;

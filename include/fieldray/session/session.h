@@ -48,8 +48,10 @@ class Session {
   /// A scene given as JSON; `file` names it in errors and anchors its relative paths.
   static std::unique_ptr<Session> fromJson(nlohmann::json scene, std::string file);
   /// A scene whose field is given in memory (arrays): its `field` block describes the field
-  /// and only its view keys (range, transfer) may change.
-  static std::unique_ptr<Session> fromField(nlohmann::json scene, std::string file, Field field);
+  /// and only its view keys (range, transfer) may change. `attributes`: one field per entry
+  /// of the block's `attributes`, in order (docs/design.md §1b).
+  static std::unique_ptr<Session> fromField(nlohmann::json scene, std::string file, Field field,
+                                            std::vector<Field> attributes = {});
 
   /// The scene of a quick look at a data file (what open() makes of one).
   static nlohmann::json quickLookScene(const std::string& dataFile);
@@ -85,6 +87,7 @@ class Session {
   std::string file_;
   bool quickLook_ = false;
   std::shared_ptr<const Field> given_;  ///< arrays: copied into each load
+  std::shared_ptr<const std::vector<Field>> givenAttributes_;
   std::mutex mutex_;
   std::shared_ptr<const SceneData> data_;
 };

@@ -24,6 +24,12 @@ class Film {
   /// Adds channel `name`, every pixel `fill`; std::logic_error if it exists.
   std::vector<float>& add(const std::string& name, float fill = 0);
   bool has(const std::string& name) const { return find(name) != nullptr; }
+  /// The channels' names, in the order they were added.
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& channel : channels_) out.push_back(channel.first);
+    return out;
+  }
   /// The channel `name`; std::logic_error if the film has none.
   std::vector<float>& operator[](const std::string& name);
   const std::vector<float>& operator[](const std::string& name) const;
@@ -40,8 +46,8 @@ class Film {
   std::vector<std::pair<std::string, std::vector<float>>> channels_;
 };
 
-/// The emitter's channels (M, D, I, C, A, and surface.W/T/R/G/B when present) moved out of
-/// a film.
+/// The emitter's channels (M, D, I, C, A, surface.W/T/R/G/B when present, and every
+/// attribute's name.peak and name.mean) moved out of a film.
 PropertyImage propertiesFromFilm(Film& film);
 
 }  // namespace fieldray

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fieldray/io/image/image_io.h"
+#include "fieldray/model/attribute_integrator.h"
 #include "fieldray/model/integrator.h"
 #include "fieldray/trace/film.h"
 #include "fieldray/trace/render_inputs.h"
@@ -56,13 +57,18 @@ struct OwnedSlab {
 };
 
 /// The emitter's part of every pixel's ray that `slab` owns (row-major, width × height); the
-/// parts of all slabs composite (compositeFrontToBack) to the whole rays.
+/// parts of all slabs composite (compositeFrontToBack) to the whole rays. With
+/// `attributeParts`: also the attributes' parts (docs/design.md §1b), pixel-major, one per
+/// attribute of data (compositeAttributes joins them).
 std::vector<RayPartial> renderPartials(const SceneData& data, const View& view,
-                                       const OwnedSlab& slab, RenderStats* stats = nullptr);
+                                       const OwnedSlab& slab, RenderStats* stats = nullptr,
+                                       std::vector<AttributePartial>* attributeParts = nullptr);
 
-/// The emitter's image (as renderImage makes it) from every pixel's composite part.
+/// The emitter's image (as renderImage makes it) from every pixel's composite part and, when
+/// data has attributes, their composite parts (pixel-major, as renderPartials gives them).
 RenderedImage developPartials(const SceneData& data, const View& view,
-                              const std::vector<RayPartial>& parts);
+                              const std::vector<RayPartial>& parts,
+                              const std::vector<AttributePartial>& attributeParts = {});
 
 /// A surface mode's share of one slab (threshold; slices without the emitter): the image
 /// renderImage makes, with a hit (A = 1, Z = t) only where the slab owns it (the first crossing

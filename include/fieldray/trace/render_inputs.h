@@ -38,8 +38,15 @@ struct SurfaceStyle {
   Vec3d color{0, 0, 0};
 };
 
+/// A further field on the same rays (docs/design.md §1b): raw values, in the fitted world.
+struct AttributeField {
+  std::string name;
+  Field field;
+};
+
 struct SceneData {
   Field field;                              ///< in the fitted world
+  std::vector<AttributeField> attributes;   ///< field.attributes, in name order
   std::unique_ptr<BoundaryScene> boundary;  ///< mesh 0: the extent; then the bounding meshes
   std::vector<SurfaceStyle> surfaces;       ///< per boundary mesh
   bool drawsSurfaces = false;

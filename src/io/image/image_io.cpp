@@ -67,6 +67,10 @@ std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
     out.push_back({kSurfaceChannels[3], &image.surfaceG});
     out.push_back({kSurfaceChannels[4], &image.surfaceB});
   }
+  for (const AttributeChannels& a : image.attributes) {
+    out.push_back({attributeChannel(a.name, false), &a.peak});
+    out.push_back({attributeChannel(a.name, true), &a.mean});
+  }
   return out;
 }
 
@@ -335,6 +339,21 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
       image.surfaceG[i] = px[surface[3]];
       image.surfaceB[i] = px[surface[4]];
     }
+  }
+  // Attributes (docs/design.md §1b): every name.peak that has its name.mean.
+  for (const std::string& name : spec.channelNames) {
+    const std::string attribute = attributeOfPeakChannel(name);
+    if (attribute.empty()) continue;
+    const int peak = channelIndex(name.c_str()),
+              mean = channelIndex(attributeChannel(attribute, true).c_str());
+    if (mean < 0) continue;
+    AttributeChannels a{attribute, std::vector<float>(image.pixelCount()),
+                        std::vector<float>(image.pixelCount())};
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+      a.peak[i] = pixels[i * spec.channels + peak];
+      a.mean[i] = pixels[i * spec.channels + mean];
+    }
+    image.attributes.push_back(std::move(a));
   }
   metadata = std::move(spec.strings);
   return image;

@@ -113,4 +113,25 @@ VdbWritten convertMesh(const TetMeshField& field, const VdbWrite& write) {
   return finishAndWrite(made, write);
 }
 
+void mergeFiles(const std::vector<std::string>& parts, const std::string& output,
+                const std::string& outputName, bool half) {
+  initializeOpenVdb();
+  openvdb::GridPtrVec grids;
+  try {
+    for (const std::string& part : parts) {
+      openvdb::io::File in(part);
+      in.open(false);
+      const openvdb::GridPtrVecPtr read = in.getGrids();
+      // The half-float choice again: a grid read back keeps it as metadata only.
+      for (const openvdb::GridBase::Ptr& grid : *read) grid->setSaveFloatAsHalf(half);
+      grids.insert(grids.end(), read->begin(), read->end());
+    }
+    openvdb::io::File(output).write(grids);
+  } catch (const openvdb::Exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(output, ec);
+    throw InputError(outputName, "", std::string("cannot write VDB: ") + e.what());
+  }
+}
+
 }  // namespace fieldray::vdb

@@ -30,5 +30,8 @@ void checkLevelSet(const std::string& file, bool fog);
 VdbWritten convertRaw(const FieldDesc& raw, const VdbWrite& write);
 VdbWritten convertDense(GridField& field, const VdbWrite& write);
 VdbWritten convertMesh(const TetMeshField& field, const VdbWrite& write);
+/// VdbModule::mergeFiles (vdb_convert.cpp).
+void mergeFiles(const std::vector<std::string>& parts, const std::string& output,
+                const std::string& outputName, bool half);
 
 }  // namespace fieldray::vdb

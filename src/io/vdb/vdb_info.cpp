@@ -24,6 +24,12 @@ void describeFile(const std::string& path, std::string& text) {
     openvdb::io::File file(path);
     file.open(false);
     out << path << ": OpenVDB file, version " << file.version() << "\n";
+    int floatGrids = 0;
+    for (auto it = file.beginName(); it != file.endName(); ++it)
+      floatGrids += file.readGridMetadata(*it)->isType<openvdb::FloatGrid>();
+    if (floatGrids > 1)
+      out << "  attributes    each float grid can be the field (field.grid) or an attribute "
+             "beside it: \"attributes\": {\"NAME\": {\"grid\": \"GRID\"}}\n";
     for (auto it = file.beginName(); it != file.endName(); ++it) {
       // Only float grids were checked to the last byte (vdb_check.h), and only they render.
       const openvdb::GridBase::Ptr header = file.readGridMetadata(*it);

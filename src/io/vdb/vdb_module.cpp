@@ -65,6 +65,10 @@ class OpenVdbModule final : public VdbModule {
                         VdbWritten& out) const override {
     return guarded([&] { out = vdb::convertMesh(field, write); });
   }
+  VdbStatus mergeFiles(const std::vector<std::string>& parts, const std::string& file,
+                       const std::string& outputName, bool half) const override {
+    return guarded([&] { vdb::mergeFiles(parts, file, outputName, half); });
+  }
 };
 
 }  // namespace

@@ -46,6 +46,11 @@ def _to_json(value: Any) -> str:
     return json.dumps(value, default=plain, allow_nan=False)
 
 
+def _attributes(attributes: Optional[Dict[str, Any]]) -> Dict[str, Any]:
+    """Attribute arrays by name, in name order (the order a scene's JSON object keeps)."""
+    return {str(k): attributes[k] for k in sorted(attributes, key=str)} if attributes else {}
+
+
 def _folder(folder: Optional[PathLike]) -> str:
     return "" if folder is None else os.fspath(folder)
 
@@ -179,7 +184,8 @@ class Scene:
     @classmethod
     def from_array(cls, array, *, spacing: Union[float, Sequence[float]] = 1.0,
                    origin: Sequence[float] = (0.0, 0.0, 0.0), axes: str = "xyz",
-                   folder: Optional[PathLike] = None, **scene: Any) -> "Scene":
+                   folder: Optional[PathLike] = None,
+                   attributes: Optional[Dict[str, Any]] = None, **scene: Any) -> "Scene":
         """A scene of a 3-D numpy array sampled on a lattice (trilinear between samples).
 
         ``axes="xyz"``: ``array[i, j, k]`` is the sample at x = origin + i·spacing (and j, k
@@ -190,23 +196,26 @@ class Scene:
         finite; then later changes to it show in later renders, while the default
         normalisation keeps the range it had here. Otherwise one float32 copy is made, with
         NaN and -inf read as the finite minimum and +inf as the maximum, as raw files are.
-        Other keyword arguments are scene blocks (``image=``, ``camera=``, ``model=``,
-        ``field={"range": [lo, hi]}`` …).
+        ``attributes={"T": t, …}``: further arrays of the same shape on the same lattice, each
+        an attribute (its properties ``"T.peak"`` and ``"T.mean"`` are channels of every render
+        and can drive a colour channel, ``color={"hue": "T.peak"}``). Other keyword arguments
+        are scene blocks (``image=``, ``camera=``, ``model=``, ``field={"range": [lo, hi]}`` …).
         """
         h = (spacing,) * 3 if isinstance(spacing, (int, float)) else tuple(spacing)
         return cls._wrap(_core.SceneHandle.from_array(
             array, axes, [float(v) for v in h], [float(v) for v in origin], _to_json(scene),
-            _folder(folder)))
+            _folder(folder), _attributes(attributes)))
 
     @classmethod
     def from_mesh(cls, points, tets, values, *, folder: Optional[PathLike] = None,
-                  **scene: Any) -> "Scene":
+                  attributes: Optional[Dict[str, Any]] = None, **scene: Any) -> "Scene":
         """A scene of a linear tetrahedral mesh: ``points`` (N, 3) node coordinates, ``tets``
         (M, 4) node indices (either orientation), ``values`` (N,) one scalar per node. The
-        field is exact on every tet, as for mesh files. Keyword arguments as for
+        field is exact on every tet, as for mesh files. ``attributes``: further (N,) arrays of
+        node values, as for :meth:`from_array`. Other keyword arguments as for
         :meth:`from_array`."""
         return cls._wrap(_core.SceneHandle.from_mesh(points, tets, values, _to_json(scene),
-                                                     _folder(folder)))
+                                                     _folder(folder), _attributes(attributes)))
 
     @property
     def scene(self) -> Dict[str, Any]:

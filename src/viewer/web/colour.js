@@ -113,7 +113,10 @@
       return table ? mapColour(table, h / 360, s, v) : hsvToRgb(h, s, v);
     };
     const ticks = [0, 0.25, 0.5, 0.75, 1].map((f) => [f, inUnits(valueAt(f))]);
-    return { role, caption: captions[ch.property] + ' → ' + role, ticks, colourAt };
+    // An attribute's property (name.peak, name.mean) is in the attribute's raw units.
+    const caption = captions[ch.property] ||
+      ch.property + (ch.property.endsWith('.mean') ? ' (light-weighted mean)' : " (at the density's peak)");
+    return { role, caption: caption + ' → ' + role, ticks, colourAt };
   }
 
   /// A legend tick's label: three significant digits, in exponent form below 1e-3 and from

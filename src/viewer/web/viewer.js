@@ -217,16 +217,17 @@
   in vec2 corner; void main() { gl_Position = vec4(corner, 0.0, 1.0); }`;
   const FRAGMENT = `#version 300 es
   precision highp float; precision highp int; precision highp sampler2D;
-  uniform sampler2D M, D, I, C, A, surfaceW, surfaceT, R, G, B, mapTable;
+  uniform sampler2D M, D, I, C, A, surfaceW, surfaceT, R, G, B, mapTable, Hsrc, Ssrc, Vsrc;
   uniform int mapCount, mode; uniform bool xrayInvert, hasSurfaces;
   uniform vec2 canvasSize;
-  uniform ivec4 source;    // per H, S, V: property index 0..4, or -1 for a constant
+  uniform ivec4 source;    // per H, S, V: its own source texture (0, 1, 2), or -1 for a constant
   uniform vec3 lo, hi, constant; uniform bvec3 invertX, logX;
   uniform vec2 hueDegrees; uniform vec3 background;
   out vec4 colour;
+  // Each channel reads the property that drives it (M … A or an attribute's, docs/design.md §1b)
+  // from a texture of its own, uploaded when the property changes.
   float property(ivec2 p, int k) {
-    return k == 0 ? texelFetch(M, p, 0).r : k == 1 ? texelFetch(D, p, 0).r : k == 2 ? texelFetch(I, p, 0).r
-         : k == 3 ? texelFetch(C, p, 0).r : texelFetch(A, p, 0).r;
+    return k == 0 ? texelFetch(Hsrc, p, 0).r : k == 1 ? texelFetch(Ssrc, p, 0).r : texelFetch(Vsrc, p, 0).r;
   }
   float normalized(int c, float x) {
     float n, l = lo[c], h = hi[c];
@@ -297,7 +298,7 @@
   gl.vertexAttribPointer(corner, 2, gl.FLOAT, false, 0, 0);
   const u = (name) => gl.getUniformLocation(program, name);
   // One R32F texture per channel (uploaded straight from the frame's arrays), and the map's.
-  const TEXTURES = ['M', 'D', 'I', 'C', 'A', 'surfaceW', 'surfaceT', 'R', 'G', 'B', 'mapTable'];
+  const TEXTURES = ['M', 'D', 'I', 'C', 'A', 'surfaceW', 'surfaceT', 'R', 'G', 'B', 'mapTable', 'Hsrc', 'Ssrc', 'Vsrc'];
   const textures = TEXTURES.map((name, unit) => {
     const t = gl.createTexture();
     gl.activeTexture(gl.TEXTURE0 + unit);
@@ -314,6 +315,17 @@
     gl.texImage2D(gl.TEXTURE_2D, 0, internal, width, height, 0, format, gl.FLOAT, values);
   }
   let uploadedMap = '';
+  let uploadedSources = ['', '', ''];
+  /// The channels' source textures: the property each of H, S, V reads, uploaded on change.
+  function uploadSources(chans) {
+    ['Hsrc', 'Ssrc', 'Vsrc'].forEach((name, k) => {
+      const c = chans[k];
+      if ('constant' in c || uploadedSources[k] === c.property) return;
+      const values = frame.channel[c.property] || new Float32Array(frame.width * frame.height);
+      upload(name, frame.width, frame.height, values);
+      uploadedSources[k] = c.property;
+    });
+  }
   function uploadMap() {
     if (uploadedMap === color.map) return;
     uploadedMap = color.map;
@@ -329,6 +341,7 @@
     const sources = { M: ch.M, D: ch.D, I: ch.I, C: ch.C, A: ch.A, surfaceW: ch['surface.W'], surfaceT: ch['surface.T'],
                       R: ch.R || ch['surface.R'], G: ch.G || ch['surface.G'], B: ch.B || ch['surface.B'] };
     for (const [name, values] of Object.entries(sources)) upload(name, f.width, f.height, values || zero);
+    uploadedSources = ['', '', ''];
     drawColour();
   }
 
@@ -346,7 +359,8 @@
     gl.uniform1i(u('hasSurfaces'), !!frame.channel['surface.W']);
     gl.uniform1i(u('mapCount'), info.maps[color.map] ? info.maps[color.map].length : 0);
     gl.uniform2f(u('canvasSize'), canvas.width, canvas.height);
-    gl.uniform4i(u('source'), ...chans.map((c) => ('constant' in c ? -1 : C.PROPS.indexOf(c.property))), 0);
+    uploadSources(chans);
+    gl.uniform4i(u('source'), ...chans.map((c, k) => ('constant' in c ? -1 : k)), 0);
     gl.uniform3f(u('lo'), ...rs.map((r) => r[0]));
     gl.uniform3f(u('hi'), ...rs.map((r) => r[1]));
     gl.uniform3f(u('constant'), ...chans.map((c) => ('constant' in c ? c.constant : 0)));
@@ -441,6 +455,12 @@
     node.id = 'channel-' + role;
     node.querySelector('legend').textContent = role;
     const q = (cls) => node.querySelector('.' + cls);
+    for (const name of info.attributes || []) {  // attributes' properties, before "constant"
+      const option = document.createElement('option');
+      option.value = name;
+      option.textContent = name;
+      q('source').insertBefore(option, q('source').querySelector('option[value="constant"]'));
+    }
     const ch = () => color[role];
     const show = () => {
       const c = ch(), isConstant = 'constant' in c;

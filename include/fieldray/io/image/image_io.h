@@ -35,7 +35,8 @@ struct NamedChannel {
   const std::vector<float>* values;
 };
 
-/// The channels of a property image: M, D, I, C, A, and surface.W/T/R/G/B when drawn.
+/// The channels of a property image: M, D, I, C, A, surface.W/T/R/G/B when drawn, and each
+/// attribute's name.peak and name.mean.
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
 
 /// The image attribute that counts the legend's rows below the data (when there is one).
@@ -61,7 +62,8 @@ std::vector<unsigned char> toEightBit(const std::vector<float>& rgb);
 /// An interleaved RGB image as the bytes of a PNG file (a notebook's inline image).
 std::vector<unsigned char> encodePng(int width, int height, const std::vector<float>& rgb);
 
-/// Reads the M,D,I,C,A channels and the metadata of an `.exr` written by writeImage.
+/// Reads the M,D,I,C,A channels (with the surface and attribute channels that are there) and
+/// the metadata of an `.exr` written by writeImage.
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata);
 
 }  // namespace fieldray

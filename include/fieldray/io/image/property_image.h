@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "fieldray/model/model_desc.h"
@@ -16,6 +17,26 @@ inline constexpr const char* kPropertyChannels[5] = {"M", "D", "I", "C", "A"};
 inline constexpr const char* kSurfaceChannels[5] = {"surface.W", "surface.T", "surface.R",
                                                     "surface.G", "surface.B"};
 
+/// The channel of an attribute's property (docs/design.md §1b): "name.peak" or "name.mean".
+inline std::string attributeChannel(const std::string& name, bool mean) {
+  return name + (mean ? ".mean" : ".peak");
+}
+
+/// The attribute whose name.peak channel `channel` is, or "" when it is no such channel.
+inline std::string attributeOfPeakChannel(const std::string& channel) {
+  const std::string suffix = ".peak";
+  if (channel.size() <= suffix.size() ||
+      channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return "";
+  return channel.substr(0, channel.size() - suffix.size());
+}
+
+/// One attribute's two properties, planar like the rest.
+struct AttributeChannels {
+  std::string name;
+  std::vector<float> peak, mean;
+};
+
 struct PropertyImage {
   int width = 0, height = 0;
   std::vector<float> M, D, I, C, A;
@@ -24,6 +45,8 @@ struct PropertyImage {
   /// is the weight the surfaces leave the field's light, surfaceT their total transmittance
   /// and surfaceR/G/B their own premultiplied colour.
   std::vector<float> surfaceW, surfaceT, surfaceR, surfaceG, surfaceB;
+  /// The attributes' properties (docs/design.md §1b), in the scene's order; empty when none.
+  std::vector<AttributeChannels> attributes;
 
   PropertyImage() = default;
   PropertyImage(int w, int h)
@@ -46,6 +69,14 @@ struct PropertyImage {
     surfaceR.assign(M.size(), 0);
     surfaceG.assign(M.size(), 0);
     surfaceB.assign(M.size(), 0);
+  }
+  /// The channel of an attribute property "name.peak" / "name.mean"; null when there is none.
+  const std::vector<float>* attributeProperty(const std::string& property) const {
+    for (const AttributeChannels& a : attributes) {
+      if (property == attributeChannel(a.name, false)) return &a.peak;
+      if (property == attributeChannel(a.name, true)) return &a.mean;
+    }
+    return nullptr;
   }
   const std::vector<float>& channel(Property p) const {
     switch (p) {

@@ -83,6 +83,10 @@ class VdbModule {
   /// convert from a tet-mesh field finalized in its own world, at write.voxelSize.
   virtual VdbStatus convertMesh(const TetMeshField& field, const VdbWrite& write,
                                 VdbWritten& out) const = 0;
+  /// convert with attributes: the grids of `parts` (files convert wrote, one grid each), in
+  /// order, written together into `file`; `outputName` names the output in errors.
+  virtual VdbStatus mergeFiles(const std::vector<std::string>& parts, const std::string& file,
+                               const std::string& outputName, bool half) const = 0;
 };
 
 /// The module's entry point, `extern "C" const VdbModule* fieldray_vdb_module(const char*
