@@ -130,6 +130,7 @@ class AttributeSink {
   /// Clears the sums for a new ray (the base is reset by its owner).
   void reset() {
     for (int k = 0; k < count_; ++k) parts_[k] = AttributePartial{};
+    transmittance_ = 1, lambdaSeen_ = 0;
   }
   const AttributePartial* parts() const { return parts_; }
 
@@ -155,8 +156,13 @@ class AttributeSink {
       // ∫ e^(−τΛ) ρ^γ over the segment, seen through the part's Λ at its start.
       const double dLambda = segmentLambda(t - t_, rho_, rho, rhoG1_, rhoG1, gamma_);
       if (dLambda > 0) {
-        const double w = 0.5 * (j_ + j) * std::exp(-tau_ * lambdaBefore) *
-                         (tau_ > 0 ? -std::expm1(-tau_ * dLambda) / tau_ : dLambda);
+        // e^(−τΛ0) carried from the last segment (one expm1 a sample); recomputed where the
+        // base's Λ moved without this sink (a slab's pieces it did not count).
+        if (lambdaBefore != lambdaSeen_) transmittance_ = std::exp(-tau_ * lambdaBefore);
+        const double e = tau_ > 0 ? std::expm1(-tau_ * dLambda) : 0;
+        const double w = 0.5 * (j_ + j) * transmittance_ * (tau_ > 0 ? -e / tau_ : dLambda);
+        transmittance_ *= 1 + e;
+        lambdaSeen_ = lambdaBefore + dLambda;
         for (int k = 0; k < count_; ++k) {
           const bool a = std::isfinite(f_[k]), b = std::isfinite(f[k]);
           if (!a && !b) continue;
@@ -202,6 +208,7 @@ class AttributeSink {
   PowerFunction powG1_;
   Owner owner_;
   double t_ = 0, rho_ = 0, rhoG1_ = 0, j_ = 1;
+  double transmittance_ = 1, lambdaSeen_ = 0;  ///< e^(−τΛ) at Λ = lambdaSeen_
   double f_[kMaxAttributes] = {};
   AttributePartial parts_[kMaxAttributes];
 };
