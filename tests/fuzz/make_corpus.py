@@ -127,6 +127,10 @@ charges = '{"field": {"type": "charges", "charges": [{"position": [0, 0, 0], "ch
 put("scene", "set.json", charges % "emitter" + '\n--set camera.view="iso"')
 put("scene", "threshold.json", charges % "threshold" + '\n--set threshold.value=0.5')
 put("scene", "xray.json", charges % "xray")
+# Attributes (an analytic field of its own on the same rays) driving the hue.
+put("scene", "attributes.json", '{"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}], '
+    '"attributes": {"q": {"type": "charges", "charges": [{"position": [0.5, 0, 0], "charge": -1}]}}}, '
+    '"color": {"hue": "q.peak", "value": "q.mean"}}')
 
 # Viewer requests: Host, Origin ("-": none), token, "METHOD PATH", then the body.
 token = "0123456789abcdef0123456789abcdef"
