@@ -184,8 +184,7 @@ int runInfo(const std::string& file) {
     printPropertyImage(file);
     return 0;
   }
-  if (ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".gltf" || ext == ".glb" ||
-      ext == ".off") {
+  if (isSurfaceMeshFile(file)) {
     printSurfaceMesh(file);
     return 0;
   }
@@ -193,8 +192,8 @@ int runInfo(const std::string& file) {
   if (!format)
     throw InputError(file, "",
                      "unsupported format \"" + ext + "\" (info reads " + knownExtensions() +
-                         ", scene .json, property images .exr and surface meshes .obj, .ply, "
-                         ".stl, .gltf, .glb, .off)");
+                         ", scene .json, property images .exr and surface meshes " +
+                         kSurfaceMeshExtensions + ")");
   FieldDesc desc;
   desc.file = file;
   switch (format->format) {

@@ -41,6 +41,13 @@ std::optional<FormatInfo> formatOfFile(const std::string& path) {
   return std::nullopt;
 }
 
+bool isSurfaceMeshFile(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  for (const char* mesh : {".obj", ".ply", ".stl", ".gltf", ".glb", ".off"})
+    if (ext == mesh) return true;
+  return false;
+}
+
 std::string knownExtensions() {
   std::string list;
   for (const Row& row : kFormats) list += (list.empty() ? "" : ", ") + std::string(row.extension);

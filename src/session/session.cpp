@@ -1,9 +1,11 @@
 #include "fieldray/session/session.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "fieldray/io/formats.h"
@@ -65,6 +67,23 @@ json Session::quickLookScene(const std::string& dataFile) {
 
 std::unique_ptr<Session> Session::open(const std::string& path) {
   const bool quickLook = lowerExtension(path) != ".json" && formatOfFile(path);
+  // Neither a data file by its name nor a scene by its first character: say what it is rather
+  // than "invalid JSON" (a surface mesh, a manifest).
+  if (!quickLook && lowerExtension(path) != ".json") {
+    if (isSurfaceMeshFile(path))
+      throw InputError(path, "",
+                       "is a surface mesh, not a field or a scene: it can bound a field "
+                       "(\"bounds\": [{\"mesh\": \"" +
+                           std::filesystem::path(path).filename().string() + "\"}])");
+    std::ifstream in(path, std::ios::binary);
+    char first = 0;
+    while (in.get(first) && std::isspace(static_cast<unsigned char>(first))) {
+    }
+    if (in && first != '{')
+      throw InputError(
+          path, "",
+          "is neither a scene (.json) nor a data file fieldray reads (" + knownExtensions() + ")");
+  }
   auto s = fromJson(quickLook ? quickLookScene(path) : readJsonFile(path), path);
   s->quickLook_ = quickLook;
   return s;

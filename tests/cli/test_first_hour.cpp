@@ -93,6 +93,22 @@ TEST(QuickLook, BadShorthandsAreOneLineErrors) {
   EXPECT_FALSE(test::fs::exists(dir.file("x.png")));
 }
 
+// A file that is neither a scene nor a data file says what it is, not "invalid JSON".
+TEST(QuickLook, ASurfaceMeshOrAnotherFileIsNamedForWhatItIs) {
+  TempDir dir;
+  test::writeText(dir.file("bunny.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  test::writeText(dir.file("MANIFEST.tsv"), "file\tsize\nsmoke.vdb\t123\n");
+  test::expectRejected("render " + dir.file("bunny.obj") + " -o " + dir.file("x.png"),
+                       {"bunny.obj", "surface mesh", "bounds"});
+  test::expectRejected("render " + dir.file("MANIFEST.tsv") + " -o " + dir.file("x.png"),
+                       {"MANIFEST.tsv", "neither a scene", ".vdb"});
+  // A scene by its content still renders whatever its name.
+  test::writeText(dir.file("scene.txt"),
+                  R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+                      "image": {"width": 16, "height": 16}})");
+  EXPECT_EQ(runFieldray("render " + dir.file("scene.txt") + " -q -o " + dir.file("x.png")), 0);
+}
+
 }  // namespace
 }  // namespace fieldray
 

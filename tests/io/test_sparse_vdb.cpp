@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -201,6 +202,38 @@ TEST(SparseVdb, TruncatedAndDamagedFilesExitTwo) {
   }
   std::string err;
   EXPECT_EQ(test::runFieldray("info " + whole, &err), 0) << err;
+}
+
+// A field without "grid" reads "density" when the file has it (Houdini's and Blender's caches
+// put empty grids such as color_b before it), else the first float grid with active voxels.
+TEST(SparseVdb, WithoutAGridNameTheDensityOrTheFirstNonEmptyGridIsRead) {
+  TempDir dir;
+  auto empty = [](const std::string& name) {
+    auto g = openvdb::FloatGrid::create(0.0f);
+    g->setName(name);
+    return g;
+  };
+  auto smoke = blobGrid();
+  const std::string cache = dir.file("cache.vdb");
+  openvdb::io::File(cache).write({empty("color_b"), empty("color_g"), smoke, empty("flame")});
+  auto render = [&](const std::string& file, const std::string& grid) {
+    json scene = vdbScene(file);
+    if (!grid.empty()) scene["field"]["grid"] = grid;
+    return renderProperties(*buildScene(parseScene(scene, dir.file("scene.json"))));
+  };
+  const PropertyImage named = render(cache, "density"), chosen = render(cache, "");
+  EXPECT_EQ(named.A, chosen.A);
+  EXPECT_GT(*std::max_element(chosen.A.begin(), chosen.A.end()), 0.1f);
+  // No "density": the first grid with active voxels, not the empty ones before it.
+  smoke->setName("smoke");
+  const std::string other = dir.file("other.vdb");
+  openvdb::io::File(other).write({empty("color_b"), smoke});
+  EXPECT_EQ(render(other, "").A, named.A);
+  // The quick look of the cache renders (it once failed on color_b's missing voxels).
+  std::string err;
+  EXPECT_EQ(test::runFieldray("render " + cache + " -q --size 32x24 -o " + dir.file("q.png"), &err),
+            0)
+      << err;
 }
 
 }  // namespace

@@ -28,4 +28,10 @@ std::optional<FormatInfo> formatOfFile(const std::string& path);
 /// Every extension of the table, for messages: ".vdb, .nrrd, …, .msh".
 std::string knownExtensions();
 
+/// Whether `path` names a surface mesh by its extension (.obj, .ply, .stl, .gltf, .glb, .off):
+/// a bounding solid (`bounds`), not a field.
+bool isSurfaceMeshFile(const std::string& path);
+/// "surface meshes .obj, .ply, …" for messages.
+inline constexpr const char* kSurfaceMeshExtensions = ".obj, .ply, .stl, .gltf, .glb, .off";
+
 }  // namespace fieldray

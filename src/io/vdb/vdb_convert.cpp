@@ -63,15 +63,13 @@ void checkLevelSet(const std::string& input, bool fog) {
   try {
     openvdb::io::File file(input);
     file.open(false);
-    for (auto it = file.beginName(); it != file.endName(); ++it) {
-      const auto meta = file.readGridMetadata(*it);
-      if (meta->getGridClass() == openvdb::GRID_LEVEL_SET && !fog)
-        throw InputError(
-            input, "",
-            "grid \"" + *it + "\" is a level set; --fog converts it to a fog volume " +
-                "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
-      break;  // the first float grid is the one read; the loader checks its type
-    }
+    const std::string name = defaultGridName(file);  // the grid convert reads
+    if (!name.empty() && file.readGridMetadata(name)->getGridClass() == openvdb::GRID_LEVEL_SET &&
+        !fog)
+      throw InputError(
+          input, "",
+          "grid \"" + name + "\" is a level set; --fog converts it to a fog volume " +
+              "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
   } catch (const openvdb::Exception& e) {
     throw InputError(input, "", std::string("cannot read VDB: ") + e.what());
   }

@@ -17,6 +17,22 @@
 #include "vdb_impl.h"
 
 namespace fieldray::vdb {
+std::string defaultGridName(openvdb::io::File& file) {
+  // Houdini's and Blender's caches name the smoke "density" among grids such as color_r,
+  // flame, temperature and velocity, some of them empty; else the first float grid with
+  // active voxels (OpenVDB records the count in each grid's file metadata), else the first.
+  std::string first, firstActive;
+  for (auto it = file.beginName(); it != file.endName(); ++it) {
+    const openvdb::GridBase::Ptr meta = file.readGridMetadata(*it);
+    if (!meta->isType<openvdb::FloatGrid>()) continue;
+    if (*it == "density") return *it;
+    if (first.empty()) first = *it;
+    const auto count = meta->getMetadata<openvdb::Int64Metadata>("file_voxel_count");
+    if (firstActive.empty() && (!count || count->value() > 0)) firstActive = *it;
+  }
+  return firstActive.empty() ? first : firstActive;
+}
+
 namespace {
 
 /// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
@@ -39,11 +55,10 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBox
       }
       base = clip ? file.readGrid(desc.grid, *clip) : file.readGrid(desc.grid);
     } else {
-      for (auto it = file.beginName(); it != file.endName() && !base; ++it) {
-        if (!file.readGridMetadata(*it)->isType<openvdb::FloatGrid>()) continue;
-        base = clip ? file.readGrid(*it, *clip) : file.readGrid(*it);
-      }
-      if (!base) throw InputError(desc.file, desc.path + ".file", "the file has no float grid");
+      const std::string name = defaultGridName(file);
+      if (name.empty())
+        throw InputError(desc.file, desc.path + ".file", "the file has no float grid");
+      base = clip ? file.readGrid(name, *clip) : file.readGrid(name);
     }
     file.close();
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);

@@ -2,6 +2,8 @@
 // InputError like the rest of fieldray; vdb_module.cpp turns that into a VdbStatus.
 #pragma once
 
+#include <openvdb/io/File.h>
+
 #include <optional>
 #include <string>
 
@@ -16,6 +18,11 @@ void initializeOpenVdb();
 
 /// checkVdbFile (vdb_check.h).
 void checkFile(const std::string& file, const std::string& jsonPath);
+
+/// The grid a field without `grid` reads from an open file (vdb_field.cpp): "density" when
+/// the file has a float grid of that name, else the first float grid with active voxels, else
+/// the first float grid; "" when there is none.
+std::string defaultGridName(openvdb::io::File& file);
 
 /// loadVdbField, loadSparseVdbField, readVdbTopology (field_loaders.h).
 GridField loadDenseField(const FieldDesc& desc);
