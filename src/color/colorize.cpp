@@ -154,13 +154,26 @@ LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const
   return scale;
 }
 
+namespace {
+int legendTickCount(int width) { return width >= 480 ? 5 : 3; }
+}  // namespace
+
+void addLegendMetadata(ImageMetadata& metadata, const ColorDesc& color, const ColorRanges& ranges,
+                       const LegendUnits& units, int width) {
+  if (!color.legend) return;
+  std::string list = "[";
+  for (const auto& [at, value] : legendScale(color, ranges, units, legendTickCount(width)).ticks)
+    list += (list.size() > 1 ? ", " : "") + (std::isfinite(value) ? numberText(value) : "null");
+  metadata.emplace_back("fieldray:legend_ticks", list + "]");
+}
+
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
                 const ColorRanges& ranges, const LegendUnits& units) {
   const int rows = legendRows(width, height);
   rgb.resize(3 * std::size_t(width) * (height + rows));
   for (std::size_t i = 3 * std::size_t(width) * height; i < rgb.size(); i += 3)
     for (int c = 0; c < 3; ++c) rgb[i + c] = float(color.background[c]);
-  const LegendScale scale = legendScale(color, ranges, units, width >= 480 ? 5 : 3);
+  const LegendScale scale = legendScale(color, ranges, units, legendTickCount(width));
   const ImageCodec& codec = imageCodec();
   const std::string font = labelFont();
   const int size = std::max(9, rows / 5);

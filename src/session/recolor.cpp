@@ -76,10 +76,12 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
     }
   ColoredImage out;
   ColorRanges ranges;
-  out.rgb =
-      colorize(desc.color, desc.mode, desc.xray, properties, ranges, legendUnitsOf(kept, desc));
+  const LegendUnits units = legendUnitsOf(kept, desc);
+  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, units);
   out.metadata = std::move(kept);
   addColorMetadata(out.metadata, desc.source.dump(), ranges);
+  if (desc.mode != Mode::Xray)
+    addLegendMetadata(out.metadata, desc.color, ranges, units, properties.width);
   return out;
 }
 

@@ -204,16 +204,23 @@ unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
   });
 }
 
+namespace {
+/// What the legend labels M, D and C in (colorize.h).
+LegendUnits legendUnits(const RenderContext& context) {
+  LegendUnits units;
+  units.fieldLo = context.view.normalization.lo;
+  units.fieldHi = context.view.normalization.hi();
+  units.transfer = context.view.normalization.isTransfer();
+  units.worldPerFitted = 1 / context.data.fitScale;
+  return units;
+}
+}  // namespace
+
 std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film& film,
                                              PropertyImage& properties, ColorRanges& ranges) const {
   properties = propertiesFromFilm(film);
   const View& view = context.view;
-  LegendUnits units;
-  units.fieldLo = view.normalization.lo;
-  units.fieldHi = view.normalization.hi();
-  units.transfer = view.normalization.isTransfer();
-  units.worldPerFitted = 1 / context.data.fitScale;
-  return colorize(view.color, view.mode, view.xray, properties, ranges, units);
+  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context));
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,
@@ -222,6 +229,9 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   ColorRanges ranges;
   image.rgb = colour(context, film, properties, ranges);
   addColorMetadata(image.metadata, context.view.sceneJson, ranges);
+  if (context.view.mode != Mode::Xray)
+    addLegendMetadata(image.metadata, context.view.color, ranges, legendUnits(context),
+                      context.view.image.width);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,
                                   &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,

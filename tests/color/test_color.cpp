@@ -11,6 +11,7 @@
 #include "fieldray/scene/json_reader.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
+#include "test_util.h"
 
 namespace fieldray {
 namespace {
@@ -126,8 +127,8 @@ TEST(ColorMaps, SaturationAndValueFadeAndScaleAMapsColour) {
 
 TEST(Legend, TicksAreInDataUnits) {
   ColorRanges ranges;
-  ranges.hue = {0.2, 0.8};    // M: normalised peak density
-  ranges.value = {1, 100};    // I
+  ranges.hue = {0.2, 0.8};     // M: normalised peak density
+  ranges.value = {1, 100};     // I
   ranges.saturation = {1, 2};  // D
   LegendUnits units;
   units.fieldLo = 10;
@@ -143,23 +144,22 @@ TEST(Legend, TicksAreInDataUnits) {
   }
   EXPECT_EQ(m.caption, "M: peak value (data units)");
   ranges.hue = {1, 2};
-  const LegendScale d = legendScale(color({{"hue", {{"property", "D"}, {"invert", true}}}}),
-                                    ranges, units, 3);
+  const LegendScale d =
+      legendScale(color({{"hue", {{"property", "D"}, {"invert", true}}}}), ranges, units, 3);
   EXPECT_NEAR(d.ticks[0].second, 100, 1e-12);  // inverted: the bar's left end is the far end
   EXPECT_NEAR(d.ticks[2].second, 50, 1e-12);
   EXPECT_EQ(d.caption, "D: distance of the peak (world units)");
   // Hue fixed: the legend explains what varies, here the value channel's I on a log scale.
-  const LegendScale v =
-      legendScale(color({{"hue", 30}, {"value", {{"property", "I"}, {"scale", "log"}}}}), ranges,
-                  units, 3);
+  const LegendScale v = legendScale(
+      color({{"hue", 30}, {"value", {{"property", "I"}, {"scale", "log"}}}}), ranges, units, 3);
   EXPECT_EQ(v.channel, "value");
   EXPECT_NEAR(v.ticks[1].second, 10, 1e-9);  // the geometric middle of 1 … 100
   EXPECT_EQ(v.caption, "I: intensity, log scale");
   units.transfer = true;
   ranges.hue = {0.2, 0.8};
   EXPECT_NEAR(legendScale(color({{"hue", "M"}}), ranges, units, 3).ticks[2].second, 0.8, 1e-12);
-  const LegendScale none = legendScale(
-      color({{"hue", 30}, {"saturation", 0.5}, {"value", 1}}), ranges, units, 3);
+  const LegendScale none =
+      legendScale(color({{"hue", 30}, {"saturation", 0.5}, {"value", 1}}), ranges, units, 3);
   EXPECT_TRUE(none.ticks.empty());
 }
 
@@ -183,6 +183,51 @@ TEST(Legend, IsDrawnBelowTheDataNeverOverIt) {
   for (std::size_t i = plain.size(); i < withLegend.size(); i += 3)
     maxRed = std::max(maxRed, withLegend[i]);
   EXPECT_GT(maxRed, 0.9f);
+}
+
+// The legend belongs to the colour image only (docs/design.md §3): an .exr keeps the camera's
+// size in every channel, the PNG grows by the strip and says so, and both carry the ticks in
+// data units as fieldray:legend_ticks.
+TEST(Legend, TheExrKeepsTheCamerasSizeAndTheTicksAreInTheMetadata) {
+  test::TempDir dir;
+  const nlohmann::json scene = {
+      {"field", {{"type", "charges"}, {"charges", {{{"position", {0, 0, 0}}}}}}},
+      {"image", {{"width", 64}, {"height", 48}}},
+      {"color", {{"hue", {{"property", "M"}, {"range", {0, 1}}}}, {"legend", true}}}};
+  test::writeText(dir.file("s.json"), scene.dump());
+  std::string err;
+  ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("a.exr") +
+                                  " -o " + dir.file("a.png"),
+                              &err),
+            0)
+      << err;
+  ImageMetadata metadata;
+  const PropertyImage props = readPropertyImage(dir.file("a.exr"), metadata);
+  EXPECT_EQ(props.width, 64);
+  EXPECT_EQ(props.height, 48);
+  std::string ticks;
+  for (const auto& [key, value] : metadata)
+    if (key == "fieldray:legend_ticks") ticks = value;
+  ASSERT_FALSE(ticks.empty()) << "no fieldray:legend_ticks";
+  const nlohmann::json list = nlohmann::json::parse(ticks);
+  ASSERT_TRUE(list.is_array());
+  ASSERT_EQ(list.size(), 3u);  // a 64-pixel image: 3 ticks
+  for (const auto& v : list) EXPECT_TRUE(v.is_number());
+  // M over the fixed range [0, 1] of a charges field (ρ over the data range) in data units:
+  // the ends are the field's raw values at ρ = 0 and ρ = 1, the middle half way.
+  EXPECT_NEAR(list[1].get<double>(), 0.5 * (list[0].get<double>() + list[2].get<double>()), 1e-6);
+  // The PNG is the colour image with the strip below, which its metadata counts.
+  const std::string png = test::readText(dir.file("a.png"));
+  const auto be32 = [&](std::size_t at) {
+    return (unsigned(static_cast<unsigned char>(png[at])) << 24) |
+           (unsigned(static_cast<unsigned char>(png[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(png[at + 2])) << 8) |
+           unsigned(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 64u);                                // IHDR width
+  EXPECT_EQ(be32(20), unsigned(48 + legendRows(64, 48)));  // IHDR height
+  EXPECT_NE(png.find("fieldray:legend_rows"), std::string::npos);
+  EXPECT_NE(png.find("fieldray:legend_ticks"), std::string::npos);
 }
 
 }  // namespace

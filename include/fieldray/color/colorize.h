@@ -33,6 +33,11 @@ std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& x
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,
                       const ColorRanges& ranges);
 
+/// With `color.legend`: the legend's tick values in data units as `fieldray:legend_ticks`, a
+/// JSON list of numbers (docs/design.md §3), for an image `width` pixels wide.
+void addLegendMetadata(ImageMetadata& metadata, const ColorDesc& color, const ColorRanges& ranges,
+                       const LegendUnits& units, int width);
+
 /// The rows of the legend strip below an image of this size.
 int legendRows(int width, int height);
 

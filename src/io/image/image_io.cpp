@@ -145,8 +145,9 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
                         target});
       guards.push_back(std::make_unique<TemporaryFileGuard>(staged.back().temp.string()));
       const bool exr = isPropertyFormat(path);
-      // A legend adds rows below the data to the colour image only; the channels read 0 there.
-      const int rows = int(rgb.size() / (3 * std::size_t(w)));
+      // A legend belongs to the colour image only (docs/design.md §3): an 8-bit output gets its
+      // rows below the data, counted in its metadata; a property image keeps the camera's size.
+      const int rows = exr ? h : int(rgb.size() / (3 * std::size_t(w)));
       const std::size_t n = std::size_t(w) * rows, data = std::size_t(w) * h;
       CodecImage image;
       image.width = w;

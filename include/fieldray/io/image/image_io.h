@@ -39,12 +39,15 @@ struct NamedChannel {
 /// attribute's name.peak and name.mean.
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image);
 
-/// The image attribute that counts the legend's rows below the data (when there is one).
+/// The image attribute of a colour output that counts the legend's rows below the data (when
+/// there is one). A property image written before the legend left it never has them, but one
+/// written by an older fieldray may: the reader drops them.
 inline constexpr const char* kLegendRowsKey = "fieldray:legend_rows";
 
 /// Writes `rgb` (interleaved, [0, 1]) and, for `.exr`, the named float channels after R,G,B.
-/// `rgb` may have more rows than the width × height channels: a legend below the data, whose
-/// rows the channels read as 0 and kLegendRowsKey counts.
+/// `rgb` may have more rows than the width × height channels: a legend below the data, which
+/// the 8-bit formats get (kLegendRowsKey counts its rows) and an `.exr` does not: its every
+/// channel, R, G, B included, is width × height (docs/design.md §3).
 /// Every path gets the image (its format by extension): each is written to a temporary file
 /// beside its target and read back, and only when all succeeded are they renamed into place,
 /// so an error replaces no output. A symbolic link is written through to its target; an
