@@ -103,6 +103,31 @@ TEST(VdbCheck, EveryTruncationAndByteChangeIsRefusedOrReadWhole) {
   }
 }
 
+// A half-float grid whose internal nodes hold no active tile: OpenVDB writes nothing at all for
+// their (empty) value buffers, not even a block size, and the check must agree (every half
+// grid that `fieldray convert --half` wrote was once refused, "leaf count").
+TEST(VdbCheck, HalfGridsWithoutActiveTilesAreRead) {
+  TempDir dir;
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName("density");
+  auto acc = grid->getAccessor();
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i) acc.setValue(openvdb::Coord(i, j, k), 0.01f * float(i + j + k));
+  for (const bool half : {false, true}) {
+    grid->setSaveFloatAsHalf(half);
+    const std::string path = dir.file(half ? "half.vdb" : "float.vdb");
+    openvdb::io::File(path).write({grid});
+    EXPECT_NO_THROW(checkVdbFile(path, "field.file")) << (half ? "half" : "float");
+    FieldDesc desc;
+    desc.type = FieldDesc::Type::Vdb;
+    desc.file = path;
+    const SparseGridField field = loadSparseVdbField(desc);
+    EXPECT_NEAR(field.valueRange.hi, 0.57, 1e-3) << (half ? "half" : "float");
+  }
+}
+
 TEST(VdbCheck, HostileSizesAreRefusedBeforeOpenVdbAllocates) {
   TempDir dir;
   const std::string good = writeSmallGrid(

@@ -164,6 +164,9 @@ void checkCompressedValues(Reader& r, std::uint32_t compression, std::size_t cou
     r.skip(std::int64_t(mask.size() * 8), "selection mask");
   const bool maskCompressed = compression & openvdb::io::COMPRESS_ACTIVE_MASK;
   const std::size_t values = maskCompressed && metadata != 6 ? countOn(mask) : count;
+  // HalfWriter (and HalfReader) skip an empty buffer entirely, block size included: a half
+  // grid's internal node with no active tile stores nothing after its masks.
+  if (half && values == 0) return;
   const std::int64_t bytes = std::int64_t(values) * (half ? 2 : 4);
   if (!(compression & (openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ZIP))) {
     r.skip(bytes, "node values");
