@@ -10,6 +10,8 @@
 #include "fieldray/color/colorize.h"
 #include "fieldray/scene/json_reader.h"
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/scene/view.h"
+#include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
 #include "test_util.h"
 
@@ -194,13 +196,10 @@ TEST(Legend, TheExrKeepsTheCamerasSizeAndTheTicksAreInTheMetadata) {
       {"field", {{"type", "charges"}, {"charges", {{{"position", {0, 0, 0}}}}}}},
       {"image", {{"width", 64}, {"height", 48}}},
       {"color", {{"hue", {{"property", "M"}, {"range", {0, 1}}}}, {"legend", true}}}};
-  test::writeText(dir.file("s.json"), scene.dump());
-  std::string err;
-  ASSERT_EQ(test::runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("a.exr") +
-                                  " -o " + dir.file("a.png"),
-                              &err),
-            0)
-      << err;
+  // In this process (as render does it): under LeakSanitizer a CLI process that drew text with
+  // OpenImageIO sometimes loses LSan's exit-time tracer ("Tracer caught signal 11").
+  const auto built = buildScene(parseScene(scene, dir.file("s.json")));
+  writeRendered(renderImage(*built->data, built->view), {dir.file("a.exr"), dir.file("a.png")});
   ImageMetadata metadata;
   const PropertyImage props = readPropertyImage(dir.file("a.exr"), metadata);
   EXPECT_EQ(props.width, 64);
