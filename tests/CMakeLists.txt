@@ -125,7 +125,7 @@ if(TARGET fieldray-mpi)
     "threshold|${PROJECT_SOURCE_DIR}/scenes/smoke-threshold.json|image.width=160|image.height=160|clip=[{\"point\":[5,0,0],\"normal\":[1,0,0.3]}]"
     "slices|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-diverging.json|image.width=160|image.height=120"
     "bracket|${PROJECT_SOURCE_DIR}/scenes/fem-bracket.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0],\"normal\":[0.2,1,0.1],\"space\":\"fitted\"}]"
-    "fire-attributes|${PROJECT_SOURCE_DIR}/scenes/fire.json|image.width=120|image.height=160|lights=[{\"direction\":[0.4,0.6,0.7]}]"
+    "smoke-attributes|${PROJECT_SOURCE_DIR}/scenes/smoke.json|image.width=160|image.height=160|lights=[{\"direction\":[0.4,0.6,0.7]}]|field.attributes={\"a\":{\"grid\":\"density\"}}|color.hue=\"a.mean\""
     "seismic-attributes|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-polarity.json|image.width=160|image.height=120")
   # Under AddressSanitizer: Open MPI keeps its own allocations to the end, in plugins it has
   # unloaded by then (not symbolisable, not ours), so leak checking is off for fieldray-mpi.

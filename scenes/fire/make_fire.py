@@ -16,7 +16,7 @@ obscures) and the temperature is in kelvin. Deterministic (seed 7). numpy only; 
 so on two cores. Then:
 
     python3 scenes/fire/make_fire.py scenes/fire
-    fieldray convert scenes/fire/fire-sources.json scenes/fire/fire.vdb --tolerance 1e-4 --half
+    fieldray convert scenes/fire/fire-sources.json scenes/fire/fire.vdb --tolerance 1e-3
 
 gives the two-grid VDB (grids "density" and "temperature") that scenes/fire.json renders.
 """

@@ -228,9 +228,16 @@ try {
   assert.equal(await stopViewer(viewer), 0);
   viewer = null;
 
-  // 8. Attributes (docs/design.md §1b): the fire's temperature can drive the hue, re-mapped on
-  // the GPU from the frame's own attribute channels, equal to `fieldray color`.
-  viewer = await startViewer(path.join(sourceDir, 'scenes/fire.json'));
+  // 8. Attributes (docs/design.md §1b): an attribute can drive the hue, re-mapped on the GPU
+  // from the frame's own attribute channels, equal to `fieldray color`. The smoke scene with
+  // its density grid read again as an attribute, "temperature", scaled by nothing.
+  const smokeScene = JSON.parse(fs.readFileSync(path.join(sourceDir, 'scenes/smoke.json'), 'utf8'));
+  smokeScene.field.file = path.resolve(sourceDir, 'scenes', smokeScene.field.file);
+  smokeScene.field.attributes = { temperature: { grid: 'density' } };
+  smokeScene.image = { width: 192, height: 192 };
+  delete smokeScene.output;
+  fs.writeFileSync(path.join(outDir, 'attributes.json'), JSON.stringify(smokeScene));
+  viewer = await startViewer(path.join(outDir, 'attributes.json'));
   const fire = await browser.newPage();
   const fireRenders = [];
   fire.on('request', (r) => { if (r.url().endsWith('/api/render')) fireRenders.push(1); });

@@ -332,9 +332,9 @@ TEST(BundledScenes, EveryScenePassesAndShowsSomething) {
   }
   const bool haveData =
       test::fs::exists(test::fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data");
-  // Without ../shared/data only the scenes of the repository's own data: two-charges (analytic)
-  // and fire (scenes/fire/fire.vdb).
-  EXPECT_GE(rendered, haveData ? 19 : 2);
+  // Without ../shared/data only the analytic scene without a bounding mesh (two-charges); the
+  // fire renders once scenes/fire/make_fire.py and convert have made its VDB.
+  EXPECT_GE(rendered, haveData ? 18 : 1);
 }
 
 }  // namespace
