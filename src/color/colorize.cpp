@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "fieldray/io/image/image_codec.h"
+#include "fieldray/util/error.h"
 
 namespace fieldray {
 namespace {
@@ -209,6 +210,29 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
                                         : 0);
   }
   label(width / 2, height + rows - rows / 10, scale.caption, 0);
+}
+
+void checkAttributeChannels(const ColorDesc& color, const std::vector<std::string>& attributes,
+                            const std::string& file, const std::string& whose) {
+  const std::pair<const ChannelDesc*, const char*> channels[] = {
+      {&color.hue, "color.hue"},
+      {&color.saturation, "color.saturation"},
+      {&color.value, "color.value"}};
+  std::string names;
+  for (const std::string& a : attributes)
+    names +=
+        (names.empty() ? "" : ", ") + attributeChannel(a, false) + ", " + attributeChannel(a, true);
+  for (const auto& [ch, path] : channels) {
+    if (ch->source != ChannelDesc::Source::Property || ch->attribute.empty()) continue;
+    const bool found = std::any_of(attributes.begin(), attributes.end(), [&](const std::string& a) {
+      return ch->attribute == attributeChannel(a, false) ||
+             ch->attribute == attributeChannel(a, true);
+    });
+    if (!found)
+      throw InputError(file, path,
+                       "no attribute property \"" + ch->attribute + "\" (" + whose +
+                           (names.empty() ? std::string(": none") : " give " + names) + ")");
+  }
 }
 
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,

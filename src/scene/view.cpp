@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fieldray/io/image/property_image.h"
+#include "fieldray/color/colorize.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/util/error.h"
 
@@ -30,30 +30,6 @@ void checkTraceable(const CameraDesc& camera, const Vec3d& lo, const Vec3d& hi,
                          " fitted units) resolves nothing of the data");
 }
 
-/// A colour channel driven by an attribute's property needs that attribute.
-void checkAttributeColours(const SceneData& data, const SceneDesc& desc) {
-  const std::pair<const ChannelDesc*, const char*> channels[] = {
-      {&desc.color.hue, "color.hue"},
-      {&desc.color.saturation, "color.saturation"},
-      {&desc.color.value, "color.value"}};
-  for (const auto& [ch, path] : channels) {
-    if (ch->source != ChannelDesc::Source::Property || ch->attribute.empty()) continue;
-    std::string names;
-    bool found = false;
-    for (const AttributeField& a : data.attributes) {
-      found |= ch->attribute == attributeChannel(a.name, false) ||
-               ch->attribute == attributeChannel(a.name, true);
-      names += (names.empty() ? "" : ", ") + attributeChannel(a.name, false) + ", " +
-               attributeChannel(a.name, true);
-    }
-    if (!found)
-      throw InputError(desc.file, path,
-                       "no attribute property \"" + ch->attribute + "\": " +
-                           (names.empty() ? std::string("the field has no field.attributes")
-                                          : "the field's attributes give " + names));
-  }
-}
-
 }  // namespace
 
 View makeView(const SceneData& data, const SceneDesc& desc) {
@@ -73,7 +49,9 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
   view.xray = desc.xray;
   view.color = desc.color;
   view.sceneJson = desc.source.dump();
-  checkAttributeColours(data, desc);
+  std::vector<std::string> attributes;
+  for (const AttributeField& a : data.attributes) attributes.push_back(a.name);
+  checkAttributeChannels(desc.color, attributes, desc.file, "the field's attributes");
   if (!data.attributes.empty() && desc.mode == Mode::Threshold)
     view.warnings.push_back(desc.file +
                             ": field.attributes: the attributes are properties of the emitter's "

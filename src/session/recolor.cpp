@@ -57,23 +57,9 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
                      const std::string& file, ImageMetadata kept) {
   const DefaultFloatEnvironment environment;
   const SceneDesc desc = parseScene(scene, file);
-  const std::pair<const ChannelDesc*, const char*> channels[] = {
-      {&desc.color.hue, "color.hue"},
-      {&desc.color.saturation, "color.saturation"},
-      {&desc.color.value, "color.value"}};
-  for (const auto& [ch, path] : channels)
-    if (ch->source == ChannelDesc::Source::Property && !ch->attribute.empty() &&
-        !properties.attributeProperty(ch->attribute)) {
-      std::string have;
-      for (const AttributeChannels& a : properties.attributes)
-        have += (have.empty() ? "" : ", ") + attributeChannel(a.name, false) + ", " +
-                attributeChannel(a.name, true);
-      throw InputError(
-          file, path,
-          "no attribute property \"" + ch->attribute + "\" in this image (" +
-              (have.empty() ? std::string("it has no attribute channels") : "it has " + have) +
-              ")");
-    }
+  std::vector<std::string> attributes;
+  for (const AttributeChannels& a : properties.attributes) attributes.push_back(a.name);
+  checkAttributeChannels(desc.color, attributes, file, "this image's attribute channels");
   ColoredImage out;
   ColorRanges ranges;
   const LegendUnits units = legendUnitsOf(kept, desc);

@@ -29,6 +29,12 @@ std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& x
                             const PropertyImage& properties, ColorRanges& ranges,
                             const LegendUnits& units = {});
 
+/// Throws InputError(file, "color.hue" …) when a channel is driven by an attribute property
+/// (docs/design.md §1b) that none of `attributes` (attribute names) gives; `whose` names them
+/// in the message ("the field's attributes", "this image's attribute channels").
+void checkAttributeChannels(const ColorDesc& color, const std::vector<std::string>& attributes,
+                            const std::string& file, const std::string& whose);
+
 /// The scene and the colour ranges used, as image metadata.
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,
                       const ColorRanges& ranges);
