@@ -224,9 +224,9 @@ void checkAttributeChannels(const ColorDesc& color, const std::vector<std::strin
         (names.empty() ? "" : ", ") + attributeChannel(a, false) + ", " + attributeChannel(a, true);
   for (const auto& [ch, path] : channels) {
     if (ch->source != ChannelDesc::Source::Property || ch->attribute.empty()) continue;
+    const std::string& wanted = ch->attribute;  // (a structured binding cannot be captured)
     const bool found = std::any_of(attributes.begin(), attributes.end(), [&](const std::string& a) {
-      return ch->attribute == attributeChannel(a, false) ||
-             ch->attribute == attributeChannel(a, true);
+      return wanted == attributeChannel(a, false) || wanted == attributeChannel(a, true);
     });
     if (!found)
       throw InputError(file, path,
