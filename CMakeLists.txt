@@ -25,6 +25,7 @@ set_source_files_properties(src/util/plugin_module.cpp src/io/image/image_codec_
 
 # The library: everything but the command line, so tests link it directly.
 add_library(fieldray_core STATIC
+  src/color/auto_look.cpp
   src/color/color_desc.cpp
   src/color/color_map.cpp
   src/color/colorize.cpp

@@ -3,7 +3,9 @@ include(GoogleTest)
 add_executable(fieldray_tests
   cli/test_cli.cpp
   cli/test_first_hour.cpp
+  cli/test_first_picture.cpp
   cli/test_hostile.cpp
+  color/test_auto_look.cpp
   color/test_color.cpp
   field/test_charges_field.cpp
   field/test_memory_field.cpp

@@ -112,7 +112,7 @@ RenderedImage renderReporting(Session& session, const SceneDesc& desc,
 int runRender(const RenderOptions& options) {
   const std::unique_ptr<Session> session = Session::open(options.scene);
   const nlohmann::json json =
-      session->withOverrides({}, options.overrides, {options.size, options.view});
+      session->withOverrides({}, options.overrides, {options.size, options.view, options.zoom});
   const SceneDesc desc = parseScene(json, options.scene);
   std::vector<std::string> outputs = options.outputs;
   if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);

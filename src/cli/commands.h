@@ -19,6 +19,7 @@ struct RenderOptions {
   std::string frames;     ///< animation sub-range "A:B" or "A" (inclusive); empty: all
   std::string size;       ///< "WxH": image.width and image.height
   std::string view;       ///< camera.view of a framing camera
+  std::string zoom;       ///< camera.zoom
   std::string saveScene;  ///< write the scene as rendered here
 };
 

@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--frames", render.frames,
                         "animation frames to render: A:B (inclusive) or A");
   renderCmd->add_option("--size", render.size, "image size WxH (sets image.width, image.height)");
+  renderCmd->add_option("--zoom", render.zoom,
+                        "magnify the view about its target by Z (sets camera.zoom)");
   renderCmd->add_option("--view", render.view,
                         "frame the field from front, back, left, right, top, bottom, iso or "
                         "auto (sets camera.view)");

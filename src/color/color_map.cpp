@@ -43,10 +43,15 @@ double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
   } else {
     n = x >= r.lo ? 1 : 0;  // a flat image: every covered pixel sits at the top
   }
-  return ch.invert ? 1 - n : n;
+  return shapedValue(ch, ch.invert ? 1 - n : n);
 }
 
 }  // namespace
+
+double shapedValue(const ChannelDesc& ch, double n) {
+  if (ch.exponent != 1) n = std::pow(n, ch.exponent);
+  return ch.to.lo + n * (ch.to.hi - ch.to.lo);
+}
 
 const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyImage& image) {
   if (ch.attribute.empty()) return image.channel(ch.property);

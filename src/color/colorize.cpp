@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fieldray/color/auto_look.h"
 #include "fieldray/io/image/image_codec.h"
 #include "fieldray/util/error.h"
 
@@ -34,9 +36,11 @@ std::string numberText(double v) {
 
 std::string rangeText(double lo, double hi) { return numberText(lo) + " " + numberText(hi); }
 
-std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& xray,
+std::vector<float> colorize(const ColorDesc& given, Mode mode, const XrayDesc& xray,
                             const PropertyImage& properties, ColorRanges& ranges,
-                            const LegendUnits& units) {
+                            const LegendUnits& units, ColorDesc* used) {
+  const ColorDesc color = resolveLook(given, properties);
+  if (used) *used = color;
   ranges = resolveColorRanges(color, properties);
   if (mode == Mode::Xray) {
     // The attenuated line integral as grey: e^(−τΛ) = 1 − A (dark where dense).
@@ -82,6 +86,10 @@ void barColor(const ColorDesc& color, LegendChannel::Role role, double x, float 
   auto constant = [](const ChannelDesc& c, double fallback) {
     return c.source == ChannelDesc::Source::Constant ? c.constant : fallback;
   };
+  const ChannelDesc& shown = role == Role::Hue          ? color.hue
+                             : role == Role::Saturation ? color.saturation
+                                                        : color.value;
+  x = shapedValue(shown, x);  // the bar runs linearly in the (log) property, as the ticks do
   const double s = role == Role::Saturation ? 1 - x : constant(color.saturation, 1);
   const double v = role == Role::Value ? x : constant(color.value, 1);
   if (color.map == NamedMap::Hsv) {
@@ -135,6 +143,43 @@ std::string caption(const ChannelDesc& ch, const LegendUnits& units) {
 
 }  // namespace
 
+std::vector<double> niceTicks(double lo, double hi, int count, bool logScale) {
+  std::vector<double> ticks;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  if (!(hi > lo)) return {lo};
+  if (logScale && lo > 0 && hi / lo >= 10) {
+    // Decades; with 2 and 5 times them when the decades alone are fewer than `count`; every
+    // other decade while they are far more.
+    for (const bool fine : {false, true}) {
+      ticks.clear();
+      for (int e = int(std::floor(std::log10(lo))); e <= int(std::ceil(std::log10(hi))); ++e)
+        for (double m : {1.0, 2.0, 5.0}) {
+          const double v = m * std::pow(10.0, e);
+          if ((m == 1 || fine) && v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push_back(v);
+        }
+      if (int(ticks.size()) >= count) break;
+    }
+    while (int(ticks.size()) > 2 * count) {
+      std::vector<double> thinned;
+      for (std::size_t i = 0; i < ticks.size(); i += 2) thinned.push_back(ticks[i]);
+      ticks = thinned;
+    }
+    if (ticks.size() >= 2) return ticks;
+    ticks.clear();
+  }
+  // "Nice numbers" (Heckbert, Graphics Gems 1990): steps of 1, 2 or 5 times a power of ten;
+  // the largest that puts at least `count` ticks inside [lo, hi] (the bar has no room outside).
+  const double e = std::floor(std::log10(hi - lo));
+  for (int k = 0; k < 12; ++k) {
+    const double step = (k % 3 == 0 ? 5 : k % 3 == 1 ? 2 : 1) * std::pow(10.0, e - k / 3);
+    ticks.clear();
+    for (long i = long(std::ceil(lo / step - 1e-9)); i * step <= hi + 1e-9 * step; ++i)
+      ticks.push_back(double(i) * step);  // i · step: 0.3, not 0.30000000000000004 summed
+    if (int(ticks.size()) >= count) break;
+  }
+  return ticks;
+}
+
 LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
                         int ticks) {
   LegendScale scale;
@@ -146,10 +191,22 @@ LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const
   scale.channel = varying.role == LegendChannel::Role::Hue     ? "hue"
                   : varying.role == LegendChannel::Role::Value ? "value"
                                                                : "saturation";
-  for (int k = 0; k < ticks; ++k) {
-    const double f = k / double(ticks - 1);
-    scale.ticks.emplace_back(f, dataValue(*varying.channel, *varying.range, f, units));
+  const auto valueAt = [&](double f) {
+    return dataValue(*varying.channel, *varying.range, f, units);
+  };
+  const double v0 = valueAt(0), v1 = valueAt(1);
+  const bool logBar = varying.channel->logScale && varying.range->lo > 0;
+  for (double v : niceTicks(std::min(v0, v1), std::max(v0, v1), ticks, logBar)) {
+    // The bar position of v: dataValue is monotonic in f (either way), so bisect.
+    double a = 0, b = 1;
+    const bool rising = v1 >= v0;
+    for (int i = 0; i < 60; ++i) {
+      const double m = 0.5 * (a + b);
+      ((valueAt(m) < v) == rising ? a : b) = m;
+    }
+    scale.ticks.emplace_back(0.5 * (a + b), v);
   }
+  std::sort(scale.ticks.begin(), scale.ticks.end());
   scale.caption = caption(*varying.channel, units);
   if (varying.channel->logScale) scale.caption += ", log scale";
   return scale;
@@ -204,10 +261,12 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
     const int x = std::min(x1 - 1, x0 + int(std::lround(f * (x1 - x0 - 1))));
     for (int y = barBottom; y < barBottom + std::max(2, rows / 16); ++y)
       for (int c = 0; c < 3; ++c) rgb[3 * (std::size_t(y) * width + x) + c] = 1;
+    // Centred under its tick unless that would run off the strip.
+    const int half = int(shortNumber(value).size()) * size / 4;
     label(x, barBottom + rows / 16 + size, shortNumber(value),
-          k == 0                        ? -1
-          : k + 1 == scale.ticks.size() ? 1
-                                        : 0);
+          x - half < 0        ? -1
+          : x + half >= width ? 1
+                              : 0);
   }
   label(width / 2, height + rows - rows / 10, scale.caption, 0);
 }
@@ -235,9 +294,10 @@ void checkAttributeChannels(const ColorDesc& color, const std::vector<std::strin
   }
 }
 
-void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,
+void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson, const ColorDesc& used,
                       const ColorRanges& ranges) {
   metadata.emplace_back("fieldray:scene", sceneJson);
+  metadata.emplace_back("fieldray:color", colorToJson(used).dump());
   metadata.emplace_back("fieldray:range:hue", rangeText(ranges.hue.lo, ranges.hue.hi));
   metadata.emplace_back("fieldray:range:saturation",
                         rangeText(ranges.saturation.lo, ranges.saturation.hi));

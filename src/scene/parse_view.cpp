@@ -85,6 +85,12 @@ void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logSca
     if (auto scale = obj.get("scale")) ch.logScale = scale->choice({"linear", "log"}) == "log";
     if (ch.logScale && ch.rangeMode == ChannelDesc::RangeMode::Fixed && !(ch.range.lo > 0))
       range->fail("a log scale needs a range with lo > 0");
+    if (auto e = obj.get("exponent")) ch.exponent = e->number(0.05, 20);
+    if (auto to = obj.get("to")) {
+      const auto v = to->numbers(2);
+      if (!(v[0] >= 0 && v[1] <= 1 && v[0] <= v[1])) to->fail("to must be [lo, hi] in [0, 1]");
+      ch.to = {v[0], v[1]};
+    }
   }
   obj.finish();
 }
@@ -116,7 +122,7 @@ CameraDesc parseCamera(const JsonNode& node) {
                        : Projection::Orthographic;
   if (auto v = obj.get("view")) {
     // A framing camera from a named direction: eye, target and up follow from the extent.
-    for (const char* key : {"eye", "target", "up"})
+    for (const char* key : {"eye", "target"})
       if (obj.has(key)) v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
     const std::string view =
         v->choice({"auto", "front", "back", "left", "right", "top", "bottom", "iso"});
@@ -124,6 +130,13 @@ CameraDesc parseCamera(const JsonNode& node) {
     for (int i = 0; i < 8; ++i)
       if (view == names[i]) c.view = CameraView(i);
     if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
+    if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
+    if (auto u = obj.get("up")) {
+      c.up = u->vec3();
+      if (!(c.up.length() > 0) || !std::isfinite(c.up.length()))
+        u->fail("up must be a nonzero vector");
+      c.upGiven = true;
+    }
     obj.get("height");  // orthographic framing sets the height from the extent
     obj.finish();
     return c;
@@ -136,6 +149,7 @@ CameraDesc parseCamera(const JsonNode& node) {
   // without editing the other key away; each projection uses its own.
   if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
   if (auto h = obj.get("height")) c.height = h->positive();
+  if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
   const Vec3d forward = c.target - c.eye;
   if (!std::isfinite(forward.length()) || !std::isfinite(c.up.length()))
     node.fail("eye, target and up must be within ~1e154 of each other (their lengths overflow)");
@@ -304,16 +318,26 @@ AnimationDesc parseAnimation(const JsonNode& node) {
 namespace fieldray {
 
 ColorDesc parseColor(const JsonNode& node) {
-  ObjectReader obj(node);
   ColorDesc c;
+  if (node.isString()) {  // a look by name: every key at its default
+    c.look =
+        node.choice({"auto", "paper"}) == "auto" ? ColorDesc::Look::Auto : ColorDesc::Look::Paper;
+    return c;
+  }
+  ObjectReader obj(node);
+  if (auto look = obj.get("look"))
+    c.look =
+        look->choice({"auto", "paper"}) == "auto" ? ColorDesc::Look::Auto : ColorDesc::Look::Paper;
   using scene_blocks::parseChannel;
   bool logScale = false;  // the default of every channel; a channel's own "scale" wins
   if (auto scale = obj.get("scale")) logScale = scale->choice({"linear", "log"}) == "log";
   c.hue.logScale = c.saturation.logScale = c.value.logScale = logScale;
-  if (auto h = obj.get("hue")) parseChannel(*h, c.hue, true, logScale);
-  if (auto s = obj.get("saturation")) parseChannel(*s, c.saturation, false, logScale);
-  if (auto v = obj.get("value")) parseChannel(*v, c.value, false, logScale);
+  if (auto h = obj.get("hue")) parseChannel(*h, c.hue, true, logScale), c.given.hue = true;
+  if (auto s = obj.get("saturation"))
+    parseChannel(*s, c.saturation, false, logScale), c.given.saturation = true;
+  if (auto v = obj.get("value")) parseChannel(*v, c.value, false, logScale), c.given.value = true;
   if (auto m = obj.get("map")) {
+    c.given.map = true;
     const auto map = namedMapFromName(m->string());
     if (!map) m->fail("unknown colour map \"" + m->string() + "\" (" + namedMapList() + ")");
     c.map = *map;

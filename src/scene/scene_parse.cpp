@@ -442,7 +442,10 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
   } else if (!d.lights.empty()) {
     d.model.phase = PhaseMode::Shaded;
   }
-  if (auto c = obj.get("color")) d.color = parseColor(*c);
+  if (auto c = obj.get("color"))
+    d.color = parseColor(*c);
+  else
+    d.color.look = ColorDesc::Look::Auto;  // docs/design.md §3: a look chosen from the data
   if (auto o = obj.get("output")) d.output = resolvePath(d.folder, o->string());
   obj.finish();
   return d;

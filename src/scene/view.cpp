@@ -58,9 +58,15 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
                             "rays (a.peak, a.mean); mode \"threshold\" does not trace them");
 
   const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
-  view.camera = desc.camera.given
-                    ? desc.camera
-                    : framingCamera(flo, fhi, desc.camera, desc.image.width, desc.image.height);
+  CameraDesc request = desc.camera;
+  if (!request.given && !request.upGiven && desc.field.type == FieldDesc::Type::Segy) {
+    // A seismic cube's k axis is time or depth: down, as every seismic viewer shows it.
+    request.up = Vec3d(0, 0, -1);
+    request.upGiven = true;
+  }
+  view.camera = request.given
+                    ? request
+                    : framingCamera(flo, fhi, request, desc.image.width, desc.image.height);
   if (desc.orbitDegrees != 0) {
     // Rodrigues' rotation about the animation axis through the target.
     const Vec3d k = desc.animation.axis;

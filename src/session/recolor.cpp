@@ -48,7 +48,10 @@ SavedProperties readSavedProperties(const std::string& path) {
   }
   if (!saved.scene.is_object())
     throw InputError(path, "", "metadata fieldray:scene is not a JSON object");
-  if (!saved.scene.contains("color")) saved.scene["color"] = nlohmann::json::object();
+  // An image made with the automatic look keeps it: keys set on it replace only its choices.
+  if (!saved.scene.contains("color")) saved.scene["color"] = {{"look", "auto"}};
+  if (saved.scene["color"].is_string())
+    saved.scene["color"] = {{"look", saved.scene["color"]}};
   saved.kept = colorIndependentMetadata(metadata);
   return saved;
 }
@@ -63,11 +66,12 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
   ColoredImage out;
   ColorRanges ranges;
   const LegendUnits units = legendUnitsOf(kept, desc);
-  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, units);
+  ColorDesc used;
+  out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, units, &used);
   out.metadata = std::move(kept);
-  addColorMetadata(out.metadata, desc.source.dump(), ranges);
+  addColorMetadata(out.metadata, desc.source.dump(), used, ranges);
   if (desc.mode != Mode::Xray)
-    addLegendMetadata(out.metadata, desc.color, ranges, units, properties.width);
+    addLegendMetadata(out.metadata, used, ranges, units, properties.width);
   return out;
 }
 

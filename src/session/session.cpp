@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -34,6 +35,16 @@ void applyShorthands(json& scene, const Shorthands& s) {
         scene["camera"].contains("eye"))
       scene["camera"] = json::object();  // the view replaces a placed camera
     scene["camera"]["view"] = s.view;
+  }
+  if (!s.zoom.empty()) {
+    char* end = nullptr;
+    const double zoom = std::strtod(s.zoom.c_str(), &end);
+    if (end == s.zoom.c_str() || *end != 0 || !(zoom >= 1e-3 && zoom <= 1e3))
+      throw InputError("", "--zoom",
+                       "expected a magnification in [0.001, 1000], got \"" + s.zoom + "\"");
+    if (!scene.contains("camera") || !scene["camera"].is_object())
+      scene["camera"] = {{"view", "auto"}};  // no camera: the framing one, magnified
+    scene["camera"]["zoom"] = zoom;
   }
 }
 
@@ -108,6 +119,11 @@ std::unique_ptr<Session> Session::fromField(json scene, std::string file, Field 
 json Session::withOverrides(const json& patch, const std::vector<std::string>& assignments,
                             const Shorthands& shorthands) const {
   json scene = scene_;
+  // A look by name (or none: the automatic look) stays the look when keys are set on the
+  // block, so that `--set color.map=magma` changes only the map (as `fieldray color` does).
+  const bool noBlock = !scene.contains("color");
+  if (scene.contains("color") && scene["color"].is_string())
+    scene["color"] = {{"look", scene["color"]}};
   if (!patch.is_null()) scene.merge_patch(patch);
   try {
     applyShorthands(scene, shorthands);
@@ -115,6 +131,9 @@ json Session::withOverrides(const json& patch, const std::vector<std::string>& a
   } catch (const InputError& e) {
     throw InputError(file_, e.jsonPath(), e.message());
   }
+  if (noBlock && scene.contains("color") && scene["color"].is_object() &&
+      !scene["color"].contains("look"))
+    scene["color"]["look"] = "auto";
   if (given_ && dataPart(scene.value("field", json())) != dataPart(scene_["field"]))
     throw InputError(file_, "field",
                      "a scene made from arrays keeps its field; only field.range and "

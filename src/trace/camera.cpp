@@ -16,7 +16,9 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   right_ /= right_.length();
   up_ = right_.cross(forward_);
   const double aspect = double(width) / height;
-  halfHeight_ = orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fovDegrees * M_PI / 180.0);
+  halfHeight_ =
+      (orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fovDegrees * M_PI / 180.0)) /
+      desc.zoom;
   halfWidth_ = halfHeight_ * aspect;
 }
 
@@ -27,11 +29,16 @@ CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraD
   c.target = 0.5 * (boxMin + boxMax);
   const Vec3d size = boxMax - boxMin;
   CameraView view = request.view;
+  const Vec3d givenUp = request.up.unitSafe();
   if (view == CameraView::Auto) {
-    // The broadest side faces the camera: look along the shortest axis (z on ties).
-    view = size.z() <= size.x() && size.z() <= size.y() ? CameraView::Front
-           : size.x() <= size.y()                       ? CameraView::Right
-                                                        : CameraView::Top;
+    // The broadest side faces the camera: look along the shortest axis (z on ties), among the
+    // axes across a given up (a seismic cube's time down: look at its broadest vertical side).
+    const auto across = [&](int axis) { return !request.upGiven || std::abs(givenUp[axis]) < 0.9; };
+    const CameraView along[3] = {CameraView::Right, CameraView::Top, CameraView::Front};
+    int best = -1;
+    for (int axis : {2, 0, 1})
+      if (across(axis) && (best < 0 || size[axis] < size[best])) best = axis;
+    view = along[best < 0 ? 2 : best];
   }
   Vec3d towardsEye(0, 0, 1), up(0, 1, 0);
   switch (view) {
@@ -57,10 +64,16 @@ CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraD
     case CameraView::Auto:
       break;
   }
+  // A given up wins unless it is (nearly) along the view, where it says nothing.
+  if (request.upGiven && givenUp.cross(towardsEye).length() > 1e-3) up = givenUp;
   c.up = up;
   // Camera axes, and the box corners in them: x right, y up, z towards the eye.
   const Vec3d right = up.cross(towardsEye).unitSafe(), trueUp = towardsEye.cross(right);
   const double aspect = double(width) / height, margin = 0.95;
+  // The field of view spans the image's longer side: a wide image is framed from as far as a
+  // square one, not from close up with a very wide horizontal angle (strong distortion).
+  if (aspect > 1)
+    c.fovDegrees = 2 * std::atan(std::tan(0.5 * c.fovDegrees * M_PI / 180) / aspect) * 180 / M_PI;
   double distance = 0, halfHeight = 0;
   const double tanV = std::tan(0.5 * c.fovDegrees * M_PI / 180) * margin, tanH = tanV * aspect;
   for (int k = 0; k < 8; ++k) {

@@ -217,20 +217,23 @@ LegendUnits legendUnits(const RenderContext& context) {
 }  // namespace
 
 std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film& film,
-                                             PropertyImage& properties, ColorRanges& ranges) const {
+                                             PropertyImage& properties, ColorRanges& ranges,
+                                             ColorDesc* used) const {
   properties = propertiesFromFilm(film);
   const View& view = context.view;
-  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context));
+  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context),
+                  used);
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,
                                 RenderedImage& image) const {
   PropertyImage properties;
   ColorRanges ranges;
-  image.rgb = colour(context, film, properties, ranges);
-  addColorMetadata(image.metadata, context.view.sceneJson, ranges);
+  ColorDesc used;
+  image.rgb = colour(context, film, properties, ranges, &used);
+  addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
   if (context.view.mode != Mode::Xray)
-    addLegendMetadata(image.metadata, context.view.color, ranges, legendUnits(context),
+    addLegendMetadata(image.metadata, used, ranges, legendUnits(context),
                       context.view.image.width);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,

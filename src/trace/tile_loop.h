@@ -44,7 +44,7 @@ class EmitterIntegrator final : public TileIntegrator {
   void develop(const RenderContext& context, Film& film, RenderedImage& image) const override;
   /// The properties moved out of the film and their colour mapping (for combined modes).
   std::vector<float> colour(const RenderContext& context, Film& film, PropertyImage& properties,
-                            ColorRanges& ranges) const;
+                            ColorRanges& ranges, ColorDesc* used = nullptr) const;
 };
 
 /// Threshold surfaces (Figure 8): Z, A (hit), N.x, N.y, N.z and the shaded colour.

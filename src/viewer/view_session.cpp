@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "fieldray/color/auto_look.h"
 #include "fieldray/color/named_maps.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
@@ -72,27 +73,14 @@ json cameraJson(const CameraDesc& c) {
   return out;
 }
 
-json channelJson(const ChannelDesc& ch) {
-  if (ch.source == ChannelDesc::Source::Constant) return {{"constant", ch.constant}};
-  json out = {{"property", channelPropertyName(ch)},
-              {"invert", ch.invert},
-              {"scale", ch.logScale ? "log" : "linear"}};
-  if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) out["range"] = {ch.range.lo, ch.range.hi};
-  if (ch.rangeMode == ChannelDesc::RangeMode::Percentile)
-    out["percentile"] = {ch.range.lo, ch.range.hi};
+/// The page's colour block: every key spelled out, so its controls have something to show
+/// until an automatic look ("look": "auto") is replaced by the one the first frame chose.
+json pageColor(const ColorDesc& c) {
+  ColorDesc full = c;
+  full.look = ColorDesc::Look::Paper;
+  json out = colorToJson(full);
+  if (c.look == ColorDesc::Look::Auto) out["look"] = "auto";
   return out;
-}
-
-/// A colour block in the scene file's own keys, every default spelled out: the page edits it
-/// and sends it back whole.
-json colorJson(const ColorDesc& c) {
-  return {{"hue", channelJson(c.hue)},
-          {"saturation", channelJson(c.saturation)},
-          {"value", channelJson(c.value)},
-          {"map", namedMapName(c.map)},
-          {"hue_degrees", {c.hueLow, c.hueHigh}},
-          {"background", vec(c.background)},
-          {"legend", c.legend}};
 }
 
 json mapTables() {
@@ -285,7 +273,7 @@ json ViewSession::info() const {
   out["mode"] = modeName(desc.mode);
   out["model"] = {{"tau", desc.model.tau}, {"gamma", desc.model.gamma}, {"step", desc.model.step}};
   if (propertiesOnly()) {
-    out["color"] = colorJson(desc.color);
+    out["color"] = pageColor(desc.color);
     out["units"] = unitsJson(legendUnitsOf(saved_->kept, desc));
     out["width"] = saved_->properties.width;
     out["height"] = saved_->properties.height;
@@ -293,7 +281,7 @@ json ViewSession::info() const {
   }
   const View view = makeView(*data_, desc);
   out["camera"] = cameraJson(view.camera);
-  out["color"] = colorJson(view.color);
+  out["color"] = pageColor(view.color);
   out["width"] = view.image.width;
   out["height"] = view.image.height;
   out["range"] = {view.normalization.lo, view.normalization.hi()};
@@ -329,6 +317,8 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
                     {"height", p.height},
                     {"mode", modeName(desc.mode)},
                     {"units", unitsJson(legendUnitsOf(saved_->kept, desc))}};
+    if (desc.color.look == ColorDesc::Look::Auto)
+      frame.header["color"] = colorToJson(resolveLook(desc.color, p));
   } else {
     View view = makeView(*data_, desc);
     checkRequestWork(*data_, view, file_);
@@ -338,11 +328,14 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     // The emitter's and the x-ray's colour is the page's: their film is all it needs.
     const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
     RenderedImage image;
+    json lookColor;  // an automatic look, as chosen for this frame
     if (serverColour) {
       image = fieldray::renderImage(*data_, view, progress);
     } else {
       Film film = renderFilm(*data_, view, *makeEmitterIntegrator(), progress);
       const PropertyImage p = propertiesFromFilm(film);
+      if (view.color.look == ColorDesc::Look::Auto)
+        lookColor = colorToJson(resolveLook(view.color, p));
       image.width = p.width;
       image.height = p.height;
       for (const NamedChannel& c : propertyChannels(p))
@@ -375,6 +368,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     frame.header = {{"width", image.width},        {"height", image.height},
                     {"mode", modeName(view.mode)}, {"camera", cameraJson(view.camera)},
                     {"units", unitsJson(units)},   {"warnings", frameWarnings}};
+    if (!lookColor.is_null()) frame.header["color"] = lookColor;
   }
   frame.header["channels"] = names;
   return frame;

@@ -77,11 +77,13 @@ TEST_F(CliTest, OutputFromSceneAndSetOverrides) {
 TEST_F(CliTest, ColorRemapsWithoutTracingAndMatchesRender) {
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") +
-                        " -q --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        " -q --set color.map=hsv --set color.hue_degrees=[120,60] "
+                        "--set color.saturation=1 -o " +
                         dir.file("direct.exr")),
             0);
   ASSERT_EQ(runFieldray("color " + dir.file("p.exr") +
-                        " --set color.hue_degrees=[120,60] --set color.saturation=1 -o " +
+                        " --set color.map=hsv --set color.hue_degrees=[120,60] "
+                        "--set color.saturation=1 -o " +
                         dir.file("remap.exr")),
             0);
 

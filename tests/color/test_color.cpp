@@ -138,28 +138,41 @@ TEST(Legend, TicksAreInDataUnits) {
   units.worldPerFitted = 50;
   const LegendScale m = legendScale(color({{"hue", "M"}}), ranges, units, 5);
   EXPECT_EQ(m.channel, "hue");
-  ASSERT_EQ(m.ticks.size(), 5u);
-  const double rawM[] = {12, 13.5, 15, 16.5, 18};  // lo + ρ (hi − lo)
-  for (int k = 0; k < 5; ++k) {
-    EXPECT_DOUBLE_EQ(m.ticks[k].first, k / 4.0);
-    EXPECT_NEAR(m.ticks[k].second, rawM[k], 1e-12);
+  // The bar runs over M = lo + ρ (hi − lo) = 12 … 18: round ticks 12, 13, …, 18, each at the bar
+  // position of its value.
+  ASSERT_EQ(m.ticks.size(), 7u);
+  for (int k = 0; k < 7; ++k) {
+    EXPECT_NEAR(m.ticks[k].first, k / 6.0, 1e-9);
+    EXPECT_DOUBLE_EQ(m.ticks[k].second, 12 + k);
   }
   EXPECT_EQ(m.caption, "M: peak value (data units)");
   ranges.hue = {1, 2};
   const LegendScale d =
       legendScale(color({{"hue", {{"property", "D"}, {"invert", true}}}}), ranges, units, 3);
-  EXPECT_NEAR(d.ticks[0].second, 100, 1e-12);  // inverted: the bar's left end is the far end
-  EXPECT_NEAR(d.ticks[2].second, 50, 1e-12);
+  // D = 50 … 100 world units, inverted: the bar's left end is the far end.
+  EXPECT_NEAR(d.ticks.front().first, 0, 1e-9);
+  EXPECT_DOUBLE_EQ(d.ticks.front().second, 100);
+  EXPECT_DOUBLE_EQ(d.ticks.back().second, 60);  // 100, 80, 60: steps of 20
+  EXPECT_NEAR(d.ticks.back().first, 0.8, 1e-9);
   EXPECT_EQ(d.caption, "D: distance of the peak (world units)");
   // Hue fixed: the legend explains what varies, here the value channel's I on a log scale.
   const LegendScale v = legendScale(
       color({{"hue", 30}, {"value", {{"property", "I"}, {"scale", "log"}}}}), ranges, units, 3);
   EXPECT_EQ(v.channel, "value");
-  EXPECT_NEAR(v.ticks[1].second, 10, 1e-9);  // the geometric middle of 1 … 100
+  // Log ticks at data values: the decades 1, 10, 100, 10 at the bar's geometric middle; with
+  // room for more, 2 and 5 times them.
+  ASSERT_EQ(v.ticks.size(), 3u);
+  EXPECT_DOUBLE_EQ(v.ticks[1].second, 10);
+  EXPECT_NEAR(v.ticks[1].first, 0.5, 1e-9);
+  const LegendScale fine = legendScale(
+      color({{"hue", 30}, {"value", {{"property", "I"}, {"scale", "log"}}}}), ranges, units, 5);
+  ASSERT_EQ(fine.ticks.size(), 7u);
+  EXPECT_DOUBLE_EQ(fine.ticks[1].second, 2);
+  EXPECT_NEAR(fine.ticks[1].first, std::log10(2) / 2, 1e-9);
   EXPECT_EQ(v.caption, "I: intensity, log scale");
   units.transfer = true;
   ranges.hue = {0.2, 0.8};
-  EXPECT_NEAR(legendScale(color({{"hue", "M"}}), ranges, units, 3).ticks[2].second, 0.8, 1e-12);
+  EXPECT_NEAR(legendScale(color({{"hue", "M"}}), ranges, units, 3).ticks.back().second, 0.8, 1e-12);
   const LegendScale none =
       legendScale(color({{"hue", 30}, {"saturation", 0.5}, {"value", 1}}), ranges, units, 3);
   EXPECT_TRUE(none.ticks.empty());
@@ -210,11 +223,18 @@ TEST(Legend, TheExrKeepsTheCamerasSizeAndTheTicksAreInTheMetadata) {
   ASSERT_FALSE(ticks.empty()) << "no fieldray:legend_ticks";
   const nlohmann::json list = nlohmann::json::parse(ticks);
   ASSERT_TRUE(list.is_array());
-  ASSERT_EQ(list.size(), 3u);  // a 64-pixel image: 3 ticks
+  ASSERT_GE(list.size(), 3u);  // a 64-pixel image: at least 3 ticks
   for (const auto& v : list) EXPECT_TRUE(v.is_number());
-  // M over the fixed range [0, 1] of a charges field (ρ over the data range) in data units:
-  // the ends are the field's raw values at ρ = 0 and ρ = 1, the middle half way.
-  EXPECT_NEAR(list[1].get<double>(), 0.5 * (list[0].get<double>() + list[2].get<double>()), 1e-6);
+  // M over the fixed range [0, 1] of a charges field in data units: round numbers, evenly
+  // spaced (steps of 1, 2 or 5 times a power of ten).
+  const double step = list[1].get<double>() - list[0].get<double>();
+  const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
+  EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 ||
+              std::abs(mantissa - 5) < 1e-9)
+      << step;
+  for (std::size_t k = 1; k < list.size(); ++k)
+    EXPECT_NEAR(list[k].get<double>() - list[k - 1].get<double>(), step, 1e-9 * step);
+  EXPECT_NEAR(std::remainder(list[0].get<double>(), step), 0, 1e-9 * step);
   // The PNG is the colour image with the strip below, which its metadata counts.
   const std::string png = test::readText(dir.file("a.png"));
   const auto be32 = [&](std::size_t at) {

@@ -7,12 +7,14 @@
 #include "fem_util.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "segy_util.h"
 #include "test_util.h"
 
 namespace fieldray {
 namespace {
 
 using test::TempDir;
+using test::writeSegy;
 
 float sampleValue(int i, int j, int k) { return float(100 * std::sin(0.3 * i) + 7 * j - 3 * k); }
 
@@ -315,34 +317,6 @@ TEST(RealData, IronProteinLoads) {
 
 namespace fieldray {
 namespace {
-
-void putBigEndian(std::string& buf, std::size_t offset, std::uint32_t v, int bytes) {
-  for (int b = 0; b < bytes; ++b) buf[offset + b] = char((v >> (8 * (bytes - 1 - b))) & 0xff);
-}
-
-/// A small IEEE-float, inline-sorted SEG-Y cube written from scratch.
-void writeSegy(const std::string& path, int inlines, int crosslines, int samples,
-               float (*value)(int, int, int)) {
-  std::string file = std::string(3200, ' ') + std::string(400, '\0');
-  putBigEndian(file, 3200 + 16, 4000, 2);     // sample interval (µs)
-  putBigEndian(file, 3200 + 20, samples, 2);  // samples per trace
-  putBigEndian(file, 3200 + 24, 5, 2);        // format 5: IEEE float
-  for (int il = 0; il < inlines; ++il)
-    for (int xl = 0; xl < crosslines; ++xl) {
-      std::string trace(240 + 4 * samples, '\0');
-      putBigEndian(trace, 188, 100 + il, 4);
-      putBigEndian(trace, 192, 500 + xl, 4);
-      putBigEndian(trace, 114, samples, 2);
-      for (int k = 0; k < samples; ++k) {
-        const float v = value(xl, il, k);
-        std::uint32_t bits;
-        std::memcpy(&bits, &v, 4);
-        putBigEndian(trace, 240 + 4 * k, bits, 4);
-      }
-      file += trace;
-    }
-  test::writeText(path, file);
-}
 
 TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
   TempDir dir;

@@ -23,6 +23,9 @@ struct ColorRanges {
 /// when the image lacks the attribute (views and the color command check it first).
 const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyImage& image);
 
+/// A channel's x̂ (normalised, inverted on request) through its exponent and `to` range.
+double shapedValue(const ChannelDesc& ch, double n);
+
 ColorRanges resolveColorRanges(const ColorDesc& color, const PropertyImage& image);
 
 /// Interleaved RGB in [0, 1], width × height × 3.

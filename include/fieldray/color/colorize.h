@@ -23,11 +23,12 @@ struct LegendUnits {
 };
 
 /// The colour image of a property image under a mode (emitter HSV, or x-ray grey) and colour
-/// block; `ranges` receives the ranges used. With `color.legend` the image gets legendRows()
-/// more rows below the data, holding the legend (never drawn over the data).
+/// block (an automatic look resolved first, auto_look.h, into `used`); `ranges` receives the
+/// ranges used. With `color.legend` the image gets legendRows() more rows below the data,
+/// holding the legend (never drawn over the data).
 std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& xray,
                             const PropertyImage& properties, ColorRanges& ranges,
-                            const LegendUnits& units = {});
+                            const LegendUnits& units = {}, ColorDesc* used = nullptr);
 
 /// Throws InputError(file, "color.hue" …) when a channel is driven by an attribute property
 /// (docs/design.md §1b) that none of `attributes` (attribute names) gives; `whose` names them
@@ -35,8 +36,9 @@ std::vector<float> colorize(const ColorDesc& color, Mode mode, const XrayDesc& x
 void checkAttributeChannels(const ColorDesc& color, const std::vector<std::string>& attributes,
                             const std::string& file, const std::string& whose);
 
-/// The scene and the colour ranges used, as image metadata.
-void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson,
+/// The scene, the colour block used (`fieldray:color`, a resolved look spelled out) and the
+/// colour ranges used, as image metadata.
+void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson, const ColorDesc& used,
                       const ColorRanges& ranges);
 
 /// With `color.legend`: the legend's tick values in data units as `fieldray:legend_ticks`, a
@@ -61,6 +63,11 @@ struct LegendScale {
   std::string channel, caption;
   std::vector<std::pair<double, double>> ticks;
 };
+/// Round tick values inside [lo, hi]: about `count` steps of 1, 2 or 5 times a power of ten
+/// (Heckbert's nice numbers); on a log scale over a decade or more, the decades (with 2× and
+/// 5× when fewer than three).
+std::vector<double> niceTicks(double lo, double hi, int count, bool logScale);
+
 LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
                         int ticks);
 

@@ -20,10 +20,10 @@
 
 namespace fieldray {
 
-/// The command line's shorthands: `--size WxH` (image.width, image.height) and `--view V`
-/// (camera.view, replacing a placed camera).
+/// The command line's shorthands: `--size WxH` (image.width, image.height), `--view V`
+/// (camera.view, replacing a placed camera) and `--zoom Z` (camera.zoom).
 struct Shorthands {
-  std::string size, view;
+  std::string size, view, zoom;
 };
 
 /// What one render made, and what to tell the user about it.

@@ -18,6 +18,10 @@ struct CameraDesc {
   Vec3d eye{0, 0, 2}, target{0, 0, 0}, up{0, 1, 0};
   double fovDegrees = 40;  ///< perspective: vertical field of view
   double height = 1;       ///< orthographic: world height of the view
+  /// Magnification about the target: the field of view's tangent (perspective) or the height
+  /// (orthographic) divided by it, the eye kept.
+  double zoom = 1;
+  bool upGiven = false;  ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
 };
 
 struct ImageDesc {

@@ -58,7 +58,13 @@
     if (ch.scale === 'log') n = hi > lo ? clamp01(x > 0 ? Math.log(x / lo) / Math.log(hi / lo) : 0) : (x >= lo ? 1 : 0);
     else if (hi > lo) n = clamp01((x - lo) / (hi - lo));
     else n = x >= lo ? 1 : 0;
-    return ch.invert ? 1 - n : n;
+    return shaped(ch, ch.invert ? 1 - n : n);
+  }
+
+  /// x̂ through the channel's exponent and `to` range (color_map.h shapedValue).
+  function shaped(ch, n) {
+    const e = ch.exponent === undefined ? 1 : ch.exponent, to = ch.to || [0, 1];
+    return to[0] + (e === 1 ? n : Math.pow(n, e)) * (to[1] - to[0]);
   }
 
   function hsvToRgb(h, s, v) {
@@ -102,7 +108,8 @@
       A: 'opacity A',
     };
     const constant = (c, fallback) => ('constant' in c ? c.constant : fallback);
-    const colourAt = (f) => {
+    const colourAt = (bar) => {
+      const f = shaped(ch, bar);  // the bar runs linearly in the property, as the ticks do
       if (role === 'hue') {
         const s = constant(color.saturation, 1), v = constant(color.value, 1);
         return table ? mapColour(table, f, s, v) : hsvToRgb(color.hue_degrees[0] + (color.hue_degrees[1] - color.hue_degrees[0]) * f, s, v);
@@ -112,11 +119,45 @@
       const v = role === 'value' ? f : constant(color.value, 1);
       return table ? mapColour(table, h / 360, s, v) : hsvToRgb(h, s, v);
     };
-    const ticks = [0, 0.25, 0.5, 0.75, 1].map((f) => [f, inUnits(valueAt(f))]);
+    // Round ticks in data units at their bar positions (colorize.cpp niceTicks, the same rule).
+    const at = (f) => inUnits(valueAt(f)), v0 = at(0), v1 = at(1);
+    const ticks = niceTicks(Math.min(v0, v1), Math.max(v0, v1), 5, log && r[0] > 0).map((v) => {
+      let a = 0, b = 1;
+      for (let i = 0; i < 60; i++) { const m = 0.5 * (a + b); if ((at(m) < v) === (v1 >= v0)) a = m; else b = m; }
+      return [0.5 * (a + b), v];
+    }).sort((p, q) => p[0] - q[0]);
     // An attribute's property (name.peak, name.mean) is in the attribute's raw units.
     const caption = captions[ch.property] ||
       ch.property + (ch.property.endsWith('.mean') ? ' (light-weighted mean)' : " (at the density's peak)");
     return { role, caption: caption + ' → ' + role, ticks, colourAt };
+  }
+
+  /// Round tick values inside [lo, hi] (colorize.h niceTicks).
+  function niceTicks(lo, hi, count, logScale) {
+    if (!Number.isFinite(lo) || !Number.isFinite(hi)) return [];
+    if (!(hi > lo)) return [lo];
+    let ticks = [];
+    if (logScale && lo > 0 && hi / lo >= 10) {
+      for (const fine of [false, true]) {
+        ticks = [];
+        for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e++)
+          for (const m of [1, 2, 5]) {
+            const v = m * Math.pow(10, e);
+            if ((m === 1 || fine) && v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push(v);
+          }
+        if (ticks.length >= count) break;
+      }
+      while (ticks.length > 2 * count) ticks = ticks.filter((_, i) => i % 2 === 0);
+      if (ticks.length >= 2) return ticks;
+    }
+    const e = Math.floor(Math.log10(hi - lo));
+    for (let k = 0; k < 12; k++) {
+      const step = [5, 2, 1][k % 3] * Math.pow(10, e - Math.floor(k / 3));
+      ticks = [];
+      for (let i = Math.ceil(lo / step - 1e-9); i * step <= hi + 1e-9 * step; i++) ticks.push(i * step);
+      if (ticks.length >= count) break;
+    }
+    return ticks;
   }
 
   /// A legend tick's label: three significant digits, in exponent form below 1e-3 and from
@@ -131,5 +172,5 @@
     return Number(v.toPrecision(3)).toString();
   }
 
-  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, hsvToRgb, mapColour, legendScale, tickLabel };
+  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, shaped, hsvToRgb, mapColour, legendScale, tickLabel };
 })();

@@ -32,7 +32,8 @@
     return c;
   }
   function viewPatch(scale) {
-    const p = { color };
+    // Until the first frame's look replaces it, an automatic look is asked for by name.
+    const p = { color: color.look === 'auto' ? { look: 'auto' } : color };
     if (info.kind !== 'scene') return p;
     p.camera = cameraPatch();
     p.image = { width: Math.max(8, Math.round(view.width * scale)), height: Math.max(8, Math.round(view.height * scale)) };
@@ -221,7 +222,7 @@
   uniform int mapCount, mode; uniform bool xrayInvert, hasSurfaces;
   uniform vec2 canvasSize;
   uniform ivec4 source;    // per H, S, V: its own source texture (0, 1, 2), or -1 for a constant
-  uniform vec3 lo, hi, constant; uniform bvec3 invertX, logX;
+  uniform vec3 lo, hi, constant, exponent, toLo, toHi; uniform bvec3 invertX, logX;
   uniform vec2 hueDegrees; uniform vec3 background;
   out vec4 colour;
   // Each channel reads the property that drives it (M … A or an attribute's, docs/design.md §1b)
@@ -234,7 +235,8 @@
     if (logX[c]) n = h > l ? clamp(x > 0.0 ? log(x / l) / log(h / l) : 0.0, 0.0, 1.0) : (x >= l ? 1.0 : 0.0);
     else if (h > l) n = clamp((x - l) / (h - l), 0.0, 1.0);
     else n = x >= l ? 1.0 : 0.0;
-    return invertX[c] ? 1.0 - n : n;
+    n = invertX[c] ? 1.0 - n : n;
+    return toLo[c] + (exponent[c] == 1.0 ? n : pow(n, exponent[c])) * (toHi[c] - toLo[c]);
   }
   vec3 hsv(float h, float s, float v) {
     h = mod(h, 360.0);
@@ -335,6 +337,13 @@
 
   function showFrame(f) {
     frame = f;
+    // An automatic look (docs/design.md §3) is chosen by the server from the first full frame;
+    // the page takes it as its colour block, which the controls then edit.
+    if (color.look === 'auto' && f.header.color) {
+      color = structuredClone(f.header.color);
+      delete color.look;
+      rebuildColourControls();
+    }
     stats.frames++;
     if (f.width === view.width && f.height === view.height) stats.fullFrames++;
     const ch = f.channel, zero = new Float32Array(f.width * f.height);
@@ -366,6 +375,9 @@
     gl.uniform3f(u('constant'), ...chans.map((c) => ('constant' in c ? c.constant : 0)));
     gl.uniform3i(u('invertX'), ...chans.map((c) => (c.invert ? 1 : 0)));
     gl.uniform3i(u('logX'), ...chans.map((c) => (c.scale === 'log' ? 1 : 0)));
+    gl.uniform3f(u('exponent'), ...chans.map((c) => (c.exponent === undefined ? 1 : c.exponent)));
+    gl.uniform3f(u('toLo'), ...chans.map((c) => (c.to ? c.to[0] : 0)));
+    gl.uniform3f(u('toHi'), ...chans.map((c) => (c.to ? c.to[1] : 1)));
     gl.uniform2f(u('hueDegrees'), color.hue_degrees[0], color.hue_degrees[1]);
     gl.uniform3f(u('background'), ...color.background);
     gl.viewport(0, 0, canvas.width, canvas.height);
@@ -449,6 +461,12 @@
     const hue = () => { color.hue_degrees = [Number(hueLow.value), Number(hueHigh.value)]; recolour(); };
     hueLow.addEventListener('input', hue); hueHigh.addEventListener('input', hue);
     for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
+  }
+  function rebuildColourControls() {
+    $('channels').replaceChildren();
+    for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
+    $('map').value = color.map;
+    $('hue-low').value = color.hue_degrees[0]; $('hue-high').value = color.hue_degrees[1];
   }
   function buildChannel(role) {
     const node = $('channel-template').content.firstElementChild.cloneNode(true);

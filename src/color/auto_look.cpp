@@ -1,0 +1,84 @@
+#include "fieldray/color/auto_look.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fieldray/color/color_map.h"
+
+namespace fieldray {
+namespace {
+
+/// The values of the covered pixels (A > 0), sorted; positive ones only when `positive`.
+std::vector<float> coveredSorted(const std::vector<float>& values, const PropertyImage& image,
+                                 bool positive = false) {
+  std::vector<float> covered;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (image.A[i] > 0 && std::isfinite(values[i]) && (!positive || values[i] > 0))
+      covered.push_back(values[i]);
+  std::sort(covered.begin(), covered.end());
+  return covered;
+}
+
+/// Nearest-rank percentile of sorted values (as resolveColorRanges takes them).
+double percentile(const std::vector<float>& sorted, double pct) {
+  const double rank = pct / 100 * double(sorted.size() - 1);
+  return sorted[std::size_t(std::lround(rank))];
+}
+
+ChannelDesc propertyChannel(Property p, double lo, double hi) {
+  ChannelDesc ch;
+  ch.source = ChannelDesc::Source::Property;
+  ch.property = p;
+  ch.rangeMode = ChannelDesc::RangeMode::Fixed;
+  ch.range = {lo, hi};
+  return ch;
+}
+
+ChannelDesc autoHue(const PropertyImage& image) {
+  const std::vector<float> m = coveredSorted(image.M, image);
+  const double lo = percentile(m, 1), hi = percentile(m, 99);
+  // A flat peak (a uniform fog) sits at the map's neutral middle: no variation, no colour.
+  if (!(hi > lo)) return propertyChannel(Property::M, lo - 1, lo + 1);
+  ChannelDesc ch = propertyChannel(Property::M, lo, hi);
+  ch.logScale = lo > 0 && hi / lo >= 1000;
+  return ch;
+}
+
+ChannelDesc autoSaturation(const PropertyImage& image) {
+  const std::vector<float> c = coveredSorted(image.C, image);
+  const double lo = percentile(c, 1), hi = percentile(c, 99);
+  ChannelDesc ch = propertyChannel(Property::C, lo, hi > lo ? hi : lo + 1);
+  ch.to = {0, 0.5};  // S = 1 − x̂: from full saturation near to half far
+  return ch;
+}
+
+ChannelDesc autoValue(const PropertyImage& image) {
+  const std::vector<float> v = coveredSorted(image.I, image, true);
+  if (v.empty()) return propertyChannel(Property::I, 0, 1);
+  const double hi = percentile(v, 99.5), median = percentile(v, 50) / hi;
+  ChannelDesc ch = propertyChannel(Property::I, 0, hi);
+  if (median > 0 && median < 0.5) ch.exponent = std::max(0.25, std::log(0.5) / std::log(median));
+  // Two significant digits: the look is a choice, and its metadata should read as one.
+  ch.exponent = std::round(ch.exponent * 100) / 100;
+  return ch;
+}
+
+}  // namespace
+
+ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image) {
+  if (color.look != ColorDesc::Look::Auto) return color;
+  ColorDesc c = color;
+  const bool covered = std::any_of(image.A.begin(), image.A.end(), [](float a) { return a > 0; });
+  if (covered) {
+    if (!c.given.hue) c.hue = autoHue(image);
+    if (!c.given.saturation) c.saturation = autoSaturation(image);
+    if (!c.given.value) c.value = autoValue(image);
+    if (!c.given.map) c.map = NamedMap::Coolwarm;
+  } else if (!c.given.map) {
+    c.map = NamedMap::Coolwarm;  // nothing to choose from: the paper's channels
+  }
+  c.given = {true, true, true, true};
+  return c;
+}
+
+}  // namespace fieldray

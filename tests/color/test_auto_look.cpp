@@ -1,0 +1,130 @@
+// The automatic look (color/auto_look.h, docs/design.md §3): what it chooses, checked against
+// property images written by the test, and that its written choice reproduces the picture.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fieldray/color/auto_look.h"
+#include "fieldray/color/colorize.h"
+#include "fieldray/scene/json_reader.h"
+#include "fieldray/scene/scene_parse.h"
+#include "fieldray/util/error.h"
+
+namespace fieldray {
+namespace {
+
+using json = nlohmann::json;
+
+ColorDesc color(const json& block) {
+  const json doc = {{"color", block}};
+  return parseColor(JsonNode(doc["color"], "color", "test.json"));
+}
+
+/// 100 × 1 pixels: M = k/100, I = (k/100)^4 (thin for most), C two plateaus, D jumping.
+PropertyImage ramp() {
+  PropertyImage p(100, 1);
+  for (int k = 0; k < 100; ++k) {
+    p.M[k] = float(k / 100.0);
+    p.I[k] = float(std::pow(k / 100.0, 4));
+    p.C[k] = float(1 + k / 100.0);
+    p.D[k] = float(k % 2 ? 3 : 1);  // the peak's depth flips between neighbours
+    p.A[k] = k == 0 ? 0 : 0.5f;     // pixel 0 is a miss
+  }
+  return p;
+}
+
+TEST(AutoLook, ASceneWithoutAColourBlockChoosesFromTheProperties) {
+  const SceneDesc desc = parseScene(
+      json::parse(
+          R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0], "charge": 1}], "box": [[-1, -1, -1], [1, 1, 1]]}})"),
+      "s.json");
+  ASSERT_EQ(desc.color.look, ColorDesc::Look::Auto);
+  const ColorDesc c = resolveLook(desc.color, ramp());
+  // Hue: M over its 1st..99th percentile of the 99 covered pixels (nearest rank).
+  EXPECT_EQ(c.hue.property, Property::M);
+  EXPECT_NEAR(c.hue.range.lo, 0.02, 1e-6);
+  EXPECT_NEAR(c.hue.range.hi, 0.98, 1e-6);
+  EXPECT_FALSE(c.hue.logScale);
+  EXPECT_EQ(c.map, NamedMap::Coolwarm);
+  // Saturation from the centroid, which varies smoothly, never from the jumping D.
+  EXPECT_EQ(c.saturation.property, Property::C);
+  EXPECT_EQ(c.saturation.to.hi, 0.5);
+  // Value: 0 to the 99.5th percentile of I; the exponent puts the median at one half.
+  EXPECT_EQ(c.value.property, Property::I);
+  EXPECT_EQ(c.value.range.lo, 0);
+  const double hi = std::pow(0.99, 4), median = std::pow(0.50, 4) / hi;
+  EXPECT_NEAR(c.value.range.hi, hi, 1e-6);
+  EXPECT_NEAR(c.value.exponent, std::round(100 * std::log(0.5) / std::log(median)) / 100, 1e-12);
+  EXPECT_NEAR(shapedValue(c.value, median), 0.5, 0.01);
+}
+
+TEST(AutoLook, ItsWrittenChoiceReproducesThePicture) {
+  const PropertyImage p = ramp();
+  ColorRanges autoRanges, writtenRanges;
+  ColorDesc used;
+  const auto chosen = colorize(color("auto"), Mode::Emitter, {}, p, autoRanges, {}, &used);
+  const ColorDesc written = color(colorToJson(used));
+  const auto again = colorize(written, Mode::Emitter, {}, p, writtenRanges);
+  EXPECT_EQ(chosen, again);
+  // And the saturation never jumps between neighbours as S ← D does in the paper's look.
+  ColorRanges paperRanges;
+  const auto paper = colorize(color("paper"), Mode::Emitter, {}, p, paperRanges);
+  auto maxJump = [&](const std::vector<float>& rgb) {
+    double worst = 0, last = -1;
+    for (int k = 1; k < 100; ++k) {
+      const float* q = &rgb[3 * k];
+      const double mx = std::max({q[0], q[1], q[2]}), mn = std::min({q[0], q[1], q[2]});
+      const double s = mx > 0 ? (mx - mn) / mx : 0;
+      if (last >= 0) worst = std::max(worst, std::abs(s - last));
+      last = s;
+    }
+    return worst;
+  };
+  EXPECT_GT(maxJump(paper), 0.9);
+  EXPECT_LT(maxJump(chosen), 0.1);
+}
+
+TEST(AutoLook, GivenKeysAreKeptAndThePaperLookIsOneNameAway) {
+  const ColorDesc c =
+      resolveLook(color({{"look", "auto"}, {"map", "magma"}, {"value", "A"}}), ramp());
+  EXPECT_EQ(c.map, NamedMap::Magma);
+  EXPECT_EQ(c.value.property, Property::A);
+  EXPECT_EQ(c.value.rangeMode, ChannelDesc::RangeMode::Image);
+  EXPECT_EQ(c.saturation.property, Property::C);  // chosen
+  // "paper", and an object block without "look", are the paper's mapping exactly.
+  for (const ColorDesc& paper : {color("paper"), color(json::object())}) {
+    const ColorDesc r = resolveLook(paper, ramp());
+    EXPECT_EQ(r.hue.property, Property::M);
+    EXPECT_EQ(r.saturation.property, Property::D);
+    EXPECT_EQ(r.value.property, Property::I);
+    EXPECT_EQ(r.map, NamedMap::Hsv);
+    EXPECT_EQ(r.value.rangeMode, ChannelDesc::RangeMode::Image);
+  }
+}
+
+TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheNeutralMiddle) {
+  PropertyImage p = ramp();
+  for (int k = 0; k < 100; ++k) p.M[k] = float(std::pow(10.0, -6 + 6 * k / 99.0));
+  EXPECT_TRUE(resolveLook(color("auto"), p).hue.logScale);
+  for (float& m : p.M) m = 0.7f;
+  const ColorDesc flat = resolveLook(color("auto"), p);
+  ColorRanges ranges;
+  const auto rgb = colorize(flat, Mode::Emitter, {}, p, ranges);
+  float middle[3];
+  sampleNamedMap(NamedMap::Coolwarm, 0.5, middle);
+  const double v = shapedValue(flat.value, p.I[50] / flat.value.range.hi);
+  // The grey middle of cool-warm stays grey whatever the saturation.
+  EXPECT_NEAR(rgb[3 * 50 + 0], v * middle[0], 1e-3);
+}
+
+TEST(AutoLook, BadLooksAndShapesAreRefused) {
+  EXPECT_THROW(color("pretty"), InputError);
+  EXPECT_THROW(color({{"look", 1}}), InputError);
+  EXPECT_THROW(color({{"value", {{"property", "I"}, {"exponent", 0}}}}), InputError);
+  EXPECT_THROW(color({{"value", {{"property", "I"}, {"to", {0.8, 0.2}}}}}), InputError);
+  EXPECT_THROW(color({{"value", {{"property", "I"}, {"to", {0, 2}}}}}), InputError);
+}
+
+}  // namespace
+}  // namespace fieldray
