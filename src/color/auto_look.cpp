@@ -8,21 +8,12 @@
 namespace fieldray {
 namespace {
 
-/// The values of the covered pixels (A > 0), sorted; positive ones only when `positive`.
+/// The covered values (color_map.h), sorted for percentiles.
 std::vector<float> coveredSorted(const std::vector<float>& values, const PropertyImage& image,
                                  bool positive = false) {
-  std::vector<float> covered;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (image.A[i] > 0 && std::isfinite(values[i]) && (!positive || values[i] > 0))
-      covered.push_back(values[i]);
+  std::vector<float> covered = coveredValues(values, image, positive);
   std::sort(covered.begin(), covered.end());
   return covered;
-}
-
-/// Nearest-rank percentile of sorted values (as resolveColorRanges takes them).
-double percentile(const std::vector<float>& sorted, double pct) {
-  const double rank = pct / 100 * double(sorted.size() - 1);
-  return sorted[std::size_t(std::lround(rank))];
 }
 
 ChannelDesc propertyChannel(Property p, double lo, double hi) {
@@ -36,7 +27,7 @@ ChannelDesc propertyChannel(Property p, double lo, double hi) {
 
 ChannelDesc autoHue(const PropertyImage& image) {
   const std::vector<float> m = coveredSorted(image.M, image);
-  const double lo = percentile(m, 1), hi = percentile(m, 99);
+  const double lo = nearestRankPercentile(m, 1), hi = nearestRankPercentile(m, 99);
   // A flat peak (a uniform fog) sits at the map's neutral middle: no variation, no colour.
   if (!(hi > lo)) return propertyChannel(Property::M, lo - 1, lo + 1);
   ChannelDesc ch = propertyChannel(Property::M, lo, hi);
@@ -46,7 +37,7 @@ ChannelDesc autoHue(const PropertyImage& image) {
 
 ChannelDesc autoSaturation(const PropertyImage& image) {
   const std::vector<float> c = coveredSorted(image.C, image);
-  const double lo = percentile(c, 1), hi = percentile(c, 99);
+  const double lo = nearestRankPercentile(c, 1), hi = nearestRankPercentile(c, 99);
   ChannelDesc ch = propertyChannel(Property::C, lo, hi > lo ? hi : lo + 1);
   ch.to = {0, 0.5};  // S = 1 − x̂: from full saturation near to half far
   return ch;
@@ -55,7 +46,7 @@ ChannelDesc autoSaturation(const PropertyImage& image) {
 ChannelDesc autoValue(const PropertyImage& image) {
   const std::vector<float> v = coveredSorted(image.I, image, true);
   if (v.empty()) return propertyChannel(Property::I, 0, 1);
-  const double hi = percentile(v, 99.5), median = percentile(v, 50) / hi;
+  const double hi = nearestRankPercentile(v, 99.5), median = nearestRankPercentile(v, 50) / hi;
   ChannelDesc ch = propertyChannel(Property::I, 0, hi);
   if (median > 0 && median < 0.5) ch.exponent = std::max(0.25, std::log(0.5) / std::log(median));
   // Two significant digits: the look is a choice, and its metadata should read as one.

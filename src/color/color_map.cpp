@@ -10,10 +10,7 @@ namespace {
 ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
   if (ch.source == ChannelDesc::Source::Constant) return {ch.constant, ch.constant};
   if (ch.rangeMode == ChannelDesc::RangeMode::Fixed) return ch.range;
-  const std::vector<float>& values = channelValues(ch, image);
-  std::vector<float> covered;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (image.A[i] > 0 && (!ch.logScale || values[i] > 0)) covered.push_back(values[i]);
+  std::vector<float> covered = coveredValues(channelValues(ch, image), image, ch.logScale);
   if (covered.empty()) return {ch.logScale ? 1.0 : 0.0, ch.logScale ? 10.0 : 1.0};
   if (ch.rangeMode == ChannelDesc::RangeMode::Image) {
     const auto [mn, mx] = std::minmax_element(covered.begin(), covered.end());
@@ -21,11 +18,7 @@ ValueRange resolveChannel(const ChannelDesc& ch, const PropertyImage& image) {
   }
   // Nearest-rank percentiles (of the positive values on a log scale).
   std::sort(covered.begin(), covered.end());
-  auto at = [&](double pct) {
-    const double rank = pct / 100 * double(covered.size() - 1);
-    return double(covered[std::size_t(std::lround(rank))]);
-  };
-  return {at(ch.range.lo), at(ch.range.hi)};
+  return {nearestRankPercentile(covered, ch.range.lo), nearestRankPercentile(covered, ch.range.hi)};
 }
 
 /// x̂ of docs/design.md §3: the value normalised to [0, 1] by the channel's range, inverted on
@@ -47,6 +40,18 @@ double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
 }
 
 }  // namespace
+
+std::vector<float> coveredValues(const std::vector<float>& values, const PropertyImage& image,
+                                 bool positiveOnly) {
+  std::vector<float> covered;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (image.A[i] > 0 && (!positiveOnly || values[i] > 0)) covered.push_back(values[i]);
+  return covered;
+}
+
+double nearestRankPercentile(const std::vector<float>& sorted, double pct) {
+  return sorted[std::size_t(std::lround(pct / 100 * double(sorted.size() - 1)))];
+}
 
 double shapedValue(const ChannelDesc& ch, double n) {
   if (ch.exponent != 1) n = std::pow(n, ch.exponent);

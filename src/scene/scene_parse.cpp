@@ -47,6 +47,13 @@ nlohmann::json readJsonFile(const std::string& file) {
   }
 }
 
+void colorBlockAsObject(nlohmann::json& scene) {
+  if (!scene.contains("color"))
+    scene["color"] = {{"look", "auto"}};
+  else if (scene["color"].is_string())
+    scene["color"] = {{"look", scene["color"]}};
+}
+
 void applyOverride(nlohmann::json& scene, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)

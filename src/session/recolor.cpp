@@ -49,9 +49,7 @@ SavedProperties readSavedProperties(const std::string& path) {
   if (!saved.scene.is_object())
     throw InputError(path, "", "metadata fieldray:scene is not a JSON object");
   // An image made with the automatic look keeps it: keys set on it replace only its choices.
-  if (!saved.scene.contains("color")) saved.scene["color"] = {{"look", "auto"}};
-  if (saved.scene["color"].is_string())
-    saved.scene["color"] = {{"look", saved.scene["color"]}};
+  colorBlockAsObject(saved.scene);
   saved.kept = colorIndependentMetadata(metadata);
   return saved;
 }

@@ -122,8 +122,7 @@ json Session::withOverrides(const json& patch, const std::vector<std::string>& a
   // A look by name (or none: the automatic look) stays the look when keys are set on the
   // block, so that `--set color.map=magma` changes only the map (as `fieldray color` does).
   const bool noBlock = !scene.contains("color");
-  if (scene.contains("color") && scene["color"].is_string())
-    scene["color"] = {{"look", scene["color"]}};
+  colorBlockAsObject(scene);
   if (!patch.is_null()) scene.merge_patch(patch);
   try {
     applyShorthands(scene, shorthands);
@@ -131,9 +130,8 @@ json Session::withOverrides(const json& patch, const std::vector<std::string>& a
   } catch (const InputError& e) {
     throw InputError(file_, e.jsonPath(), e.message());
   }
-  if (noBlock && scene.contains("color") && scene["color"].is_object() &&
-      !scene["color"].contains("look"))
-    scene["color"]["look"] = "auto";
+  if (noBlock && scene.value("color", json()) == json{{"look", "auto"}})
+    scene.erase("color");  // nothing was set on it: the scene stays as it was written
   if (given_ && dataPart(scene.value("field", json())) != dataPart(scene_["field"]))
     throw InputError(file_, "field",
                      "a scene made from arrays keeps its field; only field.range and "

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "color_util.h"
 #include "fieldray/color/auto_look.h"
 #include "fieldray/color/colorize.h"
 #include "fieldray/scene/json_reader.h"
@@ -16,10 +17,7 @@ namespace {
 
 using json = nlohmann::json;
 
-ColorDesc color(const json& block) {
-  const json doc = {{"color", block}};
-  return parseColor(JsonNode(doc["color"], "color", "test.json"));
-}
+using test::color;
 
 /// 100 × 1 pixels: M = k/100, I = (k/100)^4 (thin for most), C two plateaus, D jumping.
 PropertyImage ramp() {

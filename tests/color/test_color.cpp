@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "color_util.h"
 #include "fieldray/color/color_map.h"
 #include "fieldray/color/colorize.h"
 #include "fieldray/scene/json_reader.h"
@@ -20,10 +21,7 @@ namespace {
 
 using json = nlohmann::json;
 
-ColorDesc color(const json& block) {
-  const json doc = {{"color", block}};
-  return parseColor(JsonNode(doc["color"], "color", "test.json"));
-}
+using test::color;
 
 void expectColor(NamedMap map, double x, double r, double g, double b) {
   float rgb[3];

@@ -23,6 +23,13 @@ struct ColorRanges {
 /// when the image lacks the attribute (views and the color command check it first).
 const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyImage& image);
 
+/// The values of the covered pixels (A > 0), in pixel order; only the positive ones when
+/// `positiveOnly` (a log scale's).
+std::vector<float> coveredValues(const std::vector<float>& values, const PropertyImage& image,
+                                 bool positiveOnly = false);
+/// The nearest-rank percentile pct ∈ [0, 100] of sorted, non-empty values.
+double nearestRankPercentile(const std::vector<float>& sorted, double pct);
+
 /// A channel's x̂ (normalised, inverted on request) through its exponent and `to` range.
 double shapedValue(const ChannelDesc& ch, double n);
 

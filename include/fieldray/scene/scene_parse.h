@@ -51,6 +51,10 @@ void checkJsonNesting(const std::string& text, const std::string& file);
 /// `bounds[0].mesh`), VALUE is JSON, or a plain string when it does not parse as JSON.
 void applyOverride(nlohmann::json& scene, const std::string& assignment);
 
+/// The scene's `color` block as an object that keys can be set on without changing its look
+/// (docs/design.md §3): none becomes {"look": "auto"}, a look's name {"look": NAME}.
+void colorBlockAsObject(nlohmann::json& scene);
+
 /// Parses a whole scene. `file` names it in errors and anchors relative paths.
 SceneDesc parseScene(const nlohmann::json& scene, const std::string& file);
 
