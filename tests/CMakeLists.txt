@@ -142,7 +142,7 @@ if(TARGET fieldray-mpi)
       add_test(NAME MPI.${name}.np${np}
         COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
                 -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=${np}
-                -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi "-DSETS=${parts}" -DDATA=${data}
+                -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/${name}.np${np} "-DSETS=${parts}" -DDATA=${data}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
       set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "skipped: "
         ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")

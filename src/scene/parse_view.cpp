@@ -131,6 +131,7 @@ CameraDesc parseCamera(const JsonNode& node) {
       if (view == names[i]) c.view = CameraView(i);
     if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
     if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
+    if (auto f = obj.get("frame")) c.frameExtent = f->choice({"data", "extent"}) == "extent";
     if (auto u = obj.get("up")) {
       c.up = u->vec3();
       if (!(c.up.length() > 0) || !std::isfinite(c.up.length()))

@@ -4,6 +4,9 @@
 
 #include "fieldray/color/colorize.h"
 #include "fieldray/trace/camera.h"
+#include "fieldray/trace/film.h"
+#include "fieldray/trace/render.h"
+#include "fieldray/trace/tile_integrator.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -30,9 +33,73 @@ void checkTraceable(const CameraDesc& camera, const Vec3d& lo, const Vec3d& hi,
                          " fitted units) resolves nothing of the data");
 }
 
+/// The tighter of two bounds of one axis (each look bounds two axes).
+void tighten(double& lo, double& hi, double lookLo, double lookHi) {
+  lo = std::max(lo, lookLo);
+  hi = std::min(hi, lookHi);
+}
+
 }  // namespace
 
-View makeView(const SceneData& data, const SceneDesc& desc) {
+std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi) {
+  const Vec3d centre = 0.5 * (lo + hi), size = hi - lo;
+  std::array<View, 3> looks;
+  for (int a = 0; a < 3; ++a) {
+    // Looking down −a with up along axis u: the image's x runs along axis r (camera.cpp).
+    const int r = (a + 1) % 3, u = (a + 2) % 3;
+    View& look = looks[a];
+    look = view;
+    look.image = {kVisibilityLookSize, kVisibilityLookSize};
+    look.camera = CameraDesc{};
+    look.camera.given = true;
+    look.camera.projection = Projection::Orthographic;
+    look.camera.target = look.camera.eye = centre;
+    look.camera.eye[a] += 2 * size.length() + 1;
+    look.camera.up = Vec3d(0, 0, 0);
+    look.camera.up[u] = 1;
+    const double side = std::max(size[r], size[u]);
+    look.camera.height = side > 0 ? side : 1;
+  }
+  return looks;
+}
+
+void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,
+                  Vec3d& lo, Vec3d& hi) {
+  constexpr double kVisible = 0.05;  ///< of the largest A of a look
+  constexpr int n = kVisibilityLookSize;
+  Vec3d boxLo = lo, boxHi = hi;
+  for (int a = 0; a < 3; ++a) {
+    const int r = (a + 1) % 3, u = (a + 2) % 3;
+    const float most = *std::max_element(A[a].begin(), A[a].end());
+    if (!(most > 0)) return;  // nothing visible: keep the extent
+    const Vec3d& centre = looks[a].camera.target;
+    const double pixel = looks[a].camera.height / n;
+    double rLo = HUGE_VAL, rHi = -HUGE_VAL, uLo = HUGE_VAL, uHi = -HUGE_VAL;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        if (!(A[a][std::size_t(y) * n + x] >= kVisible * most)) continue;
+        const double pr = centre[r] + (x + 0.5 - 0.5 * n) * pixel;
+        const double pu = centre[u] - (y + 0.5 - 0.5 * n) * pixel;
+        rLo = std::min(rLo, pr - pixel), rHi = std::max(rHi, pr + pixel);
+        uLo = std::min(uLo, pu - pixel), uHi = std::max(uHi, pu + pixel);
+      }
+    tighten(boxLo[r], boxHi[r], rLo, rHi);
+    tighten(boxLo[u], boxHi[u], uLo, uHi);
+  }
+  for (int a = 0; a < 3; ++a)
+    if (!(boxHi[a] > boxLo[a])) return;  // the looks disagree (a clipped sliver): keep the extent
+  lo = boxLo, hi = boxHi;
+}
+
+void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi) {
+  const std::array<View, 3> looks = visibilityLooks(view, lo, hi);
+  const auto integrator = makeEmitterIntegrator();
+  std::array<std::vector<float>, 3> A;
+  for (int a = 0; a < 3; ++a) A[a] = renderFilm(data, looks[a], *integrator).take("A");
+  boxFromLooks(looks, A, lo, hi);
+}
+
+View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& visible) {
   View view;
   view.image = desc.image;
   view.model = desc.model;
@@ -58,26 +125,6 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
                             "rays (a.peak, a.mean); mode \"threshold\" does not trace them");
 
   const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
-  CameraDesc request = desc.camera;
-  if (!request.given && !request.upGiven && desc.field.type == FieldDesc::Type::Segy) {
-    // A seismic cube's k axis is time or depth: down, as every seismic viewer shows it.
-    request.up = Vec3d(0, 0, -1);
-    request.upGiven = true;
-  }
-  view.camera = request.given
-                    ? request
-                    : framingCamera(flo, fhi, request, desc.image.width, desc.image.height);
-  if (desc.orbitDegrees != 0) {
-    // Rodrigues' rotation about the animation axis through the target.
-    const Vec3d k = desc.animation.axis;
-    const double a = desc.orbitDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
-    auto rotate = [&](const Vec3d& v) { return v * c + k.cross(v) * s + k * (k.dot(v) * (1 - c)); };
-    view.camera.eye = view.camera.target + rotate(view.camera.eye - view.camera.target);
-    view.camera.up = rotate(view.camera.up);
-  }
-
-  checkTraceable(view.camera, flo, fhi, desc.file);
-
   // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
   for (std::size_t i = 0; i < desc.clips.size(); ++i) {
     const ClipDesc& c = desc.clips[i];
@@ -95,6 +142,33 @@ View makeView(const SceneData& data, const SceneDesc& desc) {
           "]: the plane removes the whole extent (its point is in " +
           (c.space == Space::Data ? "the field's data coordinates" : "the fitted world") + ")");
   }
+
+  CameraDesc request = desc.camera;
+  if (!request.given && !request.upGiven && desc.field.type == FieldDesc::Type::Segy) {
+    // A seismic cube's k axis is time or depth: down, as every seismic viewer shows it.
+    request.up = Vec3d(0, 0, -1);
+    request.upGiven = true;
+  }
+  if (!request.given) {
+    Vec3d lo = flo, hi = fhi;
+    // The emitter's modes frame what they show; a surface or a plane may lie anywhere.
+    if (!request.frameExtent && (desc.mode == Mode::Emitter || desc.mode == Mode::Xray))
+      visible ? visible(view, lo, hi) : visibleBox(data, view, lo, hi);
+    view.camera = framingCamera(lo, hi, request, desc.image.width, desc.image.height);
+  } else {
+    view.camera = request;
+  }
+  if (desc.orbitDegrees != 0) {
+    // Rodrigues' rotation about the animation axis through the target.
+    const Vec3d k = desc.animation.axis;
+    const double a = desc.orbitDegrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+    auto rotate = [&](const Vec3d& v) { return v * c + k.cross(v) * s + k * (k.dot(v) * (1 - c)); };
+    view.camera.eye = view.camera.target + rotate(view.camera.eye - view.camera.target);
+    view.camera.up = rotate(view.camera.up);
+  }
+
+  checkTraceable(view.camera, flo, fhi, desc.file);
+
   if (desc.mode == Mode::Slice) {
     for (const SlicePlane& p : desc.slices.planes) {
       FittedPlane plane;

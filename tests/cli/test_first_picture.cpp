@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/session/session.h"
 #include "picture_metrics.h"
@@ -31,8 +32,8 @@ PictureMetrics quickLook(const std::string& file, RenderedImage* out = nullptr) 
 
 /// The colour half of the bar, which the automatic look meets: bright enough, little blown out,
 /// no false-colour patches. The framing half (coverage >= 10 %, span >= 75 %, contrast >= 0.25)
-/// needs framing on where the density is, which the framing camera does not do yet (it frames
-/// the extent): printed, not asserted.
+/// is printed, not asserted: framing on where the emitter is visible brought smoke from 3.7 %
+/// to 7.5 % coverage, but a tall plume in a landscape frame stays below the bar.
 void expectKept(const PictureMetrics& m, const std::string& what) {
   EXPECT_GE(m.medianLuminance, 0.15) << what;
   EXPECT_LE(m.blownOut, 0.10) << what;
@@ -99,6 +100,36 @@ TEST(FirstPicture, ALayeredSeismicCubeShowsItsLayersHorizontally) {
   EXPECT_GT(downColumns, 4 * alongRows) << alongRows / pairs << " " << downColumns / pairs;
 }
 
+TEST(FirstPicture, AFramingCameraFramesWhereTheEmitterIsVisible) {
+  // A Gaussian of σ = 2 voxels at index (8, 8, 8) of a 33³ grid (fit: index i at (i − 16)/32).
+  TempDir dir;
+  const double sigma = 2, c = 8;
+  test::writeRawFloat(dir.file("g.raw"), 33, 33, 33, [&](int i, int j, int k) {
+    const double r2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
+    return std::exp(-r2 / (2 * sigma * sigma));
+  });
+  const nlohmann::json scene = {{"field",
+                                 {{"type", "raw"},
+                                  {"file", dir.file("g.raw")},
+                                  {"dims", {33, 33, 33}},
+                                  {"dtype", "float32"}}},
+                                {"model", {{"tau", 1}, {"gamma", 1}}}};
+  const auto built = buildScene(parseScene(scene, dir.file("s.json")));
+  Vec3d lo = built->data->extentMin, hi = built->data->extentMax;
+  visibleBox(*built->data, built->view, lo, hi);
+  // Along a line at distance r from the centre ∫ρ = L0 e^(−r²/2σ²), L0 = σ√(2π)/32 (fitted
+  // units), and A = 1 − e^(−τ∫ρ): a look's pixel counts where A(r) ≥ 5 % of A(0).
+  const double L0 = sigma * std::sqrt(2 * M_PI) / 32;
+  const double r = sigma * std::sqrt(-2 * std::log(-std::log1p(-0.05 * -std::expm1(-L0)) / L0));
+  for (int a = 0; a < 3; ++a) {
+    // Within a look's pixel (half a voxel) and the pixel it is grown by, of ±r about the centre.
+    EXPECT_NEAR(lo[a], (c - r - 16) / 32, 1.1 / 32) << a;
+    EXPECT_NEAR(hi[a], (c + r - 16) / 32, 1.1 / 32) << a;
+  }
+  // The framing camera looks at that box, not at the extent's centre.
+  EXPECT_NEAR(built->view.camera.target.x(), 0.5 * (lo.x() + hi.x()), 1e-12);
+}
+
 TEST(FirstPicture, ViewsTakeAnUpAZoomMagnifiesAndWideImagesAreFramedFromAfar) {
   TempDir dir;
   writeBlobs(dir);
@@ -115,7 +146,9 @@ TEST(FirstPicture, ViewsTakeAnUpAZoomMagnifiesAndWideImagesAreFramedFromAfar) {
     const std::vector<float>& A = session->render(desc).image.channel("A");
     return std::count_if(A.begin(), A.end(), [](float a) { return a >= 0.01; });
   };
-  const auto once = covered({}), twice = covered({{"camera", {{"view", "auto"}, {"zoom", 2}}}});
+  // (Framing the extent, where the blobs leave room to grow into.)
+  const auto once = covered({{"camera", {{"view", "auto"}, {"frame", "extent"}}}});
+  const auto twice = covered({{"camera", {{"view", "auto"}, {"frame", "extent"}, {"zoom", 2}}}});
   EXPECT_GT(double(twice), 3.0 * once);
   EXPECT_EQ(viewOf({{"camera", {{"view", "auto"}, {"zoom", 2}}}}).camera.eye,
             viewOf({{"camera", {{"view", "auto"}}}}).camera.eye);

@@ -1,6 +1,7 @@
 # ctest: `mpirun -np NP fieldray-mpi render SCENE` equals `fieldray render SCENE` on every
 # channel to 1e-6 relative (compare_images says whether bit-identical). Arguments: FIELDRAY,
-# FIELDRAY_MPI, MPIEXEC, COMPARE, NP, SCENE, OUT (a folder), SETS (a ;-list of --set values).
+# FIELDRAY_MPI, MPIEXEC, COMPARE, NP, SCENE, OUT (a folder of this test's own: entries may share
+# a scene, and ctest -j runs them side by side), SETS (a ;-list of --set values).
 # Skips (ctest's SKIP_REGULAR_EXPRESSION "skipped: ") when a data file the scene names is
 # absent: DATA is ../shared/data, which a clone of the repository alone does not have.
 set(sets "")

@@ -100,6 +100,7 @@ std::vector<RayPartial> slabParts(const Whole& w, const SceneDesc& desc, Field f
   EXPECT_EQ(mine->extentMax, w.data->extentMax);
   View view = makeView(*mine, desc);
   view.normalization = w.view.normalization;
+  view.camera = w.view.camera;  // a framing camera is the whole's (MPI: distributedVisibleBox)
   return renderPartials(*mine, view, slab);
 }
 

@@ -22,6 +22,8 @@ struct CameraDesc {
   /// (orthographic) divided by it, the eye kept.
   double zoom = 1;
   bool upGiven = false;  ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
+  /// A framing camera frames where the emitter is visible (scene/view.cpp), or the extent.
+  bool frameExtent = false;
 };
 
 struct ImageDesc {

@@ -67,7 +67,7 @@ struct FittedPlane {
 };
 
 struct View {
-  CameraDesc camera;  ///< as given, or framing the extent; orbit applied
+  CameraDesc camera;  ///< as given, or framing where the field is visible; orbit applied
   ImageDesc image;
   ModelDesc model;
   double step = 1;              ///< lattice step in world units (model.step resolved)
