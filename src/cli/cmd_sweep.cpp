@@ -2,6 +2,8 @@
 // labelled contact sheet (the paper's Figure 5), labelled through the image module.
 // Columns: the values of the last --set-grid key; rows: the combinations of the others.
 
+#include <cstdio>
+
 #include "commands.h"
 #include "fieldray/color/colorize.h"
 #include "fieldray/io/image/image_codec.h"
@@ -67,7 +69,8 @@ int runSweep(const SweepOptions& options) {
   for (const std::string& out : options.outputs) checkOutputPath(out);
 
   const std::unique_ptr<Session> session = Session::open(options.scene);
-  const nlohmann::json base = session->withOverrides({}, options.overrides);
+  const nlohmann::json base =
+      session->withOverrides({}, options.overrides, {options.size, options.view, options.zoom});
   const std::size_t columns = axes.back().values.size(), rows = count / columns;
   const int pad = 4;
   std::vector<float> sheet;  // RGB, sheetW × sheetH, black between the tiles
@@ -122,6 +125,9 @@ int runSweep(const SweepOptions& options) {
   for (const std::string& g : options.grid) grid += (grid.empty() ? "" : " ") + g;
   metadata.emplace_back("fieldray:sweep", grid);
   writeImages(options.outputs, sheetW, sheetH, rgb, {}, metadata);
+  if (!options.quiet)
+    for (const std::string& out : options.outputs)
+      std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
   return 0;
 }
 

@@ -34,6 +34,8 @@ struct SweepOptions {
   std::vector<std::string> outputs;
   std::vector<std::string> overrides;
   std::vector<std::string> grid;  ///< KEY=V1,V2,... each
+  std::string size, view, zoom;   ///< as render's shorthands, for every tile
+  bool quiet = false;
 };
 
 struct ConvertOptions {

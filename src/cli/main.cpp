@@ -97,6 +97,11 @@ int main(int argc, char** argv) {
       ->add_option("-o,--output", sweep.outputs, "the contact sheet (.png, .exr, ...); repeatable")
       ->required()
       ->allow_extra_args(false);
+  sweepCmd->add_option("--size", sweep.size,
+                       "every tile's size WxH (sets image.width, image.height)");
+  sweepCmd->add_option("--view", sweep.view, "frame every tile from this side (sets camera.view)");
+  sweepCmd->add_option("--zoom", sweep.zoom, "magnify every tile's view (sets camera.zoom)");
+  sweepCmd->add_flag("-q,--quiet", sweep.quiet, "do not say what was written");
   sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "fieldray/util/error.h"
 
@@ -117,12 +118,38 @@ JsonNode ObjectReader::require(const std::string& key) {
   return *v;
 }
 
+namespace {
+
+/// Edit distance with adjacent transpositions (optimal string alignment): `tua` is one edit
+/// from `tau`. Keys are short; no Debian library offers it for C++.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace
+
 void ObjectReader::finish() const {
   for (auto it = node_.json().begin(); it != node_.json().end(); ++it) {
-    if (!used_.count(it.key())) {
-      const std::string path = node_.path().empty() ? it.key() : node_.path() + "." + it.key();
-      throw InputError(node_.file(), path, "unknown key");
-    }
+    if (used_.count(it.key())) continue;
+    const std::string path = node_.path().empty() ? it.key() : node_.path() + "." + it.key();
+    // The nearest key this block knows, when it is a likely typo (`tua` for `tau`).
+    std::string nearest;
+    std::size_t best = std::max<std::size_t>(1, it.key().size() / 3) + 1;
+    for (const std::string& known : used_)
+      if (const std::size_t d = editDistance(it.key(), known); d < best) best = d, nearest = known;
+    throw InputError(
+        node_.file(), path,
+        nearest.empty() ? "unknown key" : "unknown key (did you mean \"" + nearest + "\"?)");
   }
 }
 

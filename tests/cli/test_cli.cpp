@@ -122,6 +122,11 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   expectRejected("render " + dir.file("s.json"), {"s.json", "camera.fovy", "unknown key"});
   write(constantScene());
   expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
+  // A typo gets the key it was likely meant to be; a key like no other gets none.
+  expectRejected("render " + dir.file("s.json") + " --set model.tua=2",
+                 {"model.tua", "unknown key (did you mean \"tau\"?)"});
+  expectRejected("render " + dir.file("s.json") + " --set model.zebra=2",
+                 {"model.zebra", "unknown key"});
 }
 
 // Inputs that crashed, hung or exited 1 before: each is now exit 2 with one line.

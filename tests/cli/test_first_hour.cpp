@@ -325,6 +325,24 @@ TEST(Messages, SweepValuesMayBeArrays) {
                   &err),
       0)
       << err;
+  EXPECT_NE(err.find("fieldray: wrote " + dir.file("sheet.png")), std::string::npos) << err;
+  // --size sets every tile's size: the sheet of 2 × 3 tiles grows with it.
+  auto pngWidth = [](const std::string& path) {
+    const std::string png = test::readText(path);
+    unsigned w = 0;
+    for (int b = 0; b < 4; ++b) w = (w << 8) | static_cast<unsigned char>(png.at(16 + b));
+    return w;
+  };
+  const unsigned small = pngWidth(dir.file("sheet.png"));
+  ASSERT_EQ(runFieldray("sweep " + dir.file("s.json") +
+                            " --set-grid 'field.range=[0,20],[0,5]' --set-grid model.tau=1,2,4 "
+                            "--size 40x32 -q -o " +
+                            dir.file("big.png"),
+                        &err),
+            0)
+      << err;
+  EXPECT_EQ(err.find("wrote"), std::string::npos) << "-q: " << err;
+  EXPECT_GE(pngWidth(dir.file("big.png")), small + 3 * 30) << "three tiles 30 pixels wider";
   EXPECT_EQ(errorOf("sweep " + dir.file("s.json") + " --set-grid 'field.range=[0,20' -o " +
                     dir.file("x.png"))
                 .find("unbalanced brackets"),
