@@ -124,6 +124,27 @@ View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& 
                             ": field.attributes: the attributes are properties of the emitter's "
                             "rays (a.peak, a.mean); mode \"threshold\" does not trace them");
 
+  if (desc.mode == Mode::Threshold) {
+    // A threshold the field never crosses draws nothing: say so rather than leave a black image.
+    // A VDB's range is its active values'; the field also takes the background between them
+    // and the extent's edge (0 for fog volumes and for level sets read as fog).
+    ValueRange r = data.valueRange();
+    if (desc.field.type == FieldDesc::Type::Vdb) r = {std::min(r.lo, 0.0), std::max(r.hi, 0.0)};
+    const ThresholdDesc& t = desc.threshold;
+    const bool none =
+        t.window ? !(t.lo < r.hi && t.hi > r.lo) : !(t.value > r.lo && t.value < r.hi);
+    if (none)
+      view.warnings.push_back(
+          desc.file + ": threshold: " +
+          (t.window ? "the window [" + numberText(t.lo) + ", " + numberText(t.hi) + "]"
+                    : "the value " + numberText(t.value)) +
+          " is not crossed by the field's values, which span [" + numberText(r.lo) + ", " +
+          numberText(r.hi) + "] as read: the image is empty" +
+          (desc.field.type == FieldDesc::Type::Vdb
+               ? " (a level-set VDB is read as fog, 0 outside to 1 inside: try 0.5)"
+               : ""));
+  }
+
   const Vec3d &flo = data.extentMin, &fhi = data.extentMax;
   // Clip planes are given in the field's world; the fit is a uniform scale plus a shift.
   for (std::size_t i = 0; i < desc.clips.size(); ++i) {

@@ -150,6 +150,21 @@ TEST(Warnings, ClipPlanesBoundsAndEmptyImagesAreReported) {
   EXPECT_NE(err.find("bounds[0].mesh: the mesh does not overlap the field's extent"),
             std::string::npos)
       << err;
+  // A threshold the values (a ramp 0 … 3) never cross; one they do draws without a warning.
+  test::writeRawFloat(dir.file("ramp.raw"), 4, 4, 4, [](int i, int, int) { return double(i); });
+  nlohmann::json threshold = scene;
+  threshold["field"]["file"] = "ramp.raw";
+  threshold["mode"] = "threshold";
+  threshold["threshold"] = {{"value", 5}};
+  err = run(threshold);
+  EXPECT_NE(err.find("threshold: the value 5 is not crossed by the field's values, which span "
+                     "[0, 3] as read: the image is empty"),
+            std::string::npos)
+      << err;
+  threshold["threshold"] = {{"window", {-2, -1}}};
+  EXPECT_NE(run(threshold).find("the window [-2, -1] is not crossed"), std::string::npos);
+  threshold["threshold"] = {{"value", 1.5}};
+  EXPECT_EQ(run(threshold), "");
 }
 
 }  // namespace
