@@ -43,13 +43,17 @@ void tighten(double& lo, double& hi, double lookLo, double lookHi) {
 
 std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi) {
   const Vec3d centre = 0.5 * (lo + hi), size = hi - lo;
+  // No finer than the image itself: the three looks cost at most about one render of it (a
+  // 4 × 4 fuzz render, a viewer's bounded request stay bounded).
+  const int n = std::clamp(int(std::sqrt(double(view.image.width) * view.image.height / 3)), 4,
+                           kVisibilityLookSize);
   std::array<View, 3> looks;
   for (int a = 0; a < 3; ++a) {
     // Looking down −a with up along axis u: the image's x runs along axis r (camera.cpp).
     const int r = (a + 1) % 3, u = (a + 2) % 3;
     View& look = looks[a];
     look = view;
-    look.image = {kVisibilityLookSize, kVisibilityLookSize};
+    look.image = {n, n};
     look.camera = CameraDesc{};
     look.camera.given = true;
     look.camera.projection = Projection::Orthographic;
@@ -66,10 +70,9 @@ std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec
 void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,
                   Vec3d& lo, Vec3d& hi) {
   constexpr double kVisible = 0.05;  ///< of the largest A of a look
-  constexpr int n = kVisibilityLookSize;
   Vec3d boxLo = lo, boxHi = hi;
   for (int a = 0; a < 3; ++a) {
-    const int r = (a + 1) % 3, u = (a + 2) % 3;
+    const int r = (a + 1) % 3, u = (a + 2) % 3, n = looks[a].image.width;
     const float most = *std::max_element(A[a].begin(), A[a].end());
     if (!(most > 0)) return;  // nothing visible: keep the extent
     const Vec3d& centre = looks[a].camera.target;

@@ -143,7 +143,8 @@ TEST(FirstPicture, ViewsTakeAnUpAZoomMagnifiesAndWideImagesAreFramedFromAfar) {
   // Zoom 2 keeps the eye and halves the field of view's tangent: the covered area grows ~4×.
   auto covered = [&](const nlohmann::json& patch) {
     const SceneDesc desc = session->parse(session->withOverrides(patch, {}, {"160x120", "", ""}));
-    const std::vector<float>& A = session->render(desc).image.channel("A");
+    const Rendering rendering = session->render(desc);
+    const std::vector<float>& A = rendering.image.channel("A");
     return std::count_if(A.begin(), A.end(), [](float a) { return a >= 0.01; });
   };
   // (Framing the extent, where the blobs leave room to grow into.)

@@ -22,8 +22,9 @@ using VisibleBoxFn = std::function<void(const View& view, Vec3d& lo, Vec3d& hi)>
 /// `camera.frame` is "extent".
 View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& visible = {});
 
-/// Where the view's emitter is visible: three orthographic looks along the axes at
-/// kVisibilityLookSize² (visibilityLooks), each bounding the two axes across it where a
+/// Where the view's emitter is visible: three orthographic looks along the axes of n² pixels,
+/// n = √(width · height / 3) within [4, kVisibilityLookSize] (visibilityLooks: the looks cost
+/// about one render of the image at most), each bounding the two axes across it where a
 /// pixel's A reaches 5 % of the look's largest A; each axis keeps the tighter of its two
 /// bounds, grown by a pixel (boxFromLooks). The looks use the view's model, range, transfer
 /// and clips, so what is framed is what the picture shows: a Gaussian's tails and a scan's
@@ -31,7 +32,7 @@ View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& 
 void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi);
 inline constexpr int kVisibilityLookSize = 64;
 std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi);
-/// `A`: each look's opacity, row-major, kVisibilityLookSize² values.
+/// `A`: each look's opacity, row-major, one value per pixel of the look.
 void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,
                   Vec3d& lo, Vec3d& hi);
 
