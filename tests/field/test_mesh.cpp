@@ -324,6 +324,23 @@ TEST(MeshReaders, EveryFormatRoundTripsAMeshTheTestWrote) {
   }
 }
 
+TEST(MeshReaders, AConnectivityIdBeyondIntegersIsRefused) {
+  // A fuzzer's find: converting 4e119 to an integer id was undefined behaviour.
+  TempDir dir;
+  std::string text = test::vtu(referenceMesh(), test::VtuMode::Ascii);
+  const std::size_t array = text.find("Name=\"connectivity\"");
+  ASSERT_NE(array, std::string::npos);
+  const std::size_t first = text.find('>', array) + 1;
+  text.replace(first, text.find_first_of(" \n<", first) - first, "4e119");
+  test::writeText(dir.file("huge.vtu"), text);
+  try {
+    loadTetMesh(dir.file("huge.vtu"), "", "field");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("connectivity"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshReaders, GmshElementNodeDataIsAveragedOntoNodes) {
   // What Gmsh's own views write (e.g. Plugin(MathEval)): one value per node of each element.
   // A continuous field gives every copy of a node the same value, so the mean is exact.

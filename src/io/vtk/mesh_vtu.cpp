@@ -40,7 +40,12 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
       doc.fail("offsets end at " + std::to_string(connLength));
     const auto ids = doc.values(conn, std::size_t(connLength), false);
     const auto connBase = std::int64_t(cells.connectivity.size());
-    for (double id : ids) cells.connectivity.push_back(std::int64_t(id) + base);
+    for (double id : ids) {
+      // Converting a double beyond int64 is undefined: refuse it here (the range check against
+      // the points comes later, on the integers).
+      if (!(std::abs(id) < 9e18)) doc.fail("connectivity holds " + std::to_string(id));
+      cells.connectivity.push_back(std::int64_t(id) + base);
+    }
     double previous = 0;
     for (long long c = 0; c < nCells; ++c) {
       if (ends[c] < previous) doc.fail("cell offsets decrease at cell " + std::to_string(c));
