@@ -13,4 +13,10 @@ cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan-suppressions.txt"
-ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"  # the fuzz entries run alone
+# A test that fails is run once more: LeakSanitizer's exit-time tracer sometimes crashes in a
+# CLI process under load ("Tracer caught signal 11", exit 1, no report), while every real
+# finding of a deterministic test repeats. The fuzz targets are not retried: a finding there
+# need not repeat.
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -E '^Fuzz\.' \
+  --repeat until-pass:2
+ctest --test-dir build-sanitize --output-on-failure -R '^Fuzz\.'  # one at a time
