@@ -49,6 +49,10 @@ std::vector<float> colorize(const ColorDesc& given, Mode mode, const XrayDesc& x
       const float v = xray.invert ? properties.A[i] : 1 - properties.A[i];
       rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = v;
     }
+    if (color.legend)
+      drawLegendStrip(rgb, properties.width, properties.height, color.background,
+                      xrayLegendScale(xray, legendTickCount(properties.width)),
+                      [](double x, float out[3]) { out[0] = out[1] = out[2] = float(x); });
     return rgb;
   }
   std::vector<float> rgb = applyColorMap(color, ranges, properties);
@@ -212,26 +216,45 @@ LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const
   return scale;
 }
 
-namespace {
 int legendTickCount(int width) { return width >= 480 ? 5 : 3; }
-}  // namespace
 
-void addLegendMetadata(ImageMetadata& metadata, const ColorDesc& color, const ColorRanges& ranges,
-                       const LegendUnits& units, int width) {
+void addLegendMetadata(ImageMetadata& metadata, Mode mode, const XrayDesc& xray,
+                       const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
+                       int width) {
   if (!color.legend) return;
+  addLegendTicks(metadata, mode == Mode::Xray
+                               ? xrayLegendScale(xray, legendTickCount(width))
+                               : legendScale(color, ranges, units, legendTickCount(width)));
+}
+
+LegendScale xrayLegendScale(const XrayDesc& xray, int ticks) {
+  // The grey is the transmittance e^(−τΛ) = 1 − A, or A itself when inverted: 0 to 1 either way.
+  return linearLegendScale(
+      0, 1, ticks,
+      xray.invert ? "x-ray: opacity 1 - exp(-tau L)" : "x-ray: transmittance exp(-tau L)");
+}
+
+void addLegendTicks(ImageMetadata& metadata, const LegendScale& scale) {
   std::string list = "[";
-  for (const auto& [at, value] : legendScale(color, ranges, units, legendTickCount(width)).ticks)
+  for (const auto& [at, value] : scale.ticks)
     list += (list.size() > 1 ? ", " : "") + (std::isfinite(value) ? numberText(value) : "null");
   metadata.emplace_back("fieldray:legend_ticks", list + "]");
 }
 
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
                 const ColorRanges& ranges, const LegendUnits& units) {
+  const LegendChannel::Role role = varyingChannel(color, ranges).role;
+  drawLegendStrip(rgb, width, height, color.background,
+                  legendScale(color, ranges, units, legendTickCount(width)),
+                  [&](double x, float out[3]) { barColor(color, role, x, out); });
+}
+
+void drawLegendStrip(std::vector<float>& rgb, int width, int height, const Vec3d& background,
+                     const LegendScale& scale, const LegendBarFn& bar) {
   const int rows = legendRows(width, height);
   rgb.resize(3 * std::size_t(width) * (height + rows));
   for (std::size_t i = 3 * std::size_t(width) * height; i < rgb.size(); i += 3)
-    for (int c = 0; c < 3; ++c) rgb[i + c] = float(color.background[c]);
-  const LegendScale scale = legendScale(color, ranges, units, legendTickCount(width));
+    for (int c = 0; c < 3; ++c) rgb[i + c] = float(background[c]);
   const ImageCodec& codec = imageCodec();
   const std::string font = labelFont();
   const int size = std::max(9, rows / 5);
@@ -246,16 +269,14 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
     codec.drawText(rgb.data(), width, height + rows, t);
   };
   const int x0 = width / 10, x1 = width - width / 10;
-  if (scale.ticks.empty()) {
+  if (scale.ticks.empty() || !bar) {
     label(x0, height + rows / 2, scale.caption, -1);
     return;
   }
-  const LegendChannel::Role role = varyingChannel(color, ranges).role;
   const int barTop = height + rows / 8, barBottom = barTop + rows / 4;
   for (int y = barTop; y < barBottom; ++y)
     for (int x = x0; x < x1; ++x)
-      barColor(color, role, double(x - x0) / std::max(1, x1 - x0 - 1),
-               &rgb[3 * (std::size_t(y) * width + x)]);
+      bar(double(x - x0) / std::max(1, x1 - x0 - 1), &rgb[3 * (std::size_t(y) * width + x)]);
   for (std::size_t k = 0; k < scale.ticks.size(); ++k) {
     const auto [f, value] = scale.ticks[k];
     const int x = std::min(x1 - 1, x0 + int(std::lround(f * (x1 - x0 - 1))));
@@ -269,6 +290,15 @@ void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc&
                               : 0);
   }
   label(width / 2, height + rows - rows / 10, scale.caption, 0);
+}
+
+LegendScale linearLegendScale(double lo, double hi, int ticks, const std::string& caption) {
+  LegendScale scale;
+  scale.caption = caption;
+  for (double v : niceTicks(std::min(lo, hi), std::max(lo, hi), ticks, false))
+    scale.ticks.emplace_back(hi != lo ? (v - lo) / (hi - lo) : 0.5, v);
+  std::sort(scale.ticks.begin(), scale.ticks.end());
+  return scale;
 }
 
 void checkAttributeChannels(const ColorDesc& color, const std::vector<std::string>& attributes,

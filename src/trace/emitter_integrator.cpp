@@ -221,8 +221,7 @@ std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film&
                                              ColorDesc* used) const {
   properties = propertiesFromFilm(film);
   const View& view = context.view;
-  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context),
-                  used);
+  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context), used);
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,
@@ -232,9 +231,8 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   ColorDesc used;
   image.rgb = colour(context, film, properties, ranges, &used);
   addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
-  if (context.view.mode != Mode::Xray)
-    addLegendMetadata(image.metadata, used, ranges, legendUnits(context),
-                      context.view.image.width);
+  addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
+                    legendUnits(context), context.view.image.width);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,
                                   &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,

@@ -13,9 +13,37 @@ namespace {
 const char* const kSliceChannels[] = {"slice.V", "slice.Z", "slice.A"};
 const char* const kSliceOutputs[] = {"V", "Z", "A"};
 
+/// The raw values the planes' colours run between.
+ValueRange sliceRange(const View& view) {
+  return view.slices.range ? *view.slices.range
+                           : ValueRange{view.normalization.lo, view.normalization.hi()};
+}
+
+/// A plane point's colour at x̂ ∈ [0, 1] of the slice range, dimmed by `shade`: the colour
+/// map when one is named, else the hue ramp (slices.hue) or grey.
+void sliceColor(const View& view, double x01, double shade, float rgb[3]) {
+  if (view.color.map != NamedMap::Hsv) {
+    mapToRgb(view.color.map, x01, 1, shade, rgb);  // color.map colours the planes too
+  } else if (view.slices.hue) {
+    hsvToRgb(240 * (1 - x01), 1, shade, rgb);
+  } else {
+    for (int c = 0; c < 3; ++c) rgb[c] = float(x01 * shade);
+  }
+}
+
 void developSlices(const RenderContext& context, Film& film, RenderedImage& image) {
+  const View& view = context.view;
   image.rgb = std::move(film.rgb);
-  image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
+  image.metadata.emplace_back("fieldray:scene", view.sceneJson);
+  if (view.color.legend) {
+    // The planes' scale in the field's raw values (the emitter behind them has its own).
+    const ValueRange r = sliceRange(view);
+    const LegendScale scale = linearLegendScale(r.lo, r.hi, legendTickCount(view.image.width),
+                                                "field value on the planes (data units)");
+    drawLegendStrip(image.rgb, view.image.width, view.image.height, view.color.background, scale,
+                    [&](double x, float rgb[3]) { sliceColor(view, x, 1, rgb); });
+    addLegendTicks(image.metadata, scale);
+  }
   for (int c = 0; c < 3; ++c)
     image.channels.emplace_back(kSliceOutputs[c], film.take(kSliceChannels[c]));
 }
@@ -62,9 +90,7 @@ void SliceIntegrator::addChannels(const RenderContext&, Film& film) const {
 unsigned long long SliceIntegrator::renderTile(const RenderContext& context, const PixelTile& tile,
                                                Film& film) const {
   const View& view = context.view;
-  const SliceDesc& desc = view.slices;
-  const double lo = desc.range ? desc.range->lo : view.normalization.lo;
-  const double hi = desc.range ? desc.range->hi : view.normalization.hi();
+  const auto [lo, hi] = sliceRange(view);
   const double invSpan = hi > lo ? 1 / (hi - lo) : 0;
   float* out[3];
   for (int c = 0; c < 3; ++c) out[c] = film[kSliceChannels[c]].data();
@@ -105,14 +131,7 @@ unsigned long long SliceIntegrator::renderTile(const RenderContext& context, con
       ++samples;
       const double shade =
           0.65 + 0.35 * std::abs(bestPlane->normal.dot(ray.dir()));  // orientation cue
-      const double x01 = normalizeDensity(v, lo, invSpan);
-      if (view.color.map != NamedMap::Hsv) {
-        mapToRgb(view.color.map, x01, 1, shade, rgb);  // color.map colours the planes too
-      } else if (desc.hue) {
-        hsvToRgb(240 * (1 - x01), 1, shade, rgb);
-      } else {
-        for (int c = 0; c < 3; ++c) rgb[c] = float(x01 * shade);
-      }
+      sliceColor(view, normalizeDensity(v, lo, invSpan), shade, rgb);
       out[0][i] = float(v);
       out[1][i] = float(best);
       out[2][i] = 1;

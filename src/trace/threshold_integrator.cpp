@@ -73,6 +73,40 @@ class ThresholdSearch {
   double t_ = 0, v_ = 0, hit_ = 0;
 };
 
+/// The surface's colour at ρ (colour by value), or its constant colour.
+void surfaceBaseColor(const ThresholdDesc& desc, double rho, float base[3]) {
+  for (int c = 0; c < 3; ++c) base[c] = float(desc.color[c]);
+  if (desc.colorByValue) hsvToRgb(240 * (1 - rho), 0.75, 1, base);
+}
+
+/// The legend strip: the hue scale of a surface coloured by value, in data units (ρ under a
+/// transfer function); otherwise the threshold itself as the caption.
+void drawThresholdLegend(const View& view, RenderedImage& image) {
+  const ThresholdDesc& desc = view.threshold;
+  const int width = view.image.width, height = view.image.height;
+  const std::string where = desc.window
+                                ? "surfaces bounding the window [" + numberText(desc.lo) + ", " +
+                                      numberText(desc.hi) + "]"
+                                : "surface where the field crosses " + numberText(desc.value);
+  if (!desc.colorByValue) {
+    LegendScale scale;
+    scale.caption = where;
+    drawLegendStrip(image.rgb, width, height, view.color.background, scale, {});
+    image.metadata.emplace_back("fieldray:legend_ticks", "[]");
+    return;
+  }
+  const Normalization& n = view.normalization;
+  const bool transfer = n.isTransfer();
+  const LegendScale scale = linearLegendScale(
+      transfer ? 0 : n.lo, transfer ? 1 : n.hi(), legendTickCount(width),
+      where + (transfer ? ", hue: density (transfer function)" : ", hue: value (data units)"));
+  drawLegendStrip(
+      image.rgb, width, height, view.color.background, scale, [&](double x, float rgb[3]) {
+        surfaceBaseColor(desc, transfer ? x : n.density(n.lo + x * (n.hi() - n.lo)), rgb);
+      });
+  addLegendTicks(image.metadata, scale);
+}
+
 const char* const kThresholdChannels[] = {"Z", "A", "N.x", "N.y", "N.z"};
 
 class ThresholdIntegrator final : public TileIntegrator {
@@ -88,6 +122,7 @@ class ThresholdIntegrator final : public TileIntegrator {
   void develop(const RenderContext& context, Film& film, RenderedImage& image) const override {
     image.rgb = std::move(film.rgb);
     image.metadata.emplace_back("fieldray:scene", context.view.sceneJson);
+    if (context.view.color.legend) drawThresholdLegend(context.view, image);
     for (const char* name : kThresholdChannels) image.channels.emplace_back(name, film.take(name));
   }
 
@@ -153,8 +188,8 @@ unsigned long long ThresholdIntegrator::renderTile(const RenderContext& context,
       };
       if (view.lights.empty()) light(-ray.dir(), 1 - desc.ambient);
       for (const LightDesc& l : view.lights) light(l.direction, l.weight);
-      float base[3] = {float(desc.color[0]), float(desc.color[1]), float(desc.color[2])};
-      if (desc.colorByValue) hsvToRgb(240 * (1 - view.normalization.density(v)), 0.75, 1, base);
+      float base[3];
+      surfaceBaseColor(desc, view.normalization.density(v), base);
       for (int c = 0; c < 3; ++c) rgb[c] = float(std::min(1.0, base[c] * shade + specular));
       const double channel[5] = {t, 1, n.x(), n.y(), n.z()};
       for (int c = 0; c < 5; ++c) out[c][i] = float(channel[c]);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fieldray/color/colorize.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
@@ -144,6 +145,75 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
       EXPECT_NEAR(img["slice.V"][i], f(p), 1e-6);
     }
   EXPECT_GT(hits, 100);
+}
+
+// A legend in every mode (docs/design.md §3): rows below the data, never over it, ticks at
+// round values of what the mode's colour shows, a bar whose ends are the mode's end colours.
+TEST(Legend, EveryModeDrawsItsScaleBelowTheData) {
+  TempDir dir;
+  const int w = 48, h = 32, rows = legendRows(w, h);
+  const auto metadata = [](const RenderedImage& img, const std::string& key) {
+    for (const auto& [k, v] : img.metadata)
+      if (k == key) return v;
+    return std::string("(none)");
+  };
+  // The bar's pixel at f on its middle row (drawLegendStrip's layout: x from w/10 to w − w/10).
+  const auto bar = [&](const RenderedImage& img, double f) {
+    const int x0 = w / 10, x1 = w - w / 10;
+    const int x = x0 + int(std::lround(f * (x1 - x0 - 1))), y = h + rows / 8 + rows / 8;
+    const float* p = &img.rgb[3 * (std::size_t(y) * w + x)];
+    return Vec3d(p[0], p[1], p[2]);
+  };
+  struct Case {
+    std::string name;
+    json keys;
+    std::string ticks;
+    Vec3d lowEnd, highEnd;  // the bar at f = 0 and f = 1 (NaN: no bar)
+  };
+  const double nan = std::nan("");
+  const Case cases[] = {
+      // Planes by hue over the slice range 0.5 … 2: blue (240°) to red (0°), ticks 0.5 … 2.
+      {"slice",
+       {{"mode", "slice"},
+        {"slices",
+         {{"planes", {{{"axis", "z"}, {"at", 0.5}}}}, {"color", "hue"}, {"range", {0.5, 2}}}}},
+       "[0.5, 1, 1.5, 2]",
+       Vec3d(0, 0, 1),
+       Vec3d(1, 0, 0)},
+      {"slice, grey",
+       {{"mode", "slice"},
+        {"slices", {{"planes", {{{"axis", "z"}, {"at", 0.5}}}}, {"range", {0, 3}}}}},
+       "[0, 1, 2, 3]",
+       Vec3d(0, 0, 0),
+       Vec3d(1, 1, 1)},
+      // The x-ray's grey is the transmittance, 0 (black) to 1 (white).
+      {"xray", {{"mode", "xray"}}, "[0, 0.5, 1]", Vec3d(0, 0, 0), Vec3d(1, 1, 1)},
+      // A surface of one colour: the threshold is the caption, there are no ticks.
+      {"threshold",
+       {{"mode", "threshold"}, {"threshold", {{"value", 0.6}}}},
+       "[]",
+       Vec3d(nan, 0, 0),
+       Vec3d(nan, 0, 0)},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    json s = distanceScene(dir);
+    s["image"] = {{"width", w}, {"height", h}};
+    s.update(c.keys);
+    const auto plain = build(s, dir);
+    s["color"] = {{"legend", true}};
+    const auto legend = build(s, dir);
+    const RenderedImage a = renderImage(*plain->data, plain->view);
+    const RenderedImage b = renderImage(*legend->data, legend->view);
+    ASSERT_EQ(a.rgb.size(), 3u * w * h);
+    ASSERT_EQ(b.rgb.size(), 3u * w * (h + rows));
+    EXPECT_TRUE(std::equal(a.rgb.begin(), a.rgb.end(), b.rgb.begin())) << "drawn over the data";
+    for (const auto& channel : b.channels) EXPECT_EQ(channel.second.size(), std::size_t(w) * h);
+    EXPECT_EQ(metadata(b, "fieldray:legend_ticks"), c.ticks);
+    if (std::isnan(c.lowEnd.x())) continue;
+    EXPECT_LT((bar(b, 0) - c.lowEnd).length(), 0.02) << bar(b, 0);
+    EXPECT_LT((bar(b, 1) - c.highEnd).length(), 0.02) << bar(b, 1);
+  }
 }
 
 TEST(Xray, ConstantFieldTransmittance) {

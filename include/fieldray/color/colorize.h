@@ -3,6 +3,7 @@
 // and describe it in metadata, so both produce identical pixels for the same mapping.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,10 +42,22 @@ void checkAttributeChannels(const ColorDesc& color, const std::vector<std::strin
 void addColorMetadata(ImageMetadata& metadata, const std::string& sceneJson, const ColorDesc& used,
                       const ColorRanges& ranges);
 
+/// What the legend shows: the channel it explains ("hue", "value", "saturation"; empty when
+/// every channel is constant), ticks at bar positions f ∈ [0, 1] with the property's value
+/// there in data units (LegendUnits), and a caption naming the property and its unit.
+struct LegendScale {
+  std::string channel, caption;
+  std::vector<std::pair<double, double>> ticks;
+};
+
 /// With `color.legend`: the legend's tick values in data units as `fieldray:legend_ticks`, a
-/// JSON list of numbers (docs/design.md §3), for an image `width` pixels wide.
-void addLegendMetadata(ImageMetadata& metadata, const ColorDesc& color, const ColorRanges& ranges,
-                       const LegendUnits& units, int width);
+/// JSON list of numbers (docs/design.md §3), for an image `width` pixels wide (the emitter's
+/// legend, or the x-ray's).
+void addLegendMetadata(ImageMetadata& metadata, Mode mode, const XrayDesc& xray,
+                       const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
+                       int width);
+/// `fieldray:legend_ticks` of any legend's scale.
+void addLegendTicks(ImageMetadata& metadata, const LegendScale& scale);
 
 /// The rows of the legend strip below an image of this size.
 int legendRows(int width, int height);
@@ -56,13 +69,6 @@ std::string labelFont();
 std::string numberText(double v);
 std::string rangeText(double lo, double hi);
 
-/// What the legend shows: the channel it explains ("hue", "value", "saturation"; empty when
-/// every channel is constant), ticks at bar positions f ∈ [0, 1] with the property's value
-/// there in data units (LegendUnits), and a caption naming the property and its unit.
-struct LegendScale {
-  std::string channel, caption;
-  std::vector<std::pair<double, double>> ticks;
-};
 /// Round tick values inside [lo, hi]: about `count` steps of 1, 2 or 5 times a power of ten
 /// (Heckbert's nice numbers); on a log scale over a decade or more, the decades (with 2× and
 /// 5× when fewer than three).
@@ -70,6 +76,24 @@ std::vector<double> niceTicks(double lo, double hi, int count, bool logScale);
 
 LegendScale legendScale(const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
                         int ticks);
+
+/// The number of ticks a legend aims for on an image `width` pixels wide.
+int legendTickCount(int width);
+
+/// Ticks at nice numbers in [lo, hi], at bar positions linear from lo (f = 0) to hi (f = 1).
+LegendScale linearLegendScale(double lo, double hi, int ticks, const std::string& caption);
+
+/// The x-ray's legend: its grey from 0 to 1 (transmittance, or opacity when inverted).
+LegendScale xrayLegendScale(const XrayDesc& xray, int ticks);
+
+/// The colour a legend's bar shows at f ∈ [0, 1].
+using LegendBarFn = std::function<void(double f, float rgb[3])>;
+
+/// Any mode's legend strip: legendRows() rows of `background` added below the width × height
+/// image in `rgb`, holding the bar (`bar` at every f; none: the caption alone), the scale's
+/// ticks and labels, and its caption.
+void drawLegendStrip(std::vector<float>& rgb, int width, int height, const Vec3d& background,
+                     const LegendScale& scale, const LegendBarFn& bar);
 
 /// Draws the legend into the strip of legendRows() rows below the width × height image in
 /// `rgb`: a bar of the colours the varying channel takes (the hue channel, or the value or
