@@ -66,6 +66,7 @@ add_library(fieldray_core STATIC
   src/scene/scene_data.cpp
   src/scene/scene_parse.cpp
   src/scene/view.cpp
+  src/session/animation_look.cpp
   src/session/recolor.cpp
   src/session/session.cpp
   src/trace/boundary_scene.cpp

@@ -18,6 +18,7 @@ add_executable(fieldray_tests
   model/test_integrator.cpp
   model/test_partial.cpp
   model/test_transfer.cpp
+  scene/test_animation_look.cpp
   scene/test_scene_data.cpp
   scene/test_scene_parse.cpp
   trace/test_boundary.cpp

@@ -13,6 +13,7 @@
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/animation_look.h"
 #include "fieldray/session/session.h"
 #include "fieldray/util/error.h"
 #include "render_image.h"
@@ -131,9 +132,14 @@ int runRender(const RenderOptions& options) {
     return 0;
   }
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
+  // The framing and the colour ranges hold still over the whole animation.
+  const AnimationLook look = resolveAnimationLook(*session, json, desc);
+  if (options.stats && look.sampledFrames)
+    std::fprintf(stderr, "fieldray: animation look: %d frames rendered small, %d loads, %.3f s\n",
+                 look.sampledFrames, look.loads, look.seconds);
   // A frame reloads only when a keyframed data-bearing key changes (the session's cache).
   for (int k = range.first; k <= range.last; ++k) {
-    const SceneDesc frame = frameScene(json, desc, k);
+    const SceneDesc frame = applyAnimationLook(look, frameScene(json, desc, k));
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));

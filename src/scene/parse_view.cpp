@@ -279,6 +279,7 @@ AnimationDesc parseAnimation(const JsonNode& node) {
     a.degrees = o.require("degrees").number(-1e6, 1e6);
     o.finish();
   }
+  if (auto r = obj.get("ranges")) a.fixedRanges = r->choice({"animation", "frame"}) == "animation";
   if (auto keys = obj.get("keys")) {
     ObjectReader k(*keys);
     for (auto it = keys->json().begin(); it != keys->json().end(); ++it) {

@@ -94,11 +94,15 @@ void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector
   lo = boxLo, hi = boxHi;
 }
 
-void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi) {
+void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi,
+                const ProgressFn& progress) {
   const std::array<View, 3> looks = visibilityLooks(view, lo, hi);
   const auto integrator = makeEmitterIntegrator();
+  const ProgressFn atStart = [&](double) {
+    if (progress) progress(0);
+  };
   std::array<std::vector<float>, 3> A;
-  for (int a = 0; a < 3; ++a) A[a] = renderFilm(data, looks[a], *integrator).take("A");
+  for (int a = 0; a < 3; ++a) A[a] = renderFilm(data, looks[a], *integrator, atStart).take("A");
   boxFromLooks(looks, A, lo, hi);
 }
 
@@ -173,11 +177,17 @@ View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& 
     request.up = Vec3d(0, 0, -1);
     request.upGiven = true;
   }
+  view.framedLo = flo;
+  view.framedHi = fhi;
   if (!request.given) {
-    Vec3d lo = flo, hi = fhi;
+    Vec3d &lo = view.framedLo, &hi = view.framedHi;
     // The emitter's modes frame what they show; a surface or a plane may lie anywhere.
-    if (!request.frameExtent && (desc.mode == Mode::Emitter || desc.mode == Mode::Xray))
+    if (request.boxGiven) {
+      lo = request.boxLo;
+      hi = request.boxHi;
+    } else if (!request.frameExtent && (desc.mode == Mode::Emitter || desc.mode == Mode::Xray)) {
       visible ? visible(view, lo, hi) : visibleBox(data, view, lo, hi);
+    }
     view.camera = framingCamera(lo, hi, request, desc.image.width, desc.image.height);
   } else {
     view.camera = request;

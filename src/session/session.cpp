@@ -165,11 +165,15 @@ Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
   Rendering out;
   const auto t0 = Clock::now();
   const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);
-  const View view = makeView(*loaded, desc);
+  // The framing looks report progress too: an interrupt stops them as it stops the render.
+  const View view = makeView(*loaded, desc, [&](const View& v, Vec3d& lo, Vec3d& hi) {
+    visibleBox(*loaded, v, lo, hi, progress);
+  });
   out.warnings.insert(out.warnings.end(), view.warnings.begin(), view.warnings.end());
   out.mode = view.mode;
   const auto t1 = Clock::now();
   out.image = renderImage(*loaded, view, progress, &out.stats);
+  out.view = view;
   out.loadSeconds = seconds(t1 - t0);
   out.renderSeconds = seconds(Clock::now() - t1);
   if (std::string empty = emptyImageWarning(desc, out.image); !empty.empty())

@@ -168,13 +168,18 @@ TEST(SceneData, AnimationLoadsOncePerDataChange) {
     for (std::size_t p = err.find(word); p != std::string::npos; p = err.find(word, p + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("fieldray: load "), 1) << err;
-  EXPECT_EQ(count("data reused"), 3) << err;
-  // A keyframed data-bearing key (the spacing) reloads every frame.
+  // The small renders that fix the look over the animation load it; every frame reuses it.
+  EXPECT_EQ(count("4 frames rendered small, 1 loads"), 1) << err;
+  EXPECT_EQ(count("fieldray: load "), 0) << err;
+  EXPECT_EQ(count("data reused"), 4) << err;
+  // A keyframed data-bearing key (the spacing) reloads every frame (frame 0's load, the look's
+  // last, is kept for frame 0).
   s["animation"]["keys"] = {{"field.spacing", {{0, {1, 1, 1}}, {3, {1, 1, 2}}}}};
   test::writeText(dir.file("b.json"), s.dump());
   ASSERT_EQ(test::runFieldray("render " + dir.file("b.json") + " --stats -q", &err), 0) << err;
-  EXPECT_EQ(count("fieldray: load "), 4) << err;
+  EXPECT_EQ(count("4 frames rendered small, 4 loads"), 1) << err;
+  EXPECT_EQ(count("fieldray: load "), 3) << err;
+  EXPECT_EQ(count("data reused"), 1) << err;
 }
 
 }  // namespace

@@ -57,6 +57,9 @@ struct AnimationDesc {
     std::vector<std::pair<double, nlohmann::json>> points;  ///< (frame, value), frames ascending
   };
   std::vector<Key> keys;
+  /// `ranges`: "animation" resolves the colour mapping once over the whole animation
+  /// (session/animation_look.h); "frame" lets every frame resolve its own.
+  bool fixedRanges = true;
 };
 
 struct SceneDesc {

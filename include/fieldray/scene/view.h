@@ -28,8 +28,10 @@ View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& 
 /// pixel's A reaches 5 % of the look's largest A; each axis keeps the tighter of its two
 /// bounds, grown by a pixel (boxFromLooks). The looks use the view's model, range, transfer
 /// and clips, so what is framed is what the picture shows: a Gaussian's tails and a scan's
-/// faint floor are not. [lo, hi] is unchanged when nothing is visible.
-void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi);
+/// faint floor are not. [lo, hi] is unchanged when nothing is visible. `progress` is called
+/// with 0 per tile of the looks (so an interrupt stops them too).
+void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi,
+                const ProgressFn& progress = {});
 inline constexpr int kVisibilityLookSize = 64;
 std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi);
 /// `A`: each look's opacity, row-major, one value per pixel of the look.

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "fieldray/color/colorize.h"
-#include "fieldray/io/image/property_image.h"
 #include "fieldray/io/image/image_io.h"
+#include "fieldray/io/image/property_image.h"
 #include "fieldray/scene/scene_desc.h"
 
 namespace fieldray {

@@ -29,6 +29,7 @@ struct Shorthands {
 /// What one render made, and what to tell the user about it.
 struct Rendering {
   RenderedImage image;
+  View view;  ///< the view it rendered (the camera as framed, the box it framed)
   Mode mode = Mode::Emitter;
   /// A new load's warnings (none when the data was reused), the view's, and an empty image's.
   std::vector<std::string> warnings;

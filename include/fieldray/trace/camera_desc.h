@@ -24,6 +24,10 @@ struct CameraDesc {
   bool upGiven = false;  ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
   /// A framing camera frames where the emitter is visible (scene/view.cpp), or the extent.
   bool frameExtent = false;
+  /// A framing camera frames this box of the fitted world instead of finding one: an
+  /// animation's, found once over its frames (session/animation_look.h), so it holds still.
+  bool boxGiven = false;
+  Vec3d boxLo{0, 0, 0}, boxHi{0, 0, 0};
 };
 
 struct ImageDesc {

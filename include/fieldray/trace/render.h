@@ -20,9 +20,6 @@ namespace fieldray {
 
 class TileIntegrator;
 
-/// Called with the fraction of pixels done, from any thread (the callee synchronises).
-using ProgressFn = std::function<void(double)>;
-
 /// Work done by a render.
 struct RenderStats {
   unsigned long long rays = 0, samples = 0;

@@ -5,6 +5,7 @@
 // renderer (trace/render.h) sees only these.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <variant>
@@ -23,6 +24,9 @@
 #include "fieldray/trace/camera_desc.h"
 
 namespace fieldray {
+
+/// Called with the fraction of pixels done, from any thread (the callee synchronises).
+using ProgressFn = std::function<void(double)>;
 
 /// The closed set of field types; the tile loop dispatches on it once per tile.
 using Field = std::variant<GridField, SparseGridField, ChargesField, TetMeshField>;
@@ -68,6 +72,9 @@ struct FittedPlane {
 
 struct View {
   CameraDesc camera;  ///< as given, or framing where the field is visible; orbit applied
+  /// The box a framing camera framed (where the emitter is visible, or the extent); a placed
+  /// camera's: the extent.
+  Vec3d framedLo{0, 0, 0}, framedHi{0, 0, 0};
   ImageDesc image;
   ModelDesc model;
   double step = 1;              ///< lattice step in world units (model.step resolved)
