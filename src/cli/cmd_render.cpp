@@ -59,9 +59,13 @@ class ProgressReporter {
 
 /// The scene as rendered, pretty-printed; written beside the target and renamed, so a failed
 /// write leaves no partial file.
-void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
+void checkSceneFilePath(const std::string& path) {
   if (lowerExtension(path) != ".json")
     throw InputError(path, "", "--save-scene writes a .json file");
+}
+
+void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
+  checkSceneFilePath(path);
   const std::filesystem::path target(path), temp = target.string() + ".tmp";
   {
     std::ofstream out(temp);
@@ -78,8 +82,7 @@ void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
 
 }  // namespace
 
-RenderedImage renderReporting(Session& session, const SceneDesc& desc,
-                              const RenderOptions& options) {
+Rendering renderReporting(Session& session, const SceneDesc& desc, const RenderOptions& options) {
   const auto t0 = Clock::now();
   const bool terminal = !options.quiet && ::isatty(STDERR_FILENO);
   if (terminal) std::fprintf(stderr, "\rfieldray: loading %s", desc.field.file.c_str());
@@ -107,7 +110,7 @@ RenderedImage renderReporting(Session& session, const SceneDesc& desc,
                    rendering.stats.samples / render / 1e6);
     std::fprintf(stderr, "\n");
   }
-  return std::move(rendering.image);
+  return rendering;
 }
 
 int runRender(const RenderOptions& options) {
@@ -120,12 +123,16 @@ int runRender(const RenderOptions& options) {
   if (outputs.empty())
     throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
   for (const std::string& out : outputs) checkOutputPath(out);
-  if (!options.saveScene.empty()) writeSceneFile(options.saveScene, json);
+  if (!options.saveScene.empty()) checkSceneFilePath(options.saveScene);
 
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
-    writeRendered(renderReporting(*session, desc, options), outputs);
+    Rendering rendering = renderReporting(*session, desc, options);
+    // The scene as rendered, every default spelled out, for the user to edit.
+    if (!options.saveScene.empty())
+      writeSceneFile(options.saveScene, effectiveScene(json, rendering));
+    writeRendered(rendering.image, outputs);
     if (!options.quiet)
       for (const std::string& out : outputs)
         std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
@@ -134,6 +141,12 @@ int runRender(const RenderOptions& options) {
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
   // The framing and the colour ranges hold still over the whole animation.
   const AnimationLook look = resolveAnimationLook(*session, json, desc);
+  if (!options.saveScene.empty()) {
+    // An animation's camera moves; its fixed colour block is what the frames share.
+    nlohmann::json saved = json;
+    if (look.color) saved["color"] = colorToJson(*look.color);
+    writeSceneFile(options.saveScene, saved);
+  }
   if (options.stats && look.sampledFrames)
     std::fprintf(stderr, "fieldray: animation look: %d frames rendered small, %d loads, %.3f s\n",
                  look.sampledFrames, look.loads, look.seconds);
@@ -143,7 +156,7 @@ int runRender(const RenderOptions& options) {
     std::vector<std::string> named;
     for (const std::string& out : outputs)
       named.push_back(frameFileName(out, k, desc.animation.frames));
-    writeRendered(renderReporting(*session, frame, options), named);
+    writeRendered(renderReporting(*session, frame, options).image, named);
     if (!options.quiet)
       std::fprintf(stderr, "fieldray: frame %d of %d -> %s\n", k, desc.animation.frames,
                    named.front().c_str());

@@ -94,7 +94,7 @@ int runSweep(const SweepOptions& options) {
       label += (label.empty() ? "" : "  ") + shortKey(axes[a].key) + "=" + axes[a].values[digit[a]];
     }
     scene.erase("animation");
-    const RenderedImage tile = renderReporting(*session, session->parse(scene), quiet);
+    const RenderedImage tile = renderReporting(*session, session->parse(scene), quiet).image;
     const int tileRows = int(tile.rgb.size() / (3 * std::size_t(tile.width)));  // legend too
     if (index == 0) {
       tileW = tile.width;

@@ -15,7 +15,6 @@ namespace fieldray::cli {
 
 /// Loads (or reuses) the data of desc through the session and renders its view; warnings,
 /// progress and --stats on stderr.
-RenderedImage renderReporting(Session& session, const SceneDesc& desc,
-                              const RenderOptions& options);
+Rendering renderReporting(Session& session, const SceneDesc& desc, const RenderOptions& options);
 
 }  // namespace fieldray::cli

@@ -181,6 +181,30 @@ Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
   return out;
 }
 
+nlohmann::json effectiveScene(nlohmann::json scene, const Rendering& rendering) {
+  const View& view = rendering.view;
+  const CameraDesc& c = view.camera;
+  const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  scene["camera"] = {
+      {"projection", c.projection == Projection::Orthographic ? "orthographic" : "perspective"},
+      {"eye", vec(c.eye)},
+      {"target", vec(c.target)},
+      {"up", vec(c.up)},
+      {"fov", c.fovDegrees},
+      {"height", c.height},
+      {"zoom", c.zoom}};
+  scene["image"] = {{"width", view.image.width}, {"height", view.image.height}};
+  nlohmann::json& model = scene["model"];
+  model["tau"] = view.model.tau;
+  model["gamma"] = view.model.gamma;
+  model["step"] = view.model.step;
+  if (!view.normalization.isTransfer())
+    scene["field"]["range"] = {view.normalization.lo, view.normalization.hi()};
+  for (const auto& [key, value] : rendering.image.metadata)
+    if (key == "fieldray:color") scene["color"] = nlohmann::json::parse(value);
+  return scene;
+}
+
 std::string emptyImageWarning(const SceneDesc& desc, const RenderedImage& image) {
   if (desc.mode != Mode::Emitter && desc.mode != Mode::Xray) return "";
   for (const auto& [name, values] : image.channels)

@@ -65,6 +65,20 @@ TEST(QuickLook, AFieldFileRendersFramedOnItsBroadestSide) {
   EXPECT_EQ(a.width, 64);
   EXPECT_EQ(a.A, b.A);
   EXPECT_EQ(a.M, b.M);
+  EXPECT_EQ(test::metadataValue(m1, "fieldray:color"), test::metadataValue(m2, "fieldray:color"));
+  // ... with every default choice spelled out for the user to edit.
+  const nlohmann::json saved = nlohmann::json::parse(test::readText(dir.file("q.json")));
+  for (const char* key : {"eye", "target", "up", "fov"})
+    EXPECT_TRUE(saved["camera"].contains(key)) << "camera." << key << " in " << saved.dump();
+  EXPECT_FALSE(saved["camera"].contains("view")) << "the camera as placed";
+  for (const char* key : {"tau", "gamma", "step"}) EXPECT_TRUE(saved["model"].contains(key)) << key;
+  ASSERT_EQ(saved["field"]["range"].size(), 2u);  // the data's float32 min and max
+  EXPECT_NEAR(saved["field"]["range"][0].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(saved["field"]["range"][1].get<double>(), 1.0 + 0.01 * (8 + 40), 1e-6);
+  EXPECT_EQ(saved["image"], nlohmann::json({{"width", 64}, {"height", 64}}));
+  for (const char* channel : {"hue", "saturation", "value"})
+    EXPECT_TRUE(saved["color"][channel].contains("range"))
+        << "the automatic look's " << channel << " range: " << saved["color"].dump();
   // Every named view frames the field too.
   for (const char* view : {"front", "back", "left", "right", "top", "bottom", "iso"}) {
     ASSERT_EQ(runFieldray("render " + dir.file("thin.vtk") + " -q -o " + dir.file("v.exr") +

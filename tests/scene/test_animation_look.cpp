@@ -20,15 +20,10 @@ using test::TempDir;
 std::pair<double, double> valueRange(const std::string& exr) {
   ImageMetadata metadata;
   readPropertyImage(exr, metadata);
-  for (const auto& [key, value] : metadata)
-    if (key == "fieldray:range:value") {
-      std::istringstream in(value);
-      double lo = 0, hi = 0;
-      in >> lo >> hi;
-      return {lo, hi};
-    }
-  ADD_FAILURE() << exr << " has no fieldray:range:value";
-  return {0, 0};
+  std::istringstream in(test::metadataValue(metadata, "fieldray:range:value"));
+  double lo = 0, hi = 0;
+  EXPECT_TRUE(in >> lo >> hi) << exr << " has no fieldray:range:value";
+  return {lo, hi};
 }
 
 TEST(AnimationLook, TheColourRangesAreTheWholeAnimationsUnlessAskedPerFrame) {

@@ -58,6 +58,14 @@ inline std::string readText(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+/// The value of `key` in image metadata (a list of key, value pairs), or "(none)".
+template <class Metadata>
+std::string metadataValue(const Metadata& metadata, const std::string& key) {
+  for (const auto& [k, v] : metadata)
+    if (k == key) return v;
+  return "(none)";
+}
+
 /// ../shared/data beside the checkout, or empty when absent.
 inline std::string sharedData(const std::string& relative) {
   const fs::path p = fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data" / relative;

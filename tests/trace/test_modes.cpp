@@ -152,11 +152,6 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
 TEST(Legend, EveryModeDrawsItsScaleBelowTheData) {
   TempDir dir;
   const int w = 48, h = 32, rows = legendRows(w, h);
-  const auto metadata = [](const RenderedImage& img, const std::string& key) {
-    for (const auto& [k, v] : img.metadata)
-      if (k == key) return v;
-    return std::string("(none)");
-  };
   // The bar's pixel at f on its middle row (drawLegendStrip's layout: x from w/10 to w − w/10).
   const auto bar = [&](const RenderedImage& img, double f) {
     const int x0 = w / 10, x1 = w - w / 10;
@@ -209,7 +204,7 @@ TEST(Legend, EveryModeDrawsItsScaleBelowTheData) {
     ASSERT_EQ(b.rgb.size(), 3u * w * (h + rows));
     EXPECT_TRUE(std::equal(a.rgb.begin(), a.rgb.end(), b.rgb.begin())) << "drawn over the data";
     for (const auto& channel : b.channels) EXPECT_EQ(channel.second.size(), std::size_t(w) * h);
-    EXPECT_EQ(metadata(b, "fieldray:legend_ticks"), c.ticks);
+    EXPECT_EQ(test::metadataValue(b.metadata, "fieldray:legend_ticks"), c.ticks);
     if (std::isnan(c.lowEnd.x())) continue;
     EXPECT_LT((bar(b, 0) - c.lowEnd).length(), 0.02) << bar(b, 0);
     EXPECT_LT((bar(b, 1) - c.highEnd).length(), 0.02) << bar(b, 1);

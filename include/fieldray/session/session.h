@@ -93,6 +93,12 @@ class Session {
   std::shared_ptr<const SceneData> data_;
 };
 
+/// `scene` as rendered into `rendering`, every default choice spelled out (what --save-scene
+/// writes, so a user edits what was chosen): the camera as placed (eye, target, up, fov,
+/// height, zoom, projection), the image size, the model's τ, γ and step, the field's range
+/// (unless a transfer function), and the colour block the image used (its fieldray:color).
+nlohmann::json effectiveScene(nlohmann::json scene, const Rendering& rendering);
+
 /// The warning for an emitter or x-ray image in which no pixel sees any density (A = 0
 /// everywhere), or "" when some pixel does.
 std::string emptyImageWarning(const SceneDesc& desc, const RenderedImage& image);
