@@ -15,6 +15,7 @@ add_executable(fieldray_tests
   io/test_ply.cpp
   io/test_sparse_vdb.cpp
   io/test_vdb_check.cpp
+  io/test_vector_arrays.cpp
   model/test_integrator.cpp
   model/test_partial.cpp
   model/test_transfer.cpp

@@ -41,6 +41,16 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << " MiB as float32\n";
 }
 
+/// A structured VTK file's point arrays: the first renders unless field.array picks another.
+void printGridArrays(const std::vector<VtkGridArray>& arrays) {
+  for (const VtkGridArray& a : arrays)
+    std::cout << "  arrays        \"" << a.name << "\": point data, " << a.components
+              << (a.components == 1 ? " component" : " components (its magnitude renders)")
+              << ", range " << a.lo << " " << a.hi << "\n";
+  if (arrays.size() > 1)
+    std::cout << "  array         the first renders; field.array picks another\n";
+}
+
 /// The survey behind a SEG-Y cube's lattice: line numbers, sorting, the sample interval.
 void printSegyGeometry(const SegyGeometry& g) {
   auto lines = [](const SegyGeometry::Lines& l) {
@@ -77,7 +87,7 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
     const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());
     std::cout << "  arrays        \"" << a.name << "\": " << (a.perCell ? "cell" : "point")
               << " data, " << a.components << (a.components == 1 ? " component" : " components")
-              << (a.components > 1 ? " (the first renders)" : "");
+              << (a.components > 1 ? " (its magnitude renders)" : "");
     if (lo != a.values.end()) std::cout << ", range " << *lo << " " << *hi;
     std::cout << "\n";
   }
@@ -206,11 +216,14 @@ int runInfo(const std::string& file) {
     case DataFormat::LegacyVtk:
       if (isVtkUnstructured(file))
         printMesh(file, desc);
-      else
+      else {
         printGrid(file, "legacy VTK STRUCTURED_POINTS", loadVtkField(desc));
+        printGridArrays(listVtkFieldArrays(desc));
+      }
       break;
     case DataFormat::Vti:
       printGrid(file, format->description, loadVtiField(desc));
+      printGridArrays(listVtiFieldArrays(desc));
       break;
     case DataFormat::MetaImage:
       printGrid(file, format->description, loadMhdField(desc));

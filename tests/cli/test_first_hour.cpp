@@ -236,17 +236,9 @@ TEST(Info, SurfaceMeshesPropertyImagesAndFolders) {
   EXPECT_NE(errorOf("info " + dir.file("")).find("is a directory"), std::string::npos);
 }
 
-/// stdout of `fieldray info FILE` (exit status asserted 0).
-std::string infoOf(const TempDir& dir, const std::string& file) {
-  const std::string out = dir.file("info.txt");
-  EXPECT_EQ(std::system((std::string(FIELDRAY_BINARY) + " info " + file + " > " + out).c_str()), 0);
-  std::ifstream in(out);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 TEST(Info, EveryArrayOfAFieldBlockAndTheSeismicSurvey) {
   // A tet whose POINT_DATA is a FIELD block of two arrays (as vtk-data's CylinderLinear.vtk
-  // holds velocity and vel_norm): both are listed, the first renders.
+  // holds velocity and vel_norm): both are listed, the first renders, as its magnitude.
   TempDir dir;
   test::writeText(dir.file("tet.vtk"), R"(# vtk DataFile Version 3.0
 two arrays
@@ -265,16 +257,16 @@ velocity 3 4 float
 vel_norm 1 4 float
 1 2 3 1.732
 )");
-  const std::string text = infoOf(dir, dir.file("tet.vtk"));
+  const std::string text = test::infoOf(dir, dir.file("tet.vtk"));
   EXPECT_NE(text.find("array         \"velocity\""), std::string::npos) << text;
-  EXPECT_NE(text.find("\"velocity\": point data, 3 components (the first renders), range 0 1"),
+  EXPECT_NE(text.find("\"velocity\": point data, 3 components (its magnitude renders), range 1 3"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("\"vel_norm\": point data, 1 component, range 1 3"), std::string::npos)
       << text;
   const std::string f3 = test::sharedData("seismic/f3.sgy");
   if (f3.empty()) GTEST_SKIP() << "../shared/data absent";
-  const std::string survey = infoOf(dir, f3);
+  const std::string survey = test::infoOf(dir, f3);
   // ../shared/data/SOURCES.md: 23 inlines (111-133) x 18 crosslines (875-892) x 75 samples
   // at 4 ms, format 3, inline sorted.
   EXPECT_NE(survey.find("inlines       111 - 133 (23)"), std::string::npos) << survey;

@@ -66,6 +66,13 @@ std::string metadataValue(const Metadata& metadata, const std::string& key) {
   return "(none)";
 }
 
+/// stdout of `fieldray info FILE` (exit status asserted 0), through a file in `dir`.
+inline std::string infoOf(const TempDir& dir, const std::string& file) {
+  const std::string out = dir.file("info.txt");
+  EXPECT_EQ(std::system((std::string(FIELDRAY_BINARY) + " info " + file + " > " + out).c_str()), 0);
+  return readText(out);
+}
+
 /// ../shared/data beside the checkout, or empty when absent.
 inline std::string sharedData(const std::string& relative) {
   const fs::path p = fs::path(FIELDRAY_SOURCE_DIR) / ".." / "shared" / "data" / relative;

@@ -30,7 +30,7 @@ struct UnstructuredCells {
   struct Array {
     std::string name;
     bool perCell = false;
-    std::vector<double> values;  ///< one per point or per cell (first component)
+    std::vector<double> values;  ///< one per point or per cell (a tuple's magnitude)
     int components = 1;          ///< as stored in the file (`info` lists them)
   };
   std::vector<Array> arrays;

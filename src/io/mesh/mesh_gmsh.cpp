@@ -11,6 +11,7 @@
 
 #include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/mesh/tet_mesh_files.h"
+#include "fieldray/io/tuple_magnitude.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -302,6 +303,7 @@ class GmshReader {
     for (long long i = 3; i < ints; ++i) number(what);
     if (components < 1 || components > 9)
       throw fail(std::string(what) + " has " + std::to_string(components) + " components");
+    a.components = int(components);
     const std::size_t size = kind == DataKind::Node ? cells.points.size() : cells.types.size();
     if (n < 0 || std::size_t(n) > size)
       throw fail(std::string(what) + " has " + std::to_string(n) + " entries for " +
@@ -316,10 +318,15 @@ class GmshReader {
       if (it == index.end())
         throw fail(std::string(what) + " \"" + a.name + "\" names unknown tag " +
                    std::to_string(tag));
+      // A tuple's magnitude (tuple_magnitude.h), summed over an element's nodes.
+      const auto magnitude = [&] {
+        std::vector<double> tuple(static_cast<std::size_t>(components));
+        for (double& c : tuple) c = real(what);
+        return tupleMagnitudes(std::move(tuple), int(components))[0];
+      };
       if (kind != DataKind::ElementNode) {
-        sum[it->second] = real(what);
+        sum[it->second] = magnitude();
         uses[it->second] = 1;
-        for (long long k = 1; k < components; ++k) real(what);
         continue;
       }
       const std::int64_t e = it->second, first = cells.offsets[e];
@@ -330,9 +337,8 @@ class GmshReader {
                    std::to_string(cells.offsets[e + 1] - first));
       for (long long k = 0; k < nodes; ++k) {
         const std::int64_t node = cells.connectivity[first + k];
-        sum[node] += real(what);
+        sum[node] += magnitude();
         ++uses[node];
-        for (long long c = 1; c < components; ++c) real(what);
       }
     }
     a.values.resize(out);

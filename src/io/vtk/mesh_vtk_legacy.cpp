@@ -12,6 +12,7 @@
 
 #include "fieldray/field/tet_mesh.h"
 #include "fieldray/io/mesh/tet_mesh_files.h"
+#include "fieldray/io/tuple_magnitude.h"
 #include "fieldray/util/error.h"
 #include "vtk_legacy_io.h"
 
@@ -135,8 +136,9 @@ class LegacyReader {
             addArray(cells, name, attrPerCell, std::move(v), int(components));
         }
       } else if (word == "VECTORS" || word == "NORMALS") {
+        if (attrCount < 0) throw fail(word + " before POINT_DATA or CELL_DATA");
         const std::string name = token(word), type = token(word);
-        values(3 * std::max(attrCount, 0LL), type, word + " " + name);
+        addArray(cells, name, attrPerCell, values(3 * attrCount, type, word + " " + name), 3);
       } else if (word == "TENSORS") {
         const std::string name = token(word), type = token(word);
         values(9 * std::max(attrCount, 0LL), type, word + " " + name);
@@ -220,11 +222,7 @@ class LegacyReader {
     a.name = name;
     a.perCell = perCell;
     a.components = components;
-    if (components == 1) {
-      a.values = std::move(v);
-    } else {
-      for (std::size_t i = 0; i < v.size(); i += components) a.values.push_back(v[i]);
-    }
+    a.values = tupleMagnitudes(std::move(v), components);
     cells.arrays.push_back(std::move(a));
   }
 

@@ -82,10 +82,6 @@ GridField loadVtiField(const FieldDesc& desc) {
       doc.fail(wanted.empty() ? "no point data array"
                               : "no point data array named \"" + wanted + "\"");
     }
-    if (array.attribute("NumberOfComponents").as_int(1) != 1)
-      doc.fail("array \"" + std::string(array.attribute("Name").as_string()) + "\" has " +
-               array.attribute("NumberOfComponents").as_string() +
-               " components; fieldray renders scalars");
     const auto values = doc.values(array, std::size_t(n[0] * n[1] * n[2]), false);
     std::size_t i = 0;
     for (long long z = 0; z < n[2]; ++z)
@@ -105,6 +101,36 @@ GridField loadVtiField(const FieldDesc& desc) {
                                 field.worldFromIndex.linear * Vec3d(whole[0], whole[2], whole[4]);
   if (std::abs(field.worldFromIndex.linear.det()) < 1e-300) doc.fail("Direction is singular");
   return field;
+}
+
+}  // namespace fieldray
+
+namespace fieldray {
+
+std::vector<VtkGridArray> listVtiFieldArrays(const FieldDesc& desc) {
+  const vtk_xml::Document doc(desc.file, desc.path + ".file", "ImageData");
+  std::vector<VtkGridArray> arrays;
+  for (pugi::xml_node piece : doc.dataset().children("Piece")) {
+    double extent[6];
+    if (!parseNumbers(piece.attribute("Extent").as_string(), extent))
+      doc.fail("Piece needs Extent (6 integers)");
+    double tuples = 1;
+    for (int a = 0; a < 3; ++a) tuples *= std::max(0.0, extent[2 * a + 1] - extent[2 * a] + 1);
+    checkGridSamples(tuples, desc.file, desc.path + ".file");
+    std::size_t k = 0;
+    for (pugi::xml_node a : piece.child("PointData").children("DataArray")) {
+      const auto values = doc.values(a, std::size_t(tuples), false);  // magnitudes
+      if (values.empty()) continue;
+      const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+      if (k >= arrays.size())
+        arrays.push_back({a.attribute("Name").as_string(),
+                          a.attribute("NumberOfComponents").as_int(1), *lo, *hi});
+      arrays[k].lo = std::min(arrays[k].lo, *lo);
+      arrays[k].hi = std::max(arrays[k].hi, *hi);
+      ++k;
+    }
+  }
+  return arrays;
 }
 
 }  // namespace fieldray

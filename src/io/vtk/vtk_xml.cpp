@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "fieldray/io/tuple_magnitude.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray::vtk_xml {
@@ -248,10 +249,7 @@ std::vector<double> Document::values(const pugi::xml_node& array, std::size_t tu
   } else {
     fail("DataArray \"" + name + "\" has unknown format \"" + format + "\"");
   }
-  if (allComponents || components == 1) return all;
-  std::vector<double> first(tuples);
-  for (std::size_t i = 0; i < tuples; ++i) first[i] = all[i * components];
-  return first;
+  return allComponents ? all : tupleMagnitudes(std::move(all), components);
 }
 
 pugi::xml_node findArray(const pugi::xml_node& parent, const std::string& name) {

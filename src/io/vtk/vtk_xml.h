@@ -24,8 +24,8 @@ class Document {
   /// The element under VTKFile named `expectedType` (UnstructuredGrid, ImageData).
   pugi::xml_node dataset() const { return dataset_; }
 
-  /// The values of a DataArray, first component of each tuple or all of them, checked
-  /// against the expected tuple count (bytes or numbers present).
+  /// The values of a DataArray, each tuple's magnitude (tuple_magnitude.h) or all its
+  /// components, checked against the expected tuple count (bytes or numbers present).
   std::vector<double> values(const pugi::xml_node& dataArray, std::size_t tuples,
                              bool allComponents) const;
 

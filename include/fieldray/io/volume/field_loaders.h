@@ -65,8 +65,20 @@ void finishRawField(GridField& field, const FieldDesc& desc);
 /// every scalar type and endianness): spacings, or space directions and origin.
 GridField loadNrrdField(const FieldDesc& desc);
 
-/// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name.
+/// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name; a vector array (VECTORS,
+/// NORMALS, SCALARS of several components) renders as its magnitude.
 GridField loadVtkField(const FieldDesc& desc);
+
+/// A point array of a structured VTK file, as `info` lists it: its magnitude's range.
+struct VtkGridArray {
+  std::string name;
+  int components = 1;
+  double lo = 0, hi = 0;
+};
+/// Every point array of a legacy STRUCTURED_POINTS file (the whole file is read), in order.
+std::vector<VtkGridArray> listVtkFieldArrays(const FieldDesc& desc);
+/// Every point array of a `.vti` file (the first piece's), in order.
+std::vector<VtkGridArray> listVtiFieldArrays(const FieldDesc& desc);
 
 /// VTK XML image data (`.vti`): ascii, base64 or zlib arrays, inline or appended; point data
 /// by name (default: the PointData's Scalars, else the first); Origin, Spacing, Direction.
