@@ -85,14 +85,32 @@ VdbWritten fromMesh(const FieldDesc& desc, const ConvertOptions& options, VdbWri
   return written;
 }
 
+/// `worldFromIndex` with each index axis's step set to `spacing` (its direction and the
+/// origin kept).
+Affine withSpacing(Affine worldFromIndex, const Vec3d& spacing) {
+  for (int a = 0; a < 3; ++a) {
+    Vec3d axis(0, 0, 0);
+    axis[a] = 1;
+    const double length = worldFromIndex.applyLinear(axis).length();
+    for (int r = 0; r < 3; ++r) worldFromIndex.linear(r, a) *= spacing[a] / length;
+  }
+  return worldFromIndex;
+}
+
 /// A grid input: streamed when it holds plain samples, else loaded whole.
-VdbWritten fromGrid(const FieldDesc& input, VdbWrite& write) {
+VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWrite& write) {
   VdbWritten written;
-  if (const auto raw = plainSamples(input)) {
+  if (spacing && input.type == FieldDesc::Type::Segy) {
+    input.spacing = *spacing;  // instead of the headers'
+    input.spacingGiven = true;
+  }
+  if (auto raw = plainSamples(input)) {
+    if (spacing) raw->spacing = *spacing;
     throwIfFailed(vdbModule().convertRaw(*raw, write, written));
     if (written.written) return written;  // else non-finite values: the dense route replaces them
   }
   GridField field = loadGridField(input);
+  if (spacing) field.worldFromIndex = withSpacing(field.worldFromIndex, *spacing);
   if (!write.range) write.range = input.range;  // a scene's field.range counts
   throwIfFailed(vdbModule().convertDense(field, write, written));
   return written;
@@ -138,8 +156,12 @@ int runConvert(const ConvertOptions& options) {
   write.half = options.half;
   write.voxelSize = options.voxelSize;
   write.range = options.range;
+  if (options.spacing && input.type == FieldDesc::Type::Mesh)
+    throw InputError(options.input, "",
+                     "--spacing sets a grid's spacing; a mesh is resampled at --voxel-size");
   auto convertOne = [&](const FieldDesc& field, VdbWrite& w) {
-    return field.type == FieldDesc::Type::Mesh ? fromMesh(field, options, w) : fromGrid(field, w);
+    return field.type == FieldDesc::Type::Mesh ? fromMesh(field, options, w)
+                                               : fromGrid(field, options.spacing, w);
   };
   const VdbWritten made = convertOne(input, write);
   // Attributes (docs/design.md §1b): one grid each, named as the attribute, raw values (no

@@ -64,7 +64,17 @@ void printSegyGeometry(const SegyGeometry& g) {
   if (g.sampleInterval > 0)  // the header's unit: µs for time data (depth data: mm or mft)
     std::cout << "  interval      " << g.sampleInterval << " us = " << g.sampleInterval / 1000
               << " ms per sample (depth data: " << (g.measurement == 2 ? "feet" : "metres")
-              << " x 1000); the lattice's k spacing is field.spacing\n";
+              << " x 1000)\n";
+  const char* unit = g.measurement == 2 ? " ft" : g.measurement == 1 ? " m" : "";
+  if (g.headerSpacing)
+    std::cout << "  bins          " << g.binCrossline << unit << " along a crossline step, "
+              << g.binInline << unit << " along an inline step (trace coordinates)\n"
+              << "  spacing used  " << g.headerSpacing->x() << " " << g.headerSpacing->y() << " "
+              << g.headerSpacing->z()
+              << " (bins, and 1 ms as 1 unit) unless field.spacing gives one\n";
+  else
+    std::cout << "  spacing used  1 1 1 (the headers hold no trace coordinates) unless "
+                 "field.spacing gives one\n";
 }
 
 /// A finite-element mesh: what was read and how it became tets.

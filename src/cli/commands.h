@@ -47,6 +47,9 @@ struct ConvertOptions {
   std::optional<ValueRange> range;  ///< recorded range, and the one --normalize uses
   bool normalize = false;
   bool fog = false;  ///< level sets: convert to a fog volume
+  /// --spacing: the grid's spacing along i, j, k, replacing the input's (its origin and axes
+  /// directions kept); a SEG-Y cube's default is its headers' bins and sample interval.
+  std::optional<Vec3d> spacing;
 };
 
 struct ViewOptions {

@@ -122,6 +122,13 @@ int main(int argc, char** argv) {
                    "LO,HI: the value range recorded, and used by --normalize")
       ->expected(2)
       ->delimiter(',');
+  std::vector<double> convertSpacing;
+  convertCmd
+      ->add_option("--spacing", convertSpacing,
+                   "SX,SY,SZ: the grid's spacing along i, j, k (world units; the input's own "
+                   "replaced, its origin kept)")
+      ->expected(3)
+      ->delimiter(',');
   convertCmd->add_flag("--normalize", convert.normalize,
                        "store (v - lo)/(hi - lo) clamped to [0, 1]");
   convertCmd->add_flag("--fog", convert.fog, "convert a level set to a fog volume");
@@ -177,6 +184,12 @@ int main(int argc, char** argv) {
       if (!convertRange.empty()) {
         if (!(convertRange[1] > convertRange[0])) throw InputError("", "", "--range needs LO < HI");
         convert.range = ValueRange{convertRange[0], convertRange[1]};
+      }
+      if (!convertSpacing.empty()) {
+        for (double h : convertSpacing)
+          if (!(h > 0) || !std::isfinite(h))
+            throw InputError("", "", "--spacing needs three finite spacings > 0");
+        convert.spacing = Vec3d(convertSpacing[0], convertSpacing[1], convertSpacing[2]);
       }
       return cli::runConvert(convert);
     }

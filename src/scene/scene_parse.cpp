@@ -244,6 +244,7 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
     }
     if (auto s = obj.get("spacing")) {
       f.spacing = s->vec3();
+      f.spacingGiven = true;
       for (int a = 0; a < 3; ++a)
         if (!(f.spacing[a] > 0)) s->fail("spacings must be > 0");
     }

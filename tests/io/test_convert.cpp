@@ -9,6 +9,7 @@
 
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/volume/field_loaders.h"
+#include "segy_util.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -114,6 +115,48 @@ TEST(Convert, MetaImageStreamsLikeRaw) {
   EXPECT_EQ(a->voxelSize(), openvdb::Vec3d(0.5, 0.5, 2));
   EXPECT_EQ(a->metaValue<openvdb::Vec2d>("fieldray:value_range"),
             b->metaValue<openvdb::Vec2d>("fieldray:value_range"));
+}
+
+TEST(Convert, TheSpacingIsKeptOrGiven) {
+  // A SEG-Y cube keeps its headers' bins (10 m, 20 m) and 4 ms samples; --spacing replaces
+  // any input's (the streamed MetaImage's too); a mesh has none to replace.
+  TempDir dir;
+  test::writeSegy(
+      dir.file("c.sgy"), 4, 3, 5, [](int xl, int il, int k) { return float(xl + il + k); },
+      [](int il, int xl) {
+        return test::TracePosition{1000 + 10 * xl, 5000 + 20 * il, 1};
+      });
+  std::string err;
+  ASSERT_EQ(test::runFieldray("convert " + dir.file("c.sgy") + " " + dir.file("c.vdb"), &err), 0)
+      << err;
+  EXPECT_EQ(readDensity(dir.file("c.vdb"))->voxelSize(), openvdb::Vec3d(10, 20, 4));
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("c.sgy") + " " + dir.file("s.vdb") + " --spacing 2,3,0.5", &err),
+      0)
+      << err;
+  EXPECT_EQ(readDensity(dir.file("s.vdb"))->voxelSize(), openvdb::Vec3d(2, 3, 0.5));
+  test::writeRawFloat(dir.file("v.raw"), 4, 4, 4, [](int i, int, int) { return 1.0 + i; });
+  test::writeText(dir.file("a.mha"),
+                  "NDims = 3\nDimSize = 4 4 4\nElementSpacing = 0.5 0.5 2\n"
+                  "ElementType = MET_FLOAT\nElementDataFile = v.raw\n");
+  ASSERT_EQ(
+      test::runFieldray(
+          "convert " + dir.file("a.mha") + " " + dir.file("m.vdb") + " --spacing 1,2,3", &err),
+      0)
+      << err;
+  EXPECT_EQ(readDensity(dir.file("m.vdb"))->voxelSize(), openvdb::Vec3d(1, 2, 3));
+  test::expectRejected(
+      "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1,0,3", {"--spacing"});
+  test::writeText(dir.file("t.vtk"),
+                  "# vtk DataFile Version 3.0\nt\nASCII\n"
+                  "DATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n"
+                  "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 5\n4 0 1 2 3\n"
+                  "CELL_TYPES 1\n10\nPOINT_DATA 4\nSCALARS f double 1\n"
+                  "LOOKUP_TABLE default\n0 1 2 3\n");
+  test::expectRejected("convert " + dir.file("t.vtk") + " " + dir.file("x.vdb") +
+                           " --voxel-size 0.1 --spacing 1,1,1",
+                       {"t.vtk", "--voxel-size"});
 }
 
 TEST(Convert, LevelSetsNeedFog) {

@@ -343,6 +343,39 @@ TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
   EXPECT_THROW(loadSegyField(d), InputError);
 }
 
+TEST(Segy, TheSpacingIsTheHeadersBinsAndSampleInterval) {
+  // A survey rotated by 30°: inline steps of 25 m, crossline steps of 12.5 m, positions in
+  // centimetres (scalar −100), 4 ms samples; the lattice is crossline, inline, sample.
+  TempDir dir;
+  auto value = [](int xl, int il, int k) { return float(xl + il + k); };
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  writeSegy(dir.file("r.sgy"), 5, 4, 6, value, [&](int il, int xl) {
+    const double x = 600000 + il * 25 * c - xl * 12.5 * s,
+                 y = 6000000 + il * 25 * s + xl * 12.5 * c;
+    return test::TracePosition{std::int32_t(std::lround(x * 100)),
+                               std::int32_t(std::lround(y * 100)), -100};
+  });
+  FieldDesc d;
+  d.file = dir.file("r.sgy");
+  const Vec3d step = loadSegyField(d).worldFromIndex.apply(Vec3d(1, 1, 1));
+  // (positions rounded to a centimetre: a bin within 1 cm over the 3 or 4 steps it spans)
+  EXPECT_NEAR(step.x(), 12.5, 5e-3);
+  EXPECT_NEAR(step.y(), 25, 5e-3);
+  EXPECT_NEAR(step.z(), 4, 1e-12);
+  const SegyGeometry g = readSegyGeometry(d);
+  ASSERT_TRUE(g.headerSpacing);
+  EXPECT_NEAR(g.binInline, 25, 5e-3);
+  // The scene's field.spacing wins; headers without coordinates leave the lattice's 1, 1, 1.
+  d.spacing = Vec3d(3, 3, 1);
+  d.spacingGiven = true;
+  EXPECT_EQ(loadSegyField(d).worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(3, 3, 1));
+  writeSegy(dir.file("n.sgy"), 5, 4, 6, value);
+  FieldDesc plain;
+  plain.file = dir.file("n.sgy");
+  EXPECT_EQ(loadSegyField(plain).worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1, 1, 1));
+  EXPECT_FALSE(readSegyGeometry(plain).headerSpacing);
+}
+
 TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
   // A cosine with a whole number of periods per trace: its analytic signal is A·e^{iωk}, so
   // the envelope is A at every sample, for odd and even trace lengths; a phase shift

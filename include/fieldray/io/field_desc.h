@@ -39,6 +39,7 @@ struct FieldDesc {
   bool bigEndian = false;
   std::uintmax_t byteOffset = 0;  ///< raw: bytes before the first sample (MetaImage .mha)
   Vec3d spacing{1, 1, 1}, origin{0, 0, 0};
+  bool spacingGiven = false;  ///< segy: the scene's field.spacing (else the trace headers')
   // charges
   std::vector<PointCharge> charges;
   Vec3d boxMin{-1, -1, -1}, boxMax{1, 1, 1};

@@ -1,6 +1,8 @@
 // Post-stack 3D SEG-Y through libsegyio (Debian libsegyio-dev): inline- or crossline-sorted,
 // every sample format segyio converts (IBM and IEEE float, integers). Index axes: i =
-// crossline, j = inline, k = sample (time or depth); spacing 1 unless the scene gives one.
+// crossline, j = inline, k = sample (time or depth); the spacing is the trace headers' bin
+// size (CDP or source coordinates) and sample interval (ms or the depth unit) unless the scene
+// gives one (1, 1, 1 when the headers hold no coordinates).
 // Signed amplitudes map to density by `value`: "raw" (the amplitude), or "abs" (|amplitude|,
 // so peaks and troughs both glow).
 #include <fftw3.h>
@@ -146,6 +148,52 @@ SegyCube openCube(const FieldDesc& desc) {
   return c;
 }
 
+/// A trace's CDP position (bytes 181, 185), else its source position (73, 77), with the
+/// coordinate scalar (71: a factor, or a divisor when negative) applied; false when the
+/// header holds none.
+bool tracePosition(const SegyCube& c, int trace, double& x, double& y) {
+  char header[SEGY_TRACE_HEADER_SIZE];
+  if (segy_traceheader(c.fp.get(), trace, header, c.trace0, c.bsize) != SEGY_OK) return false;
+  std::int32_t scalar = 0, px = 0, py = 0;
+  segy_get_field(header, SEGY_TR_SOURCE_GROUP_SCALAR, &scalar);
+  const double scale = scalar > 0 ? scalar : scalar < 0 ? -1.0 / scalar : 1.0;
+  for (const auto& [fx, fy] :
+       {std::pair{SEGY_TR_CDP_X, SEGY_TR_CDP_Y}, std::pair{SEGY_TR_SOURCE_X, SEGY_TR_SOURCE_Y}}) {
+    if (segy_get_field(header, fx, &px) != SEGY_OK || segy_get_field(header, fy, &py) != SEGY_OK)
+      return false;
+    if (px != 0 || py != 0) {
+      x = px * scale;
+      y = py * scale;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The bins from the corner traces' positions (distance over line count, so a rotated survey
+/// gives its true bin size) and the sample interval: crossline, inline, sample.
+void readHeaderSpacing(const SegyCube& c, SegyGeometry& g) {
+  float interval = 0;
+  if (segy_sample_interval(c.fp.get(), 0.0f, &interval) == SEGY_OK) g.sampleInterval = interval;
+  // Trace numbers of (inline 0, crossline 0), (0, last crossline) and (last inline, 0).
+  const bool byInline = c.sorting == SEGY_INLINE_SORTING;
+  const int origin = 0,
+            alongCrossline = byInline ? c.crosslines - 1 : (c.crosslines - 1) * c.inlines,
+            alongInline = byInline ? (c.inlines - 1) * c.crosslines : c.inlines - 1;
+  double x0, y0, x1, y1, x2, y2;
+  if (!tracePosition(c, origin, x0, y0) || !tracePosition(c, alongCrossline, x1, y1) ||
+      !tracePosition(c, alongInline, x2, y2))
+    return;
+  const double crossline = std::hypot(x1 - x0, y1 - y0) / (c.crosslines - 1),
+               inline_ = std::hypot(x2 - x0, y2 - y0) / (c.inlines - 1);
+  const double vertical = g.sampleInterval / 1000;  // ms (time), or the depth unit
+  if (!(crossline > 0 && inline_ > 0 && vertical > 0) || !std::isfinite(crossline + inline_))
+    return;
+  g.binCrossline = crossline;
+  g.binInline = inline_;
+  g.headerSpacing = Vec3d(crossline, inline_, vertical);
+}
+
 }  // namespace
 
 SegyGeometry readSegyGeometry(const FieldDesc& desc) {
@@ -165,8 +213,7 @@ SegyGeometry readSegyGeometry(const FieldDesc& desc) {
     throw fail("cannot read the inline and crossline numbers");
   g.inlines = {inlines.front(), inlines.back(), c.inlines};
   g.crosslines = {crosslines.front(), crosslines.back(), c.crosslines};
-  float interval = 0;
-  if (segy_sample_interval(c.fp.get(), 0.0f, &interval) == SEGY_OK) g.sampleInterval = interval;
+  readHeaderSpacing(c, g);
   std::int32_t measurement = 0;
   if (segy_get_bfield(c.bin, SEGY_BIN_MEASUREMENT_SYSTEM, &measurement) == SEGY_OK)
     g.measurement = measurement;
@@ -178,6 +225,13 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
   SegyCube cube = openCube(desc);
   segy_file* const fpRaw = cube.fp.get();
+  // The headers' bins and sample interval unless the scene gives field.spacing.
+  Vec3d spacing = desc.spacing;
+  if (!desc.spacingGiven) {
+    SegyGeometry g;
+    readHeaderSpacing(cube, g);
+    if (g.headerSpacing) spacing = *g.headerSpacing;
+  }
   const int format = cube.format, samples = cube.samples, bsize = cube.bsize, traces = cube.traces,
             sorting = cube.sorting, inlines = cube.inlines, crosslines = cube.crosslines;
   const long trace0 = cube.trace0;
@@ -187,7 +241,7 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   const int full[3] = {crosslines, inlines, samples};
   int lo[3] = {0, 0, 0}, n[3] = {crosslines, inlines, samples};
   if (window)
-    if (const auto w = window(Affine::scaleTranslate(desc.spacing, desc.origin), full)) {
+    if (const auto w = window(Affine::scaleTranslate(spacing, desc.origin), full)) {
       lo[w->axis] = std::clamp(w->lo, 0, full[w->axis] - 1);
       n[w->axis] = std::clamp(w->hi, lo[w->axis], full[w->axis] - 1) - lo[w->axis] + 1;
     }
@@ -216,7 +270,7 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   // A window of the whole cube: its map, extent and sample positions are the whole one's.
   field.samples.setFirstIndex({lo[0], lo[1], lo[2]});
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
-  field.worldFromIndex = Affine::scaleTranslate(desc.spacing, desc.origin);
+  field.worldFromIndex = Affine::scaleTranslate(spacing, desc.origin);
   return field;
 }
 

@@ -106,6 +106,11 @@ struct SegyGeometry {
   bool inlineSorted = true;     ///< traces ordered inline by inline (else crossline)
   double sampleInterval = 0;    ///< µs (time) or the depth unit × 1000; 0 when unknown
   int measurement = 0;          ///< binary header 3255: 1 metres, 2 feet, 0 unknown
+  /// Bin sizes in coordinate units from the corner traces' CDP (else source) positions, and
+  /// the lattice spacing they make with the sample interval: none when the headers hold no
+  /// coordinates or no interval.
+  double binCrossline = 0, binInline = 0;
+  std::optional<Vec3d> headerSpacing;
 };
 SegyGeometry readSegyGeometry(const FieldDesc& desc);
 
