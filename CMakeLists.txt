@@ -143,7 +143,8 @@ set(FIELDRAY_WEB_FILES
   ${PROJECT_SOURCE_DIR}/src/viewer/web/index.html
   ${PROJECT_SOURCE_DIR}/src/viewer/web/viewer.css
   ${PROJECT_SOURCE_DIR}/src/viewer/web/viewer.js
-  ${PROJECT_SOURCE_DIR}/src/viewer/web/colour.js)
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/colour.js
+  ${PROJECT_SOURCE_DIR}/src/viewer/web/density_editor.js)
 set(FIELDRAY_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/viewer_assets.cpp)
 add_custom_command(OUTPUT ${FIELDRAY_ASSETS_CPP}
   COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${PROJECT_SOURCE_DIR}/src/viewer/web -DOUTPUT=${FIELDRAY_ASSETS_CPP}
@@ -153,6 +154,7 @@ add_custom_command(OUTPUT ${FIELDRAY_ASSETS_CPP}
 add_library(fieldray_viewer STATIC
   src/viewer/view_session.cpp
   src/viewer/request_policy.cpp
+  src/viewer/value_histogram.cpp
   src/viewer/viewer_server.cpp
   ${FIELDRAY_ASSETS_CPP})
 target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${MICROHTTPD_INCLUDE_DIRS})

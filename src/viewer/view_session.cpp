@@ -17,6 +17,7 @@
 #include "fieldray/trace/render.h"
 #include "fieldray/trace/tile_integrator.h"
 #include "fieldray/util/error.h"
+#include "value_histogram.h"
 
 namespace fieldray {
 namespace fs = std::filesystem;
@@ -285,6 +286,13 @@ json ViewSession::info() const {
   out["width"] = view.image.width;
   out["height"] = view.image.height;
   out["range"] = {view.normalization.lo, view.normalization.hi()};
+  // The page's range and transfer editor draws the data's distribution (value_histogram.h).
+  const ValueHistogram histogram = valueHistogram(*data_);
+  out["histogram"] = {{"lo", histogram.lo}, {"hi", histogram.hi}, {"counts", histogram.counts}};
+  if (!desc.field.transfer.empty()) {
+    out["transfer"] = json::array();
+    for (const auto& [v, rho] : desc.field.transfer) out["transfer"].push_back({v, rho});
+  }
   const double s = data_->fitScale;
   out["extent"] = {{"fitted", {vec(data_->extentMin), vec(data_->extentMax)}},
                    {"data",

@@ -196,6 +196,52 @@ try {
   execFileSync('idiff', ['-fail', '0', '-warn', '0', savedExr, path.join(outDir, 'orbited-render.exr')]);
   assert.ok(maxDifference(await canvasRgb(page), readRgb(savedPng)) <= 1, 'the saved PNG is the canvas');
 
+  // 5b. The data editor: the histogram's range handles and transfer knots, dragged with the
+  // mouse, re-trace; what renders is what a saved scene renders (render + color, ≤ 1/255).
+  // Canvas pixel (x, y) in the viewport now (a click elsewhere may have scrolled the page).
+  const at = async (x, y) => {
+    await page.locator('#histogram').scrollIntoViewIfNeeded();
+    const b = await page.locator('#histogram').boundingBox();
+    return [b.x + x * b.width / 300, b.y + y * b.height / 110];
+  };
+  const startDensity = await page.evaluate(() => window.fieldrayViewer.density());
+  assert.equal(startDensity.mode, 'range');
+  let requests = renders.length;
+  await page.mouse.move(...(await at(294, 50)));
+  await page.mouse.down();  // the nearer handle (hi) jumps to the pointer and follows it
+  await page.mouse.move(...(await at(200, 50)), { steps: 4 });
+  await page.mouse.move(...(await at(150, 50)), { steps: 4 });
+  await page.mouse.up();
+  await settle(page);
+  assert.ok(renders.length > requests, 'a range edit re-traces');
+  const ranged = await page.evaluate(() => window.fieldrayViewer.patch().field);
+  assert.equal(ranged.transfer, null);
+  assert.equal(ranged.range[0], startDensity.range[0], 'the low end stays');
+  assert.ok(ranged.range[1] < startDensity.range[1], `hi ${ranged.range[1]} below ${startDensity.range[1]}`);
+  const checkSaved = async (name) => {
+    const file = await clickDownload(page, '#save-json', name + '.json');
+    fieldray('render', file, '-q', '-o', name + '.exr');
+    fieldray('color', name + '.exr', '-o', name + '.png');
+    return maxDifference(await canvasRgb(page), readRgb(path.join(outDir, name + '.png')));
+  };
+  figures.rangeEditMaxDifference = await checkSaved('range-edit');
+  assert.ok(figures.rangeEditMaxDifference <= 1, `range edit vs render: ${figures.rangeEditMaxDifference}/255`);
+  await setControl(page, '#density-mode', 'transfer');
+  await page.mouse.click(...(await at(200, 20)));  // a new knot between the two ends, high up
+  await settle(page);
+  const knots = (await page.evaluate(() => window.fieldrayViewer.patch().field)).transfer;
+  assert.equal(knots.length, 3, JSON.stringify(knots));
+  assert.ok(knots[0][0] < knots[1][0] && knots[1][0] < knots[2][0], 'knots stay in value order');
+  assert.ok(Math.abs(knots[1][1] - (110 - 6 - 20) / 98) < 0.03, `rho ${knots[1][1]}`);
+  figures.transferEditMaxDifference = await checkSaved('transfer-edit');
+  assert.ok(figures.transferEditMaxDifference <= 1, `transfer edit vs render: ${figures.transferEditMaxDifference}/255`);
+  await page.mouse.dblclick(...(await at(200, 20)));
+  await settle(page);
+  assert.equal((await page.evaluate(() => window.fieldrayViewer.patch().field)).transfer.length, 2, 'double-click removes');
+  await page.click('#density-reset');
+  await settle(page);
+  assert.deepEqual((await page.evaluate(() => window.fieldrayViewer.patch().field)).range, startDensity.range);
+
   // 6. Refusals: malformed body, a data-bearing key, paths outside the assets; the server lives.
   const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body, headers: { 'X-Fieldray-Token': viewer.token } }).then((r) => r.status);
   assert.equal(await post('{"patch":'), 400);

@@ -100,6 +100,34 @@ TEST(ViewSession, PatchesChangeViewKeysOnly) {
   EXPECT_EQ(patched["model"]["gamma"], 1.0);  // a merge patch keeps what it does not name
 }
 
+TEST(ViewSession, TheInfoCarriesTheDataHistogramForTheRangeEditor) {
+  // v = 10 x on [0, 1] (fit none): the lattice's points at x = (i + ½)/48 fill each of the 64
+  // bins of [0, 10] equally but for the rounding of 48 points into 64 bins: 3 bins in 4 get one
+  // column of 48² samples, none two (the bins are 1.33 columns wide).
+  TempDir dir;
+  test::writeRawFloat(dir.file("x.raw"), 2, 2, 2, [](int i, int, int) { return 10.0 * i; });
+  const json s{{"field",
+                {{"type", "raw"},
+                 {"file", "x.raw"},
+                 {"dims", {2, 2, 2}},
+                 {"dtype", "float32"},
+                 {"transfer", {{0, 0}, {5, 1}, {10, 0}}}}},
+               {"fit", "none"},
+               {"image", {{"width", 8}, {"height", 8}}}};
+  const json info = ViewSession::openScene(s, dir.file("scene.json"))->info();
+  const json& h = info["histogram"];
+  EXPECT_EQ(h["lo"], 0);
+  EXPECT_EQ(h["hi"], 10);
+  ASSERT_EQ(h["counts"].size(), 64u);
+  double total = 0;
+  for (const json& c : h["counts"]) {
+    total += c.get<double>();
+    EXPECT_TRUE(c == 0 || c == 48 * 48) << c;
+  }
+  EXPECT_EQ(total, 48.0 * 48 * 48);
+  EXPECT_EQ(info["transfer"], json({{0, 0}, {5, 1}, {10, 0}}));
+}
+
 TEST(ViewSession, AFrameIsTheRenderOfThePatchedScene) {
   TempDir dir;
   const json scene = gridScene(dir);

@@ -5,7 +5,7 @@
 // hand stops; at most one request is in flight, a newer one waits (or replaces a refine).
 'use strict';
 (function () {
-  const C = window.FieldrayColour;
+  const C = window.FieldrayColour, D = window.FieldrayDensityEditor;
   const $ = (id) => document.getElementById(id);
   const canvas = $('image'), legendCanvas = $('legend'), statusLine = $('status');
 
@@ -19,6 +19,7 @@
   let camera = null;   // fitted world: eye, target, up, projection, fov | height
   let color = null;    // the scene's colour block, every key spelled out
   let frame = null;    // the last frame drawn: header, channel arrays
+  let density = null;  // the data editor (density_editor.js): field.range or field.transfer
   const view = { width: 0, height: 0, mode: 'emitter', tau: 1, gamma: 1, step: 0.5,
                  threshold: null, sliceAxis: 'z', sliceAt: 0.5, clip: 'scene', clipAt: 0.5,
                  lights: null };
@@ -39,6 +40,8 @@
     p.image = { width: Math.max(8, Math.round(view.width * scale)), height: Math.max(8, Math.round(view.height * scale)) };
     p.model = { tau: view.tau, gamma: view.gamma, step: view.step };
     p.mode = view.mode;
+    const field = density && density.fieldPatch();
+    if (field) p.field = field;
     if (view.mode === 'threshold') p.threshold = { value: view.threshold, window: null };
     if (view.mode === 'slice') {
       // an object merges over the scene's slices block (keeping its colour and range); a
@@ -462,6 +465,29 @@
     hueLow.addEventListener('input', hue); hueHigh.addEventListener('input', hue);
     for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
   }
+  function buildDataControls() {
+    if (info.kind !== 'scene' || !info.histogram) { $('data-controls').classList.add('hidden'); return; }
+    density = D.create($('histogram'), info, () => { showDensity(); gesture(); });
+    const mode = $('density-mode'), lo = $('range-lo'), hi = $('range-hi');
+    mode.value = density.state().mode;
+    mode.addEventListener('change', () => density.setMode(mode.value));
+    const typed = () => {
+      if (!density.setRange(Number(lo.value), Number(hi.value))) status('range: lo must be below hi', true);
+    };
+    lo.addEventListener('change', typed);
+    hi.addEventListener('change', typed);
+    $('density-reset').addEventListener('click', () => density.reset());
+    showDensity();
+  }
+  function showDensity() {
+    const s = density.state();
+    $('range-lo').value = Number(s.range[0].toPrecision(6));
+    $('range-hi').value = Number(s.range[1].toPrecision(6));
+    document.querySelectorAll('.range-only').forEach((e) => e.classList.toggle('hidden', s.mode !== 'range'));
+    $('density-hint').textContent = s.mode === 'range'
+      ? 'drag a handle: ρ rises from 0 at lo to 1 at hi'
+      : `${s.knots.length} knots: press to add, drag to move, double-click to remove`;
+  }
   function rebuildColourControls() {
     $('channels').replaceChildren();
     for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
@@ -561,6 +587,7 @@
     view.threshold = t && typeof t.value === 'number' ? t.value : info.range ? 0.5 * (info.range[0] + info.range[1]) : 0.5;
     resizeCanvas();
     buildControls();
+    buildDataControls();
     requestFrame(true);
   }
   const ready = start().catch((e) => { status(e.message, true); throw e; });
@@ -575,6 +602,7 @@
       return { width: canvas.width, height: canvas.height, rgba: Array.from(out) };
     },
     patch: () => viewPatch(1),
+    density: () => (density ? density.state() : null),
     frameSize: () => (frame ? [frame.width, frame.height] : null),
     covered: () => (frame ? frame.header.covered / (frame.width * frame.height) : 0),
   };
