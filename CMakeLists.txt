@@ -36,6 +36,7 @@ add_library(fieldray_core STATIC
   src/field/tet_mesh.cpp
   src/field/tet_mesh_field.cpp
   src/io/formats.cpp
+  src/io/image/exr_file.cpp
   src/io/image/image_io.cpp
   src/io/image/image_module.cpp
   src/io/image/png_file.cpp
@@ -92,7 +93,7 @@ target_compile_definitions(fieldray_openvdb_headers INTERFACE
   $<TARGET_PROPERTY:OpenVDB::openvdb,INTERFACE_COMPILE_DEFINITIONS>)
 target_link_libraries(fieldray_core
   PUBLIC fieldray_openvdb_headers embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB PNG::PNG ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
+  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB PNG::PNG OpenEXR::OpenEXR ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
           ${CMAKE_DL_LIBS})
 fieldray_target_options(fieldray_core)
 # Linked into the Python module too, which is a shared object.

@@ -10,6 +10,8 @@ find_package(assimp REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
+# EXR output in the core (src/io/image/exr_file.h)
+find_package(OpenEXR 3 REQUIRED)
 # teem's libnrrd (Debian libteem-dev ships a library, no usable CMake target)
 find_library(TEEM_LIBRARY teem REQUIRED)
 # libsegyio (Debian libsegyio-dev): SEG-Y

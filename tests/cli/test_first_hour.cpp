@@ -434,15 +434,17 @@ TEST(StartUp, OnlyCommandsThatTouchAVdbLoadOpenVdb) {
 
 TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {
   // Item 7: the image module (OpenImageIO, ~250 libraries) stays unloaded unless a command
-  // writes or reads a format other than PNG; the PNG written by the core's libpng path holds
-  // exactly round(255 · clamp(R, G, B)) of the same render's EXR.
+  // writes TIFF or JPEG or reads an image (PNG and EXR are written by the core, through libpng
+  // and OpenEXR); the PNG holds exactly round(255 · clamp(R, G, B)) of the same render's EXR.
   TempDir dir;
   const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
   const std::string small = " -q --set image.width=40 --set image.height=30";
   EXPECT_FALSE(loadsOpenImageIo("--version"));
   EXPECT_FALSE(loadsOpenImageIo("info " + scene));
   EXPECT_FALSE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.png")));
-  EXPECT_TRUE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.exr")));
+  EXPECT_FALSE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.exr")));
+  EXPECT_TRUE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.tif")));
+  EXPECT_TRUE(loadsOpenImageIo("color " + dir.file("a.exr") + " -o " + dir.file("c.png")));
 
   auto read = [](const std::string& path, int& channels) {
     auto in = OIIO::ImageInput::open(path);

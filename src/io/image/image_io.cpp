@@ -1,5 +1,6 @@
 #include "fieldray/io/image/image_io.h"
 
+#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <memory>
 
 #include "fieldray/io/formats.h"
+#include "fieldray/io/image/exr_file.h"
 #include "fieldray/io/image/image_codec.h"
 #include "fieldray/io/image/png_file.h"
 #include "fieldray/util/error.h"
@@ -182,9 +184,19 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
         writeBytesVerified(staged.back().temp, path, file);
         continue;
       }
+      if (exr) {  // OpenEXR in the core: no image module to open (exr_file.h)
+        ExrLayout layout{w, rows, image.channelNames, metadata, image.ints};
+        std::vector<unsigned char> file;
+        // As many compression threads as the render may use (--threads caps both).
+        const int threads =
+            int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        const std::string error = encodeExrFile(layout, floats.data(), threads, file);
+        if (!error.empty()) throw InputError(path, "", oneLine(error));
+        writeBytesVerified(staged.back().temp, path, file);
+        continue;
+      }
       const std::string error =
-          imageCodec().writeVerified(staged.back().temp.string(), path, image,
-                                     exr ? static_cast<const void*>(floats.data()) : bytes.data());
+          imageCodec().writeVerified(staged.back().temp.string(), path, image, bytes.data());
       if (!error.empty()) throw InputError(path, "", oneLine(error));
     }
   } catch (...) {

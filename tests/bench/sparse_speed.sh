@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Issue #30's figures, each a ratio of runs in this one script on this machine:
+#  1. smoke.vdb 512^2, step 1 voxel, the camera of run.sh: the whole fieldray process writing
+#     EXR (as vdb_render does) and PNG, against vdb_render (best of 7 each);
+#  2. the sparse cloud (300 blobs of 32^3 in a 2048^3 box): time and peak memory against
+#     vdb_render on the same view (best of 3).
+# Usage: tests/bench/sparse_speed.sh   (after cmake/bootstrap.sh --tests)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+data=$root/../shared/data/vdb/smoke.vdb
+[[ -f $data ]] || { echo "sparse_speed.sh: $data not found" >&2; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$root/tests/bench/best.sh"
+fr=$root/build/fieldray
+
+cat > "$tmp/smoke.json" <<JSON
+{"field": {"type": "vdb", "file": "$data", "grid": "density", "range": [0, 5.7]},
+ "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+ "image": {"width": 512, "height": 512}, "model": {"tau": 2, "gamma": 5, "step": 1}}
+JSON
+exr=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
+png=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.png")
+vr=$(best 7 vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
+  -lookat -7.381,40.476,0.476 -fov 40 -step 1)
+ratio() { echo "$1 / $2" | bc -l; }
+printf 'smoke.vdb 512^2 step 1, whole process (best of 7):\n'
+printf '  vdb_render (EXR)       %6.3f s\n' "$vr"
+printf '  fieldray render EXR    %6.3f s   vdb_render / fieldray = %.2f\n' "$exr" "$(ratio "$vr" "$exr")"
+printf '  fieldray render PNG    %6.3f s   EXR / PNG = %.2f\n' "$png" "$(ratio "$exr" "$png")"
+"$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr" --stats 2>&1 | sed 's/^/  /'
+
+"$root/build/tests/fieldray_bench" --write-blobs "$tmp/blobs.vdb"
+cat > "$tmp/blobs.json" <<JSON
+{"field": {"type": "vdb", "file": "blobs.vdb", "range": [0, 1]}, "fit": "none",
+ "camera": {"projection": "perspective", "eye": [1024, 1024, 4124], "target": [1024, 1024, 1024], "up": [0, 1, 0], "fov": 40},
+ "image": {"width": 512, "height": 512}, "model": {"tau": 0.1, "gamma": 1, "step": 1}}
+JSON
+peak() {  # the best "seconds peak-KiB" of 3 runs of "$@"
+  for _ in 1 2 3; do
+    /usr/bin/time -f '%e %M' -o "$tmp/peak.txt" "$@" >/dev/null 2>&1
+    cat "$tmp/peak.txt"
+  done | sort -n | head -1
+}
+read -r fs fk < <(peak "$fr" render "$tmp/blobs.json" -q -o "$tmp/fb.exr")
+read -r vs vk < <(peak vdb_render "$tmp/blobs.vdb" "$tmp/vb.exr" -res 512x512 -translate 1024,1024,4124 \
+  -lookat 1024,1024,1024 -fov 40 -step 1 -absorb 0.1,0.1,0.1 -scatter 0,0,0 -cutoff 0)
+printf '\nsparse cloud 512^2, whole process (best of 3):\n'
+printf '  vdb_render             %6.2f s %5.0f MiB\n' "$vs" "$(echo "$vk / 1024" | bc -l)"
+printf '  fieldray render        %6.2f s %5.0f MiB   time / vdb_render = %.2f, memory / vdb_render = %.2f\n' \
+  "$fs" "$(echo "$fk / 1024" | bc -l)" "$(ratio "$fs" "$vs")" "$(ratio "$fk" "$vk")"
+"$fr" render "$tmp/blobs.json" -q -o "$tmp/fb.exr" --stats 2>&1 | sed 's/^/  /'
