@@ -46,7 +46,13 @@ ChannelDesc autoSaturation(const PropertyImage& image) {
 ChannelDesc autoValue(const PropertyImage& image) {
   const std::vector<float> v = coveredSorted(image.I, image, true);
   if (v.empty()) return propertyChannel(Property::I, 0, 1);
-  const double hi = nearestRankPercentile(v, 99.5), median = nearestRankPercentile(v, 50) / hi;
+  const double hi = nearestRankPercentile(v, 99.5);
+  // The median of what shows: pixels at 5 % of the top or more (as framing counts them), so a
+  // scan's faint floor of noise around the subject does not set the exponent and get lifted
+  // into a haze over the whole frame.
+  const auto shown = std::lower_bound(v.begin(), v.end(), float(0.05 * hi));
+  const double median =
+      shown == v.end() ? 0 : double(shown[std::distance(shown, v.end()) / 2]) / hi;
   ChannelDesc ch = propertyChannel(Property::I, 0, hi);
   if (median > 0 && median < 0.5) ch.exponent = std::max(0.25, std::log(0.5) / std::log(median));
   // Two significant digits: the look is a choice, and its metadata should read as one.

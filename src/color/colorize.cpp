@@ -13,11 +13,29 @@
 namespace fieldray {
 namespace {
 
-std::string shortNumber(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
+/// The label height of the legend strip below an image of `height` rows.
+int labelSize(int width, int height) { return std::max(9, legendRows(width, height) / 5); }
+
+/// Every other tick while neighbouring labels would touch (their width estimated at 0.6 of
+/// the font size a character), so the labels never overlap.
+void thinTicks(LegendScale& scale, int width, int height) {
+  const double bar = 0.8 * width, size = labelSize(width, height);
+  const auto overlap = [&] {
+    for (std::size_t k = 1; k < scale.ticks.size(); ++k) {
+      const double gap = (scale.ticks[k].first - scale.ticks[k - 1].first) * bar;
+      const double need = 0.3 * size *
+                              double(tickLabel(scale.ticks[k].second).size() +
+                                     tickLabel(scale.ticks[k - 1].second).size()) +
+                          0.5 * size;
+      if (gap < need) return true;
+    }
+    return false;
+  };
+  while (scale.ticks.size() > 2 && overlap()) {
+    std::vector<std::pair<double, double>> kept;
+    for (std::size_t k = 0; k < scale.ticks.size(); k += 2) kept.push_back(scale.ticks[k]);
+    scale.ticks = kept;
+  }
 }
 
 }  // namespace
@@ -25,6 +43,31 @@ std::string shortNumber(double v) {
 std::string labelFont() {
   const char* dejavu = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   return std::filesystem::exists(dejavu) ? dejavu : "";
+}
+
+std::string tickLabel(double v) {
+  const double a = std::abs(v);
+  char text[32];
+  if (std::isfinite(v) && a != 0 && (a < 1e-3 || a >= 1e4)) {
+    int exponent = int(std::floor(std::log10(a)));
+    double mantissa = std::round(v / std::pow(10.0, exponent) * 100) / 100;
+    if (std::abs(mantissa) >= 10) mantissa /= 10, ++exponent;  // 9.996e4 rounds to 1e5
+    std::snprintf(text, sizeof text, "%.3ge%d", mantissa, exponent);
+  } else if (a == 0 || !std::isfinite(v)) {
+    std::snprintf(text, sizeof text, "%g", v);
+  } else {
+    // Three significant digits in plain notation, trailing zeros dropped (2000, 12.5, 0.0125).
+    const int exponent = int(std::floor(std::log10(a))), decimals = std::max(0, 2 - exponent);
+    const double unit = std::pow(10.0, exponent - 2);
+    std::snprintf(text, sizeof text, "%.*f", decimals, std::round(v / unit) * unit);
+    std::string t = text;
+    if (t.find('.') != std::string::npos) {
+      t.erase(t.find_last_not_of('0') + 1);
+      if (t.back() == '.') t.pop_back();
+    }
+    return t;
+  }
+  return text;
 }
 
 std::string numberText(double v) {
@@ -49,10 +92,11 @@ std::vector<float> colorize(const ColorDesc& given, Mode mode, const XrayDesc& x
       const float v = xray.invert ? properties.A[i] : 1 - properties.A[i];
       rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = v;
     }
-    if (color.legend)
-      drawLegendStrip(rgb, properties.width, properties.height, color.background,
-                      xrayLegendScale(xray, legendTickCount(properties.width)),
+    if (color.legend) {
+      LegendScale scale = xrayLegendScale(xray, legendTickCount(properties.width));
+      drawLegendStrip(rgb, properties.width, properties.height, color.background, scale,
                       [](double x, float out[3]) { out[0] = out[1] = out[2] = float(x); });
+    }
     return rgb;
   }
   std::vector<float> rgb = applyColorMap(color, ranges, properties);
@@ -220,11 +264,13 @@ int legendTickCount(int width) { return width >= 480 ? 5 : 3; }
 
 void addLegendMetadata(ImageMetadata& metadata, Mode mode, const XrayDesc& xray,
                        const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
-                       int width) {
+                       int width, int height) {
   if (!color.legend) return;
-  addLegendTicks(metadata, mode == Mode::Xray
-                               ? xrayLegendScale(xray, legendTickCount(width))
-                               : legendScale(color, ranges, units, legendTickCount(width)));
+  LegendScale scale = mode == Mode::Xray
+                          ? xrayLegendScale(xray, legendTickCount(width))
+                          : legendScale(color, ranges, units, legendTickCount(width));
+  thinTicks(scale, width, height);  // the ticks drawn
+  addLegendTicks(metadata, scale);
 }
 
 LegendScale xrayLegendScale(const XrayDesc& xray, int ticks) {
@@ -244,20 +290,21 @@ void addLegendTicks(ImageMetadata& metadata, const LegendScale& scale) {
 void drawLegend(std::vector<float>& rgb, int width, int height, const ColorDesc& color,
                 const ColorRanges& ranges, const LegendUnits& units) {
   const LegendChannel::Role role = varyingChannel(color, ranges).role;
-  drawLegendStrip(rgb, width, height, color.background,
-                  legendScale(color, ranges, units, legendTickCount(width)),
+  LegendScale scale = legendScale(color, ranges, units, legendTickCount(width));
+  drawLegendStrip(rgb, width, height, color.background, scale,
                   [&](double x, float out[3]) { barColor(color, role, x, out); });
 }
 
 void drawLegendStrip(std::vector<float>& rgb, int width, int height, const Vec3d& background,
-                     const LegendScale& scale, const LegendBarFn& bar) {
+                     LegendScale& scale, const LegendBarFn& bar) {
+  thinTicks(scale, width, height);
   const int rows = legendRows(width, height);
   rgb.resize(3 * std::size_t(width) * (height + rows));
   for (std::size_t i = 3 * std::size_t(width) * height; i < rgb.size(); i += 3)
     for (int c = 0; c < 3; ++c) rgb[i + c] = float(background[c]);
   const ImageCodec& codec = imageCodec();
   const std::string font = labelFont();
-  const int size = std::max(9, rows / 5);
+  const int size = labelSize(width, height);
   auto label = [&](int x, int y, const std::string& text, int align) {
     CodecText t;
     t.x = x;
@@ -283,8 +330,8 @@ void drawLegendStrip(std::vector<float>& rgb, int width, int height, const Vec3d
     for (int y = barBottom; y < barBottom + std::max(2, rows / 16); ++y)
       for (int c = 0; c < 3; ++c) rgb[3 * (std::size_t(y) * width + x) + c] = 1;
     // Centred under its tick unless that would run off the strip.
-    const int half = int(shortNumber(value).size()) * size / 4;
-    label(x, barBottom + rows / 16 + size, shortNumber(value),
+    const int half = int(tickLabel(value).size()) * size / 4;
+    label(x, barBottom + rows / 16 + size, tickLabel(value),
           x - half < 0        ? -1
           : x + half >= width ? 1
                               : 0);

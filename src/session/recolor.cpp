@@ -68,7 +68,8 @@ ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scen
   out.rgb = colorize(desc.color, desc.mode, desc.xray, properties, ranges, units, &used);
   out.metadata = std::move(kept);
   addColorMetadata(out.metadata, desc.source.dump(), used, ranges);
-  addLegendMetadata(out.metadata, desc.mode, desc.xray, used, ranges, units, properties.width);
+  addLegendMetadata(out.metadata, desc.mode, desc.xray, used, ranges, units, properties.width,
+                    properties.height);
   return out;
 }
 

@@ -232,7 +232,7 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   image.rgb = colour(context, film, properties, ranges, &used);
   addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
-                    legendUnits(context), context.view.image.width);
+                    legendUnits(context), context.view.image.width, context.view.image.height);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,
                                   &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,

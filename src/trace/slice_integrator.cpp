@@ -38,8 +38,8 @@ void developSlices(const RenderContext& context, Film& film, RenderedImage& imag
   if (view.color.legend) {
     // The planes' scale in the field's raw values (the emitter behind them has its own).
     const ValueRange r = sliceRange(view);
-    const LegendScale scale = linearLegendScale(r.lo, r.hi, legendTickCount(view.image.width),
-                                                "field value on the planes (data units)");
+    LegendScale scale = linearLegendScale(r.lo, r.hi, legendTickCount(view.image.width),
+                                          "field value on the planes (data units)");
     drawLegendStrip(image.rgb, view.image.width, view.image.height, view.color.background, scale,
                     [&](double x, float rgb[3]) { sliceColor(view, x, 1, rgb); });
     addLegendTicks(image.metadata, scale);
@@ -90,7 +90,8 @@ void SliceIntegrator::addChannels(const RenderContext&, Film& film) const {
 unsigned long long SliceIntegrator::renderTile(const RenderContext& context, const PixelTile& tile,
                                                Film& film) const {
   const View& view = context.view;
-  const auto [lo, hi] = sliceRange(view);
+  const ValueRange range = sliceRange(view);  // (not a structured binding: the lambda reads it)
+  const double lo = range.lo, hi = range.hi;
   const double invSpan = hi > lo ? 1 / (hi - lo) : 0;
   float* out[3];
   for (int c = 0; c < 3; ++c) out[c] = film[kSliceChannels[c]].data();

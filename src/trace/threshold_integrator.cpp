@@ -97,7 +97,7 @@ void drawThresholdLegend(const View& view, RenderedImage& image) {
   }
   const Normalization& n = view.normalization;
   const bool transfer = n.isTransfer();
-  const LegendScale scale = linearLegendScale(
+  LegendScale scale = linearLegendScale(
       transfer ? 0 : n.lo, transfer ? 1 : n.hi(), legendTickCount(width),
       where + (transfer ? ", hue: density (transfer function)" : ", hue: value (data units)"));
   drawLegendStrip(

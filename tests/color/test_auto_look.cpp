@@ -48,10 +48,12 @@ TEST(AutoLook, ASceneWithoutAColourBlockChoosesFromTheProperties) {
   // Saturation from the centroid, which varies smoothly, never from the jumping D.
   EXPECT_EQ(c.saturation.property, Property::C);
   EXPECT_EQ(c.saturation.to.hi, 0.5);
-  // Value: 0 to the 99.5th percentile of I; the exponent puts the median at one half.
+  // Value: 0 to the 99.5th percentile of I; the exponent puts the median of the pixels that
+  // show (I ≥ 5 % of that) at one half: (k/100)^4 ≥ 0.05 · 0.99^4 for k = 47 … 99, whose
+  // median (nearest rank, 53 values) is k = 73. Not the faint floor's k = 50 of all pixels.
   EXPECT_EQ(c.value.property, Property::I);
   EXPECT_EQ(c.value.range.lo, 0);
-  const double hi = std::pow(0.99, 4), median = std::pow(0.50, 4) / hi;
+  const double hi = std::pow(0.99, 4), median = std::pow(0.73, 4) / hi;
   EXPECT_NEAR(c.value.range.hi, hi, 1e-6);
   EXPECT_NEAR(c.value.exponent, std::round(100 * std::log(0.5) / std::log(median)) / 100, 1e-12);
   EXPECT_NEAR(shapedValue(c.value, median), 0.5, 0.01);

@@ -125,6 +125,30 @@ TEST(ColorMaps, SaturationAndValueFadeAndScaleAMapsColour) {
   }
 }
 
+TEST(Legend, LabelsAreShortAndNeverTouch) {
+  // The labels colour.js writes (the browser test holds it to the same list).
+  const std::pair<double, const char*> labels[] = {
+      {1.01e-5, "1.01e-5"}, {0.0123, "0.0123"}, {0, "0"},        {2.5, "2.5"}, {123456, "1.23e5"},
+      {-4e-7, "-4e-7"},     {2000, "2000"},     {9996, "10000"}, {0.5, "0.5"}};
+  for (const auto& [v, text] : labels) EXPECT_EQ(tickLabel(v), text) << v;
+  // M over [1500, 9000] in data units: 2000 … 8000 fit 160 pixels; 100 pixels (a bar of 80,
+  // 21 pixels a step for labels of 9-pixel type) keep every other one.
+  PropertyImage img(1, 1);
+  ColorRanges ranges;
+  ranges.hue = {0, 1};
+  LegendUnits units;
+  units.fieldLo = 1500;
+  units.fieldHi = 9000;
+  const ColorDesc c = color({{"hue", "M"}, {"legend", true}});
+  const auto ticks = [&](int width) {
+    ImageMetadata m;
+    addLegendMetadata(m, Mode::Emitter, {}, c, ranges, units, width, 120);
+    return test::metadataValue(m, "fieldray:legend_ticks");
+  };
+  EXPECT_EQ(ticks(160), "[2000, 4000, 6000, 8000]");
+  EXPECT_EQ(ticks(100), "[2000, 6000]");
+}
+
 TEST(Legend, TicksAreInDataUnits) {
   ColorRanges ranges;
   ranges.hue = {0.2, 0.8};     // M: normalised peak density

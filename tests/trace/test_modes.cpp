@@ -151,7 +151,7 @@ TEST(Slice, ValueEqualsTheLinearFieldAtThePlane) {
 // round values of what the mode's colour shows, a bar whose ends are the mode's end colours.
 TEST(Legend, EveryModeDrawsItsScaleBelowTheData) {
   TempDir dir;
-  const int w = 48, h = 32, rows = legendRows(w, h);
+  const int w = 240, h = 32, rows = legendRows(w, h);  // wide enough for every label
   // The bar's pixel at f on its middle row (drawLegendStrip's layout: x from w/10 to w − w/10).
   const auto bar = [&](const RenderedImage& img, double f) {
     const int x0 = w / 10, x1 = w - w / 10;

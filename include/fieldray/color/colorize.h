@@ -55,7 +55,7 @@ struct LegendScale {
 /// legend, or the x-ray's).
 void addLegendMetadata(ImageMetadata& metadata, Mode mode, const XrayDesc& xray,
                        const ColorDesc& color, const ColorRanges& ranges, const LegendUnits& units,
-                       int width);
+                       int width, int height);
 /// `fieldray:legend_ticks` of any legend's scale.
 void addLegendTicks(ImageMetadata& metadata, const LegendScale& scale);
 
@@ -64,6 +64,10 @@ int legendRows(int width, int height);
 
 /// DejaVu Sans when installed, else "" (OpenImageIO's default font search).
 std::string labelFont();
+
+/// A legend tick's label, as the viewer's colour.js writes it: three significant digits,
+/// plain from 0.001 to 10⁴ (2000, 0.0125), else mantissa and exponent (1.23e5, -4e-7).
+std::string tickLabel(double v);
 
 /// A number with 9 significant digits, and "lo hi", for image metadata.
 std::string numberText(double v);
@@ -91,9 +95,10 @@ using LegendBarFn = std::function<void(double f, float rgb[3])>;
 
 /// Any mode's legend strip: legendRows() rows of `background` added below the width × height
 /// image in `rgb`, holding the bar (`bar` at every f; none: the caption alone), the scale's
-/// ticks and labels, and its caption.
+/// ticks and labels, and its caption. Ticks whose labels would touch are thinned to every
+/// other one first, in `scale` (what fieldray:legend_ticks then records).
 void drawLegendStrip(std::vector<float>& rgb, int width, int height, const Vec3d& background,
-                     const LegendScale& scale, const LegendBarFn& bar);
+                     LegendScale& scale, const LegendBarFn& bar);
 
 /// Draws the legend into the strip of legendRows() rows below the width × height image in
 /// `rgb`: a bar of the colours the varying channel takes (the hue channel, or the value or
