@@ -259,28 +259,33 @@ SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
       leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
     BrickSamples bricks(grid.background());
     bricks.allocate(leafOrigins);
-    // Fill the bricks in parallel: the leaf's own voxels straight from its buffer, the apron
-    // (its +x, +y, +z neighbours' first layer) through a per-thread accessor.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        auto accessor = grid.getConstAccessor();
-                        constexpr int n = BrickSamples::kSide;
-                        for (std::size_t b = r.begin(); b < r.end(); ++b) {
-                          const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1],
-                                                 leafOrigins[b][2]);
-                          float* v = bricks.brick(b);
-                          const auto* leaf = grid.tree().probeConstLeaf(o);
-                          for (int k = 0; k < n; ++k)
-                            for (int j = 0; j < n; ++j)
-                              for (int i = 0; i < n; ++i) {
-                                float& out = v[(k * n + j) * n + i];
-                                if (leaf && i < 8 && j < 8 && k < 8)
-                                  out = leaf->getValue((i << 6) | (j << 3) | k);
-                                else
-                                  out = accessor.getValue(o.offsetBy(i, j, k));
-                              }
-                        }
-                      });
+    // Fill the bricks in parallel, straight from the leaf buffers: the leaf's own voxels and
+    // its apron (the first layer of its +x, +y, +z neighbours), the eight leaves probed once a
+    // brick; a voxel outside every leaf (a tile's value, or the background) through a
+    // per-thread accessor. The values are the accessor's, only fetched without 217 tree
+    // descents a brick (a profile of the sparse cloud's load, issue #30).
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          auto accessor = grid.getConstAccessor();
+          constexpr int n = BrickSamples::kSide;
+          for (std::size_t b = r.begin(); b < r.end(); ++b) {
+            const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1], leafOrigins[b][2]);
+            const openvdb::FloatTree::LeafNodeType* leaves[2][2][2];
+            for (int c = 0; c < 8; ++c)
+              leaves[c & 1][c >> 1 & 1][c >> 2] =
+                  accessor.probeConstLeaf(o.offsetBy(8 * (c & 1), 8 * (c >> 1 & 1), 8 * (c >> 2)));
+            float* v = bricks.brick(b);
+            for (int k = 0; k < n; ++k)
+              for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                  const auto* leaf = leaves[i >> 3][j >> 3][k >> 3];
+                  v[(k * n + j) * n + i] =
+                      leaf ? leaf->getValue(((i & 7) << 6) | ((j & 7) << 3) | (k & 7))
+                           : accessor.getValue(o.offsetBy(i, j, k));
+                }
+          }
+        });
     replaceNonFinite(bricks.data(), bricks.size(), p.lo, p.hi);
 
     SparseGridField field;
