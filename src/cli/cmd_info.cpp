@@ -73,7 +73,7 @@ void printSegyGeometry(const SegyGeometry& g) {
               << g.headerSpacing->z()
               << " (bins, and 1 ms as 1 unit) unless field.spacing gives one\n";
   else
-    std::cout << "  spacing used  1 1 1 (the headers hold no trace coordinates) unless "
+    std::cout << "  spacing used  1 1 1 (the headers hold no usable trace coordinates) unless "
                  "field.spacing gives one\n";
 }
 

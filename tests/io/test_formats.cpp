@@ -374,6 +374,14 @@ TEST(Segy, TheSpacingIsTheHeadersBinsAndSampleInterval) {
   plain.file = dir.file("n.sgy");
   EXPECT_EQ(loadSegyField(plain).worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1, 1, 1));
   EXPECT_FALSE(readSegyGeometry(plain).headerSpacing);
+  // Damaged coordinates (bins of 2000 km against 4 ms samples, a ratio no survey has) would
+  // make the lattice step so fine a render never ends: the lattice keeps 1, 1, 1 (a fuzzer's
+  // file took over 10 s at 6×6 pixels).
+  writeSegy(dir.file("d.sgy"), 5, 4, 6, value, [](int il, int xl) {
+    return test::TracePosition{2000000 * xl, 2000000 * il, 1};
+  });
+  plain.file = dir.file("d.sgy");
+  EXPECT_EQ(loadSegyField(plain).worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1, 1, 1));
 }
 
 TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {

@@ -8,6 +8,7 @@
 #include <fftw3.h>
 #include <segyio/segy.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -189,6 +190,12 @@ void readHeaderSpacing(const SegyCube& c, SegyGeometry& g) {
   const double vertical = g.sampleInterval / 1000;  // ms (time), or the depth unit
   if (!(crossline > 0 && inline_ > 0 && vertical > 0) || !std::isfinite(crossline + inline_))
     return;
+  // Surveys have bins of metres to tens of metres and samples of 1–8 ms: a ratio beyond 1000
+  // is a damaged or synthetic header, and would make the lattice step (a fraction of the
+  // smallest spacing) so fine that a render never ends. The lattice keeps 1, 1, 1 then.
+  const double largest = std::max({crossline, inline_, vertical}),
+               smallest = std::min({crossline, inline_, vertical});
+  if (!(largest <= 1000 * smallest)) return;
   g.binCrossline = crossline;
   g.binInline = inline_;
   g.headerSpacing = Vec3d(crossline, inline_, vertical);
