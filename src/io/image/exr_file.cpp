@@ -41,6 +41,9 @@ std::string encodeExrFile(const ExrLayout& layout, const float* pixels, int thre
   try {
     Imf::Header header(layout.width, layout.height);
     header.compression() = Imf::ZIP_COMPRESSION;
+    // zlib's fastest level: lossless as any, 2 % larger than the default on smoke 512², and the
+    // whole render to .exr 1.22–1.23× its PNG instead of 1.29× (best of 9, this machine).
+    header.zipCompressionLevel() = 1;
     for (const std::string& name : layout.channelNames)
       header.channels().insert(name, Imf::Channel(Imf::FLOAT));
     for (const auto& [key, value] : layout.strings) header.insert(key, Imf::StringAttribute(value));

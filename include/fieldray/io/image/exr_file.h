@@ -11,7 +11,8 @@
 namespace fieldray {
 
 /// What an EXR file holds: float32 channels, interleaved per pixel, rows top first, ZIP
-/// compressed (16 rows a block, as OpenImageIO's "zip"), with string and integer attributes.
+/// compressed (16 rows a block, as OpenImageIO's "zip", at zlib's fastest level), with string
+/// and integer attributes.
 struct ExrLayout {
   int width = 0, height = 0;
   std::vector<std::string> channelNames;  ///< one per interleaved value of a pixel
