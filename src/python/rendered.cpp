@@ -24,37 +24,6 @@ py::array viewOf(std::shared_ptr<const void> owner, const T* values,
   return std::move(array);
 }
 
-const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name) {
-  for (const auto& [channel, values] : image.channels)
-    if (channel == name) return &values;
-  return nullptr;
-}
-
-PropertyImage propertiesOf(const RenderedImage& image, const std::string& file) {
-  PropertyImage p(image.width, image.height);
-  const auto property = p.properties();
-  for (int c = 0; c < 5; ++c) {
-    const std::vector<float>* values = findChannel(image, kPropertyChannels[c]);
-    if (!values)
-      throw InputError(file, "mode",
-                       "only emitter and xray images re-map without re-tracing (threshold and "
-                       "slice images are shaded as they are traced)");
-    *property[c] = *values;
-  }
-  if (findChannel(image, kSurfaceChannels[0])) {
-    std::vector<float>* surface[5] = {&p.surfaceW, &p.surfaceT, &p.surfaceR, &p.surfaceG,
-                                      &p.surfaceB};
-    for (int c = 0; c < 5; ++c) *surface[c] = *findChannel(image, kSurfaceChannels[c]);
-  }
-  for (const auto& [name, values] : image.channels) {  // attributes: name.peak with name.mean
-    const std::string attribute = attributeOfPeakChannel(name);
-    if (attribute.empty()) continue;
-    if (const std::vector<float>* mean = findChannel(image, attributeChannel(attribute, true)))
-      p.attributes.push_back({attribute, values, *mean});
-  }
-  return p;
-}
-
 }  // namespace
 
 Rendered::Rendered(std::shared_ptr<const RenderedImage> image, nlohmann::json scene,
@@ -121,7 +90,7 @@ std::shared_ptr<Rendered> Rendered::recolor(const std::string& colorPatch) const
   ColoredImage colored;
   {
     py::gil_scoped_release release;
-    colored = fieldray::recolor(propertiesOf(*image_, file_), scene, file_,
+    colored = fieldray::recolor(propertiesOfImage(*image_, file_), scene, file_,
                                 colorIndependentMetadata(metadata_));
   }
   auto out = std::make_shared<Rendered>(*this);

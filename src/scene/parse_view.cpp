@@ -362,4 +362,15 @@ ColorDesc parseColor(const JsonNode& node) {
   return c;
 }
 
+nlohmann::json placedCameraJson(const CameraDesc& c) {
+  const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  return {{"projection", c.projection == Projection::Orthographic ? "orthographic" : "perspective"},
+          {"eye", vec(c.eye)},
+          {"target", vec(c.target)},
+          {"up", vec(c.up)},
+          {"fov", c.fovDegrees},
+          {"height", c.height},
+          {"zoom", c.zoom}};
+}
+
 }  // namespace fieldray

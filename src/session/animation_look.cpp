@@ -8,7 +8,7 @@
 #include "fieldray/color/color_map.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/session/session.h"
-#include "fieldray/trace/film.h"
+#include "fieldray/trace/render.h"
 
 namespace fieldray {
 namespace {
@@ -30,24 +30,6 @@ void appendRows(PropertyImage& pool, const PropertyImage& b) {
     a.mean.insert(a.mean.end(), b.attributes[k].mean.begin(), b.attributes[k].mean.end());
   }
   pool.height += b.height;
-}
-
-/// The rendered image's properties (the channels an emitter render writes).
-PropertyImage propertiesOf(const RenderedImage& image) {
-  PropertyImage p;
-  p.width = image.width;
-  p.height = image.height;
-  const auto props = p.properties();
-  for (const auto& [name, values] : image.channels) {
-    for (int c = 0; c < 5; ++c)
-      if (name == kPropertyChannels[c]) *props[c] = values;
-    if (const std::string a = attributeOfPeakChannel(name); !a.empty())
-      p.attributes.push_back({a, values, {}});
-  }
-  for (AttributeChannels& a : p.attributes)
-    for (const auto& [name, values] : image.channels)
-      if (name == attributeChannel(a.name, true)) a.mean = values;
-  return p;
 }
 
 bool keysDriveTheColour(const AnimationDesc& animation) {
@@ -112,7 +94,7 @@ AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
         look.box->second[a] = std::max(look.box->second[a], r.view.framedHi[a]);
       }
     }
-    if (fixColour) appendRows(pool, propertiesOf(r.image));
+    if (fixColour) appendRows(pool, propertiesOfImage(r.image, desc.file));
   }
   if (fixColour) look.color = fixedOver(desc.color, pool);
   look.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -183,16 +183,7 @@ Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
 
 nlohmann::json effectiveScene(nlohmann::json scene, const Rendering& rendering) {
   const View& view = rendering.view;
-  const CameraDesc& c = view.camera;
-  const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
-  scene["camera"] = {
-      {"projection", c.projection == Projection::Orthographic ? "orthographic" : "perspective"},
-      {"eye", vec(c.eye)},
-      {"target", vec(c.target)},
-      {"up", vec(c.up)},
-      {"fov", c.fovDegrees},
-      {"height", c.height},
-      {"zoom", c.zoom}};
+  scene["camera"] = placedCameraJson(view.camera);
   scene["image"] = {{"width", view.image.width}, {"height", view.image.height}};
   nlohmann::json& model = scene["model"];
   model["tau"] = view.model.tau;

@@ -135,4 +135,35 @@ PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, R
   return propertiesFromFilm(film);
 }
 
+const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name) {
+  for (const auto& [channel, values] : image.channels)
+    if (channel == name) return &values;
+  return nullptr;
+}
+
+PropertyImage propertiesOfImage(const RenderedImage& image, const std::string& file) {
+  PropertyImage p(image.width, image.height);
+  const auto property = p.properties();
+  for (int c = 0; c < 5; ++c) {
+    const std::vector<float>* values = findChannel(image, kPropertyChannels[c]);
+    if (!values)
+      throw InputError(file, "mode",
+                       "only emitter and xray images re-map without re-tracing (threshold and "
+                       "slice images are shaded as they are traced)");
+    *property[c] = *values;
+  }
+  if (findChannel(image, kSurfaceChannels[0])) {
+    std::vector<float>* surface[5] = {&p.surfaceW, &p.surfaceT, &p.surfaceR, &p.surfaceG,
+                                      &p.surfaceB};
+    for (int c = 0; c < 5; ++c) *surface[c] = *findChannel(image, kSurfaceChannels[c]);
+  }
+  for (const auto& [name, values] : image.channels) {  // attributes: name.peak with name.mean
+    const std::string attribute = attributeOfPeakChannel(name);
+    if (attribute.empty()) continue;
+    if (const std::vector<float>* mean = findChannel(image, attributeChannel(attribute, true)))
+      p.attributes.push_back({attribute, values, *mean});
+  }
+  return p;
+}
+
 }  // namespace fieldray

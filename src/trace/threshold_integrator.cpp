@@ -88,22 +88,20 @@ void drawThresholdLegend(const View& view, RenderedImage& image) {
                                 ? "surfaces bounding the window [" + numberText(desc.lo) + ", " +
                                       numberText(desc.hi) + "]"
                                 : "surface where the field crosses " + numberText(desc.value);
-  if (!desc.colorByValue) {
-    LegendScale scale;
-    scale.caption = where;
-    drawLegendStrip(image.rgb, width, height, view.color.background, scale, {});
-    image.metadata.emplace_back("fieldray:legend_ticks", "[]");
-    return;
-  }
   const Normalization& n = view.normalization;
   const bool transfer = n.isTransfer();
-  LegendScale scale = linearLegendScale(
-      transfer ? 0 : n.lo, transfer ? 1 : n.hi(), legendTickCount(width),
-      where + (transfer ? ", hue: density (transfer function)" : ", hue: value (data units)"));
-  drawLegendStrip(
-      image.rgb, width, height, view.color.background, scale, [&](double x, float rgb[3]) {
-        surfaceBaseColor(desc, transfer ? x : n.density(n.lo + x * (n.hi() - n.lo)), rgb);
-      });
+  LegendScale scale;  // one colour: the caption alone, no ticks
+  scale.caption = where;
+  LegendBarFn bar;
+  if (desc.colorByValue) {
+    scale = linearLegendScale(
+        transfer ? 0 : n.lo, transfer ? 1 : n.hi(), legendTickCount(width),
+        where + (transfer ? ", hue: density (transfer function)" : ", hue: value (data units)"));
+    bar = [&](double x, float rgb[3]) {
+      surfaceBaseColor(desc, transfer ? x : n.density(n.lo + x * (n.hi() - n.lo)), rgb);
+    };
+  }
+  drawLegendStrip(image.rgb, width, height, view.color.background, scale, bar);
   addLegendTicks(image.metadata, scale);
 }
 

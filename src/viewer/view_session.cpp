@@ -61,19 +61,6 @@ void checkPatch(const json& patch, const std::string& file, bool colorOnly) {
 
 json vec(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-json cameraJson(const CameraDesc& c) {
-  json out = {
-      {"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
-      {"eye", vec(c.eye)},
-      {"target", vec(c.target)},
-      {"up", vec(c.up)}};
-  if (c.projection == Projection::Perspective)
-    out["fov"] = c.fovDegrees;
-  else
-    out["height"] = c.height;
-  return out;
-}
-
 /// The page's colour block: every key spelled out, so its controls have something to show
 /// until an automatic look ("look": "auto") is replaced by the one the first frame chose.
 json pageColor(const ColorDesc& c) {
@@ -281,7 +268,7 @@ json ViewSession::info() const {
     return out;
   }
   const View view = makeView(*data_, desc);
-  out["camera"] = cameraJson(view.camera);
+  out["camera"] = placedCameraJson(view.camera);
   out["color"] = pageColor(view.color);
   out["width"] = view.image.width;
   out["height"] = view.image.height;
@@ -374,7 +361,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     units.transfer = view.normalization.isTransfer();
     units.worldPerFitted = 1 / data_->fitScale;
     frame.header = {{"width", image.width},        {"height", image.height},
-                    {"mode", modeName(view.mode)}, {"camera", cameraJson(view.camera)},
+                    {"mode", modeName(view.mode)}, {"camera", placedCameraJson(view.camera)},
                     {"units", unitsJson(units)},   {"warnings", frameWarnings}};
     if (!lookColor.is_null()) frame.header["color"] = lookColor;
   }

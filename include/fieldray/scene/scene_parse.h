@@ -58,6 +58,10 @@ void colorBlockAsObject(nlohmann::json& scene);
 /// Parses a whole scene. `file` names it in errors and anchors relative paths.
 SceneDesc parseScene(const nlohmann::json& scene, const std::string& file);
 
+/// A camera as a placed `camera` block (the inverse of its parsing): projection, eye, target,
+/// up, fov, height and zoom, each spelled out.
+nlohmann::json placedCameraJson(const CameraDesc& camera);
+
 /// Parses a `color` block alone (also used by `fieldray color` on saved metadata).
 ColorDesc parseColor(const JsonNode& node);
 

@@ -73,6 +73,14 @@ RenderedImage developPartials(const SceneData& data, const View& view,
 /// is the single-process pixel (every channel and colour).
 RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, const OwnedSlab& slab);
 
+/// A rendered image's channel by name, or null.
+const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name);
+
+/// The properties M, D, I, C, A (with the surface and attribute channels) of an emitter or
+/// x-ray image, copied for the colour phase again; InputError(file, "mode") for threshold and
+/// slice images, which are shaded as they are traced.
+PropertyImage propertiesOfImage(const RenderedImage& image, const std::string& file);
+
 /// The film of the scene's mode (tests).
 Film renderFilm(const Scene& scene);
 
