@@ -20,13 +20,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 source "$root/tests/bench/best.sh"
 
-# The fitted camera of the benchmark scene, eye (0, 0, 2.2) looking at the extent's centre,
-# in smoke.vdb's world units: centre (-7.381, 40.476, 0.476), longest side 105.24.
-cat > "$tmp/smoke.json" <<JSON
-{"field": {"type": "vdb", "file": "$data", "grid": "density", "range": [0, 5.7]},
- "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
- "image": {"width": 512, "height": 512}, "model": {"tau": 2, "gamma": 5, "step": 1}}
-JSON
+smoke_scene "$tmp/smoke.json" "$data"
 fr=$(best 5 "$root/build/fieldray" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
 vr=$(best 5 vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
   -lookat -7.381,40.476,0.476 -fov 40 -step 1)
@@ -60,11 +54,7 @@ printf '  3x3 sweep             %6.3f s   (%.2f x one frame)\n' "$sweep" "$(echo
 # voxels in a box of 8.5e9): whole-process time and peak memory against vdb_render on the
 # same view (absorption only, step 1 voxel, no cutoff), and the agreement of their alpha.
 "$root/build/tests/fieldray_bench" --write-blobs "$tmp/blobs.vdb"
-cat > "$tmp/blobs.json" <<JSON
-{"field": {"type": "vdb", "file": "blobs.vdb", "range": [0, 1]}, "fit": "none",
- "camera": {"projection": "perspective", "eye": [1024, 1024, 4124], "target": [1024, 1024, 1024], "up": [0, 1, 0], "fov": 40},
- "image": {"width": 512, "height": 512}, "model": {"tau": 0.1, "gamma": 1, "step": 1}}
-JSON
+blobs_scene "$tmp/blobs.json"
 peak() {  # "seconds peak-MiB" of one run of "$@"
   /usr/bin/time -f '%e %M' -o "$tmp/peak.txt" "$@" >/dev/null 2>&1
   awk '{printf "%.2f s, %.0f MiB", $1, $2 / 1024}' "$tmp/peak.txt"

@@ -14,11 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 source "$root/tests/bench/best.sh"
 fr=$root/build/fieldray
 
-cat > "$tmp/smoke.json" <<JSON
-{"field": {"type": "vdb", "file": "$data", "grid": "density", "range": [0, 5.7]},
- "camera": {"projection": "perspective", "eye": [0, 0, 2.2], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
- "image": {"width": 512, "height": 512}, "model": {"tau": 2, "gamma": 5, "step": 1}}
-JSON
+smoke_scene "$tmp/smoke.json" "$data"
 exr=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
 png=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.png")
 vr=$(best 7 vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
@@ -31,11 +27,7 @@ printf '  fieldray render PNG    %6.3f s   EXR / PNG = %.2f\n' "$png" "$(ratio "
 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr" --stats 2>&1 | sed 's/^/  /'
 
 "$root/build/tests/fieldray_bench" --write-blobs "$tmp/blobs.vdb"
-cat > "$tmp/blobs.json" <<JSON
-{"field": {"type": "vdb", "file": "blobs.vdb", "range": [0, 1]}, "fit": "none",
- "camera": {"projection": "perspective", "eye": [1024, 1024, 4124], "target": [1024, 1024, 1024], "up": [0, 1, 0], "fov": 40},
- "image": {"width": 512, "height": 512}, "model": {"tau": 0.1, "gamma": 1, "step": 1}}
-JSON
+blobs_scene "$tmp/blobs.json"
 peak() {  # the best "seconds peak-KiB" of 3 runs of "$@"
   for _ in 1 2 3; do
     /usr/bin/time -f '%e %M' -o "$tmp/peak.txt" "$@" >/dev/null 2>&1
