@@ -30,7 +30,7 @@ add_library(fieldray_core STATIC
   src/color/color_map.cpp
   src/color/colorize.cpp
   src/color/named_maps.cpp
-  src/field/brick_samples.cpp
+  src/field/leaf_samples.cpp
   src/field/dense_samples.cpp
   src/field/grid_field.cpp
   src/field/tet_mesh.cpp

@@ -15,7 +15,10 @@ add_executable(fieldray_tests
   io/test_ply.cpp
   io/test_sparse_vdb.cpp
   io/test_vdb_check.cpp
+  io/test_vdb_spans.cpp
   io/test_vector_arrays.cpp
+  # The VDB module's span walk, compiled in: its dilated leaf set is tested against OpenVDB's.
+  ../src/io/vdb/vdb_active_spans.cpp
   model/test_integrator.cpp
   model/test_partial.cpp
   model/test_transfer.cpp

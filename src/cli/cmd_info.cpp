@@ -124,8 +124,9 @@ void printScene(const std::string& path) {
     const Vec3d n = sparse->extentMax - sparse->extentMin + Vec3d(1, 1, 1);
     std::cout << "  field         sparse grid (" << desc.field.file << ")\n"
               << "  extent        " << n.x() << " x " << n.y() << " x " << n.z() << " voxels\n"
-              << "  bricks        " << sparse->samples.brickCount() << " of 9^3 floats, "
-              << sparse->samples.bytes() / (1024.0 * 1024.0) << " MiB\n"
+              << "  leaves        " << sparse->samples.leafCount()
+              << " of 8^3 voxels, read in place, " << sparse->samples.bytes() / (1024.0 * 1024.0)
+              << " MiB held\n"
               << "  empty space   " << (sparse->activeSpans ? "skipped by HDDA" : "marched") << "\n"
               << "  step          " << view.step << " (fitted world units)\n";
   } else if (const auto* mesh = std::get_if<TetMeshField>(&data.field)) {

@@ -29,6 +29,6 @@ TriangleMesh LatticeField<Samples>::extentMesh() const {
 }
 
 template class LatticeField<DenseSamples>;
-template class LatticeField<BrickSamples>;
+template class LatticeField<LeafSamples>;
 
 }  // namespace fieldray

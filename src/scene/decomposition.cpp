@@ -21,7 +21,7 @@ std::vector<double> dataWeights(const SceneData& data, int axis, double lo, doub
       [&](const auto& field) {
         using T = std::decay_t<decltype(field)>;
         if constexpr (std::is_same_v<T, SparseGridField>) {
-          field.samples.forEachBrickOrigin([&](int i, int j, int k) {
+          field.samples.forEachLeafOrigin([&](int i, int j, int k) {
             add(field.worldFromIndex.apply(Vec3d(i + 3.5, j + 3.5, k + 3.5))[axis], 1);
           });
         } else if constexpr (std::is_same_v<T, TetMeshField>) {

@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       "image": {"width": 512, "height": 512},
       "model": {"tau": 2, "gamma": 5, "step": 1}})");
     js["field"]["file"] = fs::absolute(smoke).string();
-    const auto scene = sceneFrom(js, "bench.json");  // sparse bricks, the default
+    const auto scene = sceneFrom(js, "bench.json");  // sparse leaves, the default
     RenderStats stats;
     const double render = bestSeconds(repeats, [&] { renderProperties(*scene, {}, &stats); });
     report("(a) smoke 512^2 step 1: fieldray render", render, stats);
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     const double dense =
         bestSeconds(repeats, [&] { renderProperties(*denseScene, {}, &denseStats); });
     report("    the same, storage dense", dense, denseStats);
-    std::printf("    sparse / dense = %.2f (target <= 1), bricks %.1f MiB\n", render / dense,
+    std::printf("    sparse / dense = %.2f (target <= 1), held %.1f MiB\n", render / dense,
                 std::get<SparseGridField>(scene->data->field).samples.bytes() / 1048576.0);
 
     std::vector<float> sink;

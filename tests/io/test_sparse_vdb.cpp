@@ -84,11 +84,11 @@ TEST(SparseVdb, BricksEqualTheDenseLattice) {
     }
     EXPECT_GT(hits, 30);
   }
-  // The loaded field is the sparse one, with one brick per leaf of the dilated topology.
+  // The loaded field is the sparse one, reading the grid's leaves in place.
   const auto scene = buildScene(parseScene(s, dir.file("scene.json")));
   const auto* sparse = std::get_if<SparseGridField>(&scene->data->field);
   ASSERT_TRUE(sparse);
-  EXPECT_GT(sparse->samples.brickCount(), 8u);
+  EXPECT_GT(sparse->samples.leafCount(), 8u);
 }
 
 TEST(SparseVdb, TheExtentIsTheSupportSoBackgroundVoxelsChangeNothing) {
@@ -132,8 +132,8 @@ TEST(SparseVdb, TheExtentIsTheSupportSoBackgroundVoxelsChangeNothing) {
   EXPECT_EQ(dense.extentMax.x(), box.dim().x() + 1);
 }
 
-/// `count` blobs of 4³ active voxels, each inside its own leaf (so with its one-voxel dilation
-/// it needs exactly one brick), at distinct random leaves of a box `side` voxels wide.
+/// `count` blobs of 4³ active voxels, each inside its own leaf, at distinct random leaves of a
+/// box `side` voxels wide.
 openvdb::FloatGrid::Ptr scatteredBlobs(int count, int side) {
   auto grid = openvdb::FloatGrid::create(0.0f);
   auto acc = grid->getAccessor();
@@ -156,26 +156,26 @@ openvdb::FloatGrid::Ptr scatteredBlobs(int count, int side) {
 TEST(SparseVdb, MemoryFollowsTheActiveVoxelsNotTheBox) {
   TempDir dir;
   openvdb::initialize();
-  auto bricks = [&](int count, int side, double& sparsity) {
+  auto held = [&](int count, int side, double& sparsity) {
     const auto grid = scatteredBlobs(count, side);
     writeGrid(dir, "blobs.vdb", grid);
     FieldDesc desc;
     desc.file = dir.file("blobs.vdb");
     const SparseGridField f = loadSparseVdbField(desc);
     sparsity = double(grid->evalActiveVoxelBoundingBox().volume()) / grid->activeVoxelCount();
-    EXPECT_EQ(f.samples.brickCount(), std::size_t(count));
+    EXPECT_EQ(f.samples.leafCount(), std::size_t(count));
     return double(f.samples.bytes());
   };
   double s0, s1, s2;
-  const double small = bricks(300, 512, s0), large = bricks(300, 2048, s1),
-               more = bricks(1200, 2048, s2);
+  const double small = held(300, 512, s0), large = held(300, 2048, s1), more = held(1200, 2048, s2);
   EXPECT_GT(s0, 100);  // over 100× sparser than its box
   EXPECT_GT(s1 / s0, 50);
-  // A box 64× larger holding the same active voxels costs the same; 4× the voxels, 4× the bytes.
-  EXPECT_NEAR(large / small, 1, 0.05);
-  EXPECT_NEAR(more / large, 4, 0.4);
-  // And about 3 KiB per brick, whatever the box.
-  EXPECT_LT(large / 300, 3600);
+  // The tree's nodes, not the box: a box 64× larger holding the same voxels costs under 8×
+  // (more of its 128³ nodes are occupied), 4× the voxels in one box at most 4×, and the large
+  // box under 1/1000 of its dense lattice.
+  EXPECT_LT(large / small, 8);
+  EXPECT_LT(more / large, 4.2);
+  EXPECT_LT(large, 1e-3 * 4 * std::pow(2049.0, 3));
 }
 
 TEST(SparseVdb, TruncatedAndDamagedFilesExitTwo) {

@@ -352,15 +352,15 @@ TEST(Slabs, VdbSlabsReadOnlyTheirBoxAndStillSplitExactly) {
   for (int ranks : {2, 3}) {
     const Decomposition d = decomposeSparseVdb(desc, *topology, ranks);
     std::vector<std::vector<RayPartial>> parts;
-    std::size_t bricks = 0;
+    std::size_t leaves = 0;
     for (int r = 0; r < ranks; ++r) {
       const VdbClip clip = vdbSlabClip(desc, *topology, d, r);
       SparseGridField field = loadSparseVdbField(desc.field, &clip);
-      bricks += field.samples.brickCount();
+      leaves += field.samples.leafCount();
       parts.push_back(slabParts(w, desc, Field(std::move(field)), d.slab(r)));
     }
-    const std::size_t all = std::get<SparseGridField>(w.data->field).samples.brickCount();
-    EXPECT_LT(bricks, all + all / 2) << "each slab reads its own box and a ghost layer";
+    const std::size_t all = std::get<SparseGridField>(w.data->field).samples.leafCount();
+    EXPECT_LT(leaves, all + all / 2) << "each slab reads its own box and a ghost layer";
     expectCompositeEquals(w.image, *w.data, w.view, parts);
   }
 }

@@ -1,10 +1,10 @@
 // Empty-space skipping for sparse VDB grids: the spans of a ray that pass through leaf nodes
-// of the grid's active topology, found by OpenVDB's hierarchical DDA (VolumeRayIntersector at
-// leaf level). The topology is first dilated by one voxel in all 26 directions, so every
-// point where trilinear interpolation can read an active voxel lies inside a span; outside
+// of the grid's active topology, found by OpenVDB's hierarchical DDA (VolumeHDDA, from the root's
+// children down to the leaves). The topology is first dilated by one voxel in all 26 directions, so
+// every point where trilinear interpolation can read an active voxel lies inside a span; outside
 // the spans all eight corners are background and ρ is constant.
 //
-// An interface: the OpenVDB tree and its intersector live in the VDB module
+// An interface: the OpenVDB tree and its walk live in the VDB module
 // (src/io/vdb/vdb_active_spans.cpp, built into libfieldray_vdb.so; docs/design.md §6
 // "Start-up"), so the core never links libopenvdb. One virtual call per ray and interval.
 #pragma once
@@ -19,7 +19,7 @@ namespace fieldray {
 
 class ActiveSpans {
  public:
-  /// Per-thread traversal state (a copy of the intersector and its tree accessor).
+  /// Per-thread traversal state (a tree accessor and the DDA's).
   class Traversal {
    public:
     virtual ~Traversal() = default;

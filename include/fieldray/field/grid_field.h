@@ -1,6 +1,6 @@
 // A field sampled on a lattice of voxels, trilinear between them: GridField holds a dense
-// lattice over its extent (raw, NRRD, SEG-Y … and VDBs on request), SparseGridField holds a
-// VDB's leaves as bricks (brick_samples.h) with memory in proportion to the active voxels.
+// lattice over its extent (raw, NRRD, SEG-Y … and VDBs on request), SparseGridField reads a
+// VDB's leaf buffers in place (leaf_samples.h), with the memory of the VDB tree.
 // Both may carry the HDDA active-span finder that skips empty space. Spaces: "index" is the
 // samples' own index space (GridField: 0 … n−1 per axis; SparseGridField: the VDB's index
 // coordinates), "world" is the fitted world of docs/design.md §2 in which rays live.
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "fieldray/field/active_spans.h"
-#include "fieldray/field/brick_samples.h"
 #include "fieldray/field/dense_samples.h"
 #include "fieldray/field/field.h"
+#include "fieldray/field/leaf_samples.h"
 #include "fieldray/field/ray_march.h"
 #include "fieldray/math/affine.h"
 
@@ -55,7 +55,10 @@ class LatticeField {
         : field_(&f),
           o_(f.indexFromWorld.apply(ray.eye())),
           d_(f.indexFromWorld.applyLinear(ray.dir())) {}
-    double value(double t) const { return field_->samples.sample(o_ + d_ * t, cache_); }
+    // Inlined by force into the march loop, as the integrator's steps are (ray_march.h).
+    [[gnu::always_inline]] double value(double t) const {
+      return field_->samples.sample(o_ + d_ * t, cache_);
+    }
     double value(double t, Vec3d& worldGradient) const {
       Vec3d g;
       const double v = field_->samples.sample(o_ + d_ * t, g, cache_);
@@ -96,8 +99,8 @@ class LatticeField {
 };
 
 using GridField = LatticeField<DenseSamples>;
-using SparseGridField = LatticeField<BrickSamples>;
+using SparseGridField = LatticeField<LeafSamples>;
 extern template class LatticeField<DenseSamples>;
-extern template class LatticeField<BrickSamples>;
+extern template class LatticeField<LeafSamples>;
 
 }  // namespace fieldray

@@ -150,48 +150,38 @@ void writeImages(const std::vector<std::string>& paths, int w, int h, const std:
       // A legend belongs to the colour image only (docs/design.md §3): an 8-bit output gets its
       // rows below the data, counted in its metadata; a property image keeps the camera's size.
       const int rows = exr ? h : int(rgb.size() / (3 * std::size_t(w)));
-      const std::size_t n = std::size_t(w) * rows, data = std::size_t(w) * h;
+      if (exr) {  // OpenEXR in the core: no image module to open (exr_file.h)
+        ExrLayout layout{w, rows, {}, metadata, {}};
+        const char* rgbNames[3] = {"R", "G", "B"};
+        for (int c = 0; c < 3; ++c) layout.channels.push_back({rgbNames[c], rgb.data() + c, 3});
+        for (const NamedChannel& c : extra)
+          layout.channels.push_back({c.name, c.values->data(), 1});
+        // As many compression threads as the render may use (--threads caps both).
+        const int threads =
+            int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        std::uint64_t bytes = 0;
+        const std::string error = writeExrFile(layout, threads, staged.back().temp.string(), bytes);
+        if (!error.empty()) throw InputError(path, "", oneLine(error));
+        std::error_code ec;
+        if (fs::file_size(staged.back().temp, ec) != bytes || ec)  // as writeBytesVerified
+          throw InputError(path, "",
+                           "the image did not read back whole (disk full or a file-size limit?)");
+        continue;
+      }
       CodecImage image;
       image.width = w;
       image.height = rows;
-      image.channels = exr ? 3 + int(extra.size()) : 3;
-      image.eightBit = !exr;
+      image.channels = 3;
+      image.eightBit = true;
       if (rows > h) image.ints.emplace_back(kLegendRowsKey, rows - h);
       image.strings = metadata;
-      std::vector<float> floats;
-      std::vector<unsigned char> bytes;
-      if (exr) {
-        image.channelNames = {"R", "G", "B"};
-        for (const NamedChannel& c : extra) image.channelNames.push_back(c.name);
-        image.compression = "zip";
-        const int channels = image.channels;
-        floats.resize(n * channels);
-        for (std::size_t i = 0; i < n; ++i) {
-          float* px = &floats[channels * i];
-          for (int c = 0; c < 3; ++c) px[c] = rgb[3 * i + c];
-          for (std::size_t c = 0; c < extra.size(); ++c)
-            px[3 + c] = i < data ? (*extra[c].values)[i] : 0.0f;
-        }
-      } else {
-        bytes = toEightBit(rgb);
-      }
+      const std::vector<unsigned char> bytes = toEightBit(rgb);
       if (lowerExtension(path) == ".png") {  // libpng in the core: no image module to open
         std::vector<unsigned char> file;
         std::vector<std::pair<std::string, std::string>> text = metadata;
         for (const auto& [key, value] : image.ints) text.emplace_back(key, std::to_string(value));
         const std::string error = encodePngFile(w, rows, bytes.data(), text, file);
         if (!error.empty()) throw InputError(path, "", error);
-        writeBytesVerified(staged.back().temp, path, file);
-        continue;
-      }
-      if (exr) {  // OpenEXR in the core: no image module to open (exr_file.h)
-        ExrLayout layout{w, rows, image.channelNames, metadata, image.ints};
-        std::vector<unsigned char> file;
-        // As many compression threads as the render may use (--threads caps both).
-        const int threads =
-            int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-        const std::string error = encodeExrFile(layout, floats.data(), threads, file);
-        if (!error.empty()) throw InputError(path, "", oneLine(error));
         writeBytesVerified(staged.back().temp, path, file);
         continue;
       }

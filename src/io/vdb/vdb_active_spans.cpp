@@ -1,28 +1,58 @@
-// ActiveSpans over an OpenVDB grid (fieldray/field/active_spans.h): OpenVDB's hierarchical DDA
-// over the dilated topology, at leaf level.
+// ActiveSpans over an OpenVDB tree (fieldray/field/active_spans.h): OpenVDB's hierarchical DDA
+// from the root's children down to the leaves, over a topology that the one-voxel dilation of
+// the active voxels has grown: a bool tree of its own (the dense lattice's), or the grid's own
+// tree with the leaves it reaches added (the sparse sampler's).
 #include "vdb_active_spans.h"
 
+#include <openvdb/math/DDA.h>
 #include <openvdb/tools/Morphology.h>
-#include <openvdb/tools/RayIntersector.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 namespace fieldray::vdb {
 namespace {
 
-using SpanIntersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, /*leaf level*/ 0>;
+using IndexRay = openvdb::math::Ray<double>;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 
+/// The nodes' bounding box, one past its last voxel: every leaf lies inside, and a ray clipped
+/// to it starts its walk where the first node can begin. Leaves count whether or not they hold
+/// an active voxel (the dilation's added leaves hold none).
+template <class TreeT>
+openvdb::CoordBBox walkBox(const TreeT& tree) {
+  openvdb::CoordBBox box;
+  if (tree.hasActiveTiles()) {
+    tree.root().evalActiveBoundingBox(box, /*visitVoxels=*/false);
+  } else {
+    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
+  }
+  box.max().offset(1);
+  return box;
+}
+
+template <class TreeT>
 class VdbTraversal final : public ActiveSpans::Traversal {
  public:
-  VdbTraversal(const SpanIntersector& master, const Vec3d& localOrigin)
-      : intersector_(master), localOrigin_(localOrigin) {}
+  // VolumeHDDA at the root's children's level steps 4096³, then 128³, then 8³ cells,
+  // descending only where a node exists: a ray through the sparse cloud's 2048³ box takes ~40
+  // steps, where the flat leaf-level DDA (level 0) took ~400 and was a third of the render
+  // (issue #30). The spans are the same leaves' either way.
+  using Hdda =
+      openvdb::math::VolumeHDDA<TreeT, IndexRay, TreeT::RootNodeType::ChildNodeType::LEVEL>;
+
+  VdbTraversal(const TreeT& tree, const openvdb::CoordBBox& indexBox, const Vec3d& localOrigin)
+      : accessor_(tree), indexBox_(indexBox), localOrigin_(localOrigin) {}
 
   void spans(const Vec3d& o, const Vec3d& d, double t0, double t1,
              std::vector<RayInterval>& out) override {
     out.clear();
+    if (indexBox_.empty()) return;  // no leaf: the whole ray is background
     // The direction is left unnormalised so t stays the world ray parameter.
-    const openvdb::math::Ray<double> indexRay(o + localOrigin_, d, t0, t1);
-    if (!intersector_.setIndexRay(indexRay)) return;
-    hits_.clear();
-    intersector_.hits(hits_);
+    IndexRay indexRay(o + localOrigin_, d, t0, t1);
+    if (!indexRay.clip(indexBox_)) return;
+    hdda_.hits(indexRay, accessor_, hits_);
     for (const auto& span : hits_) {
       const double a = std::max(span.t0, t0), b = std::min(span.t1, t1);
       if (b <= a) continue;
@@ -35,48 +65,127 @@ class VdbTraversal final : public ActiveSpans::Traversal {
   }
 
  private:
-  SpanIntersector intersector_;  // a copy: its tree accessor is per thread
+  // Per thread: it caches the nodes last visited. Unregistered (IsSafe false), as OpenVDB's
+  // intersector holds it: the tree does not change while rays are walked.
+  openvdb::tree::ValueAccessor<const TreeT, false> accessor_;
+  openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
-  std::vector<openvdb::math::Ray<double>::TimeSpan> hits_;
+  Hdda hdda_;
+  std::vector<IndexRay::TimeSpan> hits_;
 };
 
+template <class GridT>
 class VdbActiveSpans final : public ActiveSpans {
  public:
-  VdbActiveSpans(openvdb::BoolGrid::Ptr dilated, const Vec3d& localOrigin)
-      : dilated_(std::move(dilated)), master_(*dilated_), localOrigin_(localOrigin) {}
+  VdbActiveSpans(std::shared_ptr<const GridT> grid, const Vec3d& localOrigin)
+      : grid_(std::move(grid)), indexBox_(walkBox(grid_->tree())), localOrigin_(localOrigin) {}
 
  protected:
   std::unique_ptr<Traversal> newTraversal() const override {
-    return std::make_unique<VdbTraversal>(master_, localOrigin_);
+    return std::make_unique<VdbTraversal<typename GridT::TreeType>>(grid_->tree(), indexBox_,
+                                                                    localOrigin_);
   }
 
  private:
-  openvdb::BoolGrid::Ptr dilated_;
-  SpanIntersector master_;  // copies made per thread share its tree
+  std::shared_ptr<const GridT> grid_;  // shared by every thread's accessor, never copied
+  openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
 };
+
+/// Bit (dx+1) + 3 (dy+1) + 9 (dz+1) is set where an active voxel of `leaf` has one of its 26
+/// neighbours in the leaf at offset (dx, dy, dz) · 8, and always for the leaf itself. A leaf's
+/// mask is eight 64-bit words, one per x, bit 8 y + z: the x = 0 and x = 7 planes are words 0
+/// and 7, the y = 0 and y = 7 rows bytes 0 and 7, the z = 0 and z = 7 columns every byte's
+/// lowest and highest bit.
+std::uint32_t reachedNeighbours(const FloatLeaf& leaf) {
+  const auto& mask = leaf.getValueMask();
+  openvdb::Index64 any = 0;
+  for (openvdb::Index w = 0; w < 8; ++w) any |= mask.getWord<openvdb::Index64>(w);
+  const openvdb::Index64 planeX[3] = {mask.getWord<openvdb::Index64>(0), any,
+                                      mask.getWord<openvdb::Index64>(7)};
+  constexpr openvdb::Index64 rowY[3] = {0xFFull, ~0ull, 0xFFull << 56};
+  constexpr openvdb::Index64 columnZ[3] = {0x0101010101010101ull, ~0ull, 0x8080808080808080ull};
+  std::uint32_t reached = 1u << 13;  // the leaf itself, as a topology union keeps it
+  for (int dz = 0; dz < 3; ++dz)
+    for (int dy = 0; dy < 3; ++dy)
+      for (int dx = 0; dx < 3; ++dx)
+        if (planeX[dx] & rowY[dy] & columnZ[dz]) reached |= 1u << (dx + 3 * dy + 9 * dz);
+  return reached;
+}
+
+/// Calls fn(origin) for every leaf origin the one-voxel dilation of the tree's active voxels
+/// reaches, the tree's own leaves included (some origins more than once). The tree has no
+/// active tiles. The walk asks only which leaves exist, so this is the leaf set of OpenVDB's
+/// voxel-by-voxel dilation (NN_FACE_EDGE_VERTEX, one step), read off the value masks at a
+/// tenth of its time on the sparse cloud.
+template <class Fn>
+void forEachReachedLeaf(const openvdb::FloatTree& tree, Fn&& fn) {
+  std::vector<const FloatLeaf*> leaves;
+  leaves.reserve(tree.leafCount());
+  tree.getNodes(leaves);
+  std::vector<std::uint32_t> reached(leaves.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t l = r.begin(); l < r.end(); ++l)
+                        reached[l] = reachedNeighbours(*leaves[l]);
+                    });
+  for (std::size_t l = 0; l < leaves.size(); ++l)
+    for (int n = 0; n < 27; ++n)
+      if (reached[l] >> n & 1)
+        fn(leaves[l]->origin().offsetBy(8 * (n % 3 - 1), 8 * (n / 3 % 3 - 1), 8 * (n / 9 - 1)));
+}
 
 }  // namespace
 
 openvdb::BoolGrid::Ptr dilatedTopology(const openvdb::FloatGrid& grid) {
   auto dilated = openvdb::BoolGrid::create(false);
   dilated->setTransform(grid.transform().copy());
-  dilated->tree().topologyUnion(grid.tree());
-  openvdb::tools::dilateActiveValues(dilated->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                     openvdb::tools::EXPAND_TILES);
+  if (grid.tree().hasActiveTiles()) {  // OpenVDB's morphology expands the tiles too
+    dilated->tree().topologyUnion(grid.tree());
+    openvdb::tools::dilateActiveValues(dilated->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                       openvdb::tools::EXPAND_TILES);
+    return dilated;
+  }
+  openvdb::tree::ValueAccessor<openvdb::BoolTree> accessor(dilated->tree());
+  forEachReachedLeaf(grid.tree(), [&](const openvdb::Coord& origin) {
+    accessor.touchLeaf(origin)->setValuesOn();
+  });
   return dilated;
+}
+
+std::size_t addDilatedLeaves(openvdb::FloatTree& tree) {
+  const float background = tree.background();
+  std::vector<openvdb::Coord> added;
+  {
+    openvdb::tree::ValueAccessor<const openvdb::FloatTree> accessor(tree);
+    forEachReachedLeaf(tree, [&](const openvdb::Coord& origin) {
+      if (!accessor.probeConstLeaf(origin)) added.push_back(origin);
+    });
+  }
+  // Partial leaves: a mask and no value buffer, ~100 bytes each instead of 2 KiB (the sparse
+  // cloud's 4813 were 10 MB of its peak). Their values must never be read, nor the tree probed
+  // for writing (OpenVDB's non-const probe of a leaf allocates its buffer): only the walk's
+  // const probes see them. Duplicates go by sorting, not by probing the growing tree.
+  std::sort(added.begin(), added.end());
+  added.erase(std::unique(added.begin(), added.end()), added.end());
+  for (const openvdb::Coord& origin : added)
+    tree.addLeaf(new FloatLeaf(openvdb::PartialCreate(), origin, background, false));
+  return added.size();
 }
 
 std::unique_ptr<ActiveSpans> makeActiveSpans(const openvdb::FloatGrid& grid,
                                              const openvdb::Coord& localOrigin) {
-  return makeActiveSpans(dilatedTopology(grid), localOrigin);
+  return makeActiveSpans(openvdb::BoolGrid::ConstPtr(dilatedTopology(grid)), localOrigin);
 }
 
-std::unique_ptr<ActiveSpans> makeActiveSpans(openvdb::BoolGrid::Ptr dilated,
+std::unique_ptr<ActiveSpans> makeActiveSpans(openvdb::BoolGrid::ConstPtr dilated,
                                              const openvdb::Coord& localOrigin) {
-  if (!dilated->hasUniformVoxels()) return nullptr;
   const Vec3d origin(localOrigin.x(), localOrigin.y(), localOrigin.z());
-  return std::make_unique<VdbActiveSpans>(std::move(dilated), origin);
+  return std::make_unique<VdbActiveSpans<openvdb::BoolGrid>>(std::move(dilated), origin);
+}
+
+std::unique_ptr<ActiveSpans> makeLeafActiveSpans(openvdb::FloatGrid::ConstPtr grid) {
+  return std::make_unique<VdbActiveSpans<openvdb::FloatGrid>>(std::move(grid), Vec3d(0, 0, 0));
 }
 
 }  // namespace fieldray::vdb

@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "fieldray/util/error.h"
@@ -33,11 +34,14 @@ void initializeOpenVdb() {
 namespace {
 
 /// Reads little-endian fields from the file within [position, end), throwing InputError with
-/// the byte offset on anything that would run past `end`.
+/// the byte offset on anything that would run past `end`. Buffered by hand in chunks of 1 MiB:
+/// the walk skips every leaf's values, and std::ifstream's seekg drops its buffer and calls
+/// lseek each time (0.12 s, a sixth of the sparse cloud's load, issue #30); a skip within the
+/// chunk here is an addition.
 class Reader {
  public:
   Reader(const std::string& file, const std::string& jsonPath, std::int64_t size)
-      : file_(file), jsonPath_(jsonPath), in_(file, std::ios::binary), end_(size) {
+      : file_(file), jsonPath_(jsonPath), in_(file, std::ios::binary), end_(size), size_(size) {
     if (!in_) throw InputError(file, jsonPath, "cannot open file");
   }
 
@@ -50,8 +54,6 @@ class Reader {
   void limit(std::int64_t end) { end_ = end; }
   void seek(std::int64_t pos) {
     if (pos < 0 || pos > end_) fail("offset " + std::to_string(pos) + " outside the grid");
-    in_.clear();
-    in_.seekg(pos);
     pos_ = pos;
   }
   void need(std::int64_t bytes, const char* what) const {
@@ -65,9 +67,14 @@ class Reader {
   }
   void read(void* out, std::int64_t bytes, const char* what) {
     need(bytes, what);
-    in_.read(static_cast<char*>(out), bytes);
-    if (!in_) fail(std::string("cannot read ") + what);
-    pos_ += bytes;
+    char* to = static_cast<char*>(out);
+    while (bytes > 0) {
+      const std::int64_t n = std::min(bytes, buffered(what));
+      std::copy_n(chunk_.data() + (pos_ - chunkStart_), n, to);
+      to += n;
+      pos_ += n;
+      bytes -= n;
+    }
   }
   template <class T>
   T value(const char* what) {
@@ -84,13 +91,38 @@ class Reader {
     read(s.data(), length, what);
     return s;
   }
-  std::istream& stream() { return in_; }
-  void resync() { pos_ = std::int64_t(in_.tellg()); }
+  /// Up to `bytes` of the file from the position on (past the limit too), unconsumed.
+  std::string peek(std::int64_t bytes) {
+    std::string s(std::size_t(std::max<std::int64_t>(0, std::min(bytes, size_ - pos_))), '\0');
+    const std::int64_t start = pos_, end = end_;
+    end_ = size_;
+    read(s.data(), std::int64_t(s.size()), "bytes");
+    pos_ = start;
+    end_ = end;
+    return s;
+  }
 
  private:
+  /// Bytes of the chunk from the position on, reading the chunk that starts there if none.
+  std::int64_t buffered(const char* what) {
+    if (pos_ < chunkStart_ || pos_ >= chunkStart_ + chunkLength_) {
+      in_.clear();
+      in_.seekg(pos_);
+      chunk_.resize(kChunk);
+      in_.read(chunk_.data(), kChunk);
+      chunkStart_ = pos_;
+      chunkLength_ = in_.gcount();
+      if (chunkLength_ <= 0) fail(std::string("cannot read ") + what);
+    }
+    return chunkStart_ + chunkLength_ - pos_;
+  }
+
+  static constexpr std::int64_t kChunk = 1 << 20;
   std::string file_, jsonPath_;
   std::ifstream in_;
-  std::int64_t pos_ = 0, end_;
+  std::vector<char> chunk_;
+  std::int64_t chunkStart_ = 0, chunkLength_ = 0;
+  std::int64_t pos_ = 0, end_, size_;
 };
 
 /// A MetaMap: a count, then (name, type name, 32-bit size, bytes). A registered fixed-size type
@@ -318,11 +350,12 @@ void checkFile(const std::string& file, const std::string& jsonPath) {
       if (map == openvdb::math::NonlinearFrustumMap::mapType())
         r.fail("grid \"" + name + "\" has a non-linear (frustum) transform");
       // A map reads a fixed number of doubles: OpenVDB's own reader is safe here.
-      r.stream().seekg(r.position());
-      openvdb::math::MapRegistry::createMap(map)->read(r.stream());
-      if (!r.stream()) r.fail("the transform is truncated");
-      r.resync();
-      if (r.position() > blockPos) r.fail("the transform runs into the grid's buffers");
+      std::istringstream transform(r.peek(1 << 16));  // a map is a few hundred bytes
+      openvdb::math::MapRegistry::createMap(map)->read(transform);
+      if (!transform) r.fail("the transform is truncated");
+      const std::int64_t afterTransform = r.position() + std::int64_t(transform.tellg());
+      if (afterTransform > blockPos) r.fail("the transform runs into the grid's buffers");
+      r.seek(afterTransform);
       if (parent.empty() && type == openvdb::FloatGrid::gridType())
         checkFloatTree(r, compression, half, blockPos, endPos);
       r.limit(size);

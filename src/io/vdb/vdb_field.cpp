@@ -1,12 +1,12 @@
-// VDB grids as fields. SparseGridField (the default): the leaves of the grid's dilated
-// topology become bricks (brick_samples.h), memory in proportion to the active voxels.
-// GridField (`"storage": "dense"`, and convert): the grid copied to a dense lattice over its
-// extent. Either way the dilated topology drives HDDA empty-space skipping (vdb_active_spans.cpp)
-// and the extent is the trilinear field's support, the active box grown by one voxel.
+// VDB grids as fields. SparseGridField (the default): the grid's own leaf buffers, read in
+// place (leaf_samples.h), memory that of the tree. GridField (`"storage": "dense"`, and
+// convert): the grid copied to a dense lattice over its extent. Either way the dilated
+// topology drives HDDA empty-space skipping (vdb_active_spans.cpp) and the extent is the
+// trilinear field's support, the active box grown by one voxel.
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 #include <optional>
@@ -35,15 +35,16 @@ std::string defaultGridName(openvdb::io::File& file) {
 
 namespace {
 
-/// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
-/// or with its leaf values left on disk until touched (delayLoad: the topology alone).
-openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
-                                      bool delayLoad = false) {
+/// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read).
+/// Either way its leaf values are left in the file until touched (OpenVDB's delayed loading):
+/// readTopology reads none, prepareGrid reads them all in parallel, each leaf's compressed
+/// buffer on its own (a serial read was 0.39 s of the sparse cloud's load, issue #30).
+openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr) {
   initializeOpenVdb();
   checkFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
-    file.open(delayLoad);
+    file.open(/*delayLoad=*/true);
     openvdb::GridBase::Ptr base;
     if (!desc.grid.empty()) {
       if (!file.hasGrid(desc.grid)) {
@@ -83,8 +84,84 @@ auto vdbErrorsAsInput(const FieldDesc& desc, F&& body) -> decltype(body()) {
   }
 }
 
+/// The finite min and max of some active values, and whether any was not finite.
+struct ValueSpan {
+  double lo = INFINITY, hi = -INFINITY;
+  bool nonFinite = false;
+  void add(float v) {
+    if (!std::isfinite(v)) {
+      nonFinite = true;
+      return;
+    }
+    lo = std::min(lo, double(v));
+    hi = std::max(hi, double(v));
+  }
+  void add(const ValueSpan& o) {
+    lo = std::min(lo, o.lo);
+    hi = std::max(hi, o.hi);
+    nonFinite |= o.nonFinite;
+  }
+};
+
+/// The tiles above the leaves: active ones count; inactive ones take the background, unless
+/// `readsLeavesOnly` (the sparse sampler reads the background off the leaves, and visiting the
+/// millions of inactive tiles of a sparse tree's nodes costs more than the rest).
+ValueSpan prepareTiles(openvdb::FloatTree& tree, float background, bool readsLeavesOnly) {
+  ValueSpan span;
+  if (readsLeavesOnly) {
+    auto tile = tree.beginValueOn();
+    tile.setMaxDepth(openvdb::FloatTree::ValueOnIter::LEAF_DEPTH - 1);  // tiles, not voxels
+    for (; tile; ++tile) span.add(*tile);
+    return span;
+  }
+  auto tile = tree.beginValueAll();
+  tile.setMaxDepth(openvdb::FloatTree::ValueAllIter::LEAF_DEPTH - 1);
+  for (; tile; ++tile) {
+    if (tile.isValueOn())
+      span.add(*tile);
+    else
+      tile.setValue(background);
+  }
+  return span;
+}
+
+/// Every leaf read from the file (in parallel: each leaf's buffer is loaded on first touch),
+/// its inactive voxels set to the background, its active ones counted.
+ValueSpan prepareLeaves(openvdb::FloatTree& tree, float background) {
+  std::vector<openvdb::FloatTree::LeafNodeType*> leaves;
+  leaves.reserve(tree.leafCount());
+  tree.getNodes(leaves);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, leaves.size(), 16), ValueSpan(),
+      [&](const tbb::blocked_range<std::size_t>& r, ValueSpan span) {
+        for (std::size_t l = r.begin(); l < r.end(); ++l) {
+          float* values = leaves[l]->buffer().data();
+          const auto& active = leaves[l]->getValueMask();
+          for (openvdb::Index n = 0; n < openvdb::FloatTree::LeafNodeType::SIZE; ++n) {
+            if (active.isOn(n))
+              span.add(values[n]);
+            else
+              values[n] = background;
+          }
+        }
+        return span;
+      },
+      [](ValueSpan a, const ValueSpan& b) {
+        a.add(b);
+        return a;
+      });
+}
+
+/// Non-finite active values become the finite max (+inf) or min (−inf, NaN), as every
+/// format's are (field_loaders.h).
+void replaceNonFinite(openvdb::FloatTree& tree, double lo, double hi) {
+  for (auto it = tree.beginValueOn(); it; ++it)
+    if (!std::isfinite(*it)) it.setValue(*it > 0 ? float(hi) : float(lo));  // NaN fails "> 0"
+}
+
 /// A grid read and made ready for either sampler: level sets as fog, inactive values the
-/// background, the extent (its support, or the source's recorded one), the finite range.
+/// background, non-finite values replaced, the extent (its support, or the source's recorded
+/// one), the finite range.
 struct PreparedGrid {
   openvdb::FloatGrid::Ptr grid;
   openvdb::CoordBBox extent;  ///< index box of the samples the field spans
@@ -93,7 +170,7 @@ struct PreparedGrid {
   Affine worldFromIndex;      ///< of the VDB index space
 };
 
-PreparedGrid prepareGrid(const FieldDesc& desc, const VdbClip* clip = nullptr) {
+PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip = nullptr) {
   PreparedGrid p;
   openvdb::BBoxd box;
   if (clip)
@@ -115,7 +192,16 @@ PreparedGrid prepareGrid(const FieldDesc& desc, const VdbClip* clip = nullptr) {
 
   // docs/design.md §2: values at inactive voxels (and inactive tiles) are the background.
   const float background = grid.background();
-  for (auto it = grid.tree().beginValueOff(); it; ++it) it.setValue(background);
+  if (!std::isfinite(background))
+    throw InputError(desc.file, desc.path + ".grid",
+                     "grid \"" + grid.getName() + "\" has a non-finite background value");
+  const ValueSpan tiles = prepareTiles(grid.tree(), background, sparse);
+  const ValueSpan leaves = prepareLeaves(grid.tree(), background);
+  p.lo = std::min(tiles.lo, leaves.lo);
+  p.hi = std::max(tiles.hi, leaves.hi);
+  if (!(p.lo <= p.hi) && !clip)
+    throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
+  if (tiles.nonFinite || leaves.nonFinite) replaceNonFinite(grid.tree(), p.lo, p.hi);
 
   // The extent is the support of the trilinear field: the active voxels' box grown by one
   // voxel on every side, where interpolation reaches the background. A grid written by
@@ -131,16 +217,6 @@ PreparedGrid prepareGrid(const FieldDesc& desc, const VdbClip* clip = nullptr) {
       throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
   }
 
-  p.lo = INFINITY;
-  p.hi = -INFINITY;
-  for (auto it = grid.tree().cbeginValueOn(); it; ++it) {
-    const float v = *it;
-    if (!std::isfinite(v)) continue;
-    p.lo = std::min(p.lo, double(v));
-    p.hi = std::max(p.hi, double(v));
-  }
-  if (!(p.lo <= p.hi) && !clip)
-    throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   // A grid from `fieldray convert` records its source's range: the default normalisation then
   // matches the source's (whose inactive zeros count towards its min).
   p.valueRange = {p.lo, p.hi};
@@ -168,7 +244,7 @@ Vec3d toVec3d(const openvdb::Coord& c) { return Vec3d(c.x(), c.y(), c.z()); }
 
 GridField loadDenseField(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&] {
-    PreparedGrid p = prepareGrid(desc);
+    PreparedGrid p = prepareGrid(desc, /*sparse=*/false);
     const openvdb::FloatGrid& grid = *p.grid;
     const openvdb::CoordBBox& extent = p.extent;
     const openvdb::Coord size = extent.dim();  // voxel centres per axis
@@ -180,7 +256,6 @@ GridField loadDenseField(const FieldDesc& desc) {
     const openvdb::CoordBBox padded(extent.min(), extent.max().offsetBy(1));
     openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(padded, field.samples.data());
     openvdb::tools::copyToDense(grid, dense);
-    replaceNonFinite(field.samples.data(), field.samples.size(), p.lo, p.hi);
     field.valueRange = p.valueRange;
     field.extentMax = Vec3d(size.x() - 1, size.y() - 1, size.z() - 1);
     // Local index 0 is the extent's minimum.
@@ -193,7 +268,7 @@ GridField loadDenseField(const FieldDesc& desc) {
 
 std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&]() -> std::optional<VdbTopology> {
-    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
+    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc);  // no leaf value is touched
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
         grid->activeVoxelCount() == 0)
       return std::nullopt;  // read whole (a level set becomes a fog volume first)
@@ -232,69 +307,43 @@ std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
 
 SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
   return vdbErrorsAsInput(desc, [&] {
-    PreparedGrid p = prepareGrid(desc, clip);
+    PreparedGrid p = prepareGrid(desc, /*sparse=*/true, clip);
     openvdb::FloatGrid& grid = *p.grid;
     for (int a = 0; a < 3; ++a)
-      if (!BrickSamples::representable(p.extent.min()[a]) ||
-          !BrickSamples::representable(p.extent.max()[a]))
+      if (!LeafSamples::representable(p.extent.min()[a]) ||
+          !LeafSamples::representable(p.extent.max()[a]))
         throw InputError(desc.file, desc.path + ".grid",
                          "grid index coordinates beyond ±8388608 are not supported");
-    // Active tiles become voxels, so every sampled cell lies in a leaf of the dilated topology:
-    // an active tile of an upper node is 2^24 leaves. The bricks are counted before they are made.
-    double leaves = double(grid.tree().leafCount());
+    // Active tiles become leaves, so every value off the leaves is the background: an active
+    // tile of an upper node is 2^24 leaves. They are counted before they are made.
+    using Leaf = openvdb::FloatTree::LeafNodeType;
+    double tileLeaves = 0;
     auto tile = grid.tree().cbeginValueOn();
     tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not voxels
-    for (; tile; ++tile) leaves += double(tile.getVoxelCount()) / 512;
+    for (; tile; ++tile) tileLeaves += double(tile.getVoxelCount()) / Leaf::SIZE;
     checkMemoryBudget(
-        leaves * BrickSamples::kValues * sizeof(float),
-        "the sparse sampler's bricks for " + std::to_string(std::uint64_t(leaves)) + " leaves",
+        tileLeaves * (sizeof(Leaf) + Leaf::SIZE * sizeof(float)),
+        "the leaves of the grid's active tiles (" + std::to_string(std::uint64_t(tileLeaves)) + ")",
         desc.file, desc.path + ".file");
     grid.tree().voxelizeActiveTiles();
-    openvdb::BoolGrid::Ptr dilated = dilatedTopology(grid);
-    dilated->tree().voxelizeActiveTiles();
-
-    std::vector<std::array<int, 3>> leafOrigins;
-    leafOrigins.reserve(dilated->tree().leafCount());
-    for (auto leaf = dilated->tree().cbeginLeaf(); leaf; ++leaf)
-      leafOrigins.push_back({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
-    BrickSamples bricks(grid.background());
-    bricks.allocate(leafOrigins);
-    // Fill the bricks in parallel, straight from the leaf buffers: the leaf's own voxels and
-    // its apron (the first layer of its +x, +y, +z neighbours), the eight leaves probed once a
-    // brick; a voxel outside every leaf (a tile's value, or the background) through a
-    // per-thread accessor. The values are the accessor's, only fetched without 217 tree
-    // descents a brick (a profile of the sparse cloud's load, issue #30).
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, leafOrigins.size(), 64),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          auto accessor = grid.getConstAccessor();
-          constexpr int n = BrickSamples::kSide;
-          for (std::size_t b = r.begin(); b < r.end(); ++b) {
-            const openvdb::Coord o(leafOrigins[b][0], leafOrigins[b][1], leafOrigins[b][2]);
-            const openvdb::FloatTree::LeafNodeType* leaves[2][2][2];
-            for (int c = 0; c < 8; ++c)
-              leaves[c & 1][c >> 1 & 1][c >> 2] =
-                  accessor.probeConstLeaf(o.offsetBy(8 * (c & 1), 8 * (c >> 1 & 1), 8 * (c >> 2)));
-            float* v = bricks.brick(b);
-            for (int k = 0; k < n; ++k)
-              for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i) {
-                  const auto* leaf = leaves[i >> 3][j >> 3][k >> 3];
-                  v[(k * n + j) * n + i] =
-                      leaf ? leaf->getValue(((i & 7) << 6) | ((j & 7) << 3) | (k & 7))
-                           : accessor.getValue(o.offsetBy(i, j, k));
-                }
-          }
-        });
-    replaceNonFinite(bricks.data(), bricks.size(), p.lo, p.hi);
-
+    LeafSamples samples(grid.background(), p.grid, 0);
+    samples.reserve(grid.tree().leafCount());
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf)
+      samples.addLeaf(leaf->origin().x(), leaf->origin().y(), leaf->origin().z(),
+                      leaf->buffer().data());
+    // Then the leaves the one-voxel dilation reaches join the tree, as masks without values,
+    // outside the sampler's table: the span walk steps through the tree itself (a separate
+    // dilated tree was 22 MB of the sparse cloud's peak), and the sampler reads the background
+    // there as it would where there is no leaf.
+    addDilatedLeaves(grid.tree());
+    samples.setOwnerBytes(grid.memUsage());
     SparseGridField field;
-    field.samples = std::move(bricks);
+    field.samples = std::move(samples);
     field.valueRange = p.valueRange;
     field.extentMin = toVec3d(p.extent.min());
     field.extentMax = toVec3d(p.extent.max());
     field.worldFromIndex = p.worldFromIndex;
-    field.activeSpans = makeActiveSpans(std::move(dilated), openvdb::Coord(0, 0, 0));
+    field.activeSpans = makeLeafActiveSpans(p.grid);
     return field;
   });
 }

@@ -60,13 +60,14 @@ void describeFile(const std::string& path, std::string& text) {
           const auto mm = openvdb::tools::minMax(floats->tree());
           out << "  value range   " << mm.min() << " " << mm.max() << "\n"
               << "  background    " << floats->background() << "\n";
-          // What `render` allocates for it: the bricks of the sparse sampler.
+          // What `render` holds for it: the tree, its leaves read in place, and the dilated
+          // topology the span walk steps through.
           FieldDesc desc;
           desc.file = path;
           desc.grid = grid->getName();
           const SparseGridField field = loadSparseField(desc, nullptr);
           out << "  render memory " << field.samples.bytes() / (1024.0 * 1024.0) << " MiB ("
-              << field.samples.brickCount() << " bricks of 9^3 floats, sparse)\n";
+              << field.samples.leafCount() << " leaves of 8^3 voxels, sparse)\n";
         }
       }
     }

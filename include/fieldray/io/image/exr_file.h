@@ -4,25 +4,36 @@
 // four small libraries. Reading images, and every other format, stays with OpenImageIO.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace fieldray {
 
-/// What an EXR file holds: float32 channels, interleaved per pixel, rows top first, ZIP
-/// compressed (16 rows a block, as OpenImageIO's "zip", at zlib's fastest level), with string
-/// and integer attributes.
+/// One float32 channel of an EXR file, read where it lies: value (x, y) at
+/// base[(y · width + x) · stride] (stride 1 for a plane, 3 for a channel of interleaved RGB).
+struct ExrChannel {
+  std::string name;
+  const float* base = nullptr;
+  std::size_t stride = 1;
+};
+
+/// What an EXR file holds: float32 channels, rows top first, ZIP compressed (16 rows a block,
+/// as OpenImageIO's "zip", at zlib's fastest level), with string and integer attributes.
 struct ExrLayout {
   int width = 0, height = 0;
-  std::vector<std::string> channelNames;  ///< one per interleaved value of a pixel
+  std::vector<ExrChannel> channels;
   std::vector<std::pair<std::string, std::string>> strings;
   std::vector<std::pair<std::string, int>> ints;
 };
 
-/// The bytes of the EXR file of `pixels` (width × height × channels floats), compressed on
-/// `threads` threads. Returns "" or what failed.
-std::string encodeExrFile(const ExrLayout& layout, const float* pixels, int threads,
-                          std::vector<unsigned char>& file);
+/// Writes the EXR file of `layout`'s channels to `file`, compressed on `threads` threads,
+/// reading the channels in place and streaming the blocks to disk (an interleaved copy and the
+/// file in memory were 10 MiB of a 512² render's peak). Sets `bytes` to the file's length.
+/// Returns "" or what failed.
+std::string writeExrFile(const ExrLayout& layout, int threads, const std::string& file,
+                         std::uint64_t& bytes);
 
 }  // namespace fieldray

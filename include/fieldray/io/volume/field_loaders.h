@@ -130,7 +130,7 @@ GridField loadMhdField(const FieldDesc& desc);
 /// values: as for raw files, against the finite min and max of the active values.
 GridField loadVdbField(const FieldDesc& desc);
 
-/// The same grid as sparse bricks (brick_samples.h): memory in proportion to its active voxels.
+/// The same grid read in place from its leaves (leaf_samples.h): the memory of its VDB tree.
 /// A slab of a sparse VDB for one rank (docs/design.md §12): only the voxels in a world box are
 /// read (OpenVDB's clipped readGrid), and the field keeps the whole grid's index extent.
 struct VdbClip {

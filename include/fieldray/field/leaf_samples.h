@@ -1,0 +1,160 @@
+// Sparse samples of a VDB grid, read in place from the grid's own leaf buffers: each leaf is
+// 8³ floats at offset (x&7)·64 + (y&7)·8 + (z&7) (OpenVDB's LeafNode layout), found by its
+// leaf coordinate in a hash table filled once at load. Nothing is copied: the grid stays
+// alive through `owner` (the VDB module, which is never unloaded, holds its deleter), so the
+// render's memory is the tree's own. Issue #30 measured the bricks this replaces (9³ copies
+// with a +1 apron) at 40 % of the sparse cloud's load and a third of its peak memory.
+//
+// A voxel in no leaf reads the background exactly: the loader sets every inactive value and
+// inactive tile to the background and turns active tiles into leaves first (docs/design.md §2).
+// Positions are in the grid's own (VDB) index space. Lookups go through a per-ray Cache of
+// eight slots, one per parity of the leaf coordinates: the 2×2×2 leaves a trilinear cell can
+// touch have distinct parities, so a cell on a leaf's face or corner never evicts its own
+// neighbours, and consecutive samples along a ray cost no hash lookup.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+
+#include "fieldray/math/geometry.h"
+
+namespace fieldray {
+
+class LeafSamples {
+ public:
+  static constexpr int kLeafSide = 8;
+  static constexpr int kLeafValues = kLeafSide * kLeafSide * kLeafSide;
+
+  /// The leaves last looked up (per ray, per thread), by the parity of their coordinates.
+  struct Cache {
+    struct Slot {
+      std::uint64_t key = ~std::uint64_t(0);
+      const float* values = nullptr;
+    };
+    std::array<Slot, 8> slots;
+  };
+
+  LeafSamples() = default;
+  /// `owner` keeps the leaf buffers alive; `ownerBytes` is what it holds (bytes()).
+  LeafSamples(float background, std::shared_ptr<const void> owner, std::size_t ownerBytes)
+      : background_(background), owner_(std::move(owner)), ownerBytes_(ownerBytes) {}
+
+  void reserve(std::size_t leaves) { index_.reserve(leaves); }
+  void setOwnerBytes(std::size_t bytes) { ownerBytes_ = bytes; }
+  /// The leaf at voxel origin (ox, oy, oz) (multiples of 8 within ±2^23) holds `values`, its
+  /// kLeafValues floats, owned by `owner`. Throws std::logic_error on a second leaf there.
+  void addLeaf(int ox, int oy, int oz, const float* values);
+
+  /// Calls fn(i, j, k) with every leaf's origin (voxel coordinates), in no fixed order.
+  template <class Fn>
+  void forEachLeafOrigin(Fn&& fn) const {
+    const auto field = [](std::uint64_t key, int shift) {
+      const int v = int((key >> shift) & ((1u << 21) - 1));
+      return (v >= (1 << 20) ? v - (1 << 21) : v) * kLeafSide;  // 21-bit two's complement
+    };
+    for (const auto& entry : index_)
+      fn(field(entry.first, 0), field(entry.first, 21), field(entry.first, 42));
+  }
+
+  float background() const { return background_; }
+  std::size_t leafCount() const { return index_.size(); }
+  /// Bytes held: the owner's (the tree the leaves live in) and the index.
+  std::size_t bytes() const {
+    return ownerBytes_ + index_.size() * (sizeof(std::uint64_t) + sizeof(void*) + 16) +
+           index_.bucket_count() * sizeof(void*);
+  }
+  /// Whether a voxel coordinate fits the key (|leaf coordinate| < 2^20).
+  static bool representable(int voxel) { return voxel >= -(1 << 23) && voxel < (1 << 23); }
+
+  /// Trilinear interpolation at index position p. Inlined by force, as the integrator's steps
+  /// are (ray_march.h): GCC otherwise keeps it a call in the march loop, 15 % of a smoke render.
+  [[gnu::always_inline]] double sample(const Vec3d& p, Cache& cache) const {
+    double fx, fy, fz;
+    float v[8];
+    corners(p, cache, fx, fy, fz, v);
+    // The dense lattice's arithmetic (dense_samples.h): float differences, double weights.
+    const double x00 = v[0] + fx * (v[1] - v[0]);
+    const double x10 = v[2] + fx * (v[3] - v[2]);
+    const double x01 = v[4] + fx * (v[5] - v[4]);
+    const double x11 = v[6] + fx * (v[7] - v[6]);
+    const double y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
+    return y0 + fz * (y1 - y0);
+  }
+
+  /// Trilinear value and its gradient with respect to the index position.
+  double sample(const Vec3d& p, Vec3d& gradient, Cache& cache) const {
+    double fx, fy, fz;
+    float v[8];
+    corners(p, cache, fx, fy, fz, v);
+    const double c000 = v[0], c100 = v[1], c010 = v[2], c110 = v[3];
+    const double c001 = v[4], c101 = v[5], c011 = v[6], c111 = v[7];
+    const double x00 = c000 + fx * (c100 - c000), x10 = c010 + fx * (c110 - c010);
+    const double x01 = c001 + fx * (c101 - c001), x11 = c011 + fx * (c111 - c011);
+    const double y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
+    const double dx0 = (c100 - c000) + fy * ((c110 - c010) - (c100 - c000));
+    const double dx1 = (c101 - c001) + fy * ((c111 - c011) - (c101 - c001));
+    gradient =
+        Vec3d(dx0 + fz * (dx1 - dx0), (x10 - x00) + fz * ((x11 - x01) - (x10 - x00)), y1 - y0);
+    return y0 + fz * (y1 - y0);
+  }
+
+ private:
+  static constexpr int kX = kLeafSide * kLeafSide, kY = kLeafSide;  // z is fastest
+
+  static int floorInt(double x) {
+    const int i = int(x);
+    return x < i ? i - 1 : i;
+  }
+  static std::uint64_t keyOf(int i, int j, int k) {  // voxel coordinates → their leaf's key
+    constexpr std::uint64_t mask = (1u << 21) - 1;
+    return (std::uint64_t(std::uint32_t(i >> 3)) & mask) |
+           ((std::uint64_t(std::uint32_t(j >> 3)) & mask) << 21) |
+           ((std::uint64_t(std::uint32_t(k >> 3)) & mask) << 42);
+  }
+  static int offsetOf(int i, int j, int k) { return (i & 7) * kX + (j & 7) * kY + (k & 7); }
+
+  /// The values of the leaf holding voxel (i, j, k), or null where there is none.
+  const float* leafOf(int i, int j, int k, Cache& cache) const {
+    const std::uint64_t key = keyOf(i, j, k);
+    Cache::Slot& slot = cache.slots[((i >> 3) & 1) | ((j >> 3) & 1) << 1 | ((k >> 3) & 1) << 2];
+    if (slot.key != key) {
+      slot.key = key;
+      const auto it = index_.find(key);
+      slot.values = it == index_.end() ? nullptr : it->second;
+    }
+    return slot.values;
+  }
+
+  /// The cell's fractions and its eight corners, x fastest: v[dx + 2 dy + 4 dz].
+  [[gnu::always_inline]] void corners(const Vec3d& p, Cache& cache, double& fx, double& fy,
+                                      double& fz, float v[8]) const {
+    const int i = floorInt(p.x()), j = floorInt(p.y()), k = floorInt(p.z());
+    fx = p.x() - i;
+    fy = p.y() - j;
+    fz = p.z() - k;
+    if ((i & 7) < 7 && (j & 7) < 7 && (k & 7) < 7) {  // the cell lies in one leaf: 7³ of 8³
+      const float* leaf = leafOf(i, j, k, cache);
+      if (!leaf) {
+        for (int n = 0; n < 8; ++n) v[n] = background_;
+        return;
+      }
+      const float* c = leaf + offsetOf(i, j, k);
+      v[0] = c[0], v[1] = c[kX], v[2] = c[kY], v[3] = c[kX + kY];
+      v[4] = c[1], v[5] = c[kX + 1], v[6] = c[kY + 1], v[7] = c[kX + kY + 1];
+      return;
+    }
+    cornersAcrossLeaves(i, j, k, cache, v);
+  }
+  /// corners() for a cell on a leaf's face, edge or corner (out of line: the rarer case).
+  void cornersAcrossLeaves(int i, int j, int k, Cache& cache, float v[8]) const;
+
+  float background_ = 0;
+  std::shared_ptr<const void> owner_;
+  std::size_t ownerBytes_ = 0;
+  std::unordered_map<std::uint64_t, const float*> index_;
+};
+
+}  // namespace fieldray

@@ -1,0 +1,121 @@
+// The sparse path's two hand-written parts against OpenVDB's own: the dilated leaf set read off
+// the value masks (src/io/vdb/vdb_active_spans.cpp, compiled into this test) against
+// OpenVDB's voxel-by-voxel dilation, and LeafSamples' trilinear reads across leaf faces,
+// edges and corners against OpenVDB's BoxSampler.
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/Morphology.h>
+
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "../../src/io/vdb/vdb_active_spans.h"
+#include "fieldray/field/leaf_samples.h"
+
+namespace fieldray {
+namespace {
+
+using Origins = std::set<std::tuple<int, int, int>>;
+
+template <class TreeT>
+Origins leafOrigins(const TreeT& tree) {
+  Origins out;
+  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf)
+    out.insert({leaf->origin().x(), leaf->origin().y(), leaf->origin().z()});
+  return out;
+}
+
+/// Voxels scattered over a few leaves on both sides of 0 and of a 128³ node's boundary, most
+/// of them on a leaf's faces, edges and corners (offset 0 or 7), where the dilation crosses.
+openvdb::FloatGrid::Ptr boundaryVoxels(unsigned seed) {
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  auto acc = grid->getAccessor();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> leaf(-3, 2), edge(0, 3), inner(1, 6);
+  const auto offset = [&] {
+    const int e = edge(rng);
+    return e == 0 ? 0 : e == 1 ? 7 : inner(rng);
+  };
+  for (int n = 0; n < 60; ++n) {
+    const openvdb::Coord origin(8 * leaf(rng) + (n % 2 ? 128 : 0), 8 * leaf(rng), 8 * leaf(rng));
+    acc.setValue(origin.offsetBy(offset(), offset(), offset()), 0.25f + 0.01f * float(n));
+  }
+  return grid;
+}
+
+TEST(DilatedLeaves, AreTheLeavesOfOpenVdbsOneVoxelDilation) {
+  openvdb::initialize();
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const auto grid = boundaryVoxels(seed);
+    openvdb::BoolTree expected;
+    expected.topologyUnion(grid->tree());
+    openvdb::tools::dilateActiveValues(expected, 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                       openvdb::tools::EXPAND_TILES);
+    const Origins truth = leafOrigins(expected);
+    EXPECT_EQ(leafOrigins(vdb::dilatedTopology(*grid)->tree()), truth) << seed;
+
+    // The same leaves added to the grid itself, the new ones without a value buffer and the
+    // grid's own leaves (and their values) untouched.
+    const auto grown = grid->deepCopy();
+    const std::size_t before = grown->tree().leafCount();
+    EXPECT_EQ(vdb::addDilatedLeaves(grown->tree()), truth.size() - before) << seed;
+    EXPECT_EQ(leafOrigins(grown->tree()), truth) << seed;
+    auto original = grid->getConstAccessor();
+    for (auto leaf = grown->tree().cbeginLeaf(); leaf; ++leaf) {
+      if (original.probeConstLeaf(leaf->origin())) {
+        EXPECT_FALSE(leaf->buffer().empty());
+        EXPECT_EQ(leaf->getValueMask(), original.probeConstLeaf(leaf->origin())->getValueMask());
+      } else {
+        EXPECT_TRUE(leaf->buffer().empty()) << "an added leaf holds no values";
+        EXPECT_TRUE(leaf->isEmpty()) << "and no active voxel";
+      }
+    }
+  }
+}
+
+TEST(LeafSamples, ReadLikeOpenVdbsBoxSamplerAcrossLeafFacesEdgesAndCorners) {
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(0.5f);  // a background other than 0
+  auto acc = grid->getAccessor();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> value(-2, 3);
+  // Two leaves side by side in x, one diagonal, and gaps where no leaf is.
+  for (const openvdb::Coord origin : {openvdb::Coord(-8, -8, -8), openvdb::Coord(0, -8, -8),
+                                      openvdb::Coord(0, 0, 0), openvdb::Coord(8, 8, 0)})
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) acc.setValue(origin.offsetBy(i, j, k), value(rng));
+  LeafSamples samples(grid->background(), grid, 0);
+  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf)
+    samples.addLeaf(leaf->origin().x(), leaf->origin().y(), leaf->origin().z(),
+                    leaf->buffer().data());
+  EXPECT_EQ(samples.leafCount(), 4u);
+
+  // Points on every cell kind: inside a leaf, on its faces, edges and corners (the fraction
+  // near 0 and near 1 on either side of a leaf boundary), and in empty space.
+  std::uniform_real_distribution<double> cell(-12, 20), fraction(0, 1);
+  const double near[] = {0.0, 1e-9, 0.5, 1 - 1e-9};
+  LeafSamples::Cache cache;
+  auto truth = grid->getConstAccessor();
+  int compared = 0;
+  for (int n = 0; n < 20000; ++n) {
+    Vec3d p;
+    for (int a = 0; a < 3; ++a) {
+      const double base = std::floor(cell(rng));
+      p[a] = base + (n % 2 ? near[std::size_t(n / 2) % 4] : fraction(rng));
+    }
+    const double expected = openvdb::tools::BoxSampler::sample(truth, openvdb::Vec3R(p));
+    Vec3d gradient;
+    EXPECT_NEAR(samples.sample(p, cache), expected, 1e-5) << p;
+    EXPECT_NEAR(samples.sample(p, gradient, cache), expected, 1e-5) << p;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 20000);
+  // Far from every leaf the background, exactly.
+  EXPECT_EQ(samples.sample(Vec3d(400.5, -300.25, 77.75), cache), 0.5);
+}
+
+}  // namespace
+}  // namespace fieldray
