@@ -47,7 +47,7 @@ nlohmann::json parseJsonText(const std::string& text, const std::string& what) {
 
 /// A field handed over in memory, kept unfitted so that every load fits a copy (copies of a
 /// grid share its borrowed samples). Sparse grids are never handed over, so Field itself,
-/// which holds move-only bricks, is not needed here.
+/// which may hold a VDB tree, is not needed here.
 
 /// Thrown out of a render when Python has a pending KeyboardInterrupt (or another signal's
 /// exception); the binding re-raises it once the GIL is back.

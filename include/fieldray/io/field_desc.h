@@ -29,7 +29,7 @@ struct FieldDesc {
   std::string grid;                      ///< vdb: grid name; empty = first float grid
   std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
-  bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default sparse bricks)
+  bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default: leaves in place)
   std::optional<ValueRange> range;
   /// Knots (v, ρ) of a piecewise-linear transfer function; replaces the range when given.
   std::vector<std::pair<double, double>> transfer;
