@@ -16,6 +16,7 @@
 #include "fieldray/session/animation_look.h"
 #include "fieldray/session/session.h"
 #include "fieldray/util/error.h"
+#include "override_errors.h"
 #include "render_image.h"
 
 namespace fieldray::cli {
@@ -113,7 +114,9 @@ Rendering renderReporting(Session& session, const SceneDesc& desc, const RenderO
   return rendering;
 }
 
-int runRender(const RenderOptions& options) {
+namespace {
+
+int renderScene(const RenderOptions& options) {
   const std::unique_ptr<Session> session = Session::open(options.scene);
   const nlohmann::json json =
       session->withOverrides({}, options.overrides, {options.size, options.view, options.zoom});
@@ -162,6 +165,12 @@ int runRender(const RenderOptions& options) {
                    named.front().c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+int runRender(const RenderOptions& options) {
+  return noteOverrides(options.overrides, [&] { return renderScene(options); });
 }
 
 }  // namespace fieldray::cli

@@ -9,6 +9,7 @@
 #include "fieldray/io/image/image_codec.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
+#include "override_errors.h"
 #include "render_image.h"
 
 namespace fieldray::cli {
@@ -56,7 +57,9 @@ std::string shortKey(const std::string& key) {
 
 }  // namespace
 
-int runSweep(const SweepOptions& options) {
+namespace {
+
+int sweepScenes(const SweepOptions& options) {
   if (options.grid.empty())
     throw InputError("", "", "sweep needs at least one --set-grid KEY=V1,V2,...");
   std::vector<GridAxis> axes;
@@ -129,6 +132,12 @@ int runSweep(const SweepOptions& options) {
     for (const std::string& out : options.outputs)
       std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
   return 0;
+}
+
+}  // namespace
+
+int runSweep(const SweepOptions& options) {
+  return noteOverrides(options.overrides, [&] { return sweepScenes(options); });
 }
 
 }  // namespace fieldray::cli

@@ -132,6 +132,18 @@ CameraDesc parseCamera(const JsonNode& node) {
     if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
     if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
     if (auto f = obj.get("frame")) c.frameExtent = f->choice({"data", "extent"}) == "extent";
+    if (auto b = obj.get("box")) {
+      // A box to frame, in the fitted world: an animation holds its framing still with it.
+      if (obj.has("frame")) b->fail("give either \"box\" or \"frame\", not both");
+      const auto corners = b->items();
+      if (corners.size() != 2) b->fail("expected [[xmin, ymin, zmin], [xmax, ymax, zmax]]");
+      c.boxLo = corners[0].vec3();
+      c.boxHi = corners[1].vec3();
+      for (int a = 0; a < 3; ++a)
+        if (!(c.boxHi[a] >= c.boxLo[a]) || !std::isfinite(c.boxHi[a] - c.boxLo[a]))
+          b->fail("box max must be at least min on every axis, both finite");
+      c.boxGiven = true;
+    }
     if (auto u = obj.get("up")) {
       c.up = u->vec3();
       if (!(c.up.length() > 0) || !std::isfinite(c.up.length()))

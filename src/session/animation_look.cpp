@@ -106,6 +106,14 @@ SceneDesc applyAnimationLook(const AnimationLook& look, SceneDesc frame) {
     frame.camera.boxGiven = true;
     frame.camera.boxLo = look.box->first;
     frame.camera.boxHi = look.box->second;
+    // And in the frame's scene (its metadata, --save-scene), so that the frame renders alone
+    // as it does in the animation.
+    nlohmann::json& camera = frame.source["camera"];
+    if (!camera.is_object()) camera = nlohmann::json::object();
+    if (!camera.contains("view")) camera["view"] = "auto";
+    camera.erase("frame");
+    const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+    camera["box"] = {vec(look.box->first), vec(look.box->second)};
   }
   if (look.color) {
     const bool legend = frame.color.legend;

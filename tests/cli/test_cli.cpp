@@ -121,12 +121,34 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   write(s);
   expectRejected("render " + dir.file("s.json"), {"s.json", "camera.fovy", "unknown key"});
   write(constantScene());
-  expectRejected("render " + dir.file("s.json") + " --set model.tau=-1", {"s.json", "model.tau"});
+  // A key `--set` gave is named as the user typed it, with the assignment.
+  expectRejected("render " + dir.file("s.json") + " --set model.tau=-1",
+                 {"s.json", "model.tau", "(from --set model.tau=-1)"});
   // A typo gets the key it was likely meant to be; a key like no other gets none.
   expectRejected("render " + dir.file("s.json") + " --set model.tua=2",
-                 {"model.tua", "unknown key (did you mean \"tau\"?)"});
+                 {"model.tua", "unknown key (did you mean \"tau\"?) (from --set model.tua=2)"});
   expectRejected("render " + dir.file("s.json") + " --set model.zebra=2",
-                 {"model.zebra", "unknown key"});
+                 {"model.zebra", "unknown key", "(from --set model.zebra=2)"});
+  expectRejected("sweep " + dir.file("s.json") +
+                     " --set camera.fov=500 --set-grid model.tau=1,2 -o " + dir.file("g.png"),
+                 {"camera.fov", "(from --set camera.fov=500)"});
+  // A framing box must be a box.
+  s = constantScene();
+  s["camera"] = {{"view", "iso"}, {"box", {{1, 1, 1}, {0, 0, 0}}}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"camera.box", "at least min"});
+  s["camera"] = {{"view", "iso"}, {"box", {{0, 0, 0}, {1, 1, 1}}}, {"frame", "extent"}};
+  write(s);
+  expectRejected("render " + dir.file("s.json"), {"camera.box", "not both"});
+  // An error elsewhere in the scene names no assignment.
+  s = constantScene();
+  s["camera"]["fovy"] = 30;
+  write(s);
+  std::string err;
+  EXPECT_EQ(runFieldray("render " + dir.file("s.json") + " --set model.tau=2 -o o.png", &err), 2);
+  EXPECT_NE(err.find("camera.fovy"), std::string::npos) << err;
+  EXPECT_EQ(err.find("--set"), std::string::npos) << err;
+  write(constantScene());
 }
 
 // Inputs that crashed, hung or exited 1 before: each is now exit 2 with one line.

@@ -98,6 +98,18 @@ TEST(AnimationLook, AFramingCameraFramesOneBoxForEveryFrame) {
       EXPECT_LE(look.box->first[a], own.view.framedLo[a]) << k;
       EXPECT_GE(look.box->second[a], own.view.framedHi[a]) << k;
     }
+    // The frame's own scene, as its metadata holds it, frames the same box when rendered alone.
+    json frameJson;
+    for (const auto& [key, value] : fixed.image.metadata)
+      if (key == "fieldray:scene") frameJson = json::parse(value);
+    ASSERT_TRUE(frameJson["camera"].contains("box")) << frameJson.dump();
+    const auto single = Session::fromJson(frameJson, dir.file("s.json"));
+    const Rendering again = single->render(single->parse(frameJson));
+    // (Its orbit angle is the animation's, not the scene's: compare the framing, not the eye.)
+    EXPECT_NEAR((again.view.camera.eye - again.view.camera.target).length(),
+                (fixed.view.camera.eye - fixed.view.camera.target).length(), 1e-9)
+        << k;
+    EXPECT_LT((again.view.camera.target - fixed.view.camera.target).length(), 1e-9) << k;
     alone.push_back((own.view.camera.eye - own.view.camera.target).length());
     held.push_back((fixed.view.camera.eye - fixed.view.camera.target).length());
   }
