@@ -97,7 +97,9 @@ TEST(VdbCheck, EveryTruncationAndByteChangeIsRefusedOrReadWhole) {
         bad[at] = char(change == 0x80u ? bad[at] ^ 0x80 : change);
         if (bad == good) continue;
         ++tried;
-        refused += !loads(dir, bad, false);
+        // Through the loader itself: a loader reading values another way than the check's
+        // replay (OpenVDB's delayed loading once) must meet these bytes too.
+        refused += !loads(dir, bad, true);
       }
     EXPECT_GT(refused, tried / 4);  // most changes are structural and refused
   }

@@ -35,16 +35,19 @@ std::string defaultGridName(openvdb::io::File& file) {
 
 namespace {
 
-/// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read).
-/// Either way its leaf values are left in the file until touched (OpenVDB's delayed loading):
-/// readTopology reads none, prepareGrid reads them all in parallel, each leaf's compressed
-/// buffer on its own (a serial read was 0.39 s of the sparse cloud's load, issue #30).
-openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr) {
+/// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
+/// or with its leaf values left in the file (delayLoad: the topology alone, for readTopology).
+/// Values are not read through delayed loading: a leaf whose compressed block does not decode
+/// (a damaged file the structure check passes: it decodes no value) leaves OpenVDB's buffer
+/// half loaded, and destroying the grid then corrupts the heap (found by fuzz_vdb). Loading
+/// the leaves in parallel that way was 0.14 s faster on the sparse cloud (issue #30).
+openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
+                                      bool delayLoad = false) {
   initializeOpenVdb();
   checkFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
-    file.open(/*delayLoad=*/true);
+    file.open(delayLoad);
     openvdb::GridBase::Ptr base;
     if (!desc.grid.empty()) {
       if (!file.hasGrid(desc.grid)) {
@@ -125,8 +128,7 @@ ValueSpan prepareTiles(openvdb::FloatTree& tree, float background, bool readsLea
   return span;
 }
 
-/// Every leaf read from the file (in parallel: each leaf's buffer is loaded on first touch),
-/// its inactive voxels set to the background, its active ones counted.
+/// Every leaf's inactive voxels set to the background, its active ones counted, in parallel.
 ValueSpan prepareLeaves(openvdb::FloatTree& tree, float background) {
   std::vector<openvdb::FloatTree::LeafNodeType*> leaves;
   leaves.reserve(tree.leafCount());
@@ -268,7 +270,7 @@ GridField loadDenseField(const FieldDesc& desc) {
 
 std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&]() -> std::optional<VdbTopology> {
-    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc);  // no leaf value is touched
+    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
         grid->activeVoxelCount() == 0)
       return std::nullopt;  // read whole (a level set becomes a fog volume first)
