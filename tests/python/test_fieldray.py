@@ -194,7 +194,9 @@ def test_bad_input_raises_the_cli_message_and_writes_nothing(tmp_path):
     cli = run_cli("render", scene_file, "-o", tmp_path / "x.png", "--set", "model.tau=-1",
                   check=False)
     assert cli.returncode == 2
-    assert cli.stderr.strip() == "fieldray: error: " + str(raised.value)
+    # The same message; the command line also names the assignment that gave the key.
+    assert cli.stderr.strip() == ("fieldray: error: " + str(raised.value) +
+                                  " (from --set model.tau=-1)")
     assert "model.tau" in str(raised.value) and str(scene_file) in str(raised.value)
     with pytest.raises(ValueError, match=r"<scene>: image.width"):
         fieldray.Scene({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
