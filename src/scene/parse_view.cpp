@@ -374,8 +374,10 @@ ColorDesc parseColor(const JsonNode& node) {
   return c;
 }
 
+nlohmann::json vec3Json(const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
 nlohmann::json placedCameraJson(const CameraDesc& c) {
-  const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  const auto& vec = vec3Json;
   return {{"projection", c.projection == Projection::Orthographic ? "orthographic" : "perspective"},
           {"eye", vec(c.eye)},
           {"target", vec(c.target)},

@@ -7,6 +7,7 @@
 #include "fieldray/color/auto_look.h"
 #include "fieldray/color/color_map.h"
 #include "fieldray/scene/animation.h"
+#include "fieldray/scene/scene_parse.h"
 #include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 
@@ -112,8 +113,7 @@ SceneDesc applyAnimationLook(const AnimationLook& look, SceneDesc frame) {
     if (!camera.is_object()) camera = nlohmann::json::object();
     if (!camera.contains("view")) camera["view"] = "auto";
     camera.erase("frame");
-    const auto vec = [](const Vec3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
-    camera["box"] = {vec(look.box->first), vec(look.box->second)};
+    camera["box"] = {vec3Json(look.box->first), vec3Json(look.box->second)};
   }
   if (look.color) {
     const bool legend = frame.color.legend;

@@ -59,8 +59,6 @@ void checkPatch(const json& patch, const std::string& file, bool colorOnly) {
   }
 }
 
-json vec(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
 /// The page's colour block: every key spelled out, so its controls have something to show
 /// until an automatic look ("look": "auto") is replaced by the one the first frame chose.
 json pageColor(const ColorDesc& c) {
@@ -281,10 +279,10 @@ json ViewSession::info() const {
     for (const auto& [v, rho] : desc.field.transfer) out["transfer"].push_back({v, rho});
   }
   const double s = data_->fitScale;
-  out["extent"] = {{"fitted", {vec(data_->extentMin), vec(data_->extentMax)}},
+  out["extent"] = {{"fitted", {vec3Json(data_->extentMin), vec3Json(data_->extentMax)}},
                    {"data",
-                    {vec(data_->extentMin / s + data_->fitCentre),
-                     vec(data_->extentMax / s + data_->fitCentre)}}};
+                    {vec3Json(data_->extentMin / s + data_->fitCentre),
+                     vec3Json(data_->extentMax / s + data_->fitCentre)}}};
   return out;
 }
 

@@ -61,6 +61,8 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file);
 /// A camera as a placed `camera` block (the inverse of its parsing): projection, eye, target,
 /// up, fov, height and zoom, each spelled out.
 nlohmann::json placedCameraJson(const CameraDesc& camera);
+/// A point or vector as the scene writes it: [x, y, z].
+nlohmann::json vec3Json(const Vec3d& v);
 
 /// Parses a `color` block alone (also used by `fieldray color` on saved metadata).
 ColorDesc parseColor(const JsonNode& node);

@@ -67,14 +67,7 @@ class Reader {
   }
   void read(void* out, std::int64_t bytes, const char* what) {
     need(bytes, what);
-    char* to = static_cast<char*>(out);
-    while (bytes > 0) {
-      const std::int64_t n = std::min(bytes, buffered(what));
-      std::copy_n(chunk_.data() + (pos_ - chunkStart_), n, to);
-      to += n;
-      pos_ += n;
-      bytes -= n;
-    }
+    copyOut(static_cast<char*>(out), bytes, what);
   }
   template <class T>
   T value(const char* what) {
@@ -94,15 +87,24 @@ class Reader {
   /// Up to `bytes` of the file from the position on (past the limit too), unconsumed.
   std::string peek(std::int64_t bytes) {
     std::string s(std::size_t(std::max<std::int64_t>(0, std::min(bytes, size_ - pos_))), '\0');
-    const std::int64_t start = pos_, end = end_;
-    end_ = size_;
-    read(s.data(), std::int64_t(s.size()), "bytes");
+    const std::int64_t start = pos_;
+    copyOut(s.data(), std::int64_t(s.size()), "bytes");
     pos_ = start;
-    end_ = end;
     return s;
   }
 
  private:
+  /// Copies `bytes` from the position on (within the file) and moves past them.
+  void copyOut(char* to, std::int64_t bytes, const char* what) {
+    while (bytes > 0) {
+      const std::int64_t n = std::min(bytes, buffered(what));
+      std::copy_n(chunk_.data() + (pos_ - chunkStart_), n, to);
+      to += n;
+      pos_ += n;
+      bytes -= n;
+    }
+  }
+
   /// Bytes of the chunk from the position on, reading the chunk that starts there if none.
   std::int64_t buffered(const char* what) {
     if (pos_ < chunkStart_ || pos_ >= chunkStart_ + chunkLength_) {
