@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <set>
 #include <tuple>
@@ -234,6 +235,60 @@ TEST(SparseVdb, WithoutAGridNameTheDensityOrTheFirstNonEmptyGridIsRead) {
   EXPECT_EQ(test::runFieldray("render " + cache + " -q --size 32x24 -o " + dir.file("q.png"), &err),
             0)
       << err;
+}
+
+// Nodes at the ends of the 32-bit index range, under a small recorded extent (fieldray:extent
+// metadata its leaves do not keep, as an input of the VDB fuzzer had): refused with exit 2 in
+// both storages and by info, where the walk's box and the dilation once overflowed (a
+// sanitizer finding; the sanitizer pass runs this test too).
+TEST(SparseVdb, NodesBeyondTheIndexRangeAreRefused) {
+  TempDir dir;
+  const int far = std::numeric_limits<int>::max() - 2, near = std::numeric_limits<int>::min() + 1;
+  const int kEdge = (1 << 23) - 1;
+  for (const openvdb::Coord& voxel :
+       {openvdb::Coord(far, 0, 0), openvdb::Coord(0, near, 0), openvdb::Coord(3, 4, far)}) {
+    auto grid = blobGrid();
+    grid->tree().setValue(voxel, 0.5f);
+    grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(openvdb::Vec3i(-20, -20, -20)));
+    grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(openvdb::Vec3i(20, 20, 20)));
+    const std::string file = writeGrid(dir, "far.vdb", grid);
+    for (const std::string storage : {"sparse", "dense"}) {
+      json scene = vdbScene(file);
+      scene["field"]["storage"] = storage;
+      test::writeText(dir.file("scene.json"), scene.dump());
+      std::string err;
+      const int rc = test::runFieldray(
+          "render " + dir.file("scene.json") + " -o " + dir.file("far.png"), &err);
+      EXPECT_EQ(rc, 2) << storage << " " << voxel << ": " << err;
+      EXPECT_NE(err.find("far.vdb: field.grid: grid \"density\" has nodes beyond index "
+                         "coordinate ±8388608"),
+                std::string::npos)
+          << err;
+    }
+    std::string err;
+    EXPECT_EQ(test::runFieldray("info " + file, &err), 2) << err;
+  }
+  // A recorded extent beyond the range is refused too; a grid just inside it is read.
+  auto grid = blobGrid();
+  grid->insertMeta("fieldray:extent_min", openvdb::Vec3IMetadata(openvdb::Vec3i(-20, -20, far)));
+  grid->insertMeta("fieldray:extent_max", openvdb::Vec3IMetadata(openvdb::Vec3i(20, 20, far)));
+  test::writeText(dir.file("scene.json"), vdbScene(writeGrid(dir, "far.vdb", grid)).dump());
+  std::string err;
+  EXPECT_EQ(
+      test::runFieldray("render " + dir.file("scene.json") + " -o " + dir.file("far.png"), &err),
+      2);
+  EXPECT_NE(err.find("fieldray:extent metadata beyond index coordinate"), std::string::npos) << err;
+  // The last voxels the sparse sampler reaches: the extent, grown by a voxel, must end below
+  // 2^23, where its leaf keys end.
+  for (const int x : {kEdge - 1, kEdge}) {
+    grid = blobGrid();
+    grid->tree().setValue(openvdb::Coord(x, 0, 0), 0.5f);
+    test::writeText(dir.file("scene.json"), vdbScene(writeGrid(dir, "edge.vdb", grid)).dump());
+    EXPECT_EQ(
+        test::runFieldray("render " + dir.file("scene.json") + " -o " + dir.file("edge.png"), &err),
+        x == kEdge ? 2 : 0)
+        << x << ": " << err;
+  }
 }
 
 }  // namespace

@@ -33,7 +33,50 @@ std::string defaultGridName(openvdb::io::File& file) {
   return firstActive.empty() ? first : firstActive;
 }
 
+void checkIndexRange(const openvdb::GridBase& base, const std::string& file,
+                     const std::string& jsonPath) {
+  const auto* grid = dynamic_cast<const openvdb::FloatGrid*>(&base);
+  if (!grid) return;
+  const auto& root = grid->tree().root();
+  using Child = openvdb::FloatTree::RootNodeType::ChildNodeType;
+  auto inside = [](const openvdb::Coord& origin) {  // a root child's or tile's whole cube
+    for (int a = 0; a < 3; ++a)
+      if (origin[a] < -kIndexLimit || origin[a] > kIndexLimit - int(Child::DIM)) return false;
+    return true;
+  };
+  bool ok = true;
+  for (auto child = root.cbeginChildOn(); child && ok; ++child) ok = inside(child->origin());
+  for (auto tile = root.cbeginValueOn(); tile && ok; ++tile) ok = inside(tile.getCoord());
+  if (!ok)
+    throw InputError(file, jsonPath,
+                     "grid \"" + grid->getName() + "\" has nodes beyond index coordinate ±" +
+                         std::to_string(kIndexLimit) + ", which fieldray does not read");
+}
+
 namespace {
+
+/// The index box of the samples a field spans: the support of the trilinear field, the active
+/// voxels' box grown by one voxel on every side, where interpolation reaches the background.
+/// A grid written by `fieldray convert` records its source's extent instead (within
+/// kIndexLimit, and not empty).
+openvdb::CoordBBox fieldExtent(const openvdb::FloatGrid& grid, const FieldDesc& desc) {
+  openvdb::CoordBBox extent = grid.evalActiveVoxelBoundingBox();
+  extent.expand(1);  // no overflow: the nodes are within kIndexLimit (checkIndexRange)
+  const auto extentMin = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
+  const auto extentMax = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
+  if (!extentMin || !extentMax) return extent;
+  extent =
+      openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(std::int64_t(extent.min()[a])) > kIndexLimit ||
+        std::abs(std::int64_t(extent.max()[a])) > kIndexLimit)
+      throw InputError(
+          desc.file, desc.path + ".grid",
+          "fieldray:extent metadata beyond index coordinate ±" + std::to_string(kIndexLimit));
+  if (extent.empty())
+    throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
+  return extent;
+}
 
 /// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
 /// or with its leaf values left in the file (delayLoad: the topology alone, for readTopology).
@@ -70,6 +113,7 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBox
       throw InputError(
           desc.file, desc.path + ".grid",
           "grid \"" + base->getName() + "\" holds " + base->valueType() + ", not float");
+    checkIndexRange(*grid, desc.file, desc.path + ".grid");
     return grid;
   } catch (const openvdb::Exception& e) {
     throw InputError(desc.file, desc.path + ".file", std::string("cannot read VDB: ") + e.what());
@@ -205,19 +249,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip
     throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
   if (tiles.nonFinite || leaves.nonFinite) replaceNonFinite(grid.tree(), p.lo, p.hi);
 
-  // The extent is the support of the trilinear field: the active voxels' box grown by one
-  // voxel on every side, where interpolation reaches the background. A grid written by
-  // `fieldray convert` records its source's extent instead.
-  p.extent = grid.evalActiveVoxelBoundingBox();
-  p.extent.expand(1);
-  const auto extentMin = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
-  const auto extentMax = grid.getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
-  if (extentMin && extentMax) {
-    p.extent =
-        openvdb::CoordBBox(openvdb::Coord(extentMin->value()), openvdb::Coord(extentMax->value()));
-    if (p.extent.empty())
-      throw InputError(desc.file, desc.path + ".grid", "fieldray:extent metadata is empty");
-  }
+  p.extent = fieldExtent(grid, desc);
 
   // A grid from `fieldray convert` records its source's range: the default normalisation then
   // matches the source's (whose inactive zeros count towards its min).
@@ -275,13 +307,7 @@ std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
         grid->activeVoxelCount() == 0)
       return std::nullopt;  // read whole (a level set becomes a fog volume first)
     VdbTopology t;
-    openvdb::CoordBBox extent = grid->evalActiveVoxelBoundingBox();
-    extent.expand(1);
-    const auto extentMin = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_min");
-    const auto extentMax = grid->getMetadata<openvdb::Vec3IMetadata>("fieldray:extent_max");
-    if (extentMin && extentMax)
-      extent = openvdb::CoordBBox(openvdb::Coord(extentMin->value()),
-                                  openvdb::Coord(extentMax->value()));
+    const openvdb::CoordBBox extent = fieldExtent(*grid, desc);
     t.extentMin = toVec3d(extent.min());
     t.extentMax = toVec3d(extent.max());
     const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();

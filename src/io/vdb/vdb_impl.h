@@ -19,6 +19,18 @@ void initializeOpenVdb();
 /// checkVdbFile (vdb_check.h).
 void checkFile(const std::string& file, const std::string& jsonPath);
 
+/// Index coordinates fieldray reads: every node of a tree, and a recorded extent, lie within
+/// [−2^23, 2^23). Beyond it the coordinate arithmetic of the walk and the samplers (the
+/// dilation's neighbour leaves, the walk box's end, the sampler's leaf keys, an extent's size)
+/// could overflow 32 bits; 2^23 voxels of 1 mm are 8 km, and LeafSamples packs 24 bits.
+constexpr int kIndexLimit = 1 << 23;
+
+/// Refuses (InputError at jsonPath) a float grid with a node outside kIndexLimit: a leaf
+/// need hold no active voxel to be walked and sampled, so the root's children and active
+/// tiles are checked, not the active box. A grid of another type passes.
+void checkIndexRange(const openvdb::GridBase& grid, const std::string& file,
+                     const std::string& jsonPath);
+
 /// The grid a field without `grid` reads from an open file (vdb_field.cpp): "density" when
 /// the file has a float grid of that name, else the first float grid with active voxels, else
 /// the first float grid; "" when there is none.

@@ -40,6 +40,7 @@ void describeFile(const std::string& path, std::string& text) {
         continue;
       }
       openvdb::GridBase::Ptr grid = file.readGrid(*it);
+      checkIndexRange(*grid, path, "");  // the box and its dims below must not overflow
       const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
       const openvdb::Vec3d voxel = grid->voxelSize();
       out << "grid \"" << grid->getName() << "\"\n"
