@@ -25,13 +25,19 @@ ChannelDesc propertyChannel(Property p, double lo, double hi) {
   return ch;
 }
 
-ChannelDesc autoHue(const PropertyImage& image) {
+/// Where the sequential map starts: 0.3 of the way up inferno is a purple of luminance 0.18,
+/// not its black, so the thinnest covered parts keep a colour (0.25 left the head scan's
+/// median luminance at 0.16, near the quick-look bar of 0.15).
+constexpr double kSequentialStart = 0.3;
+
+ChannelDesc autoHue(const PropertyImage& image, bool diverging) {
   const std::vector<float> m = coveredSorted(image.M, image);
   const double lo = nearestRankPercentile(m, 1), hi = nearestRankPercentile(m, 99);
-  // A flat peak (a uniform fog) sits at the map's neutral middle: no variation, no colour.
-  if (!(hi > lo)) return propertyChannel(Property::M, lo - 1, lo + 1);
-  ChannelDesc ch = propertyChannel(Property::M, lo, hi);
-  ch.logScale = lo > 0 && hi / lo >= 1000;
+  ChannelDesc ch = hi > lo ? propertyChannel(Property::M, lo, hi)
+                           // A flat peak (a uniform fog) sits at the map's middle: no variation.
+                           : propertyChannel(Property::M, lo - 1, lo + 1);
+  ch.logScale = hi > lo && lo > 0 && hi / lo >= 1000;
+  if (!diverging) ch.to = {kSequentialStart, 1};
   return ch;
 }
 
@@ -62,18 +68,27 @@ ChannelDesc autoValue(const PropertyImage& image) {
 
 }  // namespace
 
-ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image) {
+bool signedField(const LegendUnits& units) {
+  return !units.transfer && units.fieldLo < 0 && units.fieldHi > 0;
+}
+
+ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image,
+                      const LegendUnits& units) {
   if (color.look != ColorDesc::Look::Auto) return color;
   ColorDesc c = color;
+  // A map the scene gives decides which kind it is; the hue's start follows it.
+  const NamedMap map = c.given.map          ? c.map
+                       : signedField(units) ? NamedMap::Coolwarm
+                                            : NamedMap::Inferno;
+  const bool diverging =
+      map == NamedMap::Coolwarm || map == NamedMap::Hsv || map == NamedMap::Turbo;
   const bool covered = std::any_of(image.A.begin(), image.A.end(), [](float a) { return a > 0; });
   if (covered) {
-    if (!c.given.hue) c.hue = autoHue(image);
+    if (!c.given.hue) c.hue = autoHue(image, diverging);
     if (!c.given.saturation) c.saturation = autoSaturation(image);
     if (!c.given.value) c.value = autoValue(image);
-    if (!c.given.map) c.map = NamedMap::Coolwarm;
-  } else if (!c.given.map) {
-    c.map = NamedMap::Coolwarm;  // nothing to choose from: the paper's channels
-  }
+  }  // else nothing to choose from: the paper's channels
+  c.map = map;
   c.given = {true, true, true, true};
   return c;
 }

@@ -82,7 +82,7 @@ std::string rangeText(double lo, double hi) { return numberText(lo) + " " + numb
 std::vector<float> colorize(const ColorDesc& given, Mode mode, const XrayDesc& xray,
                             const PropertyImage& properties, ColorRanges& ranges,
                             const LegendUnits& units, ColorDesc* used) {
-  const ColorDesc color = resolveLook(given, properties);
+  const ColorDesc color = resolveLook(given, properties, units);
   if (used) *used = color;
   ranges = resolveColorRanges(color, properties);
   if (mode == Mode::Xray) {

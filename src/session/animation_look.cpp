@@ -40,8 +40,8 @@ bool keysDriveTheColour(const AnimationDesc& animation) {
 }
 
 /// `color` with each property channel's range fixed at the one it resolves to over `pool`.
-ColorDesc fixedOver(const ColorDesc& given, const PropertyImage& pool) {
-  ColorDesc color = resolveLook(given, pool);
+ColorDesc fixedOver(const ColorDesc& given, const PropertyImage& pool, const LegendUnits& units) {
+  ColorDesc color = resolveLook(given, pool, units);
   const ColorRanges ranges = resolveColorRanges(color, pool);
   const std::pair<ChannelDesc*, const ValueRange*> channels[] = {
       {&color.hue, &ranges.hue},
@@ -76,6 +76,7 @@ AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
   if (desc.camera.given && !fixColour) return look;
   const auto t0 = std::chrono::steady_clock::now();
   PropertyImage pool;
+  LegendUnits units;  // the last frame sampled: the first
   std::vector<int> frames = lookSampleFrames(desc.animation.frames);
   std::reverse(frames.begin(), frames.end());
   for (int k : frames) {
@@ -96,8 +97,9 @@ AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
       }
     }
     if (fixColour) appendRows(pool, propertiesOfImage(r.image, desc.file));
+    if (fixColour) units = legendUnitsOf(*session.data(frame), r.view);  // the data just used
   }
-  if (fixColour) look.color = fixedOver(desc.color, pool);
+  if (fixColour) look.color = fixedOver(desc.color, pool, units);
   look.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return look;
 }

@@ -204,24 +204,13 @@ unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
   });
 }
 
-namespace {
-/// What the legend labels M, D and C in (colorize.h).
-LegendUnits legendUnits(const RenderContext& context) {
-  LegendUnits units;
-  units.fieldLo = context.view.normalization.lo;
-  units.fieldHi = context.view.normalization.hi();
-  units.transfer = context.view.normalization.isTransfer();
-  units.worldPerFitted = 1 / context.data.fitScale;
-  return units;
-}
-}  // namespace
-
 std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film& film,
                                              PropertyImage& properties, ColorRanges& ranges,
                                              ColorDesc* used) const {
   properties = propertiesFromFilm(film);
   const View& view = context.view;
-  return colorize(view.color, view.mode, view.xray, properties, ranges, legendUnits(context), used);
+  return colorize(view.color, view.mode, view.xray, properties, ranges,
+                  legendUnitsOf(context.data, context.view), used);
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,
@@ -232,7 +221,8 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   image.rgb = colour(context, film, properties, ranges, &used);
   addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
-                    legendUnits(context), context.view.image.width, context.view.image.height);
+                    legendUnitsOf(context.data, context.view), context.view.image.width,
+                    context.view.image.height);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,
                                   &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,

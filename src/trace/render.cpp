@@ -135,6 +135,15 @@ PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, R
   return propertiesFromFilm(film);
 }
 
+LegendUnits legendUnitsOf(const SceneData& data, const View& view) {
+  LegendUnits units;
+  units.fieldLo = view.normalization.lo;
+  units.fieldHi = view.normalization.hi();
+  units.transfer = view.normalization.isTransfer();
+  units.worldPerFitted = 1 / data.fitScale;
+  return units;
+}
+
 const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name) {
   for (const auto& [channel, values] : image.channels)
     if (channel == name) return &values;

@@ -306,12 +306,13 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
         frame.channels.push_back(surface[c]);
       }
     }
+    const LegendUnits units = legendUnitsOf(saved_->kept, desc);
     frame.header = {{"width", p.width},
                     {"height", p.height},
                     {"mode", modeName(desc.mode)},
-                    {"units", unitsJson(legendUnitsOf(saved_->kept, desc))}};
+                    {"units", unitsJson(units)}};
     if (desc.color.look == ColorDesc::Look::Auto)
-      frame.header["color"] = colorToJson(resolveLook(desc.color, p));
+      frame.header["color"] = colorToJson(resolveLook(desc.color, p, units));
   } else {
     View view = makeView(*data_, desc);
     checkRequestWork(*data_, view, file_);
@@ -320,6 +321,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     // Threshold and slice images are shaded by the server; the page shows their RGB as is.
     // The emitter's and the x-ray's colour is the page's: their film is all it needs.
     const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
+    const LegendUnits units = legendUnitsOf(*data_, view);
     RenderedImage image;
     json lookColor;  // an automatic look, as chosen for this frame
     if (serverColour) {
@@ -328,7 +330,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
       Film film = renderFilm(*data_, view, *makeEmitterIntegrator(), progress);
       const PropertyImage p = propertiesFromFilm(film);
       if (view.color.look == ColorDesc::Look::Auto)
-        lookColor = colorToJson(resolveLook(view.color, p));
+        lookColor = colorToJson(resolveLook(view.color, p, units));
       image.width = p.width;
       image.height = p.height;
       for (const NamedChannel& c : propertyChannels(p))
@@ -353,11 +355,6 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     frameWarnings.insert(frameWarnings.end(), view.warnings.begin(), view.warnings.end());
     if (!empty.empty()) frameWarnings.push_back(empty);
     for (const auto& values : frame.owned) frame.channels.push_back(&values);
-    LegendUnits units;
-    units.fieldLo = view.normalization.lo;
-    units.fieldHi = view.normalization.hi();
-    units.transfer = view.normalization.isTransfer();
-    units.worldPerFitted = 1 / data_->fitScale;
     frame.header = {{"width", image.width},        {"height", image.height},
                     {"mode", modeName(view.mode)}, {"camera", placedCameraJson(view.camera)},
                     {"units", unitsJson(units)},   {"warnings", frameWarnings}};

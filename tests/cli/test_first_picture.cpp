@@ -30,12 +30,13 @@ PictureMetrics quickLook(const std::string& file, RenderedImage* out = nullptr) 
   return m;
 }
 
-/// The colour half of the bar, which the automatic look meets: bright enough, little blown out,
-/// no false-colour patches. The framing half (coverage >= 10 %, span >= 75 %, contrast >= 0.25)
-/// is printed, not asserted: framing on where the emitter is visible brought smoke from 3.7 %
-/// to 7.5 % coverage, but a tall plume in a landscape frame stays below the bar.
+/// The colour half of the bar, which the automatic look meets: bright enough, contrasted (the
+/// sequential map for fields of one sign: cool-warm's dark warm end held smoke, the iron
+/// protein and the blobs at 0.05–0.14), little blown out, no false-colour patches. The framing
+/// half (coverage >= 10 %, span >= 75 %) is printed, not asserted.
 void expectKept(const PictureMetrics& m, const std::string& what) {
   EXPECT_GE(m.medianLuminance, 0.15) << what;
+  EXPECT_GE(m.contrast, 0.25) << what;
   EXPECT_LE(m.blownOut, 0.10) << what;
   EXPECT_LE(m.patches, 0.02) << what;
   std::printf("%-28s coverage %.3f span %.3f median %.3f contrast %.3f blown %.3f patches %.4f\n",

@@ -19,6 +19,14 @@ using json = nlohmann::json;
 
 using test::color;
 
+/// What ρ stands for: a field of one sign (a density), or of both (seismic amplitudes).
+LegendUnits oneSigned() { return LegendUnits{}; }
+LegendUnits bothSigns() {
+  LegendUnits u;
+  u.fieldLo = -3, u.fieldHi = 5;
+  return u;
+}
+
 /// 100 × 1 pixels: M = k/100, I = (k/100)^4 (thin for most), C two plateaus, D jumping.
 PropertyImage ramp() {
   PropertyImage p(100, 1);
@@ -38,13 +46,25 @@ TEST(AutoLook, ASceneWithoutAColourBlockChoosesFromTheProperties) {
           R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0], "charge": 1}], "box": [[-1, -1, -1], [1, 1, 1]]}})"),
       "s.json");
   ASSERT_EQ(desc.color.look, ColorDesc::Look::Auto);
-  const ColorDesc c = resolveLook(desc.color, ramp());
-  // Hue: M over its 1st..99th percentile of the 99 covered pixels (nearest rank).
+  const ColorDesc c = resolveLook(desc.color, ramp(), oneSigned());
+  // Hue: M over its 1st..99th percentile of the 99 covered pixels (nearest rank), through the
+  // sequential inferno from a quarter of the way up, for a field of one sign.
   EXPECT_EQ(c.hue.property, Property::M);
   EXPECT_NEAR(c.hue.range.lo, 0.02, 1e-6);
   EXPECT_NEAR(c.hue.range.hi, 0.98, 1e-6);
   EXPECT_FALSE(c.hue.logScale);
-  EXPECT_EQ(c.map, NamedMap::Coolwarm);
+  EXPECT_EQ(c.map, NamedMap::Inferno);
+  EXPECT_EQ(c.hue.to.lo, 0.3);
+  EXPECT_EQ(c.hue.to.hi, 1);
+  // A field of both signs gets the diverging cool-warm over its whole length; a transfer
+  // function's output (labelled as ρ) is of one sign whatever the raw values.
+  const ColorDesc signedLook = resolveLook(desc.color, ramp(), bothSigns());
+  EXPECT_EQ(signedLook.map, NamedMap::Coolwarm);
+  EXPECT_EQ(signedLook.hue.to.lo, 0);
+  EXPECT_EQ(signedLook.hue.range.lo, c.hue.range.lo);
+  LegendUnits transfer = bothSigns();
+  transfer.transfer = true;
+  EXPECT_EQ(resolveLook(desc.color, ramp(), transfer).map, NamedMap::Inferno);
   // Saturation from the centroid, which varies smoothly, never from the jumping D.
   EXPECT_EQ(c.saturation.property, Property::C);
   EXPECT_EQ(c.saturation.to.hi, 0.5);
@@ -67,6 +87,11 @@ TEST(AutoLook, ItsWrittenChoiceReproducesThePicture) {
   const ColorDesc written = color(colorToJson(used));
   const auto again = colorize(written, Mode::Emitter, {}, p, writtenRanges);
   EXPECT_EQ(chosen, again);
+  // Whatever the field's sign: the written block names its map and hue range.
+  const auto signedChosen =
+      colorize(color("auto"), Mode::Emitter, {}, p, autoRanges, bothSigns(), &used);
+  EXPECT_EQ(colorize(color(colorToJson(used)), Mode::Emitter, {}, p, writtenRanges, oneSigned()),
+            signedChosen);
   // And the saturation never jumps between neighbours as S ← D does in the paper's look.
   ColorRanges paperRanges;
   const auto paper = colorize(color("paper"), Mode::Emitter, {}, p, paperRanges);
@@ -87,14 +112,18 @@ TEST(AutoLook, ItsWrittenChoiceReproducesThePicture) {
 
 TEST(AutoLook, GivenKeysAreKeptAndThePaperLookIsOneNameAway) {
   const ColorDesc c =
-      resolveLook(color({{"look", "auto"}, {"map", "magma"}, {"value", "A"}}), ramp());
-  EXPECT_EQ(c.map, NamedMap::Magma);
+      resolveLook(color({{"look", "auto"}, {"map", "magma"}, {"value", "A"}}), ramp(), bothSigns());
+  EXPECT_EQ(c.map, NamedMap::Magma);  // a given map wins over the field's sign
+  EXPECT_EQ(c.hue.to.lo, 0.3);        // and, sequential, starts above its black
+  EXPECT_EQ(
+      resolveLook(color({{"look", "auto"}, {"map", "coolwarm"}}), ramp(), oneSigned()).hue.to.lo,
+      0);
   EXPECT_EQ(c.value.property, Property::A);
   EXPECT_EQ(c.value.rangeMode, ChannelDesc::RangeMode::Image);
   EXPECT_EQ(c.saturation.property, Property::C);  // chosen
   // "paper", and an object block without "look", are the paper's mapping exactly.
   for (const ColorDesc& paper : {color("paper"), color(json::object())}) {
-    const ColorDesc r = resolveLook(paper, ramp());
+    const ColorDesc r = resolveLook(paper, ramp(), oneSigned());
     EXPECT_EQ(r.hue.property, Property::M);
     EXPECT_EQ(r.saturation.property, Property::D);
     EXPECT_EQ(r.value.property, Property::I);
@@ -103,18 +132,22 @@ TEST(AutoLook, GivenKeysAreKeptAndThePaperLookIsOneNameAway) {
   }
 }
 
-TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheNeutralMiddle) {
+TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheMapsMiddle) {
   PropertyImage p = ramp();
   for (int k = 0; k < 100; ++k) p.M[k] = float(std::pow(10.0, -6 + 6 * k / 99.0));
-  EXPECT_TRUE(resolveLook(color("auto"), p).hue.logScale);
+  EXPECT_TRUE(resolveLook(color("auto"), p, oneSigned()).hue.logScale);
   for (float& m : p.M) m = 0.7f;
-  const ColorDesc flat = resolveLook(color("auto"), p);
+  // The flat peak normalises to the middle of the hue's stretch: inferno's 0.65 for a field
+  // of one sign; cool-warm's grey for one of both, which stays grey whatever the saturation.
+  const ColorDesc sequential = resolveLook(color("auto"), p, oneSigned());
+  EXPECT_EQ(sequential.hue.range.lo, 0.7f - 1);  // 0.7 is x̂ = 1/2
+  EXPECT_NEAR(shapedValue(sequential.hue, 0.5), 0.65, 1e-12);
+  const ColorDesc flat = resolveLook(color("auto"), p, bothSigns());
   ColorRanges ranges;
-  const auto rgb = colorize(flat, Mode::Emitter, {}, p, ranges);
+  const auto rgb = colorize(flat, Mode::Emitter, {}, p, ranges, bothSigns());
   float middle[3];
   sampleNamedMap(NamedMap::Coolwarm, 0.5, middle);
   const double v = shapedValue(flat.value, p.I[50] / flat.value.range.hi);
-  // The grey middle of cool-warm stays grey whatever the saturation.
   EXPECT_NEAR(rgb[3 * 50 + 0], v * middle[0], 1e-3);
 }
 

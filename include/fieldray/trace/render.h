@@ -18,6 +18,8 @@
 
 namespace fieldray {
 
+struct LegendUnits;
+
 class TileIntegrator;
 
 /// Work done by a render.
@@ -74,6 +76,10 @@ RenderedImage developPartials(const SceneData& data, const View& view,
 RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, const OwnedSlab& slab);
 
 /// A rendered image's channel by name, or null.
+/// What ρ and the lengths of a render of `view` stand for (colorize.h): the legend's units, and
+/// the field's sign for the automatic look.
+LegendUnits legendUnitsOf(const SceneData& data, const View& view);
+
 const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name);
 
 /// The properties M, D, I, C, A (with the surface and attribute channels) of an emitter or
