@@ -150,43 +150,33 @@ class PartType {
   MPI_Datatype type_;
 };
 
-/// Threshold and slice modes: every rank's own hit per pixel (the first owned crossing; a plane
-/// point in its slab); rank 0 keeps the nearest hit (its colour and channels) per pixel.
-/// visibleBox (scene/view.h) for ranks that each hold a slab of the data: every rank traces its
-/// part of the three looks, rank 0 composites each look's pixels as it does the image's and
-/// finds the box, and every rank frames that box, so the camera is the single process's.
-VisibleBoxFn distributedVisibleBox(const MpiSession& mpi, const SceneData& data,
-                                   const OwnedSlab& slab) {
-  return [&mpi, &data, slab](const View& view, Vec3d& lo, Vec3d& hi) {
-    const std::array<View, 3> looks = visibilityLooks(view, lo, hi);
+/// The framing looks' opacity (OpacityFn, scene/view.h) for ranks that each hold a slab of the
+/// data: every rank traces its part of a look, rank 0 composites each pixel as it does the
+/// image's, and every rank gets the result, so every rank frames as the single process does.
+OpacityFn distributedOpacity(const MpiSession& mpi, const SceneData& data, const OwnedSlab& slab) {
+  return [&mpi, &data, slab](const View& look) {
     const PartType<RayPartial> partType;
-    std::array<std::vector<float>, 3> A;
-    for (int a = 0; a < 3; ++a) {
-      std::vector<RayPartial> mine = renderPartials(data, looks[a], slab);
-      const std::size_t pixels = mine.size();
-      std::vector<RayPartial> all(mpi.rank() == 0 ? pixels * std::size_t(mpi.size()) : 0);
-      MPI_Gather(mine.data(), int(pixels), partType.get(), all.data(), int(pixels), partType.get(),
-                 0, MPI_COMM_WORLD);
-      if (mpi.rank() != 0) continue;
-      A[a].resize(pixels);
+    std::vector<RayPartial> mine = renderPartials(data, look, slab);
+    const std::size_t pixels = mine.size();
+    std::vector<RayPartial> all(mpi.rank() == 0 ? pixels * std::size_t(mpi.size()) : 0);
+    MPI_Gather(mine.data(), int(pixels), partType.get(), all.data(), int(pixels), partType.get(), 0,
+               MPI_COMM_WORLD);
+    std::vector<float> A(pixels);
+    if (mpi.rank() == 0) {
       std::vector<RayPartial> ray(std::size_t(mpi.size()));
       for (std::size_t i = 0; i < pixels; ++i) {
         for (int r = 0; r < mpi.size(); ++r) ray[std::size_t(r)] = all[std::size_t(r) * pixels + i];
-        const RayPartial whole = compositeByEntry(ray.data(), mpi.size(), view.model.tau);
-        A[a][i] = float(finishPartial(whole, view.model.tau, view.phase.enabled()).A);
+        const RayPartial whole = compositeByEntry(ray.data(), mpi.size(), look.model.tau);
+        A[i] = float(finishPartial(whole, look.model.tau, look.phase.enabled()).A);
       }
     }
-    double box[6] = {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()};
-    if (mpi.rank() == 0) {
-      boxFromLooks(looks, A, lo, hi);
-      for (int k = 0; k < 3; ++k) box[k] = lo[k], box[3 + k] = hi[k];
-    }
-    MPI_Bcast(box, 6, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    lo = Vec3d(box[0], box[1], box[2]);
-    hi = Vec3d(box[3], box[4], box[5]);
+    MPI_Bcast(A.data(), int(pixels), MPI_FLOAT, 0, MPI_COMM_WORLD);
+    return A;
   };
 }
 
+/// Threshold and slice modes: every rank's own hit per pixel (the first owned crossing; a plane
+/// point in its slab); rank 0 keeps the nearest hit (its colour and channels) per pixel.
 int renderNearestHitFrame(const MpiSession& mpi, Stages& stages,
                           const std::shared_ptr<const SceneData>& data, const View& view,
                           const Decomposition& decomposition,
@@ -318,8 +308,8 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
     viewDesc.field.range = ValueRange{global[0], -global[1]};
   }
   status = stages.run([&] {
-    view = makeView(*data, viewDesc,
-                    distributedVisibleBox(mpi, *data, decomposition.slab(mpi.rank())));
+    view =
+        makeView(*data, viewDesc, distributedOpacity(mpi, *data, decomposition.slab(mpi.rank())));
     warnings.insert(warnings.end(), view.warnings.begin(), view.warnings.end());
     if (mpi.rank() == 0)
       for (const std::string& w : warnings)

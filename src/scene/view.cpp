@@ -1,5 +1,6 @@
 #include "fieldray/scene/view.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fieldray/color/colorize.h"
@@ -94,19 +95,99 @@ void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector
   lo = boxLo, hi = boxHi;
 }
 
-void visibleBox(const SceneData& data, const View& view, Vec3d& lo, Vec3d& hi,
-                const ProgressFn& progress) {
-  const std::array<View, 3> looks = visibilityLooks(view, lo, hi);
-  const auto integrator = makeEmitterIntegrator();
+std::vector<float> renderOpacity(const SceneData& data, const View& look,
+                                 const ProgressFn& progress) {
   const ProgressFn atStart = [&](double) {
     if (progress) progress(0);
   };
+  return renderFilm(data, look, *makeEmitterIntegrator(), atStart).take("A");
+}
+
+void visibleBox(const View& view, Vec3d& lo, Vec3d& hi, const OpacityFn& opacity) {
+  const std::array<View, 3> looks = visibilityLooks(view, lo, hi);
   std::array<std::vector<float>, 3> A;
-  for (int a = 0; a < 3; ++a) A[a] = renderFilm(data, looks[a], *integrator, atStart).take("A");
+  for (int a = 0; a < 3; ++a) A[a] = opacity(looks[a]);
   boxFromLooks(looks, A, lo, hi);
 }
 
-View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& visible) {
+namespace {
+
+/// Where a preview's emitter shows, in the frame's units: the centre (cx, cy) and the half
+/// sizes (hx, hy) of the visible pixels' box, the whole frame being [−1, 1]²; and whether a
+/// visible pixel lies on the frame's edge (the silhouette may go on beyond it).
+struct Silhouette {
+  bool any = false, clipped = false;
+  double cx = 0, cy = 0, hx = 0, hy = 0;
+};
+
+Silhouette silhouetteOf(const std::vector<float>& A, int width, int height) {
+  Silhouette s;
+  const float most = A.empty() ? 0 : *std::max_element(A.begin(), A.end());
+  if (!(most > 0)) return s;
+  int x0 = width, x1 = -1, y0 = height, y1 = -1;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (A[std::size_t(y) * width + x] >= kSilhouetteVisible * most) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+  s.any = true;
+  s.clipped = x0 == 0 || y0 == 0 || x1 == width - 1 || y1 == height - 1;
+  // Pixel edges in the frame's units: x right, y up.
+  const double left = 2.0 * x0 / width - 1, right = 2.0 * (x1 + 1) / width - 1;
+  const double top = 1 - 2.0 * y0 / height, bottom = 1 - 2.0 * (y1 + 1) / height;
+  s.cx = 0.5 * (left + right), s.hx = 0.5 * (right - left);
+  s.cy = 0.5 * (top + bottom), s.hy = 0.5 * (top - bottom);
+  return s;
+}
+
+}  // namespace
+
+CameraDesc fitSilhouette(const View& view, const CameraDesc& framed, const OpacityFn& opacity) {
+  View preview = view;
+  const double scale =
+      std::min(1.0, double(kSilhouettePreviewSize) / std::max(view.image.width, view.image.height));
+  preview.image = {std::max(4, int(std::lround(view.image.width * scale))),
+                   std::max(4, int(std::lround(view.image.height * scale)))};
+  preview.color.legend = false;
+  CameraDesc kept = framed, camera = framed;
+  for (int pass = 0; pass < 3; ++pass) {
+    preview.camera = camera;
+    const Silhouette s = silhouetteOf(opacity(preview), preview.image.width, preview.image.height);
+    if (!s.any) return kept;
+    if (!s.clipped) kept = camera;  // every pass's camera that shows it whole is a candidate
+    // The silhouette's larger side to kSilhouetteFill of the frame; at most 4× closer a pass.
+    const double grow = std::clamp(kSilhouetteFill / std::max(s.hx, s.hy), 0.5, 4.0);
+    if (!s.clipped && std::abs(grow - 1) < 0.03 && std::abs(s.cx) < 0.02 && std::abs(s.cy) < 0.02)
+      break;
+    const Camera placed(camera, preview.image.width, preview.image.height);
+    const double distance = (camera.target - camera.eye).length();
+    // The silhouette's centre on the target's plane (perspective: the frame's half sizes at one
+    // unit ahead of the eye, times the distance).
+    const double reach = camera.projection == Projection::Orthographic ? 1 : distance;
+    const Vec3d centre = camera.target + placed.right() * (s.cx * placed.halfWidth() * reach) +
+                         placed.up() * (s.cy * placed.halfHeight() * reach);
+    CameraDesc next = camera;
+    next.target = centre;
+    if (camera.projection == Projection::Orthographic) {
+      next.eye = centre - placed.forward() * distance;
+      next.height = camera.height / grow;
+    } else {
+      next.eye = centre - placed.forward() * (distance / grow);
+    }
+    camera = next;
+  }
+  // The last camera may not have been previewed: keep it only once a preview shows it whole.
+  preview.camera = camera;
+  if (camera.eye != kept.eye || camera.height != kept.height) {
+    const Silhouette s = silhouetteOf(opacity(preview), preview.image.width, preview.image.height);
+    if (s.any && !s.clipped) kept = camera;
+  }
+  return kept;
+}
+
+View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& givenOpacity) {
+  const OpacityFn opacity =
+      givenOpacity ? givenOpacity : [&data](const View& look) { return renderOpacity(data, look); };
   View view;
   view.image = desc.image;
   view.model = desc.model;
@@ -182,13 +263,21 @@ View makeView(const SceneData& data, const SceneDesc& desc, const VisibleBoxFn& 
   if (!request.given) {
     Vec3d &lo = view.framedLo, &hi = view.framedHi;
     // The emitter's modes frame what they show; a surface or a plane may lie anywhere.
+    const bool framesVisible = !request.boxGiven && !request.frameExtent &&
+                               (desc.mode == Mode::Emitter || desc.mode == Mode::Xray);
     if (request.boxGiven) {
       lo = request.boxLo;
       hi = request.boxHi;
-    } else if (!request.frameExtent && (desc.mode == Mode::Emitter || desc.mode == Mode::Xray)) {
-      visible ? visible(view, lo, hi) : visibleBox(data, view, lo, hi);
+    } else if (framesVisible) {
+      visibleBox(view, lo, hi, opacity);
     }
     view.camera = framingCamera(lo, hi, request, desc.image.width, desc.image.height);
+    if (framesVisible) {  // at zoom 1, which then magnifies the fitted frame
+      CameraDesc unzoomed = view.camera;
+      unzoomed.zoom = 1;
+      view.camera = fitSilhouette(view, unzoomed, opacity);
+      view.camera.zoom = request.zoom;
+    }
   } else {
     view.camera = request;
   }

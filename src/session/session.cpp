@@ -166,9 +166,8 @@ Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
   const auto t0 = Clock::now();
   const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);
   // The framing looks report progress too: an interrupt stops them as it stops the render.
-  const View view = makeView(*loaded, desc, [&](const View& v, Vec3d& lo, Vec3d& hi) {
-    visibleBox(*loaded, v, lo, hi, progress);
-  });
+  const View view = makeView(
+      *loaded, desc, [&](const View& look) { return renderOpacity(*loaded, look, progress); });
   out.warnings.insert(out.warnings.end(), view.warnings.begin(), view.warnings.end());
   out.mode = view.mode;
   const auto t1 = Clock::now();

@@ -11,6 +11,7 @@
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/session/session.h"
+#include "fieldray/trace/camera.h"
 #include "picture_metrics.h"
 #include "segy_util.h"
 #include "test_util.h"
@@ -30,11 +31,13 @@ PictureMetrics quickLook(const std::string& file, RenderedImage* out = nullptr) 
   return m;
 }
 
-/// The colour half of the bar, which the automatic look meets: bright enough, contrasted (the
-/// sequential map for fields of one sign: cool-warm's dark warm end held smoke, the iron
-/// protein and the blobs at 0.05–0.14), little blown out, no false-colour patches. The framing
-/// half (coverage >= 10 %, span >= 75 %) is printed, not asserted.
+/// The bar: the data covers 10 % of the frame and spans 75 % of it (the silhouette fit: the box
+/// alone framed smoke at 7.5 % and 70 %), bright enough, contrasted (the sequential map for
+/// fields of one sign: cool-warm's dark warm end held smoke, the iron protein and the blobs at
+/// 0.05–0.14), little blown out, no false-colour patches.
 void expectKept(const PictureMetrics& m, const std::string& what) {
+  EXPECT_GE(m.coverage, 0.10) << what;
+  EXPECT_GE(m.span, 0.75) << what;
   EXPECT_GE(m.medianLuminance, 0.15) << what;
   EXPECT_GE(m.contrast, 0.25) << what;
   EXPECT_LE(m.blownOut, 0.10) << what;
@@ -117,7 +120,8 @@ TEST(FirstPicture, AFramingCameraFramesWhereTheEmitterIsVisible) {
                                 {"model", {{"tau", 1}, {"gamma", 1}}}};
   const auto built = buildScene(parseScene(scene, dir.file("s.json")));
   Vec3d lo = built->data->extentMin, hi = built->data->extentMax;
-  visibleBox(*built->data, built->view, lo, hi);
+  visibleBox(built->view, lo, hi,
+             [&](const View& look) { return renderOpacity(*built->data, look); });
   // Along a line at distance r from the centre ∫ρ = L0 e^(−r²/2σ²), L0 = σ√(2π)/32 (fitted
   // units), and A = 1 − e^(−τ∫ρ): a look's pixel counts where A(r) ≥ 5 % of A(0).
   const double L0 = sigma * std::sqrt(2 * M_PI) / 32;
@@ -129,6 +133,52 @@ TEST(FirstPicture, AFramingCameraFramesWhereTheEmitterIsVisible) {
   }
   // The framing camera looks at that box, not at the extent's centre.
   EXPECT_NEAR(built->view.camera.target.x(), 0.5 * (lo.x() + hi.x()), 1e-12);
+}
+
+// A thin Gaussian rod along the box's diagonal, off the box's centre: the box of where it is
+// visible frames it with room to spare (a diagonal's box is mostly empty); the silhouette fit
+// centres it and fills the frame with it, and leaves it whole.
+TEST(FirstPicture, TheSilhouetteIsCentredAndFillsTheFrame) {
+  TempDir dir;
+  test::writeRawFloat(dir.file("rod.raw"), 40, 40, 40, [](int i, int j, int k) {
+    // Distance from the line through (4, 4, 8) along (1, 1, 0.5), and a length along it.
+    const double p[3] = {i - 4.0, j - 4.0, k - 8.0}, d[3] = {2 / 3.0, 2 / 3.0, 1 / 3.0};
+    const double t = p[0] * d[0] + p[1] * d[1] + p[2] * d[2];
+    double r2 = 0;
+    for (int a = 0; a < 3; ++a) r2 += (p[a] - t * d[a]) * (p[a] - t * d[a]);
+    return t < 0 || t > 30 ? 0.0 : std::exp(-r2 / 4);
+  });
+  const nlohmann::json scene = {{"field",
+                                 {{"type", "raw"},
+                                  {"file", dir.file("rod.raw")},
+                                  {"dims", {40, 40, 40}},
+                                  {"dtype", "float32"}}},
+                                {"image", {{"width", 160}, {"height", 120}}}};
+  for (const char* frame : {"auto", "box"}) {
+    nlohmann::json s = scene;
+    const auto built = buildScene(parseScene(s, dir.file("s.json")));
+    View view = built->view;
+    if (std::string(frame) == "box")  // the box framing alone, as before the fit
+      view.camera = framingCamera(view.framedLo, view.framedHi, CameraDesc{}, 160, 120);
+    const std::vector<float> A = renderOpacity(*built->data, view);
+    const float most = *std::max_element(A.begin(), A.end());
+    int x0 = 160, x1 = -1, y0 = 120, y1 = -1;
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 160; ++x)
+        if (A[std::size_t(y) * 160 + x] >= 0.05f * most)
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    const double fill = std::max((x1 - x0 + 1) / 160.0, (y1 - y0 + 1) / 120.0);
+    const double cx = (x0 + x1 + 1) / 160.0 - 1, cy = (y0 + y1 + 1) / 120.0 - 1;
+    std::printf("%s: fill %.3f centre %.3f %.3f\n", frame, fill, cx, cy);
+    if (std::string(frame) == "box") {
+      EXPECT_LT(fill, 0.85);  // the case the fit is for
+      continue;
+    }
+    EXPECT_GE(fill, 0.88);
+    EXPECT_LT(std::abs(cx), 0.05);
+    EXPECT_LT(std::abs(cy), 0.05);
+    EXPECT_TRUE(x0 > 0 && y0 > 0 && x1 < 159 && y1 < 119) << "the rod is whole";
+  }
 }
 
 TEST(FirstPicture, ViewsTakeAnUpAZoomMagnifiesAndWideImagesAreFramedFromAfar) {

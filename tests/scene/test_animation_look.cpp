@@ -9,6 +9,7 @@
 #include "fieldray/scene/animation.h"
 #include "fieldray/session/animation_look.h"
 #include "fieldray/session/session.h"
+#include "fieldray/trace/camera.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -115,7 +116,12 @@ TEST(AnimationLook, AFramingCameraFramesOneBoxForEveryFrame) {
   }
   EXPECT_GT(alone.back() - alone.front(), 0.05) << "the frames alone frame different boxes";
   for (int k = 1; k < 5; ++k) EXPECT_DOUBLE_EQ(held[k], held[0]) << k;
-  EXPECT_DOUBLE_EQ(held[0], alone.back()) << "the last frame shows the most";
+  // The held box is the last frame's, which shows the most, framed as a box: a frame alone
+  // then fits its own silhouette (closer), which the held camera does not follow from frame
+  // to frame.
+  const CameraDesc boxed = framingCamera(look.box->first, look.box->second, CameraDesc{}, 48, 32);
+  EXPECT_DOUBLE_EQ(held[0], (boxed.eye - boxed.target).length());
+  EXPECT_LE(alone.back(), held[0]);
 }
 
 }  // namespace

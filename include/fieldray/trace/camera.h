@@ -25,6 +25,12 @@ class Camera {
 
   const Vec3d& eye() const { return eye_; }
   const Vec3d& forward() const { return forward_; }
+  const Vec3d& right() const { return right_; }
+  const Vec3d& up() const { return up_; }
+  /// Half the image's width and height: on the plane one unit ahead of the eye (perspective),
+  /// or in world units (orthographic).
+  double halfWidth() const { return halfWidth_; }
+  double halfHeight() const { return halfHeight_; }
 
  private:
   Vec3d eye_, forward_, right_, up_;
