@@ -133,7 +133,10 @@ if(TARGET fieldray-mpi)
     "slices|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-diverging.json|image.width=160|image.height=120"
     "bracket|${PROJECT_SOURCE_DIR}/scenes/fem-bracket.json|image.width=160|image.height=120|clip=[{\"point\":[0,0,0],\"normal\":[0.2,1,0.1],\"space\":\"fitted\"}]"
     "smoke-attributes|${PROJECT_SOURCE_DIR}/scenes/smoke.json|image.width=160|image.height=160|lights=[{\"direction\":[0.4,0.6,0.7]}]|field.attributes={\"a\":{\"grid\":\"density\"}}|color.hue=\"a.mean\""
-    "seismic-attributes|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-polarity.json|image.width=160|image.height=120")
+    "seismic-attributes|${PROJECT_SOURCE_DIR}/scenes/seismic-f3-polarity.json|image.width=160|image.height=120"
+    # An animation whose τ is keyed: the framing box and the automatic look's ranges are held
+    # over the frames (resolved over the frames split across the ranks), as the CLI holds them.
+    "animation|${PROJECT_SOURCE_DIR}/scenes/two-charges.json|image.width=96|image.height=72|camera={\"view\":\"auto\"}|color=\"auto\"|animation={\"frames\":3,\"keys\":{\"model.tau\":[[0,0.5],[2,4]]}}")
   # Under AddressSanitizer: Open MPI keeps its own allocations to the end, in plugins it has
   # unloaded by then (not symbolisable, not ours), so leak checking is off for fieldray-mpi.
   set(mpi_asan "")
@@ -148,6 +151,7 @@ if(TARGET fieldray-mpi)
         COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
                 -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=${np}
                 -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/${name}.np${np} "-DSETS=${parts}" -DDATA=${data}
+                -DFRAMES=$<IF:$<STREQUAL:${name},animation>,3,0>
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
       set_tests_properties(MPI.${name}.np${np} PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "skipped: "
         ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")

@@ -23,8 +23,10 @@
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/animation.h"
 #include "fieldray/scene/decomposition.h"
+#include "fieldray/scene/json_reader.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/session/animation_look.h"
 #include "fieldray/session/session.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
@@ -234,8 +236,12 @@ struct Loaded {
   Decomposition decomposition;
 };
 
+/// Renders one frame split across the ranks and writes it to `outputs` (rank 0). With `sample`
+/// (an animation look's small frame): nothing is written or reported; every rank gets the view,
+/// and rank 0 the emitter's image (a surface mode's look needs only the view's box).
 int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const SceneDesc& desc,
-                const std::vector<std::string>& outputs, const Options& options, Loaded& loaded) {
+                const std::vector<std::string>& outputs, const Options& options, Loaded& loaded,
+                Rendering* sample = nullptr) {
   const auto t0 = Clock::now();
   View view;
   std::shared_ptr<const SceneData> data;
@@ -311,7 +317,7 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
     view =
         makeView(*data, viewDesc, distributedOpacity(mpi, *data, decomposition.slab(mpi.rank())));
     warnings.insert(warnings.end(), view.warnings.begin(), view.warnings.end());
-    if (mpi.rank() == 0)
+    if (mpi.rank() == 0 && !sample)
       for (const std::string& w : warnings)
         std::fprintf(stderr, "fieldray: warning: %s\n", w.c_str());
     // Rank 0 gathers every rank's part of every pixel: refuse what it cannot hold before any
@@ -328,8 +334,11 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
   });
   if (status) return status;
   const auto t1 = Clock::now();
-  if (view.mode == Mode::Threshold || view.mode == Mode::Slice)
+  if (sample) sample->view = view;
+  if (view.mode == Mode::Threshold || view.mode == Mode::Slice) {
+    if (sample) return 0;
     return renderNearestHitFrame(mpi, stages, data, view, decomposition, outputs, options);
+  }
   std::vector<RayPartial> parts;
   std::vector<AttributePartial> attributeParts;
   const int attributeCount = int(data->attributes.size());
@@ -382,12 +391,16 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
                                   view.model.tau, attributeParts.data() + i * attributeCount);
     }
     composite = seconds(Clock::now() - t3);
-    const RenderedImage image = developPartials(*data, view, parts, attributeParts);
+    RenderedImage image = developPartials(*data, view, parts, attributeParts);
+    if (sample) {
+      sample->image = std::move(image);
+      return;
+    }
     if (const std::string empty = emptyImageWarning(desc, image); !empty.empty())
       std::fprintf(stderr, "fieldray: warning: %s\n", empty.c_str());
     writeRendered(image, outputs);
   });
-  if (status) return status;
+  if (status || sample) return status;
   if (options.stats) {
     double local[3] = {seconds(t1 - t0), seconds(t2 - t1), peakMiB()}, worst[3] = {0, 0, 0};
     MPI_Reduce(local, worst, 3, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
@@ -438,9 +451,38 @@ int run(const MpiSession& mpi, Stages& stages, const Options& options) {
   Loaded loaded;  // reused by frames while the data keys stay
   if (desc.animation.frames == 0)
     return renderFrame(mpi, stages, *session, desc, outputs, options, loaded);
+  // The framing and the colour ranges hold still over the whole animation, resolved as
+  // `fieldray render` resolves them (animation_look.h), each sampled frame split across the
+  // ranks; rank 0 pools the colour and gives every rank the block.
+  AnimationLook look;
+  struct LookStopped {};  // a sampled frame failed on every rank (stages agree), reported
+  status = 0;
+  try {
+    status = stages.run([&] {
+      look = resolveAnimationLook(
+          [&](const SceneDesc& frame) {
+            Rendering r;
+            if (int failed = renderFrame(mpi, stages, *session, frame, {}, options, loaded, &r)) {
+              status = failed;
+              throw LookStopped{};
+            }
+            return r;
+          },
+          json, desc);
+      std::string colour = look.color ? colorToJson(*look.color).dump() : "";
+      int length = int(colour.size());
+      MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+      colour.resize(std::size_t(length));
+      MPI_Bcast(colour.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+      if (length)
+        look.color = parseColor(JsonNode(nlohmann::json::parse(colour), "color", desc.file));
+    });
+  } catch (const LookStopped&) {
+  }
+  if (status) return status;
   for (int k = 0; k < desc.animation.frames; ++k) {
     SceneDesc frame;
-    status = stages.run([&] { frame = frameScene(json, desc, k); });
+    status = stages.run([&] { frame = applyAnimationLook(look, frameScene(json, desc, k)); });
     if (status) return status;
     std::vector<std::string> named;
     for (const std::string& out : outputs)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fieldray/color/colorize.h"
+#include "fieldray/scene/scene_parse.h"
 #include "fieldray/trace/camera.h"
 #include "fieldray/trace/film.h"
 #include "fieldray/trace/render.h"
@@ -288,6 +289,11 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
     auto rotate = [&](const Vec3d& v) { return v * c + k.cross(v) * s + k * (k.dot(v) * (1 - c)); };
     view.camera.eye = view.camera.target + rotate(view.camera.eye - view.camera.target);
     view.camera.up = rotate(view.camera.up);
+    // A still scene has no orbit: the frame's scene (its metadata) holds the orbited camera
+    // itself, so the frame renders alone as it does in the animation.
+    nlohmann::json scene = desc.source;
+    scene["camera"] = placedCameraJson(view.camera);
+    view.sceneJson = scene.dump();
   }
 
   checkTraceable(view.camera, flo, fhi, desc.file);

@@ -69,6 +69,12 @@ std::vector<int> lookSampleFrames(int frames) {
 
 AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
                                    const SceneDesc& desc) {
+  return resolveAnimationLook([&](const SceneDesc& frame) { return session.render(frame); }, json,
+                              desc);
+}
+
+AnimationLook resolveAnimationLook(const LookRenderFn& render, const nlohmann::json& json,
+                                   const SceneDesc& desc) {
   AnimationLook look;
   const bool emitter = desc.mode == Mode::Emitter || desc.mode == Mode::Xray;
   const bool fixColour =
@@ -86,7 +92,7 @@ AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
         std::max(1, int(std::lround(double(frame.image.height) * w / frame.image.width)));
     frame.image.width = w;
     frame.color.legend = false;
-    const Rendering r = session.render(frame);
+    const Rendering r = render(frame);
     ++look.sampledFrames;
     look.loads += r.loaded;
     if (!desc.camera.given) {
@@ -96,8 +102,10 @@ AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
         look.box->second[a] = std::max(look.box->second[a], r.view.framedHi[a]);
       }
     }
-    if (fixColour) appendRows(pool, propertiesOfImage(r.image, desc.file));
-    if (fixColour) units = legendUnitsOf(*session.data(frame), r.view);  // the data just used
+    if (fixColour && !r.image.channels.empty()) {
+      appendRows(pool, propertiesOfImage(r.image, desc.file));
+      units = legendUnitsOf(r.view);
+    }
   }
   if (fixColour) look.color = fixedOver(desc.color, pool, units);
   look.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -135,12 +135,12 @@ PropertyImage renderProperties(const Scene& scene, const ProgressFn& progress, R
   return propertiesFromFilm(film);
 }
 
-LegendUnits legendUnitsOf(const SceneData& data, const View& view) {
+LegendUnits legendUnitsOf(const View& view, double worldPerFitted) {
   LegendUnits units;
   units.fieldLo = view.normalization.lo;
   units.fieldHi = view.normalization.hi();
   units.transfer = view.normalization.isTransfer();
-  units.worldPerFitted = 1 / data.fitScale;
+  units.worldPerFitted = worldPerFitted;
   return units;
 }
 

@@ -321,7 +321,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     // Threshold and slice images are shaded by the server; the page shows their RGB as is.
     // The emitter's and the x-ray's colour is the page's: their film is all it needs.
     const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
-    const LegendUnits units = legendUnitsOf(*data_, view);
+    const LegendUnits units = legendUnitsOf(view, 1 / data_->fitScale);
     RenderedImage image;
     json lookColor;  // an automatic look, as chosen for this frame
     if (serverColour) {

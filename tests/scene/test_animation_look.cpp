@@ -103,14 +103,14 @@ TEST(AnimationLook, AFramingCameraFramesOneBoxForEveryFrame) {
     json frameJson;
     for (const auto& [key, value] : fixed.image.metadata)
       if (key == "fieldray:scene") frameJson = json::parse(value);
-    ASSERT_TRUE(frameJson["camera"].contains("box")) << frameJson.dump();
+    // Frame 0 is not orbited and keeps the framing camera with its box; an orbited frame holds
+    // the orbited camera itself (a still scene has no orbit).
+    ASSERT_TRUE(frameJson["camera"].contains(k == 0 ? "box" : "eye")) << k << frameJson.dump();
     const auto single = Session::fromJson(frameJson, dir.file("s.json"));
     const Rendering again = single->render(single->parse(frameJson));
-    // (Its orbit angle is the animation's, not the scene's: compare the framing, not the eye.)
-    EXPECT_NEAR((again.view.camera.eye - again.view.camera.target).length(),
-                (fixed.view.camera.eye - fixed.view.camera.target).length(), 1e-9)
-        << k;
+    EXPECT_LT((again.view.camera.eye - fixed.view.camera.eye).length(), 1e-9) << k;
     EXPECT_LT((again.view.camera.target - fixed.view.camera.target).length(), 1e-9) << k;
+    EXPECT_LT((again.view.camera.up - fixed.view.camera.up).length(), 1e-9) << k;
     alone.push_back((own.view.camera.eye - own.view.camera.target).length());
     held.push_back((fixed.view.camera.eye - fixed.view.camera.target).length());
   }

@@ -5,6 +5,7 @@
 // colour ranges, here over the rendered properties (what the mapping reads).
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -15,6 +16,7 @@
 namespace fieldray {
 
 class Session;
+struct Rendering;
 
 struct AnimationLook {
   /// The union of the sampled frames' framed boxes (fitted world): none for a placed camera.
@@ -33,9 +35,16 @@ struct AnimationLook {
 /// matches the whole.
 std::vector<int> lookSampleFrames(int frames);
 
+/// Renders one sampled frame: its view (the box it framed) and, where the colour is pooled,
+/// its image (empty where the caller does not colour: fieldray-mpi's ranks but the first).
+using LookRenderFn = std::function<Rendering(const SceneDesc& frame)>;
+
 /// Renders each sampled frame of `json`'s animation (`desc`) small (at most 128 pixels wide,
-/// the frame's aspect kept) through `session`, last first (so frame 0's data stays loaded),
-/// and resolves the look over them.
+/// the frame's aspect kept) through `render`, last first (so frame 0's data stays loaded), and
+/// resolves the look over them.
+AnimationLook resolveAnimationLook(const LookRenderFn& render, const nlohmann::json& json,
+                                   const SceneDesc& desc);
+/// The same through session.render.
 AnimationLook resolveAnimationLook(Session& session, const nlohmann::json& json,
                                    const SceneDesc& desc);
 

@@ -77,8 +77,8 @@ RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, cons
 
 /// A rendered image's channel by name, or null.
 /// What ρ and the lengths of a render of `view` stand for (colorize.h): the legend's units, and
-/// the field's sign for the automatic look.
-LegendUnits legendUnitsOf(const SceneData& data, const View& view);
+/// the field's sign for the automatic look. `worldPerFitted`: 1 / the data's fit scale.
+LegendUnits legendUnitsOf(const View& view, double worldPerFitted = 1);
 
 const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name);
 
