@@ -242,6 +242,19 @@ try {
   await settle(page);
   assert.deepEqual((await page.evaluate(() => window.fieldrayViewer.patch().field)).range, startDensity.range);
 
+  // 5b. A 512² frame, progressively: its preview first, shown at the canvas's size, then the
+  // full frame (which takes 0.25–0.55 s on a 2-core machine).
+  await page.evaluate(() => { window.fieldrayViewer.stats.roundTrips.length = 0; });
+  await setControl(page, '#size', '512x512');
+  await settle(page);
+  const sized = await page.evaluate(() => window.fieldrayViewer.stats.roundTrips);
+  assert.ok(sized.length >= 2 && !sized[0].full && sized[0].width < 512 && sized[sized.length - 1].full &&
+            sized[sized.length - 1].width === 512, 'the preview, then the full frame: ' + JSON.stringify(sized));
+  figures.size512PreviewMs = sized[0].ms;
+  figures.size512FullMs = sized[sized.length - 1].ms;
+  await setControl(page, '#size', '256x256');
+  await settle(page);
+
   // 6. Refusals: malformed body, a data-bearing key, paths outside the assets; the server lives.
   const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body, headers: { 'X-Fieldray-Token': viewer.token } }).then((r) => r.status);
   assert.equal(await post('{"patch":'), 400);

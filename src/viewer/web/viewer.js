@@ -1,8 +1,10 @@
 // The page of `fieldray view` (docs/design.md §11). The server traces (POST /api/render with
 // a merge patch of view keys) and returns float property channels; this page maps them into
 // colour on the GPU (WebGL2, the shader below mirrors src/color/color_map.cpp), so colour
-// controls never reach the server. Camera drags render at a reduced size and refine when the
-// hand stops; at most one request is in flight, a newer one waits (or replaces a refine).
+// controls never reach the server. Camera drags and sliders render at a reduced size and refine
+// when the hand stops; any other change the server renders shows its preview first, then the
+// full frame (progressive refinement); at most one request is in flight, a newer one waits (or
+// replaces a refine).
 'use strict';
 (function () {
   const C = window.FieldrayColour, D = window.FieldrayDensityEditor;
@@ -18,6 +20,9 @@
   let info = null;     // GET /api/info
   let camera = null;   // fitted world: eye, target, up, projection, fov | height
   let color = null;    // the scene's colour block, every key spelled out
+  // An automatic look is asked for by name until a full frame's choice replaces it (a preview's
+  // colours the preview meanwhile: the look is chosen from the full frame's pixels).
+  let lookPending = false;
   let frame = null;    // the last frame drawn: header, channel arrays
   let density = null;  // the data editor (density_editor.js): field.range or field.transfer
   const view = { width: 0, height: 0, mode: 'emitter', tau: 1, gamma: 1, step: 0.5,
@@ -33,8 +38,7 @@
     return c;
   }
   function viewPatch(scale) {
-    // Until the first frame's look replaces it, an automatic look is asked for by name.
-    const p = { color: color.look === 'auto' ? { look: 'auto' } : color };
+    const p = { color: lookPending ? { look: 'auto' } : color };
     if (info.kind !== 'scene') return p;
     p.camera = cameraPatch();
     p.image = { width: Math.max(8, Math.round(view.width * scale)), height: Math.max(8, Math.round(view.height * scale)) };
@@ -142,9 +146,16 @@
     zoom(Math.exp(e.deltaY * 0.001));
     gesture();
   }, { passive: false });
-  $('reset').addEventListener('click', () => { camera = structuredClone(info.camera); requestFrame(true); });
+  $('reset').addEventListener('click', () => { camera = structuredClone(info.camera); refresh(); });
 
   // ---- requests ----------------------------------------------------------------------------
+  /// A change the server renders: the preview first, shown at once at the canvas's size, then
+  /// the full frame (progressive refinement: a 512² frame takes 0.25–0.55 s on 2 cores, its
+  /// preview about a quarter of that).
+  function refresh() {
+    if (previewScale < 1 && info.kind === 'scene') requestFrame(false);
+    requestFrame(true);
+  }
   function scheduleRefine() {
     refineDue = performance.now() + 200;
     clearTimeout(refineTimer);
@@ -342,13 +353,17 @@
     frame = f;
     // An automatic look (docs/design.md §3) is chosen by the server from the first full frame;
     // the page takes it as its colour block, which the controls then edit.
-    if (color.look === 'auto' && f.header.color) {
+    const full = f.width === view.width && f.height === view.height;
+    if (lookPending && f.header.color) {
       color = structuredClone(f.header.color);
       delete color.look;
-      rebuildColourControls();
+      if (full) {
+        lookPending = false;
+        rebuildColourControls();
+      }
     }
     stats.frames++;
-    if (f.width === view.width && f.height === view.height) stats.fullFrames++;
+    if (full) stats.fullFrames++;
     const ch = f.channel, zero = new Float32Array(f.width * f.height);
     const sources = { M: ch.M, D: ch.D, I: ch.I, C: ch.C, A: ch.A, surfaceW: ch['surface.W'], surfaceT: ch['surface.T'],
                       R: ch.R || ch['surface.R'], G: ch.G || ch['surface.G'], B: ch.B || ch['surface.B'] };
@@ -419,7 +434,7 @@
     input.value = get();
     const update = () => { if (out) out.textContent = show(); };
     update();
-    input.addEventListener('input', () => { set(Number(input.value)); update(); requestFrame(true); });
+    input.addEventListener('input', () => { set(Number(input.value)); update(); gesture(); });
   }
   function buildControls() {
     $('file').textContent = info.file;
@@ -441,19 +456,19 @@
       document.querySelectorAll('.slice').forEach((e) => e.classList.toggle('hidden', view.mode !== 'slice'));
     };
     showMode();
-    modeSelect.addEventListener('change', () => { view.mode = modeSelect.value; showMode(); requestFrame(true); });
-    $('slice-axis').addEventListener('change', (e) => { view.sliceAxis = e.target.value; requestFrame(true); });
-    $('slice-at').addEventListener('input', (e) => { view.sliceAt = Number(e.target.value); requestFrame(true); });
-    $('clip-axis').addEventListener('change', (e) => { view.clip = e.target.value; requestFrame(true); });
-    $('clip-at').addEventListener('input', (e) => { view.clipAt = Number(e.target.value); if (view.clip !== 'scene' && view.clip !== 'none') requestFrame(true); });
+    modeSelect.addEventListener('change', () => { view.mode = modeSelect.value; showMode(); refresh(); });
+    $('slice-axis').addEventListener('change', (e) => { view.sliceAxis = e.target.value; refresh(); });
+    $('slice-at').addEventListener('input', (e) => { view.sliceAt = Number(e.target.value); gesture(); });
+    $('clip-axis').addEventListener('change', (e) => { view.clip = e.target.value; refresh(); });
+    $('clip-at').addEventListener('input', (e) => { view.clipAt = Number(e.target.value); if (view.clip !== 'scene' && view.clip !== 'none') gesture(); });
     const lights = $('lights');
     lights.checked = Array.isArray(info.scene.lights) && info.scene.lights.length > 0;
-    lights.addEventListener('change', () => { view.lights = lights.checked; requestFrame(true); });
+    lights.addEventListener('change', () => { view.lights = lights.checked; refresh(); });
     const size = $('size');
     const sizes = [[info.width, info.height], [128, 128], [256, 256], [512, 512], [1024, 1024]];
     sizes.forEach(([w, h], k) => { const o = document.createElement('option'); o.value = `${w}x${h}`; o.textContent = k ? `${w}×${h}` : `${w}×${h} (scene)`; size.append(o); });
     size.value = `${view.width}x${view.height}`;
-    size.addEventListener('change', () => { [view.width, view.height] = size.value.split('x').map(Number); resizeCanvas(); requestFrame(true); });
+    size.addEventListener('change', () => { [view.width, view.height] = size.value.split('x').map(Number); resizeCanvas(); refresh(); });
     // colour
     const map = $('map');
     Object.keys(info.maps).forEach((name) => { const o = document.createElement('option'); o.textContent = name; map.append(o); });
@@ -552,7 +567,7 @@
   }
   /// A colour change: the GPU again, no request; only modes the server shades re-render.
   function recolour() {
-    if (frame && frame.header.channels.includes('R')) requestFrame(true);
+    if (frame && frame.header.channels.includes('R')) refresh();
     else drawColour();
   }
   function resizeCanvas() { canvas.width = view.width; canvas.height = view.height; legendCanvas.width = 640; }
@@ -578,6 +593,7 @@
     info = await response.json();
     if (!response.ok) throw new Error(info.error);
     color = structuredClone(info.color);
+    lookPending = color.look === 'auto';
     camera = info.camera ? structuredClone(info.camera) : null;
     view.width = Number(params.get('width')) || info.width;
     view.height = Number(params.get('height')) || info.height;
@@ -588,7 +604,7 @@
     resizeCanvas();
     buildControls();
     buildDataControls();
-    requestFrame(true);
+    refresh();
   }
   const ready = start().catch((e) => { status(e.message, true); throw e; });
 
