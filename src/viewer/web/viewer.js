@@ -33,7 +33,7 @@
 
   // ---- the scene patch: view keys only ----------------------------------------------------
   function cameraPatch() {
-    const c = { view: null, projection: camera.projection, eye: camera.eye, target: camera.target, up: camera.up };
+    const c = { view: null, frame: null, box: null, projection: camera.projection, eye: camera.eye, target: camera.target, up: camera.up };
     if (camera.projection === 'perspective') c.fov = camera.fov; else c.height = camera.height;
     return c;
   }
