@@ -8,8 +8,11 @@
 #include <openvdb/openvdb.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <random>
 
 #include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/volume/field_loaders.h"
@@ -190,6 +193,40 @@ TEST(VdbCheck, HostileSizesAreRefusedBeforeOpenVdbAllocates) {
   bad.insert(bad.size(), 16, '\0');
   test::writeText(dir.file("m.vdb"), bad);
   EXPECT_NO_THROW(checkVdbFile(dir.file("m.vdb"), "field.file"));  // past the last grid: fine
+}
+
+// A value block whose size field claims −2^63 (fuzz_vdb): an uncompressed block's size is
+// stored negated, and negating −2^63 was undefined behaviour in the check. Random
+// bits do not deflate, so OpenVDB stores this leaf's block uncompressed, its size as −2048.
+TEST(VdbCheck, AnUncompressedBlockClaimingMinusTwoToThe63IsRefused) {
+  TempDir dir;
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName("density");
+  std::mt19937 rng(3);
+  auto acc = grid->getAccessor();
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        float v;
+        do {  // random bits, finite
+          const std::uint32_t bits = rng();
+          std::memcpy(&v, &bits, 4);
+        } while (!std::isfinite(v));
+        acc.setValue(openvdb::Coord(i, j, k), v);
+      }
+  const std::string path = dir.file("random.vdb");
+  openvdb::io::File file(path);
+  file.setCompression(openvdb::io::COMPRESS_ZIP);
+  file.write({grid});
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(loads(dir, bytes, true));
+  const std::int64_t raw = -2048, least = std::numeric_limits<std::int64_t>::min();
+  const auto at = bytes.find(std::string(reinterpret_cast<const char*>(&raw), 8));
+  ASSERT_NE(at, std::string::npos) << "the leaf's block is stored uncompressed";
+  std::memcpy(&bytes[at], &least, 8);
+  EXPECT_FALSE(loads(dir, bytes, true));
 }
 
 }  // namespace

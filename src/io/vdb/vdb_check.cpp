@@ -208,8 +208,10 @@ void checkCompressedValues(Reader& r, std::uint32_t compression, std::size_t cou
   }
   const auto stored = r.value<std::int64_t>("compressed block size");
   if (stored <= 0) {
-    if (-stored != bytes)
-      r.fail("an uncompressed block of " + std::to_string(-stored) + " bytes where " +
+    // −stored in unsigned arithmetic: a claim of −2^63 has no signed negation (a UBSan finding).
+    const std::uint64_t claimed = 0 - std::uint64_t(stored);
+    if (claimed != std::uint64_t(bytes))
+      r.fail("an uncompressed block of " + std::to_string(claimed) + " bytes where " +
              std::to_string(bytes) + " are expected");
     r.skip(bytes, "node values");
     return;
