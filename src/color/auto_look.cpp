@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fieldray/color/color_map.h"
+#include "fieldray/color/named_maps.h"
 
 namespace fieldray {
 namespace {
@@ -80,8 +81,7 @@ ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image,
   const NamedMap map = c.given.map          ? c.map
                        : signedField(units) ? NamedMap::Coolwarm
                                             : NamedMap::Inferno;
-  const bool diverging =
-      map == NamedMap::Coolwarm || map == NamedMap::Hsv || map == NamedMap::Turbo;
+  const bool diverging = !isSequential(map);
   const bool covered = std::any_of(image.A.begin(), image.A.end(), [](float a) { return a > 0; });
   if (covered) {
     if (!c.given.hue) c.hue = autoHue(image, diverging);

@@ -703,6 +703,10 @@ static_assert(std::size(kNames) == kNamedMapCount);
 
 }  // namespace
 
+bool isSequential(NamedMap map) {
+  return map != NamedMap::Coolwarm && map != NamedMap::Hsv && map != NamedMap::Turbo;
+}
+
 const char* namedMapName(NamedMap map) { return kNames[int(map)]; }
 
 std::optional<NamedMap> namedMapFromName(const std::string& name) {

@@ -71,7 +71,6 @@ std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec
 
 void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,
                   Vec3d& lo, Vec3d& hi) {
-  constexpr double kVisible = 0.05;  ///< of the largest A of a look
   Vec3d boxLo = lo, boxHi = hi;
   for (int a = 0; a < 3; ++a) {
     const int r = (a + 1) % 3, u = (a + 2) % 3, n = looks[a].image.width;
@@ -82,7 +81,7 @@ void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector
     double rLo = HUGE_VAL, rHi = -HUGE_VAL, uLo = HUGE_VAL, uHi = -HUGE_VAL;
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
-        if (!(A[a][std::size_t(y) * n + x] >= kVisible * most)) continue;
+        if (!(A[a][std::size_t(y) * n + x] >= kVisibleShare * most)) continue;
         const double pr = centre[r] + (x + 0.5 - 0.5 * n) * pixel;
         const double pu = centre[u] - (y + 0.5 - 0.5 * n) * pixel;
         rLo = std::min(rLo, pr - pixel), rHi = std::max(rHi, pr + pixel);
@@ -128,7 +127,7 @@ Silhouette silhouetteOf(const std::vector<float>& A, int width, int height) {
   int x0 = width, x1 = -1, y0 = height, y1 = -1;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
-      if (A[std::size_t(y) * width + x] >= kSilhouetteVisible * most) {
+      if (A[std::size_t(y) * width + x] >= kVisibleShare * most) {
         x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
   s.any = true;

@@ -18,6 +18,9 @@ constexpr int kNamedMapCount = int(NamedMap::Blackbody) + 1;
 /// The scene file's names, in enum order ("hsv", "viridis", …).
 const char* namedMapName(NamedMap map);
 std::optional<NamedMap> namedMapFromName(const std::string& name);
+/// Whether a map's lightness rises from one end to the other (viridis, magma, inferno,
+/// cividis, grey, blackbody), unlike the diverging cool-warm and the hue ramps hsv and turbo.
+bool isSequential(NamedMap map);
 /// "hsv, viridis, …" for error messages.
 std::string namedMapList();
 

@@ -38,6 +38,9 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& opa
 /// faint floor are not. [lo, hi] is unchanged when nothing is visible.
 void visibleBox(const View& view, Vec3d& lo, Vec3d& hi, const OpacityFn& opacity);
 inline constexpr int kVisibilityLookSize = 64;
+/// What framing counts as visible: a pixel whose A reaches this share of the look's largest A
+/// (the visibility looks and the silhouette previews alike).
+inline constexpr double kVisibleShare = 0.05;
 std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi);
 /// `A`: each look's opacity, row-major, one value per pixel of the look.
 void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,
@@ -52,7 +55,6 @@ void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector
 CameraDesc fitSilhouette(const View& view, const CameraDesc& framed, const OpacityFn& opacity);
 inline constexpr int kSilhouettePreviewSize = 96;
 inline constexpr double kSilhouetteFill = 0.95;
-inline constexpr float kSilhouetteVisible = 0.05f;  ///< of the largest A, as boxFromLooks
 
 /// Loads desc's data and makes its view: what a single render (and most tests) need.
 std::unique_ptr<Scene> buildScene(const SceneDesc& desc);
