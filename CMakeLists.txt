@@ -126,6 +126,7 @@ add_library(fieldray_vdb MODULE
   src/io/vdb/vdb_check.cpp
   src/io/vdb/vdb_convert.cpp
   src/io/vdb/vdb_field.cpp
+  src/io/vdb/vdb_grid_read.cpp
   src/io/vdb/vdb_info.cpp
   src/io/vdb/vdb_module.cpp)
 target_include_directories(fieldray_vdb PRIVATE include src)

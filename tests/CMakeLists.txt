@@ -15,6 +15,7 @@ add_executable(fieldray_tests
   io/test_ply.cpp
   io/test_sparse_vdb.cpp
   io/test_vdb_check.cpp
+  io/test_vdb_grid_read.cpp
   io/test_vdb_spans.cpp
   io/test_vector_arrays.cpp
   # The VDB module's span walk, compiled in: its dilated leaf set is tested against OpenVDB's.

@@ -4,6 +4,7 @@
 // no value is decoded and nothing proportional to a claimed size is allocated. Written by hand
 // because OpenVDB has no validating reader and no Debian package offers one.
 #include <openvdb/io/Compression.h>
+#include <openvdb/io/GridDescriptor.h>
 #include <openvdb/math/Maps.h>
 #include <openvdb/openvdb.h>
 
@@ -232,13 +233,15 @@ void checkCompressedValues(Reader& r, std::uint32_t compression, std::size_t cou
 
 /// The tree of a float grid: topology (which must end exactly at blockPos), then each leaf's
 /// buffer in the order RootNode::readBuffers visits them (root children by origin, then each
-/// node's children in mask order; which must end exactly at endPos).
+/// node's children in mask order; which must end exactly at endPos). Where the topology and
+/// each leaf's buffer start goes to `layout`.
 void checkFloatTree(Reader& r, std::uint32_t compression, bool half, std::int64_t blockPos,
-                    std::int64_t endPos) {
+                    std::int64_t endPos, FloatGridLayout& layout) {
   using Leaf = openvdb::FloatTree::LeafNodeType;
   using Lower = openvdb::FloatTree::RootNodeType::ChildNodeType::ChildNodeType;
   using Upper = openvdb::FloatTree::RootNodeType::ChildNodeType;
   r.limit(blockPos);
+  layout.topologyPos = r.position();
   // TreeBase::readTopology: a buffer count, 1 since OpenVDB 2 (other counts only warn there).
   if (r.value<std::int32_t>("buffer count") != 1) r.fail("a tree with other than one buffer");
   r.skip(4, "background");  // sizeof(float) even for half grids
@@ -285,6 +288,7 @@ void checkFloatTree(Reader& r, std::uint32_t compression, bool half, std::int64_
   r.limit(endPos);
   for (const auto& [key, leaves] : leafMasks)  // std::map: OpenVDB's root table order
     for (const auto& mask : leaves) {
+      layout.leafPos.push_back(r.position());
       r.skip(Leaf::NUM_VALUES / 8, "leaf value mask");
       checkCompressedValues(r, compression, Leaf::NUM_VALUES, mask, half);
     }
@@ -295,8 +299,9 @@ void checkFloatTree(Reader& r, std::uint32_t compression, bool half, std::int64_
 
 }  // namespace
 
-void checkFile(const std::string& file, const std::string& jsonPath) {
+FileLayout checkFile(const std::string& file, const std::string& jsonPath) {
   initializeOpenVdb();
+  FileLayout layout;
   std::error_code ec;
   const auto size = std::int64_t(std::filesystem::file_size(file, ec));
   if (ec) throw InputError(file, jsonPath, "cannot read the file");
@@ -311,7 +316,9 @@ void checkFile(const std::string& file, const std::string& jsonPath) {
              " is older than 222 (OpenVDB 2): re-save it with a current OpenVDB");
     if (fileVersion > openvdb::OPENVDB_FILE_VERSION)
       r.fail("file format " + std::to_string(fileVersion) + " is newer than this OpenVDB reads");
-    r.skip(8, "library version");
+    layout.fileVersion = fileVersion;
+    layout.libraryMajor = r.value<std::uint32_t>("library version");
+    layout.libraryMinor = r.value<std::uint32_t>("library version");
     if (r.value<std::uint8_t>("grid offsets flag") != 1)
       r.fail("written as a stream without grid offsets, which fieldray does not read");
     checkUuid(r);
@@ -334,8 +341,11 @@ void checkFile(const std::string& file, const std::string& jsonPath) {
       if (!parent.empty() && !names.count(parent))
         r.fail("grid \"" + name + "\" instances \"" + parent + "\", which comes before it nowhere");
       const auto gridPos = r.value<std::int64_t>("grid offset");
-      const auto blockPos = r.value<std::int64_t>("buffer offset");
+      auto blockPos = r.value<std::int64_t>("buffer offset");
       const auto endPos = r.value<std::int64_t>("end offset");
+      // An instance has no tree, and Archive::writeGridInstance leaves its buffer offset 0:
+      // its metadata and transform run to its end.
+      if (!parent.empty() && blockPos == 0) blockPos = endPos;
       if (!(gridPos == r.position() && gridPos <= blockPos && blockPos <= endPos))
         r.fail("grid \"" + name + "\" has inconsistent byte offsets");
       if (endPos > size)
@@ -360,14 +370,20 @@ void checkFile(const std::string& file, const std::string& jsonPath) {
       const std::int64_t afterTransform = r.position() + std::int64_t(transform.tellg());
       if (afterTransform > blockPos) r.fail("the transform runs into the grid's buffers");
       r.seek(afterTransform);
-      if (parent.empty() && type == openvdb::FloatGrid::gridType())
-        checkFloatTree(r, compression, half, blockPos, endPos);
+      if (parent.empty() && type == openvdb::FloatGrid::gridType()) {
+        FloatGridLayout& grid = layout.floatGrids[openvdb::io::GridDescriptor::nameAsString(name)];
+        grid.compression = compression;
+        grid.half = half;
+        checkFloatTree(r, compression, half, blockPos, endPos, grid);
+        grid.endPos = endPos;
+      }
       r.limit(size);
       r.seek(endPos);
     }
   } catch (const openvdb::Exception& e) {
     r.fail(e.what());
   }
+  return layout;
 }
 
 }  // namespace fieldray::vdb

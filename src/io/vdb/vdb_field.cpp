@@ -79,34 +79,35 @@ openvdb::CoordBBox fieldExtent(const openvdb::FloatGrid& grid, const FieldDesc& 
 }
 
 /// The float grid of desc: whole, or only the voxels in a world box (OpenVDB's clipped read),
-/// or with its leaf values left in the file (delayLoad: the topology alone, for readTopology).
-/// Values are not read through delayed loading: a leaf whose compressed block does not decode
-/// (a damaged file the structure check passes: it decodes no value) leaves OpenVDB's buffer
-/// half loaded, and destroying the grid then corrupts the heap (found by fuzz_vdb). Loading
-/// the leaves in parallel that way was 0.14 s faster on the sparse cloud (issue #30).
+/// or its topology alone (masks, tiles, no leaf values: for readTopology). A grid the check
+/// laid out is read with its leaves decoded in parallel (vdb_grid_read.cpp); an instance of
+/// another grid goes through OpenVDB's serial read, whole.
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
-                                      bool delayLoad = false) {
+                                      bool topologyOnly = false) {
   initializeOpenVdb();
-  checkFile(desc.file, desc.path + ".file");
+  const FileLayout layout = checkFile(desc.file, desc.path + ".file");
   try {
     openvdb::io::File file(desc.file);
-    file.open(delayLoad);
-    openvdb::GridBase::Ptr base;
-    if (!desc.grid.empty()) {
-      if (!file.hasGrid(desc.grid)) {
+    file.open(false);
+    std::string name = desc.grid;
+    if (!name.empty()) {
+      if (!file.hasGrid(name)) {
         std::string names;
         for (auto it = file.beginName(); it != file.endName(); ++it)
           names += (names.empty() ? "" : ", ") + *it;
         throw InputError(desc.file, desc.path + ".grid",
-                         "no grid named \"" + desc.grid + "\" (the file has: " + names + ")");
+                         "no grid named \"" + name + "\" (the file has: " + names + ")");
       }
-      base = clip ? file.readGrid(desc.grid, *clip) : file.readGrid(desc.grid);
     } else {
-      const std::string name = defaultGridName(file);
+      name = defaultGridName(file);
       if (name.empty())
         throw InputError(desc.file, desc.path + ".file", "the file has no float grid");
-      base = clip ? file.readGrid(name, *clip) : file.readGrid(name);
     }
+    openvdb::GridBase::Ptr base;
+    if (const auto grid = layout.floatGrids.find(name); grid != layout.floatGrids.end())
+      base = readGridInParallel(file, name, layout, grid->second, desc.path + ".file", clip,
+                                topologyOnly);
+    if (!base) base = clip ? file.readGrid(name, *clip) : file.readGrid(name);
     file.close();
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)
@@ -302,7 +303,7 @@ GridField loadDenseField(const FieldDesc& desc) {
 
 std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
   return vdbErrorsAsInput(desc, [&]() -> std::optional<VdbTopology> {
-    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*delayLoad=*/true);
+    const openvdb::FloatGrid::Ptr grid = readFloatGrid(desc, nullptr, /*topologyOnly=*/true);
     if (grid->getGridClass() == openvdb::GRID_LEVEL_SET || !grid->transform().isLinear() ||
         grid->activeVoxelCount() == 0)
       return std::nullopt;  // read whole (a level set becomes a fog volume first)
@@ -321,14 +322,14 @@ std::optional<VdbTopology> readTopology(const FieldDesc& desc) {
           t.worldFromIndex.apply(toVec3d(leaf->origin()) + Vec3d(3.5, 3.5, 3.5)));
       t.leafWeights.push_back(double(leaf->onVoxelCount()));
     }
-    for (auto tile = grid->tree().cbeginValueOn(); tile; ++tile)
-      if (tile.isTileValue()) {  // active tiles: their voxels, at their centre
-        openvdb::CoordBBox b;
-        tile.getBoundingBox(b);
-        t.leafCentres.push_back(
-            t.worldFromIndex.apply(0.5 * (toVec3d(b.min()) + toVec3d(b.max()))));
-        t.leafWeights.push_back(double(b.volume()));
-      }
+    auto tile = grid->tree().cbeginValueOn();
+    tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not voxels
+    for (; tile; ++tile) {  // active tiles: their voxels, at their centre
+      openvdb::CoordBBox b;
+      tile.getBoundingBox(b);
+      t.leafCentres.push_back(t.worldFromIndex.apply(0.5 * (toVec3d(b.min()) + toVec3d(b.max()))));
+      t.leafWeights.push_back(double(b.volume()));
+    }
     return t;
   });
 }

@@ -3,9 +3,13 @@
 #pragma once
 
 #include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
 
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fieldray/io/vdb/vdb_module.h"
 
@@ -16,8 +20,37 @@ namespace fieldray::vdb {
 /// are read as unknown bytes (bounded by the check) and skipped. Idempotent and thread-safe.
 void initializeOpenVdb();
 
-/// checkVdbFile (vdb_check.h).
-void checkFile(const std::string& file, const std::string& jsonPath);
+/// Where a float grid's tree lies in its file, as the structure check walked it: what
+/// readFloatGrid needs to read the leaves' buffers in parallel (vdb_grid_read.cpp).
+struct FloatGridLayout {
+  std::uint32_t compression = 0;  ///< the grid's io::COMPRESS_* flags
+  bool half = false;              ///< values stored as 16-bit floats
+  std::int64_t topologyPos = 0;   ///< where Tree::readTopology starts
+  /// Each leaf's buffer (its value mask, then its values), in the order Tree::readBuffers
+  /// and a leaf iterator visit the leaves; the last one ends at endPos.
+  std::vector<std::int64_t> leafPos;
+  std::int64_t endPos = 0;
+};
+
+/// The header fields every stream over the file is tagged with, and each float grid's layout
+/// by the name File::beginName gives it (not instances: they share their parent's tree).
+struct FileLayout {
+  std::uint32_t fileVersion = 0, libraryMajor = 0, libraryMinor = 0;
+  std::map<std::string, FloatGridLayout> floatGrids;
+};
+
+/// checkVdbFile (vdb_check.h); it returns what it found of the file's layout.
+FileLayout checkFile(const std::string& file, const std::string& jsonPath);
+
+/// The float grid `name` of an open file as File::readGrid reads it (or clipped to a world box
+/// as readGrid(name, box) does, or only its topology: leaves with masks and no values), its
+/// leaves decoded in parallel (vdb_grid_read.cpp); null when the grid is not a float grid.
+/// Throws InputError at jsonPath where the file does not read as `layout` says.
+openvdb::FloatGrid::Ptr readGridInParallel(openvdb::io::File& file, const std::string& name,
+                                           const FileLayout& fileLayout,
+                                           const FloatGridLayout& layout,
+                                           const std::string& jsonPath,
+                                           const openvdb::BBoxd* worldClip, bool topologyOnly);
 
 /// Index coordinates fieldray reads: every node of a tree, and a recorded extent, lie within
 /// [−2^23, 2^23). Beyond it the coordinate arithmetic of the walk and the samplers (the
