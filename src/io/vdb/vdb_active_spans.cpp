@@ -65,9 +65,13 @@ class VdbTraversal final : public ActiveSpans::Traversal {
   }
 
  private:
-  // Per thread: it caches the nodes last visited. Unregistered (IsSafe false), as OpenVDB's
-  // intersector holds it: the tree does not change while rays are walked.
-  openvdb::tree::ValueAccessor<const TreeT, false> accessor_;
+  // Per thread: it caches the internal nodes last visited (levels 1 and 2), not the leaves. A
+  // leaf cache reads the leaf's buffer pointer, and LeafBuffer::data() allocates the buffer of
+  // a leaf that has none: the dilation's partial leaves got 2 KiB each during the render (the
+  // sparse cloud's 4813: 9.6 MB and a third of the process's page faults). A DDA step visits
+  // another leaf anyway. Unregistered (IsSafe false), as OpenVDB's intersector holds it: the
+  // tree does not change while rays are walked.
+  openvdb::tree::ValueAccessor2<const TreeT, false, 1, 2> accessor_;
   openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
   Hdda hdda_;

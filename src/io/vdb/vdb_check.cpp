@@ -185,20 +185,21 @@ std::size_t countOn(const std::vector<std::uint64_t>& mask) {
   return n;
 }
 
-/// What io::readCompressedValues reads for `count` values under `mask`: a metadata byte, up to
+/// What io::readCompressedValues reads for `count` values, `active` of them on in the node's
+/// value mask: a metadata byte, up to
 /// two inactive values, a selection mask, then the values, raw or as one zip or blosc block
 /// whose 64-bit size must fit (a negative size means raw bytes, which must be exactly the
 /// values' size: OpenVDB reads them before comparing).
 void checkCompressedValues(Reader& r, std::uint32_t compression, std::size_t count,
-                           const std::vector<std::uint64_t>& mask, bool half) {
+                           std::size_t active, bool half) {
   const auto metadata = r.value<std::int8_t>("node metadata");
   if (metadata < 0 || metadata > 6) r.fail("unknown node metadata " + std::to_string(metadata));
   if (metadata == 2 || metadata == 4 || metadata == 5)
     r.skip(metadata == 5 ? 8 : 4, "inactive values");  // sizeof(float), even for half grids
   if (metadata == 3 || metadata == 4 || metadata == 5)
-    r.skip(std::int64_t(mask.size() * 8), "selection mask");
+    r.skip(std::int64_t(count / 8), "selection mask");
   const bool maskCompressed = compression & openvdb::io::COMPRESS_ACTIVE_MASK;
-  const std::size_t values = maskCompressed && metadata != 6 ? countOn(mask) : count;
+  const std::size_t values = maskCompressed && metadata != 6 ? active : count;
   // HalfWriter (and HalfReader) skip an empty buffer entirely, block size included: a half
   // grid's internal node with no active tile stores nothing after its masks.
   if (half && values == 0) return;
@@ -265,32 +266,39 @@ void checkFloatTree(Reader& r, std::uint32_t compression, bool half, std::int64_
     r.skip(4, "tile value");
     if (r.value<std::uint8_t>("tile state") > 1) r.fail("a tile state that is not a bool");
   }
-  // Per root child, its leaves' active counts in topology order.
-  std::map<std::array<std::int32_t, 3>, std::vector<std::vector<std::uint64_t>>> leafMasks;
+  // Per root child, its leaves' active counts in topology order (counts, not masks: 2 bytes
+  // a leaf where a mask was a 64-byte allocation).
+  std::map<std::array<std::int32_t, 3>, std::vector<std::uint16_t>> leafCounts;
   for (std::uint32_t c = 0; c < children; ++c) {
-    auto& leaves = leafMasks[origin("child origin")];
+    auto& leaves = leafCounts[origin("child origin")];
     const auto upperChildren = readMask(r, Upper::NUM_VALUES, "node child mask");
     const auto upperValues = readMask(r, Upper::NUM_VALUES, "node value mask");
-    checkCompressedValues(r, compression, Upper::NUM_VALUES, upperValues, half);
-    for (std::size_t u = 0; u < countOn(upperChildren); ++u) {
+    checkCompressedValues(r, compression, Upper::NUM_VALUES, countOn(upperValues), half);
+    const std::size_t lowers = countOn(upperChildren);
+    for (std::size_t u = 0; u < lowers; ++u) {
       const auto lowerChildren = readMask(r, Lower::NUM_VALUES, "node child mask");
       const auto lowerValues = readMask(r, Lower::NUM_VALUES, "node value mask");
-      checkCompressedValues(r, compression, Lower::NUM_VALUES, lowerValues, half);
+      checkCompressedValues(r, compression, Lower::NUM_VALUES, countOn(lowerValues), half);
       const std::size_t n = countOn(lowerChildren);
       if (std::int64_t(n) * Leaf::NUM_VALUES / 8 > r.left()) r.fail("leaf count");
-      for (std::size_t l = 0; l < n; ++l)
-        leaves.push_back(readMask(r, Leaf::NUM_VALUES, "leaf value mask"));
+      for (std::size_t l = 0; l < n; ++l) {
+        std::uint64_t mask[Leaf::NUM_VALUES / 64];
+        r.read(mask, sizeof mask, "leaf value mask");
+        std::uint16_t active = 0;
+        for (std::uint64_t w : mask) active += std::uint16_t(std::bitset<64>(w).count());
+        leaves.push_back(active);
+      }
     }
   }
   if (r.position() != blockPos)
     r.fail("the topology ends " + std::to_string(blockPos - r.position()) +
            " bytes before the grid's buffers start");
   r.limit(endPos);
-  for (const auto& [key, leaves] : leafMasks)  // std::map: OpenVDB's root table order
-    for (const auto& mask : leaves) {
+  for (const auto& [key, leaves] : leafCounts)  // std::map: OpenVDB's root table order
+    for (const std::uint16_t active : leaves) {
       layout.leafPos.push_back(r.position());
       r.skip(Leaf::NUM_VALUES / 8, "leaf value mask");
-      checkCompressedValues(r, compression, Leaf::NUM_VALUES, mask, half);
+      checkCompressedValues(r, compression, Leaf::NUM_VALUES, active, half);
     }
   if (r.position() != endPos)
     r.fail("the buffers end " + std::to_string(endPos - r.position()) +

@@ -19,6 +19,7 @@
 // none, and the error is the file's.
 #include <openvdb/io/Compression.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <boost/iostreams/device/array.hpp>
@@ -48,17 +49,28 @@ void tagStream(std::ios_base& stream, const FileLayout& file, const FloatGridLay
   openvdb::io::setGridClass(stream, grid.getGridClass());
 }
 
+/// A thread's file handle and the bytes of its current task, kept across its tasks, so that a
+/// task opens nothing and allocates little besides its leaves' own buffers.
+struct TaskScratch {
+  explicit TaskScratch(const std::string& file) : in(file, std::ios::binary) {}
+  std::ifstream in;
+  std::vector<char> bytes;
+};
+
 /// Reads leaves [range) of `leaves`, whose blocks lie back to back in the file from
 /// layout.leafPos[range.begin()], clipped to `clip` (an index box; everything when infinite).
 void readLeafBuffers(const std::string& file, const std::string& jsonPath,
                      const FileLayout& fileLayout, const FloatGridLayout& layout,
                      const openvdb::FloatGrid& grid, const std::vector<Leaf*>& leaves,
-                     const tbb::blocked_range<std::size_t>& range, const openvdb::CoordBBox& clip) {
+                     const tbb::blocked_range<std::size_t>& range, const openvdb::CoordBBox& clip,
+                     TaskScratch& scratch) {
   const std::int64_t begin = layout.leafPos[range.begin()];
   const std::int64_t end =
       range.end() < leaves.size() ? layout.leafPos[range.end()] : layout.endPos;
-  std::vector<char> bytes(std::size_t(end - begin));
-  std::ifstream in(file, std::ios::binary);
+  std::vector<char>& bytes = scratch.bytes;
+  bytes.resize(std::size_t(end - begin));
+  std::ifstream& in = scratch.in;
+  in.clear();
   in.seekg(begin);
   in.read(bytes.data(), std::streamsize(bytes.size()));
   if (in.gcount() != std::streamsize(bytes.size()))
@@ -110,10 +122,11 @@ openvdb::FloatGrid::Ptr readGridInParallel(openvdb::io::File& open, const std::s
   const openvdb::CoordBBox clip = worldClip
                                       ? grid->constTransform().worldToIndexNodeCentered(*worldClip)
                                       : openvdb::CoordBBox::inf();
+  tbb::enumerable_thread_specific<TaskScratch> scratch([&] { return TaskScratch(file); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), kLeavesPerTask),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       readLeafBuffers(file, jsonPath, fileLayout, layout, *grid, leaves, range,
-                                      clip);
+                                      clip, scratch.local());
                     });
   // RootNode::readBuffers clips the root's tiles and prunes what its children's clipping left.
   if (worldClip) grid->tree().clip(clip);
