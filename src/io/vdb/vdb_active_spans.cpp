@@ -168,8 +168,10 @@ std::size_t addDilatedLeaves(openvdb::FloatTree& tree) {
   }
   // Partial leaves: a mask and no value buffer, ~100 bytes each instead of 2 KiB (the sparse
   // cloud's 4813 were 10 MB of its peak). Their values must never be read, nor the tree probed
-  // for writing (OpenVDB's non-const probe of a leaf allocates its buffer): only the walk's
-  // const probes see them. Duplicates go by sorting, not by probing the growing tree.
+  // for writing (OpenVDB's non-const probe of a leaf allocates its buffer), nor a leaf cached
+  // by an accessor (its cache calls LeafBuffer::data(), which allocates): only the walk's
+  // const probes through cached internal nodes see them. Duplicates go by sorting, not by probing
+  // the growing tree.
   std::sort(added.begin(), added.end());
   added.erase(std::unique(added.begin(), added.end()), added.end());
   for (const openvdb::Coord& origin : added)
