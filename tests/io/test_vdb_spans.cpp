@@ -1,8 +1,10 @@
-// The sparse path's two hand-written parts against OpenVDB's own: the dilated leaf set read off
+// The sparse path's hand-written parts against OpenVDB's own: the dilated leaf set read off
 // the value masks (src/io/vdb/vdb_active_spans.cpp, compiled into this test) against
-// OpenVDB's voxel-by-voxel dilation, and LeafSamples' trilinear reads across leaf faces,
+// OpenVDB's voxel-by-voxel dilation, the span walk (leaf steps clipped to each lower node's
+// leaves) against OpenVDB's VolumeHDDA, and LeafSamples' trilinear reads across leaf faces,
 // edges and corners against OpenVDB's BoxSampler.
 #include <gtest/gtest.h>
+#include <openvdb/math/DDA.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Morphology.h>
@@ -73,6 +75,98 @@ TEST(DilatedLeaves, AreTheLeavesOfOpenVdbsOneVoxelDilation) {
       }
     }
   }
+}
+
+/// VolumeHDDA's spans of the ray, joined where they touch: what the walk replaced.
+std::vector<RayInterval> volumeHddaSpans(const openvdb::FloatTree& tree, const Vec3d& o,
+                                         const Vec3d& d, double t0, double t1) {
+  using Ray = openvdb::math::Ray<double>;
+  openvdb::math::VolumeHDDA<openvdb::FloatTree, Ray, 2> hdda;
+  openvdb::tree::ValueAccessor<const openvdb::FloatTree, false> acc(tree);
+  openvdb::CoordBBox box;
+  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
+  openvdb::CoordBBox tiles;
+  tree.root().evalActiveBoundingBox(tiles, false);
+  box.expand(tiles);
+  box.max().offset(1);
+  Ray ray(o, d, t0, t1);
+  std::vector<RayInterval> out;
+  if (!ray.clip(box)) return out;
+  std::vector<Ray::TimeSpan> hits;
+  hdda.hits(ray, acc, hits);
+  for (const auto& span : hits) {
+    const double a = std::max(span.t0, t0), b = std::min(span.t1, t1);
+    if (b <= a) continue;
+    if (!out.empty() && a <= out.back().t1)
+      out.back().t1 = std::max(out.back().t1, b);
+    else
+      out.push_back({a, b});
+  }
+  return out;
+}
+
+// Blobs in several lower nodes of two root children, active tiles of a lower node (8³) and of
+// an upper node (128³), and the dilation's partial leaves: every ray's spans are VolumeHDDA's
+// to the clip's rounding, and walking leaves no partial leaf with a value buffer.
+TEST(ActiveSpans, AreVolumeHddasWithLeafStepsClippedToEachNodesLeaves) {
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(0.0f);
+  auto acc = grid->getAccessor();
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> centre(-300, 300);
+  std::vector<Vec3d> centres;
+  for (int n = 0; n < 40; ++n) {
+    const openvdb::Coord c(centre(rng) + (n % 3 ? 0 : 4100), centre(rng), centre(rng));
+    centres.emplace_back(c.x(), c.y(), c.z());
+    for (int k = -6; k <= 6; ++k)
+      for (int j = -6; j <= 6; ++j)
+        for (int i = -6; i <= 6; ++i)
+          if (i * i + j * j + k * k <= 36) acc.setValue(c.offsetBy(i, j, k), 1.0f);
+  }
+  grid->tree().addTile(1, openvdb::Coord(16, 24, 40), 0.5f, true);
+  grid->tree().addTile(2, openvdb::Coord(-512, 256, 0), 0.5f, true);
+  grid->tree().voxelizeActiveTiles();  // as the sparse loader does, then the dilation
+  grid->tree().addTile(2, openvdb::Coord(1024, -1024, 0), 0.5f, true);  // one kept as a tile
+  centres.emplace_back(1100, -1000, 60);
+  centres.emplace_back(-500, 300, 50);
+  vdb::addDilatedLeaves(grid->tree());
+  const auto spans = vdb::makeLeafActiveSpans(grid);
+  ActiveSpans::Walker walker = spans->walker();
+  // Rays from outside towards a point near a blob or a tile (within 20 voxels: most hit, some
+  // graze or miss), a fiftieth of them along an axis (zero direction components).
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<std::size_t> pick(0, centres.size() - 1);
+  struct Traced {
+    Vec3d eye, dir;
+    std::vector<RayInterval> spans;
+  };
+  std::vector<Traced> traced(8000);
+  for (std::size_t r = 0; r < traced.size(); ++r) {
+    const Vec3d target = centres[pick(rng)] + Vec3d(u(rng), u(rng), u(rng)) * 20;
+    Vec3d dir(u(rng), u(rng), u(rng));
+    if (r % 50 == 0) dir = Vec3d(r % 100 ? 1 : 0, 0, r % 100 ? 0 : -1);
+    traced[r] = {target - dir * 3000, dir, {}};
+    walker.spans(traced[r].eye, dir, 0, 6000, traced[r].spans);
+  }
+  // Before the truth's walk: VolumeHDDA's default accessor caches leaves and so allocates the
+  // partial leaves' buffers (LeafBuffer::data()).
+  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf)
+    if (leaf->isEmpty()) {
+      EXPECT_TRUE(leaf->buffer().empty()) << "a partial leaf got values";
+    }
+  int hit = 0;
+  for (std::size_t r = 0; r < traced.size(); ++r) {
+    const std::vector<RayInterval>& got = traced[r].spans;
+    const std::vector<RayInterval> want =
+        volumeHddaSpans(grid->tree(), traced[r].eye, traced[r].dir, 0, 6000);
+    hit += !want.empty();
+    ASSERT_EQ(got.size(), want.size()) << r;
+    for (std::size_t s = 0; s < got.size(); ++s) {
+      EXPECT_NEAR(got[s].t0, want[s].t0, 1e-9 * 6000) << r;
+      EXPECT_NEAR(got[s].t1, want[s].t1, 1e-9 * 6000) << r;
+    }
+  }
+  EXPECT_GT(hit, int(traced.size()) / 3);
 }
 
 TEST(LeafSamples, ReadLikeOpenVdbsBoxSamplerAcrossLeafFacesEdgesAndCorners) {

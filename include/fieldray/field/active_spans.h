@@ -1,8 +1,9 @@
 // Empty-space skipping for sparse VDB grids: the spans of a ray that pass through leaf nodes
-// of the grid's active topology, found by OpenVDB's hierarchical DDA (VolumeHDDA, from the root's
-// children down to the leaves). The topology is first dilated by one voxel in all 26 directions, so
-// every point where trilinear interpolation can read an active voxel lies inside a span; outside
-// the spans all eight corners are background and ρ is constant.
+// of the grid's active topology, found by a hierarchical DDA from the root's children down to
+// the leaves (OpenVDB's DDA and VolumeHDDA, with each lower node's leaf steps clipped to the box
+// of its leaves: src/io/vdb/vdb_active_spans.cpp). The topology is first dilated by one voxel in
+// all 26 directions, so every point where trilinear interpolation can read an active voxel lies
+// inside a span; outside the spans all eight corners are background and ρ is constant.
 //
 // An interface: the OpenVDB tree and its walk live in the VDB module
 // (src/io/vdb/vdb_active_spans.cpp, built into libfieldray_vdb.so; docs/design.md §6

@@ -10,6 +10,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
+#include <unordered_map>
 
 namespace fieldray::vdb {
 namespace {
@@ -17,51 +19,112 @@ namespace {
 using IndexRay = openvdb::math::Ray<double>;
 using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 
-/// The nodes' bounding box, one past its last voxel: every leaf lies inside, and a ray clipped
-/// to it starts its walk where the first node can begin. Leaves count whether or not they hold
-/// an active voxel (the dilation's added leaves hold none).
+/// The nodes' bounding box, one past its last voxel: every leaf and active tile lies inside, and
+/// a ray clipped to it starts its walk where the first node can begin. Leaves count whether or
+/// not they hold an active voxel (the dilation's added leaves hold none), so the box is not the
+/// tree's active bounding box.
 template <class TreeT>
 openvdb::CoordBBox walkBox(const TreeT& tree) {
   openvdb::CoordBBox box;
-  if (tree.hasActiveTiles()) {
-    tree.root().evalActiveBoundingBox(box, /*visitVoxels=*/false);
-  } else {
-    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
+  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
+  auto tile = tree.cbeginValueOn();
+  tile.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not voxels
+  for (; tile; ++tile) {
+    openvdb::CoordBBox tileBox;
+    tile.getBoundingBox(tileBox);
+    box.expand(tileBox);
   }
   box.max().offset(1);
   return box;
 }
 
+/// The lower (128³) nodes' boxes of what the walk counts as hit inside them: their leaves and
+/// active tiles, one past the last voxel (as Ray::clip reads a CoordBBox). A node with
+/// neither has no entry.
+template <class TreeT>
+using LeafBoxes =
+    std::unordered_map<const typename TreeT::RootNodeType::ChildNodeType::ChildNodeType*,
+                       openvdb::CoordBBox>;
+
+template <class TreeT>
+LeafBoxes<TreeT> leafBoxes(const TreeT& tree) {
+  using Lower = typename TreeT::RootNodeType::ChildNodeType::ChildNodeType;
+  std::vector<const Lower*> nodes;
+  tree.getNodes(nodes);
+  LeafBoxes<TreeT> boxes;
+  boxes.reserve(nodes.size());
+  for (const Lower* node : nodes) {
+    openvdb::CoordBBox box;
+    for (auto leaf = node->cbeginChildOn(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
+    for (auto tile = node->cbeginValueOn(); tile; ++tile)
+      box.expand(openvdb::CoordBBox::createCube(tile.getCoord(), Lower::ChildNodeType::DIM));
+    if (box.empty()) continue;
+    box.max().offset(1);
+    boxes.emplace(node, box);
+  }
+  return boxes;
+}
+
+/// One thread's span walk. VolumeHDDA's three levels, with one step of ours between the last
+/// two: OpenVDB's DDA over the root's children (4096³ cells) and over the lower nodes (128³),
+/// and inside each lower node the ray enters, OpenVDB's leaf-level VolumeHDDA (8³ cells) over
+/// the part of the ray in the node's LeafBoxes box only. Written by hand because VolumeHDDA
+/// walks every leaf cell of every lower node it enters: on the sparse cloud most rays cross
+/// nodes whose leaves they miss, and those steps were 57 % of the render (issue #30). A span
+/// is cut where VolumeHDDA cuts one, at the first inactive cell; spans of neighbouring nodes
+/// that meet (up to the clip's rounding) are joined, as VolumeHDDA's running span joins them.
 template <class TreeT>
 class VdbTraversal final : public ActiveSpans::Traversal {
  public:
-  // VolumeHDDA at the root's children's level steps 4096³, then 128³, then 8³ cells,
-  // descending only where a node exists: a ray through the sparse cloud's 2048³ box takes ~40
-  // steps, where the flat leaf-level DDA (level 0) took ~400 and was a third of the render
-  // (issue #30). The spans are the same leaves' either way.
-  using Hdda =
-      openvdb::math::VolumeHDDA<TreeT, IndexRay, TreeT::RootNodeType::ChildNodeType::LEVEL>;
+  using Upper = typename TreeT::RootNodeType::ChildNodeType;
+  using Lower = typename Upper::ChildNodeType;
 
-  VdbTraversal(const TreeT& tree, const openvdb::CoordBBox& indexBox, const Vec3d& localOrigin)
-      : accessor_(tree), indexBox_(indexBox), localOrigin_(localOrigin) {}
+  VdbTraversal(const TreeT& tree, const openvdb::CoordBBox& indexBox, const Vec3d& localOrigin,
+               const LeafBoxes<TreeT>& boxes)
+      : accessor_(tree), indexBox_(indexBox), localOrigin_(localOrigin), boxes_(boxes) {}
 
   void spans(const Vec3d& o, const Vec3d& d, double t0, double t1,
              std::vector<RayInterval>& out) override {
     out.clear();
     if (indexBox_.empty()) return;  // no leaf: the whole ray is background
     // The direction is left unnormalised so t stays the world ray parameter.
-    IndexRay indexRay(o + localOrigin_, d, t0, t1);
-    if (!indexRay.clip(indexBox_)) return;
-    hdda_.hits(indexRay, accessor_, hits_);
-    for (const auto& span : hits_) {
-      const double a = std::max(span.t0, t0), b = std::min(span.t1, t1);
-      if (b <= a) continue;
-      if (!out.empty() && a <= out.back().t1) {
+    IndexRay ray(o + localOrigin_, d, t0, t1);
+    if (!ray.clip(indexBox_)) return;
+    const double join = 1e-9 * std::max({1.0, std::abs(t0), std::abs(t1)});
+    auto add = [&](double a, double b) {
+      a = std::max(a, t0);
+      b = std::min(b, t1);
+      if (b <= a) return;
+      if (!out.empty() && a <= out.back().t1 + join) {
         out.back().t1 = std::max(out.back().t1, b);
       } else {
         out.push_back({a, b});
       }
-    }
+    };
+    upper_.init(ray);
+    do {
+      if (!accessor_.template probeConstNode<Upper>(upper_.voxel())) {
+        if (accessor_.isValueOn(upper_.voxel())) add(upper_.time(), upper_.next());
+        continue;
+      }
+      IndexRay upperRay = ray;
+      upperRay.setTimes(upper_.time(), upper_.next());
+      lower_.init(upperRay);
+      do {
+        const Lower* node = accessor_.template probeConstNode<Lower>(lower_.voxel());
+        if (!node) {
+          if (accessor_.isValueOn(lower_.voxel())) add(lower_.time(), lower_.next());
+          continue;
+        }
+        const auto box = boxes_.find(node);
+        if (box == boxes_.end()) continue;
+        IndexRay leafRay = ray;
+        leafRay.setTimes(lower_.time(), lower_.next());
+        if (!leafRay.clip(box->second)) continue;
+        leaves_.hits(leafRay, accessor_, hits_);
+        for (const auto& span : hits_) add(span.t0, span.t1);
+      } while (lower_.step());
+    } while (upper_.step());
   }
 
  private:
@@ -74,7 +137,10 @@ class VdbTraversal final : public ActiveSpans::Traversal {
   openvdb::tree::ValueAccessor2<const TreeT, false, 1, 2> accessor_;
   openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
-  Hdda hdda_;
+  const LeafBoxes<TreeT>& boxes_;
+  openvdb::math::DDA<IndexRay, Upper::TOTAL> upper_;
+  openvdb::math::DDA<IndexRay, Lower::TOTAL> lower_;
+  openvdb::math::VolumeHDDA<TreeT, IndexRay, 0> leaves_;
   std::vector<IndexRay::TimeSpan> hits_;
 };
 
@@ -82,18 +148,22 @@ template <class GridT>
 class VdbActiveSpans final : public ActiveSpans {
  public:
   VdbActiveSpans(std::shared_ptr<const GridT> grid, const Vec3d& localOrigin)
-      : grid_(std::move(grid)), indexBox_(walkBox(grid_->tree())), localOrigin_(localOrigin) {}
+      : grid_(std::move(grid)),
+        indexBox_(walkBox(grid_->tree())),
+        localOrigin_(localOrigin),
+        boxes_(leafBoxes(grid_->tree())) {}
 
  protected:
   std::unique_ptr<Traversal> newTraversal() const override {
     return std::make_unique<VdbTraversal<typename GridT::TreeType>>(grid_->tree(), indexBox_,
-                                                                    localOrigin_);
+                                                                    localOrigin_, boxes_);
   }
 
  private:
   std::shared_ptr<const GridT> grid_;  // shared by every thread's accessor, never copied
   openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
+  LeafBoxes<typename GridT::TreeType> boxes_;
 };
 
 /// Bit (dx+1) + 3 (dy+1) + 9 (dz+1) is set where an active voxel of `leaf` has one of its 26
