@@ -4,6 +4,7 @@
 // topology a split reads must be the same bits, for every compression and for half floats.
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetUtil.h>
 
 #include <cmath>
 #include <filesystem>
@@ -173,6 +174,27 @@ TEST(VdbGridRead, AnInstancedGridReadsItsParentsTree) {
   desc.grid = "copy";
   expectSameLeaves(*readSerially(writeWith(dir, grid, openvdb::io::COMPRESS_BLOSC, false)),
                    loadSparseVdbField(desc), "instance", 4096 + 50);
+}
+
+// The bundled VDBs (file format 222, written by OpenVDB 1.1 and by Houdini's exporter): the
+// smoke's fog volume and the sphere's level set, made a fog volume by the loader and here.
+TEST(VdbGridRead, TheSharedVdbsReadAsOpenVdbsSerialRead) {
+  openvdb::initialize();
+  for (const char* name : {"vdb/smoke.vdb", "vdb/sphere.vdb"}) {
+    const std::string path = test::sharedData(name);
+    if (path.empty()) GTEST_SKIP() << "../shared/data absent";
+    openvdb::io::File file(path);
+    file.open(false);
+    const std::string grid = file.beginName().gridName();
+    auto truth = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid(grid));
+    file.close();
+    if (truth->getGridClass() == openvdb::GRID_LEVEL_SET) openvdb::tools::sdfToFogVolume(*truth);
+    truth->tree().voxelizeActiveTiles();
+    FieldDesc desc;
+    desc.file = path;
+    desc.grid = grid;
+    expectSameLeaves(*truth, loadSparseVdbField(desc), name, 1000);
+  }
 }
 
 /// A blosc block that the structure check passes (its sizes are right) and that does not

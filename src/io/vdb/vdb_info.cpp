@@ -12,7 +12,7 @@ namespace fieldray::vdb {
 
 void describeFile(const std::string& path, std::string& text) {
   initializeOpenVdb();
-  checkFile(path, "");
+  const FileLayout layout = checkFile(path, "");
   std::ostringstream out;
   // What was found so far stays in `text` when a later grid fails (the caller prints it).
   struct Flush {
@@ -39,8 +39,11 @@ void describeFile(const std::string& path, std::string& text) {
             << "float grids)\n";
         continue;
       }
-      openvdb::GridBase::Ptr grid = file.readGrid(*it);
-      checkIndexRange(*grid, path, "");  // the box and its dims below must not overflow
+      openvdb::GridBase::Ptr grid;
+      if (const auto laid = layout.floatGrids.find(*it); laid != layout.floatGrids.end())
+        grid = readGridInParallel(file, *it, layout, laid->second, "", nullptr, false);
+      if (!grid) grid = file.readGrid(*it);  // an instance: its parent's tree
+      checkIndexRange(*grid, path, "");      // the box and its dims below must not overflow
       const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
       const openvdb::Vec3d voxel = grid->voxelSize();
       out << "grid \"" << grid->getName() << "\"\n"
