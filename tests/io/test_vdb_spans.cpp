@@ -146,7 +146,9 @@ TEST(ActiveSpans, AreVolumeHddasWithLeafStepsClippedToEachNodesLeaves) {
     Vec3d dir(u(rng), u(rng), u(rng));
     if (r % 50 == 0) dir = Vec3d(r % 100 ? 1 : 0, 0, r % 100 ? 0 : -1);
     traced[r] = {target - dir * 3000, dir, {}};
-    walker.spans(traced[r].eye, dir, 0, 6000, traced[r].spans);
+    // Every tenth ray starts at t = 0, as a camera inside the grid does; the others at 1e-9,
+    // where VolumeHDDA's Ray::setTimes (which asserts t > 0) can follow.
+    walker.spans(traced[r].eye, dir, r % 10 ? 1e-9 : 0, 6000, traced[r].spans);
   }
   // Before the truth's walk: VolumeHDDA's default accessor caches leaves and so allocates the
   // partial leaves' buffers (LeafBuffer::data()).
@@ -158,7 +160,7 @@ TEST(ActiveSpans, AreVolumeHddasWithLeafStepsClippedToEachNodesLeaves) {
   for (std::size_t r = 0; r < traced.size(); ++r) {
     const std::vector<RayInterval>& got = traced[r].spans;
     const std::vector<RayInterval> want =
-        volumeHddaSpans(grid->tree(), traced[r].eye, traced[r].dir, 0, 6000);
+        volumeHddaSpans(grid->tree(), traced[r].eye, traced[r].dir, 1e-9, 6000);
     hit += !want.empty();
     ASSERT_EQ(got.size(), want.size()) << r;
     for (std::size_t s = 0; s < got.size(); ++s) {

@@ -107,9 +107,8 @@ class VdbTraversal final : public ActiveSpans::Traversal {
         if (accessor_.isValueOn(upper_.voxel())) add(upper_.time(), upper_.next());
         continue;
       }
-      IndexRay upperRay = ray;
-      upperRay.setTimes(upper_.time(), upper_.next());
-      lower_.init(upperRay);
+      // Rays made, not setTimes(): that asserts t > 0, and a camera inside the grid starts at 0.
+      lower_.init(IndexRay(ray.eye(), ray.dir(), upper_.time(), upper_.next()));
       do {
         const Lower* node = accessor_.template probeConstNode<Lower>(lower_.voxel());
         if (!node) {
@@ -118,8 +117,7 @@ class VdbTraversal final : public ActiveSpans::Traversal {
         }
         const auto box = boxes_.find(node);
         if (box == boxes_.end()) continue;
-        IndexRay leafRay = ray;
-        leafRay.setTimes(lower_.time(), lower_.next());
+        IndexRay leafRay(ray.eye(), ray.dir(), lower_.time(), lower_.next());
         if (!leafRay.clip(box->second)) continue;
         leaves_.hits(leafRay, accessor_, hits_);
         for (const auto& span : hits_) add(span.t0, span.t1);
