@@ -103,11 +103,8 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBox
       if (name.empty())
         throw InputError(desc.file, desc.path + ".file", "the file has no float grid");
     }
-    openvdb::GridBase::Ptr base;
-    if (const auto grid = layout.floatGrids.find(name); grid != layout.floatGrids.end())
-      base = readGridInParallel(file, name, layout, grid->second, desc.path + ".file", clip,
-                                topologyOnly);
-    if (!base) base = clip ? file.readGrid(name, *clip) : file.readGrid(name);
+    const openvdb::GridBase::Ptr base =
+        readCheckedGrid(file, name, layout, desc.path + ".file", clip, topologyOnly);
     file.close();
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)

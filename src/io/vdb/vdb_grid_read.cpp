@@ -89,14 +89,16 @@ void readLeafBuffers(const std::string& file, const std::string& jsonPath,
 
 }  // namespace
 
-openvdb::FloatGrid::Ptr readGridInParallel(openvdb::io::File& open, const std::string& name,
-                                           const FileLayout& fileLayout,
-                                           const FloatGridLayout& layout,
-                                           const std::string& jsonPath,
-                                           const openvdb::BBoxd* worldClip, bool topologyOnly) {
+openvdb::GridBase::Ptr readCheckedGrid(openvdb::io::File& open, const std::string& name,
+                                       const FileLayout& fileLayout, const std::string& jsonPath,
+                                       const openvdb::BBoxd* worldClip, bool topologyOnly) {
+  const auto laidOut = fileLayout.floatGrids.find(name);
+  if (laidOut == fileLayout.floatGrids.end())  // not a float grid, or an instance
+    return worldClip ? open.readGrid(name, *worldClip) : open.readGrid(name);
+  const FloatGridLayout& layout = laidOut->second;
   const std::string& file = open.filename();
   auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(open.readGridMetadata(name));
-  if (!grid) return nullptr;
+  if (!grid) throw InputError(file, jsonPath, "grid \"" + name + "\" is not a float grid");
   grid->setSaveFloatAsHalf(layout.half);
 
   std::ifstream topology(file, std::ios::binary);

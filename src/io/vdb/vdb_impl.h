@@ -21,7 +21,7 @@ namespace fieldray::vdb {
 void initializeOpenVdb();
 
 /// Where a float grid's tree lies in its file, as the structure check walked it: what
-/// readFloatGrid needs to read the leaves' buffers in parallel (vdb_grid_read.cpp).
+/// readCheckedGrid needs to read the leaves' buffers in parallel (vdb_grid_read.cpp).
 struct FloatGridLayout {
   std::uint32_t compression = 0;  ///< the grid's io::COMPRESS_* flags
   bool half = false;              ///< values stored as 16-bit floats
@@ -42,15 +42,15 @@ struct FileLayout {
 /// checkVdbFile (vdb_check.h); it returns what it found of the file's layout.
 FileLayout checkFile(const std::string& file, const std::string& jsonPath);
 
-/// The float grid `name` of an open file as File::readGrid reads it (or clipped to a world box
-/// as readGrid(name, box) does, or only its topology: leaves with masks and no values), its
-/// leaves decoded in parallel (vdb_grid_read.cpp); null when the grid is not a float grid.
-/// Throws InputError at jsonPath where the file does not read as `layout` says.
-openvdb::FloatGrid::Ptr readGridInParallel(openvdb::io::File& file, const std::string& name,
-                                           const FileLayout& fileLayout,
-                                           const FloatGridLayout& layout,
-                                           const std::string& jsonPath,
-                                           const openvdb::BBoxd* worldClip, bool topologyOnly);
+/// Grid `name` of an open, checked file as File::readGrid reads it (or clipped to a world box
+/// as readGrid(name, box) does; or, with topologyOnly, a float grid's topology alone: leaves
+/// with masks and no values). A float grid the check laid out has its leaves decoded in
+/// parallel (vdb_grid_read.cpp); any other grid, an instance included, is OpenVDB's read,
+/// whole or clipped. Throws InputError at jsonPath where the file does not read as the layout
+/// says.
+openvdb::GridBase::Ptr readCheckedGrid(openvdb::io::File& file, const std::string& name,
+                                       const FileLayout& layout, const std::string& jsonPath,
+                                       const openvdb::BBoxd* worldClip, bool topologyOnly);
 
 /// Index coordinates fieldray reads: every node of a tree, and a recorded extent, lie within
 /// [−2^23, 2^23). Beyond it the coordinate arithmetic of the walk and the samplers (the

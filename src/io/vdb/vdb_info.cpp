@@ -39,11 +39,8 @@ void describeFile(const std::string& path, std::string& text) {
             << "float grids)\n";
         continue;
       }
-      openvdb::GridBase::Ptr grid;
-      if (const auto laid = layout.floatGrids.find(*it); laid != layout.floatGrids.end())
-        grid = readGridInParallel(file, *it, layout, laid->second, "", nullptr, false);
-      if (!grid) grid = file.readGrid(*it);  // an instance: its parent's tree
-      checkIndexRange(*grid, path, "");      // the box and its dims below must not overflow
+      const openvdb::GridBase::Ptr grid = readCheckedGrid(file, *it, layout, "", nullptr, false);
+      checkIndexRange(*grid, path, "");  // the box and its dims below must not overflow
       const openvdb::CoordBBox bbox = grid->evalActiveVoxelBoundingBox();
       const openvdb::Vec3d voxel = grid->voxelSize();
       out << "grid \"" << grid->getName() << "\"\n"
