@@ -21,7 +21,7 @@ endif()
 configure_file(cmake/build_token.h.in ${CMAKE_BINARY_DIR}/generated/fieldray/build_token.h)
 # Only the loader and the modules' entry points read it.
 set_source_files_properties(src/util/plugin_module.cpp src/io/image/image_codec_oiio.cpp
-  src/io/vdb/vdb_module.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
+  src/io/vdb/vdb_module.cpp src/io/readers/readers_module.cpp src/viewer/http_module.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
 
 # The library: everything but the command line, so tests link it directly.
 add_library(fieldray_core STATIC
@@ -44,14 +44,13 @@ add_library(fieldray_core STATIC
   src/io/mesh/mesh_io.cpp
   src/io/mesh/mesh_ply.cpp
   src/io/mesh/tet_mesh_files.cpp
+  src/io/readers/readers_client.cpp
   src/io/vdb/vdb_client.cpp
   src/io/volume/field_values.cpp
   src/io/volume/load_grid.cpp
   src/io/volume/memory_field.cpp
   src/io/volume/mhd_field.cpp
-  src/io/volume/nrrd_field.cpp
   src/io/volume/raw_field.cpp
-  src/io/volume/segy_field.cpp
   src/io/vtk/mesh_vtk_legacy.cpp
   src/io/vtk/mesh_vtu.cpp
   src/io/vtk/vti_field.cpp
@@ -79,6 +78,7 @@ add_library(fieldray_core STATIC
   src/trace/threshold_integrator.cpp
   src/util/error.cpp
   src/util/memory_budget.cpp
+  src/util/module_status.cpp
   src/util/plugin_module.cpp
   src/util/temp_files.cpp
 )
@@ -93,7 +93,7 @@ target_compile_definitions(fieldray_openvdb_headers INTERFACE
   $<TARGET_PROPERTY:OpenVDB::openvdb,INTERFACE_COMPILE_DEFINITIONS>)
 target_link_libraries(fieldray_core
   PUBLIC fieldray_openvdb_headers embree TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp pugixml::pugixml ZLIB::ZLIB PNG::PNG OpenEXR::OpenEXR ${TEEM_LIBRARY} ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY}
+  PRIVATE pugixml::pugixml ZLIB::ZLIB PNG::PNG OpenEXR::OpenEXR
           ${CMAKE_DL_LIBS})
 fieldray_target_options(fieldray_core)
 # Linked into the Python module too, which is a shared object.
@@ -112,13 +112,25 @@ target_compile_definitions(fieldray_core PRIVATE FIELDRAY_MODULE_BUILD_DIR="${CM
 # Whatever links the core can load the modules: fieldray_needs_modules(TARGET) orders their
 # build before it (the VDB module links the core, so the core itself cannot depend on it).
 function(fieldray_needs_modules target)
-  add_dependencies(${target} fieldray_image fieldray_vdb)
+  add_dependencies(${target} fieldray_image fieldray_vdb fieldray_readers fieldray_http)
+endfunction()
+
+# fieldray_hidden_module(TARGET MAP): the settings every module built on the core shares. It
+# links its own copy of the core code it uses, hidden, and exports only what the version script
+# MAP names (its entry point), so OpenVDB's templates and the core's code instantiated in it
+# stay local (docs/design.md §6); it is built beside the binaries, where the loader looks.
+function(fieldray_hidden_module target map)
+  target_link_options(${target} PRIVATE -Wl,--as-needed
+                      -Wl,--version-script=${PROJECT_SOURCE_DIR}/${map})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${target} PREFIX lib
+                        CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                        LINK_DEPENDS ${PROJECT_SOURCE_DIR}/${map}
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  fieldray_target_options(${target})
 endfunction()
 
 # The VDB module (include/fieldray/io/vdb/vdb_module.h): everything that calls into libopenvdb,
-# whose ~69k symbol relocations are bound at load, opened like the image module. It links its
-# own copy of the core code it uses and exports only its entry point (vdb_module.map), so all
-# of it stays local.
+# whose ~69k symbol relocations are bound at load, opened like the image module.
 add_library(fieldray_vdb MODULE
   src/io/vdb/grid_to_vdb.cpp
   src/io/vdb/mesh_to_vdb.cpp
@@ -131,13 +143,20 @@ add_library(fieldray_vdb MODULE
   src/io/vdb/vdb_module.cpp)
 target_include_directories(fieldray_vdb PRIVATE include src)
 target_link_libraries(fieldray_vdb PRIVATE fieldray_core OpenVDB::openvdb TBB::tbb)
-target_link_options(fieldray_vdb PRIVATE -Wl,--as-needed
-                    -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map)
-set_target_properties(fieldray_vdb PROPERTIES OUTPUT_NAME fieldray_vdb PREFIX lib
-                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-                      LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/vdb/vdb_module.map
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-fieldray_target_options(fieldray_vdb)
+fieldray_hidden_module(fieldray_vdb src/io/vdb/vdb_module.map)
+
+# The readers module (include/fieldray/io/readers_module.h): assimp, teem and segyio with FFTW,
+# whose loading cost every process ~17 ms before main, opened like the VDB module when a mesh
+# other than PLY, a NRRD or a SEG-Y file is read.
+add_library(fieldray_readers MODULE
+  src/io/readers/mesh_assimp.cpp
+  src/io/readers/nrrd_field.cpp
+  src/io/readers/readers_module.cpp
+  src/io/readers/segy_field.cpp)
+target_include_directories(fieldray_readers PRIVATE include src)
+target_link_libraries(fieldray_readers PRIVATE fieldray_core assimp::assimp ${TEEM_LIBRARY}
+                      ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY})
+fieldray_hidden_module(fieldray_readers src/io/readers/readers_module.map)
 
 # The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's
 # libmicrohttpd) and the page's assets, compiled in from src/viewer/web.
@@ -154,14 +173,24 @@ add_custom_command(OUTPUT ${FIELDRAY_ASSETS_CPP}
   DEPENDS ${FIELDRAY_WEB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
   COMMENT "Embedding the viewer's page")
 add_library(fieldray_viewer STATIC
+  src/viewer/http_client.cpp
+  src/viewer/stop_signals.cpp
   src/viewer/view_session.cpp
   src/viewer/request_policy.cpp
   src/viewer/value_histogram.cpp
-  src/viewer/viewer_server.cpp
   ${FIELDRAY_ASSETS_CPP})
-target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer ${MICROHTTPD_INCLUDE_DIRS})
-target_link_libraries(fieldray_viewer PUBLIC fieldray_core PRIVATE ${MICROHTTPD_LINK_LIBRARIES})
+target_include_directories(fieldray_viewer PUBLIC src PRIVATE src/viewer)
+target_link_libraries(fieldray_viewer PUBLIC fieldray_core)
 fieldray_target_options(fieldray_viewer)
+set_target_properties(fieldray_viewer PROPERTIES POSITION_INDEPENDENT_CODE ON)  # in the module
+
+# The HTTP module (src/viewer/http_module.h): the server and libmicrohttpd, which brings gnutls,
+# opened when `fieldray view` starts serving.
+add_library(fieldray_http MODULE src/viewer/viewer_server.cpp src/viewer/http_module.cpp)
+target_include_directories(fieldray_http PRIVATE include src src/viewer ${MICROHTTPD_INCLUDE_DIRS})
+target_link_libraries(fieldray_http PRIVATE fieldray_viewer fieldray_core
+                      ${MICROHTTPD_LINK_LIBRARIES})
+fieldray_hidden_module(fieldray_http src/viewer/http_module.map)
 
 add_executable(fieldray
   src/cli/main.cpp
@@ -281,13 +310,14 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/fieldrayConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldray)
 
 install(TARGETS fieldray RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS fieldray_image fieldray_vdb LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
+install(TARGETS fieldray_image fieldray_vdb fieldray_readers fieldray_http
+        LIBRARY DESTINATION lib/fieldray)  # the loader's ../lib/fieldray
 if(TARGET fieldray-mpi)
   install(TARGETS fieldray-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 if(FIELDRAY_PYTHON)
   install(TARGETS fieldray_python LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
-  install(TARGETS fieldray_image fieldray_vdb LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
+  install(TARGETS fieldray_image fieldray_vdb fieldray_readers LIBRARY DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
   list(TRANSFORM FIELDRAY_PYTHON_FILES PREPEND src/python/fieldray/ OUTPUT_VARIABLE files)
   install(FILES ${files} DESTINATION ${FIELDRAY_PYTHON_DIR}/fieldray)
 endif()

@@ -8,7 +8,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
-foreach(f bin/fieldray lib/fieldray/libfieldray_image.so lib/fieldray/libfieldray_vdb.so share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
+foreach(f bin/fieldray lib/fieldray/libfieldray_image.so lib/fieldray/libfieldray_vdb.so lib/fieldray/libfieldray_readers.so lib/fieldray/libfieldray_http.so share/fieldray/scenes/two-charges.json share/doc/fieldray/README.md
           share/doc/fieldray/design.md)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${f}")
@@ -31,7 +31,7 @@ if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT info MATCHES "active voxels 8")
   message(FATAL_ERROR "the installed binary did not convert and read a VDB: ${rc} ${rc2} ${info}")
 endif()
 if(PYTHON)
-  foreach(f __init__.py _core.pyi py.typed libfieldray_image.so libfieldray_vdb.so)
+  foreach(f __init__.py _core.pyi py.typed libfieldray_image.so libfieldray_vdb.so libfieldray_readers.so)
     if(NOT EXISTS ${PREFIX}/${PYDIR}/fieldray/${f})
       message(FATAL_ERROR "not installed: ${PYDIR}/fieldray/${f}")
     endif()

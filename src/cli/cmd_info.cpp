@@ -21,7 +21,7 @@ namespace {
 
 void printVdb(const std::string& path) {
   std::string text;
-  const VdbStatus status = vdbModule().describe(path, text);
+  const ModuleStatus status = vdbModule().describe(path, text);
   std::cout << text;
   throwIfFailed(status);
 }

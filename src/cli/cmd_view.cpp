@@ -5,7 +5,7 @@
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/viewer/view_session.h"
 #include "render_image.h"
-#include "viewer/viewer_server.h"
+#include "viewer/http_module.h"
 
 namespace fieldray::cli {
 
@@ -20,7 +20,9 @@ int runView(const ViewOptions& options) {
   server.port = options.port;
   server.open = options.open;
   server.quiet = options.quiet;
-  return viewer::serve(*session, server, signals);
+  int status = 0;
+  throwIfFailed(viewer::httpModule().serve(*session, server, signals, status));
+  return status;
 }
 
 }  // namespace fieldray::cli

@@ -26,6 +26,11 @@ row "info sphere.vdb" info "$data/vdb/sphere.vdb"
 row "render two-charges 64^2 PNG" render "$scene" --set image.width=64 --set image.height=64 \
   -q -o "$tmp/a.png"
 row "render two-charges 512^2 PNG" render "$scene" -q -o "$tmp/q.png"
+smoke=$tmp/smoke.json
+smoke_scene "$smoke" "$data/vdb/smoke.vdb"
+row "render smoke.vdb 16^2 EXR" render "$smoke" --set image.width=16 --set image.height=16 \
+  -q -o "$tmp/s16.exr"
+row "render smoke.vdb 512^2 EXR" render "$smoke" -q -o "$tmp/s512.exr"
 # The render phase of smoke.json (render --stats), 7 alternating runs each.
 for _ in 1 2 3 4 5 6 7; do
   for which in old new; do

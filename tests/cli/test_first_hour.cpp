@@ -13,6 +13,7 @@
 #include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/util/plugin_module.h"
 #include "mesh_util.h"
+#include "segy_util.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -383,6 +384,14 @@ bool loadsLibrary(const std::string& args, const std::string& library) {
 bool loadsOpenImageIo(const std::string& args) { return loadsLibrary(args, "libOpenImageIO.so"); }
 bool loadsOpenVdb(const std::string& args) { return loadsLibrary(args, "libopenvdb.so"); }
 
+/// A 4³ float32 raw field and its scene, cube.raw and cube.json in `dir`.
+void writeRawCube(const TempDir& dir) {
+  test::writeRawFloat(dir.file("cube.raw"), 4, 4, 4, [](int i, int, int) { return 0.2 * i; });
+  test::writeText(dir.file("cube.json"),
+                  R"({"field": {"type": "raw", "file": "cube.raw", "dims": [4, 4, 4],)"
+                  R"( "dtype": "float32"}})");
+}
+
 TEST(StartUp, AModuleAcceptsOnlyTheCoreOfItsOwnBuild) {
   // fieldray's types cross into the modules, so a module from another build or install must be
   // refused (plugin_module.h): the real VDB module, asked with another token, answers null, and
@@ -418,10 +427,7 @@ TEST(StartUp, OnlyCommandsThatTouchAVdbLoadOpenVdb) {
   TempDir dir;
   const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
   const std::string small = " -q --set image.width=40 --set image.height=30";
-  test::writeRawFloat(dir.file("cube.raw"), 4, 4, 4, [](int i, int, int) { return 0.2 * i; });
-  test::writeText(dir.file("cube.json"),
-                  R"({"field": {"type": "raw", "file": "cube.raw", "dims": [4, 4, 4],)"
-                  R"( "dtype": "float32"}})");
+  writeRawCube(dir);
   EXPECT_FALSE(loadsOpenVdb("--version"));
   EXPECT_FALSE(loadsOpenVdb("info " + scene));
   EXPECT_FALSE(loadsOpenVdb("render " + scene + small + " -o " + dir.file("a.png")));
@@ -430,6 +436,52 @@ TEST(StartUp, OnlyCommandsThatTouchAVdbLoadOpenVdb) {
   EXPECT_TRUE(loadsOpenVdb("convert " + dir.file("cube.json") + " " + dir.file("cube.vdb")));
   EXPECT_TRUE(loadsOpenVdb("info " + dir.file("cube.vdb")));
   EXPECT_TRUE(loadsOpenVdb("render " + dir.file("cube.vdb") + small + " -o " + dir.file("v.png")));
+}
+
+TEST(StartUp, OnlyTheCommandsThatNeedThemLoadAssimpTeemSegyioOrMicrohttpd) {
+  // The readers module (readers_module.h) keeps assimp, teem, segyio and FFTW out of every
+  // process that reads none of their formats; a file in any of them opens the module, whose
+  // readers then give the file's contents. libmicrohttpd (the HTTP module, http_module.h) is
+  // for `fieldray view` alone (the Viewer and Browser tests serve through it).
+  TempDir dir;
+  const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
+  const std::string small = " -q --set image.width=40 --set image.height=30";
+  writeRawCube(dir);
+  test::writeObj(dir.file("ball.obj"), test::icosphere(Vec3d(0, 0, 0), 1, 1));
+  std::string shorts;
+  for (int n = 0; n < 8; ++n) shorts += {char(0), char(n)};  // big-endian 0..7
+  test::writeText(dir.file("c.nrrd"),
+                  "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nendian: big\n"
+                  "encoding: raw\n\n" +
+                      shorts);
+  test::writeSegy(dir.file("c.sgy"), 2, 3, 4, [](int i, int j, int k) { return float(i + j + k); });
+  const char* libraries[] = {"libassimp.so", "libteem.so", "libsegyio.so", "libfftw3.so",
+                             "libmicrohttpd.so"};
+  auto loaded = [&](const std::string& args) {
+    std::string which;
+    for (const char* library : libraries)
+      if (loadsLibrary(args, library)) which += std::string(which.empty() ? "" : " ") + library;
+    return which;
+  };
+  EXPECT_EQ(loaded("--version"), "");
+  EXPECT_EQ(loaded("info " + scene), "");
+  EXPECT_EQ(loaded("render " + scene + small + " -o " + dir.file("a.png")), "");
+  EXPECT_EQ(loaded("render " + dir.file("cube.json") + small + " -o " + dir.file("r.png")), "");
+  const std::string all = "libassimp.so libteem.so libsegyio.so libfftw3.so";  // one module
+  EXPECT_EQ(loaded("info " + dir.file("ball.obj")), all);
+  EXPECT_EQ(loaded("info " + dir.file("c.nrrd")), all);
+  EXPECT_EQ(loaded("info " + dir.file("c.sgy")), all);
+  int rc = 0;
+  std::string out = test::stdoutOfFieldray("info " + dir.file("ball.obj"), rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("triangles     80"), std::string::npos) << out;
+  out = test::stdoutOfFieldray("info " + dir.file("c.nrrd"), rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("dims          2 x 2 x 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("value range   0 7"), std::string::npos) << out;
+  out = test::stdoutOfFieldray("info " + dir.file("c.sgy"), rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("3 x 2 x 4"), std::string::npos) << out;
 }
 
 TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {

@@ -96,6 +96,17 @@ inline int runFieldray(const std::string& args, std::string* err = nullptr,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// Runs the fieldray binary with `args`; returns its stdout, the exit status in `rc`.
+inline std::string stdoutOfFieldray(const std::string& args, int& rc) {
+  const std::string outPath =
+      (fs::temp_directory_path() / ("fieldray-stdout-" + std::to_string(::getpid()))).string();
+  const int status =
+      std::system((std::string(FIELDRAY_BINARY) + " " + args + " >" + outPath + " 2>&1").c_str());
+  rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(outPath);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 /// Runs `fieldray args` and expects exit 2 and one `fieldray: error:` line that mentions every
 /// string of `mentions`.
 inline void expectRejected(const std::string& args, const std::vector<std::string>& mentions) {

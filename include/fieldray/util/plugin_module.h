@@ -1,8 +1,9 @@
 // Finding and opening fieldray's own shared-object modules (docs/design.md §6, "Start-up"):
-// libfieldray_image.so (OpenImageIO) and libfieldray_vdb.so (OpenVDB). Each keeps a library
-// whose load-time symbol binding costs every process tens of milliseconds off the path of the
-// commands that do not need it. A module is opened with dlopen the first time it is needed and
-// never closed (the libraries keep threads and caches until the process ends).
+// libfieldray_image.so (OpenImageIO), libfieldray_vdb.so (OpenVDB), libfieldray_readers.so
+// (assimp, teem, segyio) and libfieldray_http.so (libmicrohttpd). Each keeps libraries whose
+// loading and symbol binding cost every process milliseconds to tens of milliseconds off the
+// path of the commands that do not need them. A module is opened with dlopen the first time it is
+// needed and never closed (the libraries keep threads and caches until the process ends).
 //
 // fieldray's own types cross between the core and a module, so a module accepts only the core
 // of its own build: its entry point `const Module* entry(const char* buildToken)` returns null

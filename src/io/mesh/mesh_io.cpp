@@ -1,11 +1,7 @@
 #include "fieldray/io/mesh/mesh_io.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <algorithm>
 #include <array>
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +11,7 @@
 
 #include "fieldray/io/formats.h"
 #include "fieldray/io/mesh/mesh_ply.h"
+#include "fieldray/io/readers_module.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -23,30 +20,8 @@ TriangleMesh loadTriangleMesh(const std::string& file, const std::string& jsonPa
   if (!std::filesystem::is_regular_file(file))
     throw InputError(file, jsonPath, "cannot open mesh file");
   if (lowerExtension(file) == ".ply" || isPlyFile(file)) return loadPlyMesh(file, jsonPath);
-  Assimp::Importer importer;  // owns the imported scene (RAII)
-  const aiScene* scene = importer.ReadFile(
-      // ValidateDataStructure runs first: without it a face index past the vertices is read
-      // out of bounds by the later steps (found by fuzzing).
-      file, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-    throw InputError(file, jsonPath, std::string("cannot read mesh: ") + importer.GetErrorString());
   TriangleMesh mesh;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* in = scene->mMeshes[m];
-    if (!(in->mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
-      continue;  // points and lines bound nothing
-    const auto base = std::uint32_t(mesh.vertices.size());
-    for (unsigned v = 0; v < in->mNumVertices; ++v)
-      mesh.vertices.emplace_back(in->mVertices[v].x, in->mVertices[v].y, in->mVertices[v].z);
-    for (unsigned f = 0; f < in->mNumFaces; ++f) {
-      const aiFace& face = in->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back(
-          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-    }
-  }
-  if (mesh.triangles.empty()) throw InputError(file, jsonPath, "mesh has no triangles");
+  throwIfFailed(readersModule().readAssimpMesh(file, jsonPath, mesh));
   return mesh;
 }
 

@@ -1,29 +1,12 @@
 // The core's side of the VDB module (vdb_module.h): opening it, and the loaders and checks the
 // rest of the core calls, each one call into the module.
-#include <new>
-#include <stdexcept>
-
 #include "fieldray/io/vdb/vdb_check.h"
 #include "fieldray/io/vdb/vdb_module.h"
-#include "fieldray/util/error.h"
 #include "fieldray/util/plugin_module.h"
 
 namespace fieldray {
 
 const VdbModule& vdbModule() { return pluginModule<VdbModule>(kVdbModuleFile, kVdbModuleEntry); }
-
-void throwIfFailed(const VdbStatus& status) {
-  switch (status.kind) {
-    case VdbStatus::Kind::Ok:
-      return;
-    case VdbStatus::Kind::Input:
-      throw InputError(status.file, status.jsonPath, status.message);
-    case VdbStatus::Kind::OutOfMemory:
-      throw std::bad_alloc();
-    case VdbStatus::Kind::Internal:
-      throw std::runtime_error(status.message);
-  }
-}
 
 void checkVdbFile(const std::string& file, const std::string& jsonPath) {
   throwIfFailed(vdbModule().check(file, jsonPath));

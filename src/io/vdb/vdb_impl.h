@@ -1,5 +1,5 @@
 // Private to the VDB module (vdb_module.h): the functions its entry points call. They throw
-// InputError like the rest of fieldray; vdb_module.cpp turns that into a VdbStatus.
+// InputError like the rest of fieldray; vdb_module.cpp turns that into a ModuleStatus.
 #pragma once
 
 #include <openvdb/io/File.h>

@@ -1,6 +1,6 @@
-// Closed triangle meshes for bounding solids: loading (PLY by fieldray's own
-// reader, mesh_ply.h; OBJ, STL, glTF and the other formats assimp reads through assimp) and the
-// checks a bounding surface must pass.
+// Closed triangle meshes for bounding solids: loading (PLY by fieldray's own reader,
+// mesh_ply.h; OBJ, STL, glTF and the other formats assimp reads through assimp, in the readers
+// module, readers_module.h) and the checks a bounding surface must pass.
 #pragma once
 
 #include <string>

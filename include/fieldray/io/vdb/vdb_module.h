@@ -8,29 +8,19 @@
 // What crosses: fieldray's own plain types (FieldDesc, GridField, SparseGridField, TetMeshField,
 // VdbTopology) and ActiveSpans objects, whose code stays in the module, which is never closed;
 // so the module accepts only the core of its own build (util/plugin_module.h). It links its own
-// copy of the core code it uses, hidden. Its calls below never throw: each returns a VdbStatus,
-// which the core turns back into its own errors (throwIfFailed). Only the span walker's calls
-// (ActiveSpans, one per ray interval) are direct, and they can throw only std::bad_alloc.
+// copy of the core code it uses, hidden. Its calls below never throw: each returns a
+// ModuleStatus (util/module_status.h), which the core turns back into its own errors. Only the
+// span walker's calls (ActiveSpans, one per ray interval) are direct, and they can throw only
+// std::bad_alloc.
 #pragma once
 
 #include <optional>
 #include <string>
 
 #include "fieldray/io/volume/field_loaders.h"
+#include "fieldray/util/module_status.h"
 
 namespace fieldray {
-
-/// What a module call did: nothing failed (`Ok`), an InputError (file, JSON path, message),
-/// std::bad_alloc, or another failure (`Internal`: message only).
-struct VdbStatus {
-  enum class Kind { Ok, Input, OutOfMemory, Internal };
-  Kind kind = Kind::Ok;
-  std::string file, jsonPath, message;
-  bool ok() const { return kind == Kind::Ok; }
-};
-
-/// Rethrows a failed status as InputError, std::bad_alloc or std::runtime_error.
-void throwIfFailed(const VdbStatus& status);
 
 /// `fieldray convert`'s output grid (grid_to_vdb.h, mesh_to_vdb.h): values unchanged unless
 /// `normalize`; voxels within `tolerance` of the background 0 inactive; resampled to axis-aligned
@@ -60,33 +50,34 @@ class VdbModule {
   virtual ~VdbModule() = default;
 
   /// checkVdbFile (vdb_check.h).
-  virtual VdbStatus check(const std::string& file, const std::string& jsonPath) const = 0;
+  virtual ModuleStatus check(const std::string& file, const std::string& jsonPath) const = 0;
   /// loadVdbField, loadSparseVdbField and readVdbTopology (field_loaders.h).
-  virtual VdbStatus loadDense(const FieldDesc& desc, GridField& out) const = 0;
-  virtual VdbStatus loadSparse(const FieldDesc& desc, const VdbClip* clip,
-                               SparseGridField& out) const = 0;
-  virtual VdbStatus readTopology(const FieldDesc& desc, std::optional<VdbTopology>& out) const = 0;
+  virtual ModuleStatus loadDense(const FieldDesc& desc, GridField& out) const = 0;
+  virtual ModuleStatus loadSparse(const FieldDesc& desc, const VdbClip* clip,
+                                  SparseGridField& out) const = 0;
+  virtual ModuleStatus readTopology(const FieldDesc& desc,
+                                    std::optional<VdbTopology>& out) const = 0;
 
   /// `fieldray info FILE.vdb`: every grid with its type, class, voxel size, index bbox, active
   /// voxels, value range and memory. `text` holds what was found before any failure.
-  virtual VdbStatus describe(const std::string& file, std::string& text) const = 0;
+  virtual ModuleStatus describe(const std::string& file, std::string& text) const = 0;
 
   /// convert: refuses a level set as the first grid unless `fog`.
-  virtual VdbStatus checkLevelSet(const std::string& file, bool fog) const = 0;
+  virtual ModuleStatus checkLevelSet(const std::string& file, bool fog) const = 0;
   /// convert from a raw or plain MetaImage description, streamed in slabs with no dense copy;
   /// `out.written` false (and nothing written) when it holds non-finite values.
-  virtual VdbStatus convertRaw(const FieldDesc& raw, const VdbWrite& write,
-                               VdbWritten& out) const = 0;
+  virtual ModuleStatus convertRaw(const FieldDesc& raw, const VdbWrite& write,
+                                  VdbWritten& out) const = 0;
   /// convert from a dense field (normalised in place when asked).
-  virtual VdbStatus convertDense(GridField& field, const VdbWrite& write,
-                                 VdbWritten& out) const = 0;
+  virtual ModuleStatus convertDense(GridField& field, const VdbWrite& write,
+                                    VdbWritten& out) const = 0;
   /// convert from a tet-mesh field finalized in its own world, at write.voxelSize.
-  virtual VdbStatus convertMesh(const TetMeshField& field, const VdbWrite& write,
-                                VdbWritten& out) const = 0;
+  virtual ModuleStatus convertMesh(const TetMeshField& field, const VdbWrite& write,
+                                   VdbWritten& out) const = 0;
   /// convert with attributes: the grids of `parts` (files convert wrote, one grid each), in
   /// order, written together into `file`; `outputName` names the output in errors.
-  virtual VdbStatus mergeFiles(const std::vector<std::string>& parts, const std::string& file,
-                               const std::string& outputName, bool half) const = 0;
+  virtual ModuleStatus mergeFiles(const std::vector<std::string>& parts, const std::string& file,
+                                  const std::string& outputName, bool half) const = 0;
 };
 
 /// The module's entry point, `extern "C" const VdbModule* fieldray_vdb_module(const char*

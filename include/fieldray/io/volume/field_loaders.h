@@ -62,7 +62,8 @@ class RawSlabReader {
 void finishRawField(GridField& field, const FieldDesc& desc);
 
 /// A scalar volume from NRRD (`.nrrd`, `.nhdr` with detached or multi-file data, raw or gzip,
-/// every scalar type and endianness): spacings, or space directions and origin.
+/// every scalar type and endianness): spacings, or space directions and origin. Read by teem
+/// in the readers module (readers_module.h).
 GridField loadNrrdField(const FieldDesc& desc);
 
 /// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name; a vector array (VECTORS,
@@ -84,7 +85,8 @@ std::vector<VtkGridArray> listVtiFieldArrays(const FieldDesc& desc);
 /// by name (default: the PointData's Scalars, else the first); Origin, Spacing, Direction.
 GridField loadVtiField(const FieldDesc& desc);
 
-/// Post-stack 3D SEG-Y (libsegyio): i = crossline, j = inline, k = sample.
+/// Post-stack 3D SEG-Y (libsegyio, in the readers module): i = crossline, j = inline,
+/// k = sample.
 /// Lattice indices [lo, hi] along one axis (0: crossline, 1: inline, 2: sample) that a loader
 /// reads, chosen from the lattice's geometry once the headers are read (docs/design.md §12).
 struct LatticeWindow {

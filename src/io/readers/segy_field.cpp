@@ -1,4 +1,5 @@
-// Post-stack 3D SEG-Y through libsegyio (Debian libsegyio-dev): inline- or crossline-sorted,
+// Post-stack 3D SEG-Y through libsegyio (Debian libsegyio-dev), in the readers module
+// (readers_module.h): inline- or crossline-sorted,
 // every sample format segyio converts (IBM and IEEE float, integers). Index axes: i =
 // crossline, j = inline, k = sample (time or depth); the spacing is the trace headers' bin
 // size (CDP or source coordinates) and sample interval (ms or the depth unit) unless the scene
@@ -16,8 +17,9 @@
 
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "readers_impl.h"
 
-namespace fieldray {
+namespace fieldray::readers {
 namespace {
 
 struct SegyCloser {
@@ -227,7 +229,7 @@ SegyGeometry readSegyGeometry(const FieldDesc& desc) {
   return g;
 }
 
-GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
+GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
   SegyCube cube = openCube(desc);
@@ -281,4 +283,4 @@ GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   return field;
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::readers

@@ -1,6 +1,7 @@
 // NRRD (`.nrrd`, detached `.nhdr`, multi-file data) through teem's libnrrd (Debian
 // libteem-dev). The header is read first without data, so a header that claims more samples
-// than its files can hold is refused before anything is allocated.
+// than its files can hold is refused before anything is allocated. Built into the readers
+// module (readers_module.h): loadNrrdField calls it there.
 #include <teem/nrrd.h>
 
 #include <cctype>
@@ -12,8 +13,9 @@
 
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "readers_impl.h"
 
-namespace fieldray {
+namespace fieldray::readers {
 namespace {
 namespace fs = std::filesystem;
 
@@ -107,7 +109,7 @@ void checkNrrdHeaderText(const std::string& file, const std::string& path) {
 
 }  // namespace
 
-GridField loadNrrdField(const FieldDesc& desc) {
+GridField loadNrrd(const FieldDesc& desc) {
   const std::string path = desc.path + ".file";
   if (!fs::is_regular_file(desc.file)) throw InputError(desc.file, path, "cannot open file");
   checkNrrdHeaderText(desc.file, path);
@@ -180,4 +182,4 @@ GridField loadNrrdField(const FieldDesc& desc) {
   return field;
 }
 
-}  // namespace fieldray
+}  // namespace fieldray::readers
