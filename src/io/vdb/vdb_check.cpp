@@ -120,7 +120,7 @@ class Reader {
     return chunkStart_ + chunkLength_ - pos_;
   }
 
-  static constexpr std::int64_t kChunk = 1 << 20;
+  static constexpr std::int64_t kChunk = 1 << 16;
   std::string file_, jsonPath_;
   std::ifstream in_;
   std::vector<char> chunk_;
