@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Start-up A/B (README "Performance", issue #16): two fieldray binaries alternating, whole
-# process, best of 7, with the peers that only load OpenVDB and OpenImageIO. Usage:
+# Start-up A/B (README "Performance", issues #16 and #30): two fieldray binaries alternating, whole
+# process, best of 7, with the peers that only load OpenVDB and OpenImageIO; smoke.vdb rows need
+# ../shared/data. Usage:
 #   tests/bench/ab_startup.sh OLD_FIELDRAY [NEW_FIELDRAY]   (NEW defaults to build/fieldray)
 set -u
 root=$(cd "$(dirname "$0")/../.." && pwd)
