@@ -1,6 +1,6 @@
 // The HTTP module's interface (docs/design.md §6, "Start-up"): `fieldray view`'s server
 // (viewer_server.h) lives in a separate shared object, `libfieldray_http.so`, opened with dlopen
-// when a viewer starts serving. libmicrohttpd brings gnutls and its seven libraries, whose
+// when a viewer starts serving. libmicrohttpd brings gnutls and its eight libraries, whose
 // loading and constructors cost every process ~6 ms before `main` (tests/bench/ab_startup.sh).
 //
 // What crosses: the ViewSession, the options and the StopSignals, fieldray's own types, so like
