@@ -9,12 +9,13 @@
 namespace fieldray {
 namespace {
 
-/// The covered values (color_map.h), sorted for percentiles.
-std::vector<float> coveredSorted(const std::vector<float>& values, const PropertyImage& image,
-                                 bool positive = false) {
-  std::vector<float> covered = coveredValues(values, image, positive);
-  std::sort(covered.begin(), covered.end());
-  return covered;
+/// nearestRankPercentile (color_map.h) of `values` as if sorted, found by selection, which
+/// is linear where a sort is not: the three sorts of a 512² look were ~10 ms of one core.
+/// Reorders `values`; not empty.
+double selectedPercentile(std::vector<float>& values, double pct) {
+  const auto rank = values.begin() + std::lround(pct / 100 * double(values.size() - 1));
+  std::nth_element(values.begin(), rank, values.end());
+  return *rank;
 }
 
 ChannelDesc propertyChannel(Property p, double lo, double hi) {
@@ -32,8 +33,8 @@ ChannelDesc propertyChannel(Property p, double lo, double hi) {
 constexpr double kSequentialStart = 0.3;
 
 ChannelDesc autoHue(const PropertyImage& image, bool diverging) {
-  const std::vector<float> m = coveredSorted(image.M, image);
-  const double lo = nearestRankPercentile(m, 1), hi = nearestRankPercentile(m, 99);
+  std::vector<float> m = coveredValues(image.M, image);
+  const double lo = selectedPercentile(m, 1), hi = selectedPercentile(m, 99);
   ChannelDesc ch = hi > lo ? propertyChannel(Property::M, lo, hi)
                            // A flat peak (a uniform fog) sits at the map's middle: no variation.
                            : propertyChannel(Property::M, lo - 1, lo + 1);
@@ -43,23 +44,29 @@ ChannelDesc autoHue(const PropertyImage& image, bool diverging) {
 }
 
 ChannelDesc autoSaturation(const PropertyImage& image) {
-  const std::vector<float> c = coveredSorted(image.C, image);
-  const double lo = nearestRankPercentile(c, 1), hi = nearestRankPercentile(c, 99);
+  std::vector<float> c = coveredValues(image.C, image);
+  const double lo = selectedPercentile(c, 1), hi = selectedPercentile(c, 99);
   ChannelDesc ch = propertyChannel(Property::C, lo, hi > lo ? hi : lo + 1);
   ch.to = {0, 0.5};  // S = 1 − x̂: from full saturation near to half far
   return ch;
 }
 
 ChannelDesc autoValue(const PropertyImage& image) {
-  const std::vector<float> v = coveredSorted(image.I, image, true);
+  std::vector<float> v = coveredValues(image.I, image, true);
   if (v.empty()) return propertyChannel(Property::I, 0, 1);
-  const double hi = nearestRankPercentile(v, 99.5);
+  const double hi = selectedPercentile(v, 99.5);
   // The median of what shows: pixels at 5 % of the top or more (as framing counts them), so a
   // scan's faint floor of noise around the subject does not set the exponent and get lifted
-  // into a haze over the whole frame.
-  const auto shown = std::lower_bound(v.begin(), v.end(), float(0.05 * hi));
-  const double median =
-      shown == v.end() ? 0 : double(shown[std::distance(shown, v.end()) / 2]) / hi;
+  // into a haze over the whole frame. In sorted order: the middle one of those at or above
+  // the cut.
+  const float cut = float(0.05 * hi);
+  const auto shown = std::partition(v.begin(), v.end(), [&](float x) { return x < cut; });
+  double median = 0;
+  if (shown != v.end()) {
+    const auto middle = shown + std::distance(shown, v.end()) / 2;
+    std::nth_element(shown, middle, v.end());
+    median = double(*middle) / hi;
+  }
   ChannelDesc ch = propertyChannel(Property::I, 0, hi);
   if (median > 0 && median < 0.5) ch.exponent = std::max(0.25, std::log(0.5) / std::log(median));
   // Two significant digits: the look is a choice, and its metadata should read as one.

@@ -165,13 +165,15 @@ PropertyImage propertiesFromFilm(Film& film) {
 }
 
 void EmitterIntegrator::addChannels(const RenderContext& context, Film& film) const {
-  for (const char* name : kPropertyChannels) film.add(name);
+  std::vector<std::pair<std::string, float>> channels;
+  for (const char* name : kPropertyChannels) channels.emplace_back(name, 0.f);
   if (context.data.drawsSurfaces)
-    for (int c = 0; c < 5; ++c) film.add(kSurfaceChannels[c], c < 2 ? 1.f : 0.f);
+    for (int c = 0; c < 5; ++c) channels.emplace_back(kSurfaceChannels[c], c < 2 ? 1.f : 0.f);
   for (const AttributeField& a : context.data.attributes) {
-    film.add(attributeChannel(a.name, false));
-    film.add(attributeChannel(a.name, true));
+    channels.emplace_back(attributeChannel(a.name, false), 0.f);
+    channels.emplace_back(attributeChannel(a.name, true), 0.f);
   }
+  film.add(channels);
 }
 
 unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,

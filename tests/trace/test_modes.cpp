@@ -10,6 +10,7 @@
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/trace/camera.h"
+#include "fieldray/trace/film.h"
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
 #include "test_util.h"
@@ -44,6 +45,21 @@ std::unique_ptr<Scene> build(const json& s, const TempDir& dir) {
 }
 
 Vec3d pixelPoint(int x, int y) { return Vec3d(1 - 1 + (x + 0.5) / 16, 1 + 1 - (y + 0.5) / 16, 6); }
+
+TEST(Film, ChannelsAddedTogetherKeepTheirOrderAndFillsAndRefuseARepeat) {
+  Film film(300, 200);  // 240 kB a channel: more than a page, filled on several threads
+  film.add("first");
+  film.add({{"M", 0.f}, {"surface.W", 1.f}, {"D", -2.5f}});
+  EXPECT_EQ(film.names(), (std::vector<std::string>{"first", "M", "surface.W", "D"}));
+  for (const auto& [name, fill] :
+       std::vector<std::pair<std::string, float>>{{"M", 0.f}, {"surface.W", 1.f}, {"D", -2.5f}}) {
+    ASSERT_EQ(film[name].size(), 300u * 200u) << name;
+    EXPECT_EQ(std::count(film[name].begin(), film[name].end(), fill), 300 * 200) << name;
+  }
+  EXPECT_THROW(film.add({{"x", 0.f}, {"M", 0.f}}), std::logic_error);
+  EXPECT_THROW(film.add({{"y", 0.f}, {"y", 0.f}}), std::logic_error);
+  EXPECT_EQ(film.names().size(), 4u) << "a refused batch adds nothing";
+}
 
 TEST(Threshold, DistanceFieldGivesTheSphere) {
   TempDir dir;

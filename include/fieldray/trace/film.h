@@ -23,6 +23,9 @@ class Film {
 
   /// Adds channel `name`, every pixel `fill`; std::logic_error if it exists.
   std::vector<float>& add(const std::string& name, float fill = 0);
+  /// Adds every channel of `channels` (name, fill) as add() does, filled on every core: a new
+  /// channel's cost is the first touch of its pages, and the channels are independent.
+  void add(const std::vector<std::pair<std::string, float>>& channels);
   bool has(const std::string& name) const { return find(name) != nullptr; }
   /// The channels' names, in the order they were added.
   std::vector<std::string> names() const {
