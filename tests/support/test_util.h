@@ -100,8 +100,8 @@ inline int runFieldray(const std::string& args, std::string* err = nullptr,
 inline std::string stdoutOfFieldray(const std::string& args, int& rc) {
   const std::string outPath =
       (fs::temp_directory_path() / ("fieldray-stdout-" + std::to_string(::getpid()))).string();
-  const int status =
-      std::system((std::string(FIELDRAY_BINARY) + " " + args + " >" + outPath + " 2>&1").c_str());
+  const int status = std::system(
+      (std::string(FIELDRAY_BINARY) + " " + args + " >" + outPath + " 2>/dev/null").c_str());
   rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(outPath);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

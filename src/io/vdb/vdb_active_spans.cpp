@@ -19,25 +19,6 @@ namespace {
 using IndexRay = openvdb::math::Ray<double>;
 using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 
-/// The nodes' bounding box, one past its last voxel: every leaf and active tile lies inside, and
-/// a ray clipped to it starts its walk where the first node can begin. Leaves count whether or
-/// not they hold an active voxel (the dilation's added leaves hold none), so the box is not the
-/// tree's active bounding box.
-template <class TreeT>
-openvdb::CoordBBox walkBox(const TreeT& tree) {
-  openvdb::CoordBBox box;
-  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) box.expand(leaf->getNodeBoundingBox());
-  auto tile = tree.cbeginValueOn();
-  tile.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not voxels
-  for (; tile; ++tile) {
-    openvdb::CoordBBox tileBox;
-    tile.getBoundingBox(tileBox);
-    box.expand(tileBox);
-  }
-  box.max().offset(1);
-  return box;
-}
-
 /// The lower (128³) nodes' boxes of what the walk counts as hit inside them: their leaves and
 /// active tiles, one past the last voxel (as Ray::clip reads a CoordBBox). A node with
 /// neither has no entry.
@@ -63,6 +44,25 @@ LeafBoxes<TreeT> leafBoxes(const TreeT& tree) {
     boxes.emplace(node, box);
   }
   return boxes;
+}
+
+/// The nodes' bounding box, one past its last voxel: every leaf and active tile lies inside, and
+/// a ray clipped to it starts its walk where the first node can begin. Leaves count whether or
+/// not they hold an active voxel (the dilation's added leaves hold none), so the box is not the
+/// tree's active bounding box. The union of the lower nodes' boxes and of the tiles above them.
+template <class TreeT>
+openvdb::CoordBBox walkBox(const TreeT& tree, const LeafBoxes<TreeT>& boxes) {
+  openvdb::CoordBBox box;
+  for (const auto& node : boxes) box.expand(node.second);
+  auto tile = tree.cbeginValueOn();
+  tile.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 2);  // the root's and upper nodes' tiles
+  for (; tile; ++tile) {
+    openvdb::CoordBBox tileBox;
+    tile.getBoundingBox(tileBox);
+    tileBox.max().offset(1);
+    box.expand(tileBox);
+  }
+  return box;
 }
 
 /// One thread's span walk. VolumeHDDA's three levels, with one step of ours between the last
@@ -147,9 +147,9 @@ class VdbActiveSpans final : public ActiveSpans {
  public:
   VdbActiveSpans(std::shared_ptr<const GridT> grid, const Vec3d& localOrigin)
       : grid_(std::move(grid)),
-        indexBox_(walkBox(grid_->tree())),
-        localOrigin_(localOrigin),
-        boxes_(leafBoxes(grid_->tree())) {}
+        boxes_(leafBoxes(grid_->tree())),
+        indexBox_(walkBox(grid_->tree(), boxes_)),
+        localOrigin_(localOrigin) {}
 
  protected:
   std::unique_ptr<Traversal> newTraversal() const override {
@@ -159,9 +159,9 @@ class VdbActiveSpans final : public ActiveSpans {
 
  private:
   std::shared_ptr<const GridT> grid_;  // shared by every thread's accessor, never copied
+  LeafBoxes<typename GridT::TreeType> boxes_;
   openvdb::CoordBBox indexBox_;
   Vec3d localOrigin_;
-  LeafBoxes<typename GridT::TreeType> boxes_;
 };
 
 /// Bit (dx+1) + 3 (dy+1) + 9 (dz+1) is set where an active voxel of `leaf` has one of its 26
