@@ -11,6 +11,7 @@ add_executable(fieldray_tests
   field/test_memory_field.cpp
   field/test_mesh.cpp
   io/test_convert.cpp
+  io/test_exr_file.cpp
   io/test_formats.cpp
   io/test_ply.cpp
   io/test_sparse_vdb.cpp
@@ -36,8 +37,8 @@ add_executable(fieldray_tests
 )
 find_package(ZLIB REQUIRED)
 target_include_directories(fieldray_tests PRIVATE support)
-# OpenVDB and OpenImageIO directly: the tests write VDB and EXR files of their own.
-target_link_libraries(fieldray_tests PRIVATE fieldray_viewer fieldray_core OpenVDB::openvdb OpenImageIO::OpenImageIO ZLIB::ZLIB GTest::gtest_main)
+# OpenVDB, OpenImageIO and OpenEXR directly: the tests write VDB and EXR files of their own.
+target_link_libraries(fieldray_tests PRIVATE fieldray_viewer fieldray_core OpenVDB::openvdb OpenImageIO::OpenImageIO OpenEXR::OpenEXR ZLIB::ZLIB GTest::gtest_main)
 target_compile_definitions(fieldray_tests PRIVATE
   FIELDRAY_BINARY="$<TARGET_FILE:fieldray>"
   FIELDRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,6 +8,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 
 #include <algorithm>
 #include <exception>
@@ -33,6 +34,11 @@ std::string writeExrFile(const ExrLayout& layout, int threads, const std::string
       const std::size_t x = c.stride * sizeof(float);
       frame.insert(c.name, Imf::Slice(Imf::FLOAT, base, x, x * std::size_t(layout.width)));
     }
+    // OpenEXR compresses on its own global pool, which has no workers until it is given some:
+    // without this, the blocks were compressed on the calling thread (56 ms of smoke 512²'s
+    // whole-process 0.28 s). The workers persist until exit, so later writes reuse them.
+    const int workers = threads > 1 ? threads : 0;
+    if (Imf::globalThreadCount() != workers) Imf::setGlobalThreadCount(workers);
     std::ofstream os(file, std::ios::binary | std::ios::trunc);
     Imf::StdOFStream stream(os, file.c_str());  // throws on a failed write
     {
