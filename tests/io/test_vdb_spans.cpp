@@ -9,6 +9,8 @@
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Morphology.h>
 
+#include <array>
+#include <map>
 #include <random>
 #include <set>
 #include <tuple>
@@ -177,9 +179,10 @@ TEST(LeafSamples, ReadLikeOpenVdbsBoxSamplerAcrossLeafFacesEdgesAndCorners) {
   auto acc = grid->getAccessor();
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> value(-2, 3);
-  // Two leaves side by side in x, one diagonal, and gaps where no leaf is.
-  for (const openvdb::Coord origin : {openvdb::Coord(-8, -8, -8), openvdb::Coord(0, -8, -8),
-                                      openvdb::Coord(0, 0, 0), openvdb::Coord(8, 8, 0)})
+  // Leaves side by side in x, in y and in z, one diagonal, and gaps where no leaf is.
+  for (const openvdb::Coord origin :
+       {openvdb::Coord(-8, -8, -8), openvdb::Coord(0, -8, -8), openvdb::Coord(-8, 0, -8),
+        openvdb::Coord(0, -8, 0), openvdb::Coord(0, 0, 0), openvdb::Coord(8, 8, 0)})
     for (int k = 0; k < 8; ++k)
       for (int j = 0; j < 8; ++j)
         for (int i = 0; i < 8; ++i) acc.setValue(origin.offsetBy(i, j, k), value(rng));
@@ -187,7 +190,7 @@ TEST(LeafSamples, ReadLikeOpenVdbsBoxSamplerAcrossLeafFacesEdgesAndCorners) {
   for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf)
     samples.addLeaf(leaf->origin().x(), leaf->origin().y(), leaf->origin().z(),
                     leaf->buffer().data());
-  EXPECT_EQ(samples.leafCount(), 4u);
+  EXPECT_EQ(samples.leafCount(), 6u);
 
   // Points on every cell kind: inside a leaf, on its faces, edges and corners (the fraction
   // near 0 and near 1 on either side of a leaf boundary), and in empty space.
@@ -211,6 +214,52 @@ TEST(LeafSamples, ReadLikeOpenVdbsBoxSamplerAcrossLeafFacesEdgesAndCorners) {
   EXPECT_EQ(compared, 20000);
   // Far from every leaf the background, exactly.
   EXPECT_EQ(samples.sample(Vec3d(400.5, -300.25, 77.75), cache), 0.5);
+}
+
+// The leaf index against a std::map of what the test added: thousands of leaves (the table
+// grows from 16 slots, and neighbouring keys collide), negative origins, a repeat refused.
+TEST(LeafSamples, TheIndexFindsEveryLeafAddedAndOnlyThose) {
+  LeafSamples samples(-1.5f, nullptr, 0);
+  std::map<std::array<int, 3>, std::vector<float>> leaves;
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> coord(-40, 40);
+  while (leaves.size() < 3000) {
+    const std::array<int, 3> origin{8 * coord(rng), 8 * coord(rng), 8 * coord(rng)};
+    if (leaves.count(origin)) continue;
+    std::vector<float>& values = leaves[origin];
+    values.assign(LeafSamples::kLeafValues, float(leaves.size()));
+    samples.addLeaf(origin[0], origin[1], origin[2], values.data());
+  }
+  EXPECT_EQ(samples.leafCount(), 3000u);
+  const auto& [first, firstValues] = *leaves.begin();
+  EXPECT_THROW(samples.addLeaf(first[0], first[1], first[2], firstValues.data()), std::logic_error);
+  EXPECT_EQ(samples.leafCount(), 3000u);
+
+  std::set<std::array<int, 3>> listed;
+  samples.forEachLeafOrigin([&](int i, int j, int k) {
+    EXPECT_TRUE(listed.insert({i, j, k}).second);
+  });
+  EXPECT_EQ(listed.size(), leaves.size());
+  for (const auto& [origin, values] : leaves) EXPECT_TRUE(listed.count(origin));
+
+  // A cell inside each leaf reads that leaf's value; every other origin in the box reads the
+  // background, exactly.
+  LeafSamples::Cache cache;
+  int empty = 0;
+  for (int x = -40; x <= 40; x += 3)
+    for (int y = -40; y <= 40; y += 3)
+      for (int z = -40; z <= 40; ++z) {
+        const std::array<int, 3> origin{8 * x, 8 * y, 8 * z};
+        const auto it = leaves.find(origin);
+        const Vec3d p(origin[0] + 2.25, origin[1] + 3.5, origin[2] + 4.75);
+        if (it == leaves.end()) {
+          ++empty;
+          ASSERT_EQ(samples.sample(p, cache), -1.5) << p;
+        } else {
+          ASSERT_EQ(samples.sample(p, cache), it->second[0]) << p;
+        }
+      }
+  EXPECT_GT(empty, 50000);
 }
 
 }  // namespace

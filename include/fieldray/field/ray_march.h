@@ -156,7 +156,7 @@ void integrateEmitter(const FieldT& field, const WorldRay& ray,
     const auto sampler = field.raySampler(ray);
     using Sampler = std::decay_t<decltype(sampler)>;
     norm.visit([&](const auto& map) {
-      auto oneValue = [&](double t, double& j) {
+      auto oneValue = [&](double t, double& j) __attribute__((always_inline)) {
         if constexpr (kPhase) {
           Vec3d g;
           const double v = sampler.value(t, g);

@@ -94,13 +94,39 @@ class PowerFunction {
                          ? int(exponent - 0.5)
                          : -1) {}
   [[gnu::always_inline]] double operator()(double x) const {
+    switch (integer_) {  // unrolled where it is small: the same products in the same order
+      case 1:
+        return x;
+      case 2:
+        return fixedPower<2>(x);
+      case 3:
+        return fixedPower<3>(x);
+      case 4:
+        return fixedPower<4>(x);
+      case 5:
+        return fixedPower<5>(x);
+      case 6:
+        return fixedPower<6>(x);
+      case 7:
+        return fixedPower<7>(x);
+      case 8:
+        return fixedPower<8>(x);
+      case 11:
+        return fixedPower<11>(x);
+      default:
+        break;
+    }
     if (integer_) return integerPower(x, integer_);
     if (halfInteger_ >= 0) return integerPower(x, halfInteger_) * std::sqrt(x);
     return std::pow(x, exponent_);
   }
 
  private:
-  static double integerPower(double x, int n) {
+  template <int N>
+  static double fixedPower(double x) {  // the loop below, unrolled for a constant N
+    return integerPower(x, N);
+  }
+  [[gnu::always_inline]] static double integerPower(double x, int n) {
     double result = 1, base = x;
     for (; n; n >>= 1, base *= base)
       if (n & 1) result *= base;
