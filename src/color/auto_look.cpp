@@ -1,5 +1,7 @@
 #include "fieldray/color/auto_look.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -90,10 +92,17 @@ ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image,
                                             : NamedMap::Inferno;
   const bool diverging = !isSequential(map);
   const bool covered = std::any_of(image.A.begin(), image.A.end(), [](float a) { return a > 0; });
-  if (covered) {
-    if (!c.given.hue) c.hue = autoHue(image, diverging);
-    if (!c.given.saturation) c.saturation = autoSaturation(image);
-    if (!c.given.value) c.value = autoValue(image);
+  if (covered) {  // three independent choices, each from its own copy of a property
+    tbb::parallel_invoke(
+        [&] {
+          if (!c.given.hue) c.hue = autoHue(image, diverging);
+        },
+        [&] {
+          if (!c.given.saturation) c.saturation = autoSaturation(image);
+        },
+        [&] {
+          if (!c.given.value) c.value = autoValue(image);
+        });
   }  // else nothing to choose from: the paper's channels
   c.map = map;
   c.given = {true, true, true, true};

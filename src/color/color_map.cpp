@@ -1,5 +1,8 @@
 #include "fieldray/color/color_map.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -124,12 +127,7 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
                                                                   : *valueValues;
     return normalized(ch, r, values[i]);
   };
-  for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-    float* out = &rgb[3 * i];
-    if (!(image.A[i] > 0)) {
-      for (int c = 0; c < 3; ++c) out[c] = float(color.background[c]);
-      continue;
-    }
+  const auto colourCovered = [&](std::size_t i, float* out) {
     const double s = color.saturation.source == ChannelDesc::Source::Constant
                          ? color.saturation.constant
                          : 1 - channelValue(color.saturation, ranges.saturation, i);
@@ -148,14 +146,24 @@ std::vector<float> applyColorMap(const ColorDesc& color, const ColorRanges& rang
                            : channelValue(color.hue, ranges.hue, i);
       mapToRgb(color.map, x, s, v, out);
     }
-  }
-  if (image.hasSurfaces()) {
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+  };
+  // Each pixel on its own, so the image is the same on any number of threads.
+  const auto colourPixel = [&](std::size_t i) {
+    float* out = &rgb[3 * i];
+    if (image.A[i] > 0)
+      colourCovered(i, out);
+    else
+      for (int c = 0; c < 3; ++c) out[c] = float(color.background[c]);
+    if (image.hasSurfaces()) {
       const float keep = image.A[i] > 0 ? image.surfaceW[i] : image.surfaceT[i];
       const float surface[3] = {image.surfaceR[i], image.surfaceG[i], image.surfaceB[i]};
-      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgb[3 * i + c] * keep + surface[c];
+      for (int c = 0; c < 3; ++c) out[c] = out[c] * keep + surface[c];
     }
-  }
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, image.pixelCount(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i < r.end(); ++i) colourPixel(i);
+                    });
   return rgb;
 }
 
