@@ -101,7 +101,20 @@ nodes41 += "\n".join("%g %g %g" % p for p in points)
 elems41 = "1 %d 1 %d\n3 1 4 %d\n" % (len(tets), len(tets), len(tets)) + "\n".join("%d %d %d %d %d" % ((c + 1,) + tuple(i + 1 for i in t)) for c, t in enumerate(tets))
 put("msh", "v41.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n%s\n$EndNodes\n$Elements\n%s\n$EndElements\n%s" % (nodes41, elems41, data))
 
-# SEG-Y: the two real cubes (small enough).
+# SEG-Y: a 3 × 2 cube of 4-sample IEEE-float traces (as tests/support/segy_util.h writes one,
+# so the target has a seed without ../shared), and the two real cubes (small enough).
+segy = bytearray(b" " * 3200 + bytes(400))
+struct.pack_into(">H", segy, 3200 + 16, 4000)  # sample interval (µs)
+struct.pack_into(">H", segy, 3200 + 20, N)  # samples per trace
+struct.pack_into(">H", segy, 3200 + 24, 5)  # format 5: IEEE float
+for il in range(3):
+    for xl in range(2):
+        trace = bytearray(240)
+        struct.pack_into(">h", trace, 70, -10)  # coordinate scalar: divide by 10
+        struct.pack_into(">H", trace, 114, N)
+        struct.pack_into(">iiii", trace, 180, 1000 * il, 250 * xl, 100 + il, 500 + xl)
+        segy += trace + struct.pack(">%df" % N, *values[N * (2 * il + xl):N * (2 * il + xl + 1)])
+put("sgy", "cube.sgy", bytes(segy))
 real("sgy", "seismic/f3.sgy")
 real("sgy", "seismic/f3_Format5msb_ieeefloat.sgy")
 
