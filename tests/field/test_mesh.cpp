@@ -341,6 +341,36 @@ TEST(MeshReaders, AConnectivityIdBeyondIntegersIsRefused) {
   }
 }
 
+TEST(MeshReaders, ALegacyVtkCellEntryBeyondIntegersIsRefused) {
+  // A fuzzer's find (fuzz_vtk_mesh): 4.4e24 in CELLS was converted to an integer id, undefined
+  // behaviour; the same in VTK 5.1's OFFSETS and CONNECTIVITY, and as a cell's point count.
+  TempDir dir;
+  const std::string head =
+      "# vtk DataFile Version 5.1\nfuzz\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string tail =
+      "CELL_TYPES 1\n10\nPOINT_DATA 4\nSCALARS v double 1\n"
+      "LOOKUP_TABLE default\n0 1 2 3\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"CELLS 1 5\n4 0 4444444444444444444444441 2 3\n", "CELLS"},
+      {"CELLS 1 5\n4e30 0 1 2 3\n", "CELLS"},
+      {"CELLS 2 4\nOFFSETS vtktypeint64\n0 4e30\nCONNECTIVITY vtktypeint64\n0 1 2 3\n", "OFFSETS"},
+      {"CELLS 2 4\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 -1e300 2 3\n",
+       "CONNECTIVITY"}};
+  for (const auto& [cells, list] : cases) {
+    test::writeText(dir.file("huge.vtk"), head + cells + tail);
+    try {
+      loadTetMesh(dir.file("huge.vtk"), "", "field");
+      ADD_FAILURE() << "accepted " << cells;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(list + " holds"), std::string::npos) << e.what();
+    }
+  }
+  // The file itself is good with a whole id.
+  test::writeText(dir.file("good.vtk"), head + "CELLS 1 5\n4 0 1 2 3\n" + tail);
+  EXPECT_EQ(loadTetMesh(dir.file("good.vtk"), "", "field").tets.size(), 1u);
+}
+
 TEST(MeshReaders, GmshElementNodeDataIsAveragedOntoNodes) {
   // What Gmsh's own views write (e.g. Plugin(MathEval)): one value per node of each element.
   // A continuous field gives every copy of a node the same value, so the mean is exact.

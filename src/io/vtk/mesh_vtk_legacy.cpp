@@ -29,6 +29,14 @@ class LegacyReader {
 
   InputError fail(const std::string& why) const { return InputError(file_, path_, why); }
 
+  /// An entry of an integer list: converting a double beyond int64 is undefined, so one that
+  /// is not below 9·10¹⁸ in size is refused here (the check against the points comes later,
+  /// on the integers).
+  std::int64_t integer(double v, const char* list) const {
+    if (!(std::abs(v) < 9e18)) throw fail(std::string(list) + " holds " + std::to_string(v));
+    return std::int64_t(v);
+  }
+
   UnstructuredCells read() {
     std::string line;
     std::getline(in_, line);
@@ -74,8 +82,8 @@ class LegacyReader {
           in_ >> conn;
           if (conn != "CONNECTIVITY") throw fail("expected CONNECTIVITY after OFFSETS");
           const auto ids = values(b, token("CONNECTIVITY"), "CONNECTIVITY");
-          cells.offsets.assign(offsets.begin(), offsets.end());
-          cells.connectivity.assign(ids.begin(), ids.end());
+          for (double v : offsets) cells.offsets.push_back(integer(v, "OFFSETS"));
+          for (double v : ids) cells.connectivity.push_back(integer(v, "CONNECTIVITY"));
         } else {
           in_.clear();
           in_.seekg(here);
@@ -86,12 +94,12 @@ class LegacyReader {
           for (long long c = 0; c < a; ++c) {
             if (i >= cellList.size())
               throw fail("CELLS lists fewer cells than its count " + std::to_string(a));
-            const auto k = static_cast<long long>(cellList[i++]);
+            const std::int64_t k = integer(cellList[i++], "CELLS");
             if (k < 0 || i + std::size_t(k) > cellList.size())
               throw fail("CELLS entry " + std::to_string(c) + " runs past the list");
             cells.offsets.push_back(std::int64_t(cells.connectivity.size()));
             for (long long j = 0; j < k; ++j)
-              cells.connectivity.push_back(std::int64_t(cellList[i++]));
+              cells.connectivity.push_back(integer(cellList[i++], "CELLS"));
           }
           if (i != cellList.size())
             throw fail("CELLS size " + std::to_string(b) + " does not match its cells");
