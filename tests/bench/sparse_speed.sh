@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue #30's figures, each a ratio of runs in this one script on this machine:
 #  1. smoke.vdb 512^2, step 1 voxel, the camera of run.sh: the whole fieldray process writing
-#     EXR (as vdb_render does) and PNG, against vdb_render (best of 7 each);
+#     EXR (as vdb_render does) and PNG, against vdb_render (best of 7 interleaved rounds);
 #  2. the sparse cloud (300 blobs of 32^3 in a 2048^3 box): time and peak memory against
 #     vdb_render on the same view (best of 3).
 # Usage: tests/bench/sparse_speed.sh   (after cmake/bootstrap.sh --tests)
@@ -15,12 +15,20 @@ source "$root/tests/bench/best.sh"
 fr=$root/build/fieldray
 
 smoke_scene "$tmp/smoke.json" "$data"
-exr=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")
-png=$(best 7 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.png")
-vr=$(best 7 vdb_render "$data" "$tmp/vr.exr" -res 512x512 -translate -7.381,40.476,232.0 \
-  -lookat -7.381,40.476,0.476 -fov 40 -step 1)
+# Interleaved rounds (vdb_render, then fieldray to EXR and to PNG), best of 7 each: this VM's
+# speed swings for seconds at a time, and fieldray's 7 runs in a row last ~1.5 s against
+# vdb_render's ~7 s, so runs in a row could all fall in a slow stretch that vdb_render's best
+# escapes (3.16× and 4.64× in two runs minutes apart, at ceb2627).
+lower() { awk -v a="$1" -v b="$2" 'BEGIN { print (a < b) ? a : b }'; }
+exr=999 png=999 vr=999
+for _ in 1 2 3 4 5 6 7; do
+  vr=$(lower "$vr" "$(best 1 vdb_render "$data" "$tmp/vr.exr" -res 512x512 \
+    -translate -7.381,40.476,232.0 -lookat -7.381,40.476,0.476 -fov 40 -step 1)")
+  exr=$(lower "$exr" "$(best 1 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.exr")")
+  png=$(lower "$png" "$(best 1 "$fr" render "$tmp/smoke.json" -q -o "$tmp/fr.png")")
+done
 ratio() { echo "$1 / $2" | bc -l; }
-printf 'smoke.vdb 512^2 step 1, whole process (best of 7):\n'
+printf 'smoke.vdb 512^2 step 1, whole process (best of 7 interleaved rounds):\n'
 printf '  vdb_render (EXR)       %6.3f s\n' "$vr"
 printf '  fieldray render EXR    %6.3f s   vdb_render / fieldray = %.2f\n' "$exr" "$(ratio "$vr" "$exr")"
 printf '  fieldray render PNG    %6.3f s   EXR / PNG = %.2f\n' "$png" "$(ratio "$exr" "$png")"
