@@ -29,11 +29,9 @@ class LegacyReader {
 
   InputError fail(const std::string& why) const { return InputError(file_, path_, why); }
 
-  /// An entry of an integer list: converting a double beyond int64 is undefined, so one that
-  /// is not below 9·10¹⁸ in size is refused here (the check against the points comes later,
-  /// on the integers).
+  /// An entry of an integer list as an index, or the error that names the list.
   std::int64_t integer(double v, const char* list) const {
-    if (!(std::abs(v) < 9e18)) throw fail(std::string(list) + " holds " + std::to_string(v));
+    if (!fitsCellIndex(v)) throw fail(std::string(list) + " holds " + std::to_string(v));
     return std::int64_t(v);
   }
 

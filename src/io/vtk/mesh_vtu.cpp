@@ -41,9 +41,7 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
     const auto ids = doc.values(conn, std::size_t(connLength), false);
     const auto connBase = std::int64_t(cells.connectivity.size());
     for (double id : ids) {
-      // Converting a double beyond int64 is undefined: refuse it here (the range check against
-      // the points comes later, on the integers).
-      if (!(std::abs(id) < 9e18)) doc.fail("connectivity holds " + std::to_string(id));
+      if (!fitsCellIndex(id)) doc.fail("connectivity holds " + std::to_string(id));
       cells.connectivity.push_back(std::int64_t(id) + base);
     }
     double previous = 0;

@@ -2,6 +2,7 @@
 // read straight into the tetrahedra the mesh field integrates (field/tet_mesh.h's toTetMesh).
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "fieldray/field/tet_mesh.h"
@@ -16,6 +17,11 @@ UnstructuredCells readMeshCells(const std::string& file, const std::string& json
 UnstructuredCells readVtkUnstructured(const std::string& file, const std::string& jsonPath);
 UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath);
 UnstructuredCells readGmsh(const std::string& file, const std::string& jsonPath);
+
+/// Whether a cell-list entry read as a double may be converted to an integer index: converting
+/// one beyond int64 is undefined, so the readers refuse what this rejects (the check against the
+/// points comes later, on the integers).
+inline bool fitsCellIndex(double v) { return std::abs(v) < 9e18; }
 
 /// True when `file` is a legacy VTK file whose DATASET is UNSTRUCTURED_GRID.
 bool isVtkUnstructured(const std::string& file);
