@@ -145,17 +145,22 @@ target_include_directories(fieldray_vdb PRIVATE include src)
 target_link_libraries(fieldray_vdb PRIVATE fieldray_core OpenVDB::openvdb TBB::tbb)
 fieldray_hidden_module(fieldray_vdb src/io/vdb/vdb_module.map)
 
-# The readers module (include/fieldray/io/readers_module.h): assimp, teem and segyio with FFTW,
+# The readers module (include/fieldray/io/readers_module.h): assimp, teem, niftilib, GDCM and
+# segyio with FFTW,
 # whose loading cost every process ~17 ms before main, opened like the VDB module when a mesh
 # other than PLY, a NRRD or a SEG-Y file is read.
 add_library(fieldray_readers MODULE
+  src/io/readers/dicom_field.cpp
   src/io/readers/mesh_assimp.cpp
+  src/io/readers/nifti_field.cpp
   src/io/readers/nrrd_field.cpp
   src/io/readers/readers_module.cpp
   src/io/readers/segy_field.cpp)
 target_include_directories(fieldray_readers PRIVATE include src)
 target_link_libraries(fieldray_readers PRIVATE fieldray_core assimp::assimp ${TEEM_LIBRARY}
-                      ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY})
+                      ${SEGYIO_LIBRARY} ${FFTW3_LIBRARY} ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY}
+                      ${GDCM_LIBRARIES})
+target_include_directories(fieldray_readers SYSTEM PRIVATE ${GDCM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 fieldray_hidden_module(fieldray_readers src/io/readers/readers_module.map)
 
 # The viewer (docs/design.md §11): the session over loaded data, the HTTP server (Debian's

@@ -14,6 +14,17 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 # teem's libnrrd (Debian libteem-dev ships a library, no usable CMake target)
 find_library(TEEM_LIBRARY teem REQUIRED)
+# niftilib (Debian libnifti2-dev; reads NIfTI-1 and NIfTI-2) and its zlib wrapper znz: NIfTI
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)  # it includes "znzlib.h"
+# GDCM (Debian libgdcm-dev): DICOM. Found by hand: GDCMConfig.cmake asks for VTK.
+find_path(GDCM_INCLUDE_DIR gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
+set(GDCM_LIBRARIES)
+foreach(lib gdcmMSFF gdcmDSED gdcmCommon)
+  find_library(GDCM_${lib} ${lib} REQUIRED)
+  list(APPEND GDCM_LIBRARIES ${GDCM_${lib}})
+endforeach()
 # libsegyio (Debian libsegyio-dev): SEG-Y
 find_library(SEGYIO_LIBRARY segyio REQUIRED)
 # FFTW (Debian libfftw3-dev): the SEG-Y envelope (Hilbert transform per trace)

@@ -53,13 +53,13 @@ FieldDesc inputField(const std::string& input, std::vector<AttributeDesc>* attri
   return desc;
 }
 
-/// The raw description when the input holds plain samples — raw, an uncompressed MetaImage —
-/// which are streamed without a dense copy.
+/// The raw description when the input holds plain samples — raw, an uncompressed MetaImage
+/// whose axes are the world's — which are streamed without a dense copy.
 std::optional<FieldDesc> plainSamples(const FieldDesc& desc) {
   if (desc.type == FieldDesc::Type::Raw) return desc;
   if (desc.type != FieldDesc::Type::Mhd) return std::nullopt;
   const MhdData mhd = readMhdHeader(desc);
-  if (mhd.compressed) return std::nullopt;
+  if (mhd.compressed || !mhd.axisAligned) return std::nullopt;
   return mhd.raw;
 }
 
@@ -106,11 +106,15 @@ VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWri
   }
   if (auto raw = plainSamples(input)) {
     if (spacing) raw->spacing = *spacing;
+    write.frame = input.frame                            ? *input.frame
+                  : input.type == FieldDesc::Type::Mhd ? readMhdHeader(input).frame
+                                                       : WorldFrame::Unknown;
     throwIfFailed(vdbModule().convertRaw(*raw, write, written));
     if (written.written) return written;  // else non-finite values: the dense route replaces them
   }
   GridField field = loadGridField(input);
   if (spacing) field.worldFromIndex = withSpacing(field.worldFromIndex, *spacing);
+  write.frame = input.frame ? *input.frame : field.info.frame;
   if (!write.range) write.range = input.range;  // a scene's field.range counts
   throwIfFailed(vdbModule().convertDense(field, write, written));
   return written;

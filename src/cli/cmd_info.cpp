@@ -26,6 +26,23 @@ void printVdb(const std::string& path) {
   throwIfFailed(status);
 }
 
+/// What the world axes of a frame mean, for `info`.
+std::string frameDescription(WorldFrame frame) {
+  switch (frame) {
+    case WorldFrame::LPS:
+      return "LPS mm (patient: +x left, +y posterior, +z superior); seen from the front";
+    case WorldFrame::RAS:
+      return "RAS mm (patient: +x right, +y anterior, +z superior); seen from the front";
+    case WorldFrame::ZUp:
+      return "z-up (Blender)";
+    case WorldFrame::DepthDown:
+      return "depth-down (+z is time or depth, drawn downwards)";
+    case WorldFrame::Unknown:
+      break;
+  }
+  return "y-up (the file states no frame; field.frame sets one)";
+}
+
 /// A dense data file (NRRD, legacy VTK, SEG-Y): dims, index → world map, value range.
 void printGrid(const std::string& path, const std::string& kind, const GridField& grid) {
   const Vec3d n = grid.extentMax + Vec3d(1, 1, 1);
@@ -36,6 +53,10 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << " " << Vec3d(m.linear(0, 1), m.linear(1, 1), m.linear(2, 1)).length() << " "
             << Vec3d(m.linear(0, 2), m.linear(1, 2), m.linear(2, 2)).length() << "\n"
             << "  origin        " << m.offset << "\n"
+            << "  axes          i " << m.applyLinear(Vec3d(1, 0, 0)).unitSafe() << ", j "
+            << m.applyLinear(Vec3d(0, 1, 0)).unitSafe() << ", k "
+            << m.applyLinear(Vec3d(0, 0, 1)).unitSafe() << "\n"
+            << "  frame         " << frameDescription(grid.info.frame) << "\n"
             << "  value range   " << grid.valueRange.lo << " " << grid.valueRange.hi << "\n"
             << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0)
             << " MiB as float32\n";
@@ -194,8 +215,10 @@ void printPropertyImage(const std::string& file) {
 }  // namespace
 
 int runInfo(const std::string& file) {
-  if (std::filesystem::is_directory(file)) throw InputError(file, "", "is a directory");
-  if (!std::filesystem::is_regular_file(file)) throw InputError(file, "", "no such file");
+  if (std::filesystem::is_directory(file) && !formatOfFile(file))
+    throw InputError(file, "", "is a directory (and not a DICOM series)");
+  if (!std::filesystem::is_regular_file(file) && !std::filesystem::is_directory(file))
+    throw InputError(file, "", "no such file");
   const std::string ext = lowerExtension(file);
   if (ext == ".json") {
     printScene(file);
@@ -238,6 +261,12 @@ int runInfo(const std::string& file) {
       break;
     case DataFormat::MetaImage:
       printGrid(file, format->description, loadMhdField(desc));
+      break;
+    case DataFormat::Nifti:
+      printGrid(file, format->description, loadNiftiField(desc));
+      break;
+    case DataFormat::Dicom:
+      printGrid(file, format->description, loadDicomField(desc));
       break;
     case DataFormat::Segy:
       printGrid(file, "SEG-Y (i = crossline, j = inline, k = sample)", loadSegyField(desc));

@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
                         "magnify the view about its target by Z (sets camera.zoom)");
   renderCmd->add_option("--view", render.view,
                         "frame the field from front, back, left, right, top, bottom, iso or "
-                        "auto (sets camera.view)");
+                        "auto, or for scans anterior, posterior, superior, inferior (sets "
+                        "camera.view)");
   renderCmd->add_option("--save-scene", render.saveScene,
                         "also write the scene as rendered (overrides applied) to this JSON file");
 

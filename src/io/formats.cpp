@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 
 namespace fieldray {
 namespace {
@@ -20,6 +21,9 @@ const Row kFormats[] = {
     {".vti", {DataFormat::Vti, T::Vti, "vti", "VTK XML image data"}},
     {".mhd", {DataFormat::MetaImage, T::Mhd, "mhd", "MetaImage"}},
     {".mha", {DataFormat::MetaImage, T::Mhd, "mhd", "MetaImage"}},
+    {".nii", {DataFormat::Nifti, T::Nifti, "nifti", "NIfTI"}},
+    {".nii.gz", {DataFormat::Nifti, T::Nifti, "nifti", "NIfTI"}},
+    {".dcm", {DataFormat::Dicom, T::Dicom, "dicom", "DICOM series"}},
     {".sgy", {DataFormat::Segy, T::Segy, "segy", "SEG-Y"}},
     {".segy", {DataFormat::Segy, T::Segy, "segy", "SEG-Y"}},
     {".vtu", {DataFormat::Vtu, T::Mesh, "mesh", "VTK XML unstructured grid"}},
@@ -35,9 +39,29 @@ std::string lowerExtension(const std::string& path) {
 }
 
 std::optional<FormatInfo> formatOfFile(const std::string& path) {
-  const std::string ext = lowerExtension(path);
+  std::string ext = lowerExtension(path);
+  if (ext == ".gz") ext = lowerExtension(path.substr(0, path.size() - 3)) + ext;
   for (const Row& row : kFormats)
     if (ext == row.extension) return row.info;
+  const FormatInfo dicom = {DataFormat::Dicom, T::Dicom, "dicom", "DICOM series"};
+  std::error_code ec;
+  // Scanners write slices without an extension (or with their own); DICOM Part 10 marks them
+  // at byte 128.
+  auto marked = [](const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    char mark[132] = {};
+    return in.read(mark, sizeof mark) && std::string(mark + 128, 4) == "DICM";
+  };
+  if (std::filesystem::is_directory(path, ec)) {
+    // A folder is a series when one of its first files is DICOM (a DICOMDIR or a note may
+    // come first).
+    int looked = 0;
+    for (std::filesystem::directory_iterator it(path, ec), end; !ec && it != end && looked < 16;
+         it.increment(ec))
+      if (it->is_regular_file(ec) && ++looked && marked(it->path())) return dicom;
+    return std::nullopt;
+  }
+  if (ext.empty() && std::filesystem::is_regular_file(path, ec) && marked(path)) return dicom;
   return std::nullopt;
 }
 

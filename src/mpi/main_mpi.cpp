@@ -261,12 +261,12 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
         for (const AttributeDesc& a : desc.attributes) fields.push_back(loadField(a.field));
         return fields;
       };
-      // A raw field (or uncompressed MetaImage, whose samples are raw after a header) reads
-      // only its slab's byte range; anything else is read whole.
+      // A raw field (or uncompressed, axis-aligned MetaImage, whose samples are raw after a
+      // header) reads only its slab's byte range; anything else is read whole.
       SceneDesc samples = desc;
       if (desc.field.type == FieldDesc::Type::Mhd) {
         const MhdData mhd = readMhdHeader(desc.field);
-        if (!mhd.compressed) samples.field = mhd.raw;
+        if (!mhd.compressed && mhd.axisAligned) samples.field = mhd.raw;
       }
       if (const auto planes = decomposeRawField(samples, mpi.size())) {
         const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());

@@ -124,11 +124,10 @@ CameraDesc parseCamera(const JsonNode& node) {
     // A framing camera from a named direction: eye, target and up follow from the extent.
     for (const char* key : {"eye", "target"})
       if (obj.has(key)) v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
-    const std::string view =
-        v->choice({"auto", "front", "back", "left", "right", "top", "bottom", "iso"});
-    const char* names[] = {"auto", "front", "back", "left", "right", "top", "bottom", "iso"};
-    for (int i = 0; i < 8; ++i)
-      if (view == names[i]) c.view = CameraView(i);
+    const std::string view = v->choice(
+        std::vector<std::string>(std::begin(kCameraViewNames), std::end(kCameraViewNames)));
+    for (int i = 0; i < kCameraViewCount; ++i)
+      if (view == kCameraViewNames[i]) c.view = CameraView(i);
     if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
     if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
     if (auto f = obj.get("frame")) c.frameExtent = f->choice({"data", "extent"}) == "extent";

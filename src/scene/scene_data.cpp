@@ -130,6 +130,9 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
   // Loaded in the data's own world, then fitted (docs/design.md §2).
   data->field = std::move(field);
   checkIndexMap(data->field, desc.field);
+  if (const auto* grid = std::get_if<GridField>(&data->field)) data->info = grid->info;
+  if (const auto* sparse = std::get_if<SparseGridField>(&data->field)) data->info = sparse->info;
+  if (desc.field.frame) data->info.frame = *desc.field.frame;
   Vec3d lo, hi;
   std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, data->field);
   for (int a = 0; a < 3; ++a)

@@ -223,7 +223,8 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
   FieldDesc f;
   f.path = node.path();
   std::string type = obj.require("type").choice(
-      {"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "mesh", "auto"});
+      {"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "nifti", "dicom", "mesh",
+       "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -252,14 +253,20 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
     f.type = FieldDesc::Type::Mesh;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto a = obj.get("array")) f.array = a->string();
-  } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd") {
-    f.type = type == "nrrd"  ? FieldDesc::Type::Nrrd
-             : type == "vtk" ? FieldDesc::Type::Vtk
-             : type == "vti" ? FieldDesc::Type::Vti
-                             : FieldDesc::Type::Mhd;
+  } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd" ||
+             type == "nifti" || type == "dicom") {
+    f.type = type == "nrrd"    ? FieldDesc::Type::Nrrd
+             : type == "vtk"   ? FieldDesc::Type::Vtk
+             : type == "vti"   ? FieldDesc::Type::Vti
+             : type == "nifti" ? FieldDesc::Type::Nifti
+             : type == "dicom" ? FieldDesc::Type::Dicom
+                               : FieldDesc::Type::Mhd;
     f.file = resolvePath(folder, obj.require("file").string());
     if (type == "vtk" || type == "vti")
       if (auto a = obj.get("array")) f.array = a->string();
+    if (type == "dicom")
+      if (auto s = obj.get("series"))
+        f.series = s->isNumber() ? std::to_string(s->integer(0, 1 << 30)) : s->string();
   } else if (type == "vdb") {
     f.type = FieldDesc::Type::Vdb;
     f.file = resolvePath(folder, obj.require("file").string());
@@ -305,6 +312,13 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
       for (int a = 0; a < 3; ++a)
         if (!(f.boxMax[a] > f.boxMin[a])) box->fail("box max must exceed min on every axis");
     }
+  }
+  if (auto fr = obj.get("frame")) {
+    // The frame the data's world is in, when the file does not say or says wrong.
+    const std::string name = fr->choice({"y-up", "z-up", "depth-down", "LPS", "RAS"});
+    for (WorldFrame w : {WorldFrame::Unknown, WorldFrame::ZUp, WorldFrame::DepthDown,
+                         WorldFrame::LPS, WorldFrame::RAS})
+      if (name == worldFrameName(w)) f.frame = w;
   }
   f.range = parseRange(obj);
   if (auto t = obj.get("transfer")) {

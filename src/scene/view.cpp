@@ -252,12 +252,12 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
           (c.space == Space::Data ? "the field's data coordinates" : "the fitted world") + ")");
   }
 
-  CameraDesc request = desc.camera;
-  if (!request.given && !request.upGiven && desc.field.type == FieldDesc::Type::Segy) {
-    // A seismic cube's k axis is time or depth: down, as every seismic viewer shows it.
-    request.up = Vec3d(0, 0, -1);
-    request.upGiven = true;
-  }
+  const CameraDesc& request = desc.camera;
+  if (!request.given && isAnatomicalView(request.view) && !isAnatomical(data.info.frame))
+    throw InputError(desc.file, "camera.view",
+                     std::string("\"") + kCameraViewNames[int(request.view)] +
+                         "\" needs data in a patient frame (LPS or RAS); this field's frame is " +
+                         worldFrameName(data.info.frame) + " (field.frame sets it)");
   view.framedLo = flo;
   view.framedHi = fhi;
   if (!request.given) {
@@ -271,7 +271,8 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
     } else if (framesVisible) {
       visibleBox(view, lo, hi, opacity);
     }
-    view.camera = framingCamera(lo, hi, request, desc.image.width, desc.image.height);
+    view.camera =
+        framingCamera(lo, hi, request, desc.image.width, desc.image.height, data.info.frame);
     if (framesVisible) {  // at zoom 1, which then magnifies the fitted frame
       CameraDesc unzoomed = view.camera;
       unzoomed.zoom = 1;

@@ -67,8 +67,8 @@ Field copyOf(const Field& given) {
 
 json Session::quickLookScene(const std::string& dataFile) {
   std::error_code ec;
-  if (std::filesystem::is_directory(dataFile, ec))
-    throw InputError(dataFile, "", "is a directory, not a scene or field file");
+  if (std::filesystem::is_directory(dataFile, ec) && !formatOfFile(dataFile))
+    throw InputError(dataFile, "", "is a directory, not a scene, a field file or a DICOM series");
   // Absolute, so that a saved scene (--save-scene, the viewer's export) renders from anywhere.
   const std::string absolute = std::filesystem::absolute(dataFile, ec).lexically_normal().string();
   return {{"description", "quick look at " + dataFile + " (fieldray render FILE)"},

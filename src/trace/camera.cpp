@@ -22,45 +22,79 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   halfWidth_ = halfHeight_ * aspect;
 }
 
+ViewBasis viewBasis(WorldFrame frame) {
+  // towardsFront: from the data towards the eye of the front view; right = up × towardsFront.
+  switch (frame) {
+    case WorldFrame::LPS:  // facing the patient: anterior is −y, superior +z, left +x
+      return {Vec3d(0, 0, 1), Vec3d(0, -1, 0), true};
+    case WorldFrame::RAS:  // anterior +y, superior +z, left −x
+      return {Vec3d(0, 0, 1), Vec3d(0, 1, 0), true};
+    case WorldFrame::ZUp:  // Blender's front view: from −y, +x to the right
+      return {Vec3d(0, 0, 1), Vec3d(0, -1, 0), true};
+    case WorldFrame::DepthDown:  // +z down; from +y, so +x (crosslines) runs to the right
+      return {Vec3d(0, 0, -1), Vec3d(0, 1, 0), true};
+    case WorldFrame::Unknown:
+      break;
+  }
+  return {Vec3d(0, 1, 0), Vec3d(0, 0, 1), false};
+}
+
 CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraDesc& request,
-                         int width, int height) {
+                         int width, int height, WorldFrame frame) {
   CameraDesc c = request;
   c.given = true;
   c.target = 0.5 * (boxMin + boxMax);
   const Vec3d size = boxMax - boxMin;
+  const ViewBasis basis = viewBasis(frame);
+  const Vec3d U = basis.up, F = basis.towardsFront, R = U.cross(F);
   CameraView view = request.view;
   const Vec3d givenUp = request.up.unitSafe();
+  if (view == CameraView::Auto && isAnatomical(frame)) view = CameraView::Front;
   if (view == CameraView::Auto) {
-    // The broadest side faces the camera: look along the shortest axis (z on ties), among the
-    // axes across a given up (a seismic cube's time down: look at its broadest vertical side).
-    const auto across = [&](int axis) { return !request.upGiven || std::abs(givenUp[axis]) < 0.9; };
-    const CameraView along[3] = {CameraView::Right, CameraView::Top, CameraView::Front};
+    // The broadest side faces the camera: look along the shortest axis (the front's axis, then
+    // the right's on ties), among the axes across the up that is given or that the data's
+    // convention states (a seismic cube's time down: look at its broadest vertical side).
+    const Vec3d upAcross = request.upGiven ? givenUp : U;
+    const bool constrained = request.upGiven || basis.stated;
+    const auto across = [&](int axis) { return !constrained || std::abs(upAcross[axis]) < 0.9; };
+    auto axisOf = [](const Vec3d& v) { return std::abs(v.x()) > 0.9 ? 0 : std::abs(v.y()) > 0.9 ? 1 : 2; };
+    const int order[3] = {axisOf(F), axisOf(R), axisOf(U)};
     int best = -1;
-    for (int axis : {2, 0, 1})
+    for (int axis : order)
       if (across(axis) && (best < 0 || size[axis] < size[best])) best = axis;
-    view = along[best < 0 ? 2 : best];
+    if (best < 0) best = order[0];
+    view = best == order[0] ? CameraView::Front : best == order[1] ? CameraView::Right : CameraView::Top;
   }
-  Vec3d towardsEye(0, 0, 1), up(0, 1, 0);
+  // Anatomical data: left and right are the patient's sides, which face the front view's
+  // right and left.
+  const double side = isAnatomical(frame) ? -1 : 1;
+  Vec3d towardsEye = F, up = U;
   switch (view) {
     case CameraView::Back:
-      towardsEye = Vec3d(0, 0, -1);
+    case CameraView::Posterior:
+      towardsEye = -F;
       break;
     case CameraView::Left:
-      towardsEye = Vec3d(-1, 0, 0);
+      towardsEye = -side * R;
       break;
     case CameraView::Right:
-      towardsEye = Vec3d(1, 0, 0);
+      towardsEye = side * R;
       break;
     case CameraView::Top:
-      towardsEye = Vec3d(0, 1, 0), up = Vec3d(0, 0, -1);
+      towardsEye = U, up = isAnatomical(frame) ? F : -F;
+      break;
+    case CameraView::Superior:
+      towardsEye = U, up = F;  // the nose up, as 3D Slicer shows it
       break;
     case CameraView::Bottom:
-      towardsEye = Vec3d(0, -1, 0), up = Vec3d(0, 0, 1);
+    case CameraView::Inferior:
+      towardsEye = -U, up = F;
       break;
     case CameraView::Iso:
-      towardsEye = Vec3d(1, 1, 1) / std::sqrt(3.0);
+      towardsEye = (R + U + F) / std::sqrt(3.0);
       break;
     case CameraView::Front:
+    case CameraView::Anterior:
     case CameraView::Auto:
       break;
   }

@@ -14,6 +14,7 @@
 #include "fieldray/field/active_spans.h"
 #include "fieldray/field/dense_samples.h"
 #include "fieldray/field/field.h"
+#include "fieldray/field/field_info.h"
 #include "fieldray/field/leaf_samples.h"
 #include "fieldray/field/ray_march.h"
 #include "fieldray/math/affine.h"
@@ -30,6 +31,7 @@ class LatticeField {
   ValueRange valueRange;         ///< the data's range: the default normalisation
   Mat3d worldGradientFromIndex;  ///< ∇v(world) = worldGradientFromIndex · ∇v(local index)
   std::shared_ptr<const ActiveSpans> activeSpans;  ///< null: march the whole extent
+  FieldInfo info;  ///< the file's frame (world here is the file's own until the fit)
 
   /// Sets indexFromWorld and worldGradientFromIndex from worldFromIndex.
   void finalize();

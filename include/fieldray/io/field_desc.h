@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fieldray/field/field_info.h"
 #include "fieldray/math/geometry.h"
 
 namespace fieldray {
@@ -21,16 +22,18 @@ struct PointCharge {
 };
 
 struct FieldDesc {
-  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Mesh };
+  enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Nifti, Dicom, Mesh };
   enum class SegyValue { Raw, Abs, Envelope };
   Type type = Type::Charges;
   std::string path = "field";            ///< JSON path of the block, for errors
   std::string file;                      ///< resolved against the scene's folder (vdb, raw)
   std::string grid;                      ///< vdb: grid name; empty = first float grid
   std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
+  std::string series;                    ///< dicom: SeriesInstanceUID or series number
   SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
   bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default: leaves in place)
   std::optional<ValueRange> range;
+  std::optional<WorldFrame> frame;  ///< `field.frame`: overrides the frame the file states
   /// Knots (v, ρ) of a piecewise-linear transfer function; replaces the range when given.
   std::vector<std::pair<double, double>> transfer;
   // raw

@@ -10,7 +10,7 @@
 
 namespace fieldray {
 
-enum class DataFormat { Vdb, Nrrd, LegacyVtk, Vti, MetaImage, Segy, Vtu, Gmsh };
+enum class DataFormat { Vdb, Nrrd, LegacyVtk, Vti, MetaImage, Nifti, Dicom, Segy, Vtu, Gmsh };
 
 struct FormatInfo {
   DataFormat format;
@@ -22,7 +22,8 @@ struct FormatInfo {
 /// The lower-case extension of a path, with its dot ("" when it has none).
 std::string lowerExtension(const std::string& path);
 
-/// The format of a file by its extension, or nullopt.
+/// The format of a file by its extension (`.nii.gz` counts as one), or nullopt; a folder, or a
+/// file without a known extension that holds DICOM's "DICM" mark, is a DICOM series.
 std::optional<FormatInfo> formatOfFile(const std::string& path);
 
 /// Every extension of the table, for messages: ".vdb, .nrrd, …, .msh".

@@ -1,8 +1,8 @@
 // The readers module's interface (docs/design.md §6, "Start-up"). The readers whose libraries
 // are costly to load and rarely needed live in a separate shared object,
 // `libfieldray_readers.so`, opened with dlopen the first time one of their files is read:
-// assimp (OBJ, STL, glTF and the other mesh formats of loadTriangleMesh), teem's libnrrd (NRRD)
-// and libsegyio with FFTW (SEG-Y). Linked into the binary they cost every process ~17 ms
+// assimp (OBJ, STL, glTF and the other mesh formats of loadTriangleMesh), teem's libnrrd (NRRD),
+// niftilib (NIfTI), GDCM (DICOM) and libsegyio with FFTW (SEG-Y). Linked into the binary they cost every process ~17 ms
 // before `main` and made each later dlopen (the VDB module's) bind its symbols through a
 // longer scope, ~12 ms more (tests/bench/ab_startup.sh measures both).
 //
@@ -28,6 +28,10 @@ class ReadersModule {
                                       TriangleMesh& out) const = 0;
   /// loadNrrdField (field_loaders.h).
   virtual ModuleStatus loadNrrd(const FieldDesc& desc, GridField& out) const = 0;
+  /// loadDicomField (field_loaders.h).
+  virtual ModuleStatus loadDicom(const FieldDesc& desc, GridField& out) const = 0;
+  /// loadNiftiField (field_loaders.h).
+  virtual ModuleStatus loadNifti(const FieldDesc& desc, GridField& out) const = 0;
   /// loadSegyField and readSegyGeometry (field_loaders.h).
   virtual ModuleStatus loadSegy(const FieldDesc& desc, const LatticeWindowFn& window,
                                 GridField& out) const = 0;

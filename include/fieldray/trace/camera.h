@@ -5,6 +5,7 @@
 #pragma once
 
 #include "fieldray/math/geometry.h"
+#include "fieldray/field/field_info.h"
 #include "fieldray/trace/camera_desc.h"
 
 namespace fieldray {
@@ -39,11 +40,20 @@ class Camera {
   bool orthographic_;
 };
 
-/// A camera that looks at the box [boxMin, boxMax] from `request.view` (auto: along the box's
-/// shortest axis, i.e. at its broadest side, +y up unless that is the view axis), with
-/// request's projection and fov, and fits the box's projected corners into a width × height
-/// image with a 5% margin.
+/// The directions a data convention shows (docs/design.md §2 "Default views"), in the data's
+/// world (the fit is a uniform scale and shift, so also in the fitted world): `up` is drawn up,
+/// and the front view's eye lies along `towardsFront`; right = up × towardsFront.
+struct ViewBasis {
+  Vec3d up, towardsFront;
+  bool stated = false;  ///< the file states its frame (else +y up by default)
+};
+ViewBasis viewBasis(WorldFrame frame);
+
+/// A camera that looks at the box [boxMin, boxMax] from `request.view` in the basis of
+/// `frame` (auto: along the box's shortest axis across the up, i.e. at its broadest side;
+/// anatomical data: from the front), with request's projection and fov, and fits the box's
+/// projected corners into a width × height image with a 5% margin. A given `request.up` wins.
 CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraDesc& request,
-                         int width, int height);
+                         int width, int height, WorldFrame frame = WorldFrame::Unknown);
 
 }  // namespace fieldray

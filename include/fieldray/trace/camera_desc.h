@@ -8,8 +8,21 @@ namespace fieldray {
 
 enum class Projection { Perspective, Orthographic };
 
-/// Where a framing camera looks from: `auto` faces the extent's broadest side.
-enum class CameraView { Auto, Front, Back, Left, Right, Top, Bottom, Iso };
+/// Where a framing camera looks from, in the data's convention (trace/camera.h): `auto` faces
+/// the extent's broadest side (anatomical data: the front). The anatomical names are the
+/// patient's sides; `front`, `back`, `top` and `bottom` are anterior, posterior, superior and
+/// inferior there, and `left` and `right` the patient's.
+enum class CameraView {
+  Auto, Front, Back, Left, Right, Top, Bottom, Iso,
+  Anterior, Posterior, Superior, Inferior
+};
+/// The names of CameraView, in its order (the scene's `camera.view`, `--view`).
+inline constexpr const char* kCameraViewNames[] = {
+    "auto", "front", "back", "left", "right", "top", "bottom", "iso",
+    "anterior", "posterior", "superior", "inferior"};
+inline constexpr int kCameraViewCount = int(sizeof kCameraViewNames / sizeof *kCameraViewNames);
+/// The views that only anatomical data has.
+inline bool isAnatomicalView(CameraView v) { return v >= CameraView::Anterior; }
 
 struct CameraDesc {
   bool given = false;                  ///< false: frame the extent (build chooses eye and target)

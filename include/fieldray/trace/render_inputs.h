@@ -60,6 +60,7 @@ struct SceneData {
   Affine fittedFromWorld;
   Vec3d extentMin, extentMax;  ///< bounding box of the extent, fitted world
   std::string key;             ///< dataKey() of the description it was loaded from
+  FieldInfo info;  ///< what the field's file says of its world (field.frame overrides the frame)
 
   /// The data's own value range: the normalisation when the view gives no field.range.
   ValueRange valueRange() const;

@@ -168,6 +168,14 @@ GridField loadNrrd(const FieldDesc& desc) {
     for (int r = 0; r < 3; ++r)
       field.worldFromIndex.offset[r] =
           std::isfinite(nrrd->spaceOrigin[r]) ? nrrd->spaceOrigin[r] : 0;
+    // The anatomical spaces name the world's frame; LAS (rare) is RAS with x mirrored.
+    if (nrrd->space == nrrdSpaceLeftPosteriorSuperior) field.info.frame = WorldFrame::LPS;
+    if (nrrd->space == nrrdSpaceRightAnteriorSuperior) field.info.frame = WorldFrame::RAS;
+    if (nrrd->space == nrrdSpaceLeftAnteriorSuperior) {
+      for (int a = 0; a < 3; ++a) field.worldFromIndex.linear(0, a) *= -1;
+      field.worldFromIndex.offset[0] *= -1;
+      field.info.frame = WorldFrame::RAS;
+    }
     if (std::abs(field.worldFromIndex.linear.det()) < 1e-300 ||
         !std::isfinite(field.worldFromIndex.linear.det()))
       throw InputError(desc.file, path, "NRRD space directions are degenerate");

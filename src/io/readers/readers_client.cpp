@@ -15,6 +15,18 @@ GridField loadNrrdField(const FieldDesc& desc) {
   return field;
 }
 
+GridField loadDicomField(const FieldDesc& desc) {
+  GridField field;
+  throwIfFailed(readersModule().loadDicom(desc, field));
+  return field;
+}
+
+GridField loadNiftiField(const FieldDesc& desc) {
+  GridField field;
+  throwIfFailed(readersModule().loadNifti(desc, field));
+  return field;
+}
+
 GridField loadSegyField(const FieldDesc& desc, const LatticeWindowFn& window) {
   GridField field;
   throwIfFailed(readersModule().loadSegy(desc, window, field));

@@ -14,6 +14,10 @@ namespace fieldray::readers {
 TriangleMesh readAssimpMesh(const std::string& file, const std::string& jsonPath);
 /// nrrd_field.cpp
 GridField loadNrrd(const FieldDesc& desc);
+/// dicom_field.cpp
+GridField loadDicom(const FieldDesc& desc);
+/// nifti_field.cpp
+GridField loadNifti(const FieldDesc& desc);
 /// segy_field.cpp
 GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window);
 SegyGeometry readSegyGeometry(const FieldDesc& desc);

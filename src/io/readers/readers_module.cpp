@@ -20,6 +20,12 @@ class LibraryReaders final : public ReadersModule {
   ModuleStatus loadNrrd(const FieldDesc& desc, GridField& out) const override {
     return guardedCall([&] { out = readers::loadNrrd(desc); });
   }
+  ModuleStatus loadDicom(const FieldDesc& desc, GridField& out) const override {
+    return guardedCall([&] { out = readers::loadDicom(desc); });
+  }
+  ModuleStatus loadNifti(const FieldDesc& desc, GridField& out) const override {
+    return guardedCall([&] { out = readers::loadNifti(desc); });
+  }
   ModuleStatus loadSegy(const FieldDesc& desc, const LatticeWindowFn& window,
                         GridField& out) const override {
     return guardedCall([&] { out = readers::loadSegy(desc, window); });

@@ -280,6 +280,7 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
   field.samples.setFirstIndex({lo[0], lo[1], lo[2]});
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
   field.worldFromIndex = Affine::scaleTranslate(spacing, desc.origin);
+  field.info.frame = WorldFrame::DepthDown;  // k is time or depth
   return field;
 }
 

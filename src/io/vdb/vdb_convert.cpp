@@ -33,6 +33,9 @@ VdbWritten finishAndWrite(ConvertedGrid& made, const VdbWrite& write) {
   grid->insertMeta("fieldray:value_range",
                    openvdb::Vec2DMetadata(openvdb::Vec2d(made.lo, made.hi)));
   if (write.normalize) grid->insertMeta("fieldray:normalized", openvdb::BoolMetadata(true));
+  // The source's frame (a scan's LPS or RAS): the converted grid is seen as its source is.
+  if (write.frame != WorldFrame::Unknown)
+    grid->insertMeta("fieldray:frame", openvdb::StringMetadata(worldFrameName(write.frame)));
   grid->setSaveFloatAsHalf(write.half);
   try {
     openvdb::io::File(write.file).write({grid});

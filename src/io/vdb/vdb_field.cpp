@@ -82,8 +82,26 @@ openvdb::CoordBBox fieldExtent(const openvdb::FloatGrid& grid, const FieldDesc& 
 /// or its topology alone (masks, tiles, no leaf values: for readTopology). A grid the check
 /// laid out is read with its leaves decoded in parallel (vdb_grid_read.cpp); an instance of
 /// another grid goes through OpenVDB's serial read, whole.
+/// The frame a VDB's world is in: the one `fieldray convert` recorded (fieldray:frame), else
+/// z-up for a Blender (Mantaflow) cache, which its grids give away (`flags`, `phi_*`, the
+/// `file_base_resolution` metadata Mantaflow writes), else y-up (OpenVDB's and Houdini's).
+WorldFrame frameOfVdb(openvdb::io::File& file, const openvdb::GridBase& grid) {
+  if (const auto recorded = grid.getMetadata<openvdb::StringMetadata>("fieldray:frame"))
+    for (WorldFrame f : {WorldFrame::LPS, WorldFrame::RAS, WorldFrame::ZUp, WorldFrame::DepthDown})
+      if (recorded->value() == worldFrameName(f)) return f;
+  for (auto it = file.beginName(); it != file.endName(); ++it) {
+    const std::string name = *it;
+    if (name == "flags" || name.rfind("phi_", 0) == 0) return WorldFrame::ZUp;
+    const openvdb::GridBase::Ptr meta = file.readGridMetadata(*it);
+    if ((*meta)["file_base_resolution"]) return WorldFrame::ZUp;
+  }
+  const openvdb::MetaMap::Ptr fileMeta = file.getMetadata();
+  if (fileMeta && (*fileMeta)["file_base_resolution"]) return WorldFrame::ZUp;
+  return WorldFrame::Unknown;
+}
+
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
-                                      bool topologyOnly = false) {
+                                      bool topologyOnly = false, WorldFrame* frame = nullptr) {
   initializeOpenVdb();
   const FileLayout layout = checkFile(desc.file, desc.path + ".file");
   try {
@@ -105,6 +123,7 @@ openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBox
     }
     const openvdb::GridBase::Ptr base =
         readCheckedGrid(file, name, layout, desc.path + ".file", clip, topologyOnly);
+    if (frame) *frame = frameOfVdb(file, *base);
     file.close();
     auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
     if (!grid)
@@ -212,6 +231,7 @@ struct PreparedGrid {
   double lo, hi;              ///< finite min and max of the active values
   ValueRange valueRange;      ///< the default normalisation
   Affine worldFromIndex;      ///< of the VDB index space
+  WorldFrame frame = WorldFrame::Unknown;
 };
 
 PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip = nullptr) {
@@ -221,7 +241,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip
     box =
         openvdb::BBoxd(openvdb::Vec3d(clip->worldMin.x(), clip->worldMin.y(), clip->worldMin.z()),
                        openvdb::Vec3d(clip->worldMax.x(), clip->worldMax.y(), clip->worldMax.z()));
-  p.grid = readFloatGrid(desc, clip ? &box : nullptr);
+  p.grid = readFloatGrid(desc, clip ? &box : nullptr, false, &p.frame);
   openvdb::FloatGrid& grid = *p.grid;
   if (!grid.transform().isLinear())
     throw InputError(desc.file, desc.path + ".grid", "grid has a non-linear (frustum) transform");
@@ -294,6 +314,7 @@ GridField loadDenseField(const FieldDesc& desc) {
     field.worldFromIndex =
         p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
     field.activeSpans = makeActiveSpans(grid, extent.min());
+    field.info.frame = p.frame;
     return field;
   });
 }
@@ -370,6 +391,7 @@ SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
     field.extentMax = toVec3d(p.extent.max());
     field.worldFromIndex = p.worldFromIndex;
     field.activeSpans = makeLeafActiveSpans(p.grid);
+    field.info.frame = p.frame;
     return field;
   });
 }

@@ -11,8 +11,10 @@ void checkFieldFile(const FieldDesc& desc) {
   std::error_code ec;
   const auto status = std::filesystem::status(desc.file, ec);
   if (ec || status.type() == std::filesystem::file_type::not_found) return;
-  if (status.type() == std::filesystem::file_type::directory)
+  if (status.type() == std::filesystem::file_type::directory) {
+    if (desc.type == FieldDesc::Type::Dicom) return;  // a series is a folder
     throw InputError(desc.file, desc.path + ".file", "is a directory, not a data file");
+  }
   if (status.type() != std::filesystem::file_type::regular)
     throw InputError(desc.file, desc.path + ".file", "not a regular file");
 }
@@ -34,6 +36,10 @@ GridField loadGridField(const FieldDesc& desc) {
       return loadSegyField(desc);
     case FieldDesc::Type::Mhd:
       return loadMhdField(desc);
+    case FieldDesc::Type::Nifti:
+      return loadNiftiField(desc);
+    case FieldDesc::Type::Dicom:
+      return loadDicomField(desc);
     case FieldDesc::Type::Charges:
     case FieldDesc::Type::Mesh:
       break;

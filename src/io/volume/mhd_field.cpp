@@ -1,10 +1,13 @@
 // MetaImage (ITK's `.mhd` with a detached data file, `.mha` with the data after the header):
 // `key = value` text lines, then the raw samples, which the raw loader reads; with
 // CompressedData = True the samples are one zlib stream (as ITK writes them), inflated into
-// memory first, never past the size the header implies.
+// memory first, never past the size the header implies. The geometry is ITK's: world =
+// Offset + TransformMatrix · (ElementSpacing ∘ index), in LPS millimetres.
 #include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -59,14 +62,66 @@ MhdData readMhdHeader(const FieldDesc& desc) {
       if (!(s >> raw.spacing[a]) || !(raw.spacing[a] > 0))
         throw fail("ElementSpacing must give three positive numbers");
   }
-  const std::string offsetKey = header.count("Offset")   ? "Offset"
-                                : header.count("Origin") ? "Origin"
-                                                         : "";
-  if (!offsetKey.empty()) {
-    std::istringstream s(header[offsetKey]);
-    for (int a = 0; a < 3; ++a)
-      if (!(s >> raw.origin[a])) throw fail(offsetKey + " must give three numbers");
+  // MetaIO spells each of these three ways (metaObject.cxx); ITK writes the first.
+  auto firstKey = [&](std::initializer_list<const char*> names) -> std::string {
+    for (const char* name : names)
+      if (header.count(name)) return name;
+    return "";
+  };
+  auto numbers = [&](const std::string& key, double* out, int n) {
+    std::istringstream s(header[key]);
+    for (int i = 0; i < n; ++i)
+      if (!(s >> out[i]) || !std::isfinite(out[i]))
+        throw fail(key + " must give " + std::to_string(n) + " finite numbers");
+    std::string rest;
+    if (s >> rest) throw fail(key + " gives more than " + std::to_string(n) + " numbers");
+  };
+  const std::string offsetKey = firstKey({"Offset", "Origin", "Position"});
+  if (!offsetKey.empty()) numbers(offsetKey, &raw.origin[0], 3);
+  // The world of a MetaImage is ITK's physical space, LPS millimetres. TransformMatrix holds
+  // the index axes' directions, axis after axis: its first three numbers are where i points
+  // (ITK's MetaImageIO reads it so). CenterOfRotation belongs to transforms, not to images:
+  // ITK ignores it for an image, and so does fieldray.
+  MhdData out;
+  const std::string matrixKey = firstKey({"TransformMatrix", "Rotation", "Orientation"});
+  Mat3d direction = Mat3d::identity();
+  if (!matrixKey.empty()) {
+    double m[9];
+    numbers(matrixKey, m, 9);
+    for (int axis = 0; axis < 3; ++axis)
+      for (int r = 0; r < 3; ++r) direction(r, axis) = m[3 * axis + r];
+    out.frame = WorldFrame::LPS;
+  } else if (header.count("AnatomicalOrientation")) {
+    // Without a matrix, the three letters name where each axis comes from, ITK's way: "RAI"
+    // (what ITK writes for the identity) is i from right to left, j from anterior to
+    // posterior, k from inferior to superior.
+    const std::string code = header["AnatomicalOrientation"];
+    if (code.size() == 3 && code != "???") {
+      const std::string from = "RLAPIS";
+      bool used[3] = {false, false, false};
+      direction = Mat3d::zero();
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto letter = from.find(char(std::toupper(static_cast<unsigned char>(code[axis]))));
+        if (letter == std::string::npos || used[letter / 2])
+          throw fail("AnatomicalOrientation \"" + code +
+                     "\" must name each of R/L, A/P, I/S once (e.g. RAI)");
+        used[letter / 2] = true;
+        direction(int(letter / 2), axis) = letter % 2 == 0 ? 1.0 : -1.0;
+      }
+      out.frame = WorldFrame::LPS;
+    }
   }
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3d column(direction(0, axis), direction(1, axis), direction(2, axis));
+    if (!(column.length() > 0)) throw fail(matrixKey + ": axis " + std::to_string(axis) + " is zero");
+    column /= column.length();  // ITK's directions are unit; spacing carries the length
+    for (int r = 0; r < 3; ++r) out.worldFromIndex.linear(r, axis) = column[r] * raw.spacing[axis];
+  }
+  out.worldFromIndex.offset = raw.origin;
+  const double det = out.worldFromIndex.linear.det();
+  if (!(std::abs(det) > 1e-12 * raw.spacing[0] * raw.spacing[1] * raw.spacing[2]))
+    throw fail(matrixKey + " is singular: two index axes point the same way");
+  out.axisAligned = direction == Mat3d::identity();
   const std::map<std::string, SampleType> types = {
       {"MET_UCHAR", SampleType::UInt8},   {"MET_SHORT", SampleType::Int16},
       {"MET_USHORT", SampleType::UInt16}, {"MET_INT", SampleType::Int32},
@@ -99,12 +154,15 @@ MhdData readMhdHeader(const FieldDesc& desc) {
         type != std::filesystem::file_type::not_found)
       throw fail("ElementDataFile \"" + data + "\" is not a regular file");
   }
-  return {raw, compressed};
+  out.raw = raw;
+  out.compressed = compressed;
+  return out;
 }
 
-GridField loadMhdField(const FieldDesc& desc) {
-  const auto [raw, compressed] = readMhdHeader(desc);
-  if (!compressed) return loadRawField(raw);
+namespace {
+
+/// The samples of a CompressedData = True MetaImage (`raw` its header's raw description).
+GridField inflateMhdSamples(const FieldDesc& desc, const FieldDesc& raw) {
   const std::string path = desc.path + ".file";
   auto fail = [&](const std::string& why) { return InputError(desc.file, path, why); };
 
@@ -165,6 +223,16 @@ GridField loadMhdField(const FieldDesc& desc) {
                          std::to_string(produced) + " of " + std::to_string(bytes.size()) +
                          " bytes)");
   return rawFieldFromBytes(raw, bytes.data(), bytes.size());
+}
+
+}  // namespace
+
+GridField loadMhdField(const FieldDesc& desc) {
+  const MhdData mhd = readMhdHeader(desc);
+  GridField field = mhd.compressed ? inflateMhdSamples(desc, mhd.raw) : loadRawField(mhd.raw);
+  field.worldFromIndex = mhd.worldFromIndex;
+  field.info.frame = mhd.frame;
+  return field;
 }
 
 }  // namespace fieldray

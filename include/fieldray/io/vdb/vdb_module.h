@@ -36,6 +36,7 @@ struct VdbWrite {
   bool normalize = false, half = false;
   double voxelSize = 0;
   std::optional<ValueRange> range;  ///< for normalize and the recorded range; default the data's
+  WorldFrame frame = WorldFrame::Unknown;  ///< the source's, recorded as fieldray:frame
 };
 
 /// What was written, for convert's report line.

@@ -66,6 +66,16 @@ void finishRawField(GridField& field, const FieldDesc& desc);
 /// in the readers module (readers_module.h).
 GridField loadNrrdField(const FieldDesc& desc);
 
+/// NIfTI-1 or NIfTI-2 (`.nii`, `.nii.gz`, `.hdr`/`.img`), one 3D volume of any real scalar
+/// type: sform (code > 0), else qform, else pixdim; world RAS+ mm; scl_slope/scl_inter
+/// applied. Read by niftilib in the readers module (readers_module.h).
+GridField loadNiftiField(const FieldDesc& desc);
+
+/// A DICOM series: `desc.file` a folder of one series (or of several, `desc.series` picking
+/// one by UID or number) or any file of it; slices sorted along their normal; world LPS mm;
+/// values rescaled (RescaleSlope, RescaleIntercept). Read by GDCM in the readers module.
+GridField loadDicomField(const FieldDesc& desc);
+
 /// Legacy VTK STRUCTURED_POINTS (ASCII or binary), array by name; a vector array (VECTORS,
 /// NORMALS, SCALARS of several components) renders as its magnitude.
 GridField loadVtkField(const FieldDesc& desc);
@@ -118,9 +128,15 @@ SegyGeometry readSegyGeometry(const FieldDesc& desc);
 
 /// A MetaImage header as a raw description of its samples (file, offset, dims, type, byte
 /// order, spacing, origin), and whether the samples are zlib-compressed.
+/// The header's geometry is worldFromIndex (Offset + TransformMatrix · diag(ElementSpacing));
+/// the raw description carries only the spacing and offset, so a reader of the raw samples
+/// alone (a slab, a streamed convert) may use it only when `axisAligned`.
 struct MhdData {
   FieldDesc raw;
   bool compressed = false;
+  Affine worldFromIndex;
+  bool axisAligned = true;  ///< TransformMatrix is the identity (or absent)
+  WorldFrame frame = WorldFrame::Unknown;  ///< LPS when the header gives an orientation
 };
 MhdData readMhdHeader(const FieldDesc& desc);
 
