@@ -113,6 +113,8 @@ void printMesh(const std::string& path, const FieldDesc& desc) {
             << "another)\n"
             << "  value range   " << field.valueRange.lo << " " << field.valueRange.hi << "\n";
   for (const std::string& note : field.mesh.notes) std::cout << "  note          " << note << "\n";
+  for (const std::string& repair : field.mesh.repairs)
+    std::cout << "  repaired      " << repair << "\n";
   // Every array of the file (a legacy FIELD block holds several), rendered one or not.
   for (const UnstructuredCells::Array& a : readMeshCells(path, desc.path + ".file").arrays) {
     const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());

@@ -98,22 +98,24 @@ class Tetrahedraliser {
 
   std::vector<std::array<std::int32_t, 4>> tets;
   std::size_t droppedDegenerate = 0;
+  std::size_t droppedDegenerateInput = 0, reorientedInput = 0;
 
-  /// An input tet: kept as it is; degenerate or inverted ones are errors.
-  void inputTet(std::size_t cell, const std::int64_t* n) {
+  /// An input tet: kept as it is; an inverted one (negative volume in VTK's node order) is
+  /// turned the right way, which leaves its linear field unchanged, and a degenerate one
+  /// (zero volume, no interior to render) is dropped; both are counted for the warning, as
+  /// ParaView draws such meshes too.
+  void inputTet(std::size_t, const std::int64_t* n) {
     Vec3d p[4];
     for (int i = 0; i < 4; ++i) p[i] = cells_.points[n[i]];
     const double v6 = signedVolume6(p[0], p[1], p[2], p[3]), l = longestEdge(p);
-    if (!(std::abs(v6) > kDegenerate * l * l * l))
-      throw InputError(
-          file_, path_,
-          "cell " + std::to_string(cell) + " is a degenerate tetrahedron (zero volume)");
-    if (v6 < 0)
-      throw InputError(file_, path_,
-                       "cell " + std::to_string(cell) +
-                           " is an inverted tetrahedron (negative volume in VTK's node order)");
-    tets.push_back(
-        {std::int32_t(n[0]), std::int32_t(n[1]), std::int32_t(n[2]), std::int32_t(n[3])});
+    if (!(std::abs(v6) > kDegenerate * l * l * l)) {
+      ++droppedDegenerateInput;
+      return;
+    }
+    const bool inverted = v6 < 0;
+    reorientedInput += inverted;
+    tets.push_back({std::int32_t(n[0]), std::int32_t(n[inverted ? 2 : 1]),
+                    std::int32_t(n[inverted ? 1 : 2]), std::int32_t(n[3])});
   }
 
   /// A generated tet: oriented by the sign of its volume; degenerate ones (collapsed cells)
@@ -332,6 +334,12 @@ TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::
   if (t.droppedDegenerate)
     mesh.notes.push_back(std::to_string(t.droppedDegenerate) +
                          " degenerate tets of collapsed cells dropped");
+  if (t.droppedDegenerateInput)
+    mesh.repairs.push_back(std::to_string(t.droppedDegenerateInput) +
+                           " degenerate tets (zero volume) dropped");
+  if (t.reorientedInput)
+    mesh.repairs.push_back(std::to_string(t.reorientedInput) +
+                           " inverted tets (negative volume in VTK's node order) turned over");
   if (skipped)
     mesh.notes.push_back(std::to_string(skipped) +
                          " cells without volume (points, lines, faces) skipped");

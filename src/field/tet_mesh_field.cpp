@@ -19,39 +19,117 @@ constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
 }  // namespace
 
-TetMeshField TetMeshField::fromMesh(TetMesh mesh, const std::string& file,
-                                    const std::string& jsonPath) {
-  TetMeshField f;
-  const std::size_t n = mesh.tets.size();
-  f.tets.resize(n);
-  // Face adjacency by sorting the faces by their node triples.
-  struct Face {
-    std::array<std::int32_t, 3> key;
-    std::uint32_t tet;
-    std::int8_t face;
-  };
+namespace {
+
+/// A tet's face by its sorted node triple; sorting them brings the tets that share it together.
+struct Face {
+  std::array<std::int32_t, 3> key;
+  std::uint32_t tet;
+  std::int8_t face;
+};
+
+std::vector<Face> sortedFaces(const TetMesh& mesh) {
   std::vector<Face> faces;
-  faces.reserve(4 * n);
-  for (std::size_t t = 0; t < n; ++t)
+  faces.reserve(4 * mesh.tets.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
     for (int i = 0; i < 4; ++i) {
       std::array<std::int32_t, 3> key = {mesh.tets[t][kFaces[i][0]], mesh.tets[t][kFaces[i][1]],
                                          mesh.tets[t][kFaces[i][2]]};
       std::sort(key.begin(), key.end());
       faces.push_back({key, std::uint32_t(t), std::int8_t(i)});
-      f.tets[t].neighbor[i] = -1;
-      f.tets[t].neighborFace[i] = -1;
     }
   std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) {
     return a.key != b.key ? a.key < b.key : a.tet < b.tet;
   });
+  return faces;
+}
+
+/// Drops the tets that repeat another's four nodes, and of the tets that share a face more
+/// than two ways (overlapping tets, which a real ElmerSolver mesh has) keeps the first on
+/// each side of the face; counts both into mesh.repairs. Repeats until every face is shared
+/// by at most two tets (dropping one overlap never makes another).
+void dropOverlappingTets(TetMesh& mesh, const std::string& file, const std::string& jsonPath) {
+  std::size_t duplicates = 0, overlapping = 0, overShared = 0;
+  {
+    std::vector<std::pair<std::array<std::int32_t, 4>, std::uint32_t>> sorted;
+    sorted.reserve(mesh.tets.size());
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      auto key = mesh.tets[t];
+      std::sort(key.begin(), key.end());
+      sorted.push_back({key, std::uint32_t(t)});
+    }
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<bool> drop(mesh.tets.size(), false);
+    for (std::size_t i = 1; i < sorted.size(); ++i)
+      if (sorted[i].first == sorted[i - 1].first) drop[sorted[i].second] = true, ++duplicates;
+    if (duplicates) {
+      std::size_t kept = 0;
+      for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+        if (!drop[t]) mesh.tets[kept++] = mesh.tets[t];
+      mesh.tets.resize(kept);
+    }
+  }
+  for (int pass = 0;; ++pass) {
+    const std::vector<Face> faces = sortedFaces(mesh);
+    std::vector<bool> drop(mesh.tets.size(), false);
+    bool any = false;
+    for (std::size_t i = 0; i < faces.size();) {
+      std::size_t j = i + 1;
+      while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+      if (j - i > 2) {
+        ++overShared;
+        // The side of the face each tet lies on: the sign of its fourth node's volume.
+        const Vec3d &a = mesh.nodes[faces[i].key[0]], &b = mesh.nodes[faces[i].key[1]],
+                    &c = mesh.nodes[faces[i].key[2]];
+        bool keptAbove = false, keptBelow = false;
+        for (std::size_t k = i; k < j; ++k) {
+          if (drop[faces[k].tet]) continue;
+          const Vec3d& d = mesh.nodes[mesh.tets[faces[k].tet][faces[k].face]];
+          const bool above = (b - a).cross(c - a).dot(d - a) > 0;
+          bool& kept = above ? keptAbove : keptBelow;
+          if (kept) {
+            drop[faces[k].tet] = true;
+            any = true;
+          }
+          kept = true;
+        }
+      }
+      i = j;
+    }
+    if (!any) break;
+    if (pass > 8)
+      throw InputError(file, jsonPath + ".file",
+                       "tets overlap in ways that dropping the extras does not resolve");
+    std::size_t kept = 0;
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+      if (!drop[t]) mesh.tets[kept++] = mesh.tets[t];
+    overlapping += mesh.tets.size() - kept;
+    mesh.tets.resize(kept);
+  }
+  if (mesh.tets.empty()) throw InputError(file, jsonPath + ".file", "the mesh has no valid tets");
+  if (duplicates)
+    mesh.repairs.push_back(std::to_string(duplicates) + " duplicate tets (the same four nodes) "
+                           "dropped");
+  if (overlapping)
+    mesh.repairs.push_back(std::to_string(overShared) + " faces shared by more than two tets: " +
+                           std::to_string(overlapping) + " overlapping tets dropped");
+}
+
+}  // namespace
+
+TetMeshField TetMeshField::fromMesh(TetMesh mesh, const std::string& file,
+                                    const std::string& jsonPath) {
+  dropOverlappingTets(mesh, file, jsonPath);
+  TetMeshField f;
+  const std::size_t n = mesh.tets.size();
+  f.tets.resize(n);
+  // Face adjacency from the sorted faces (at most two tets a face now).
+  for (auto& tet : f.tets)
+    for (int i = 0; i < 4; ++i) tet.neighbor[i] = tet.neighborFace[i] = -1;
+  const std::vector<Face> faces = sortedFaces(mesh);
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i + 1;
     while (j < faces.size() && faces[j].key == faces[i].key) ++j;
-    if (j - i > 2)
-      throw InputError(file, jsonPath + ".file",
-                       "a face is shared by " + std::to_string(j - i) + " tets (tets " +
-                           std::to_string(faces[i].tet) + " and " +
-                           std::to_string(faces[i + 1].tet) + " overlap)");
     if (j - i == 2) {
       const Face &a = faces[i], &b = faces[i + 1];
       f.tets[a.tet].neighbor[a.face] = std::int32_t(b.tet);

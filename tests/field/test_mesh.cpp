@@ -129,6 +129,42 @@ TEST_F(LinearMeshTest, BothProjectionsThroughTheCamera) {
   }
 }
 
+TEST_F(LinearMeshTest, FlawedMeshesRenderTheirValidPartExactlyWithAWarning) {
+  // What real solver meshes hold (an ElmerSolver mesh has faces shared by three tets): an
+  // inverted tet, a duplicate, a degenerate one, and an overlapping tet on an inner face.
+  FemMesh flawed = mesh;
+  std::swap(flawed.cells[5][1], flawed.cells[5][2]);  // inverted
+  flawed.cells.push_back(flawed.cells[7]);           // duplicate
+  flawed.types.push_back(10);
+  flawed.cells.push_back({flawed.cells[0][0], flawed.cells[0][1], flawed.cells[0][2],
+                          flawed.cells[0][2]});  // degenerate: a repeated node
+  flawed.types.push_back(10);
+  // An extra node just inside tet 9, beside its face opposite node 3: the face is then shared
+  // by tet 9, its neighbour across it (or the boundary) and the new tet, which overlaps tet 9.
+  const auto& t9 = flawed.cells[9];
+  Vec3d inside(0, 0, 0);
+  for (int i = 0; i < 4; ++i) inside += flawed.points[t9[i]] * (i == 3 ? 0.4 : 0.2);
+  flawed.points.push_back(inside);
+  flawed.values.push_back(field(inside));
+  std::vector<std::int64_t> extra = {t9[0], t9[1], t9[2], std::int64_t(flawed.points.size() - 1)};
+  if (test::volume6(flawed.points[extra[0]], flawed.points[extra[1]], flawed.points[extra[2]],
+                    flawed.points[extra[3]]) < 0)
+    std::swap(extra[1], extra[2]);
+  flawed.cells.push_back(extra);
+  flawed.types.push_back(10);
+  test::writeText(dir.file("flawed.vtk"), test::legacyVtk(flawed, false));
+  const auto scene = buildMeshScene(dir, "flawed.vtk");
+  const auto& warnings = scene->data->warnings;
+  std::string all;
+  for (const std::string& w : warnings) all += w + "\n";
+  for (const char* count : {"1 inverted tets", "1 duplicate tets", "1 degenerate tets",
+                            "1 faces shared by more than two tets: 1 overlapping tets dropped"})
+    EXPECT_NE(all.find(count), std::string::npos) << count << " not in:\n" << all;
+  EXPECT_EQ(std::get<TetMeshField>(scene->data->field).tets.size(), mesh.cells.size());
+  expectTruth(*scene, Vec3d(0.3, 0.45, -1), Vec3d(0.1, 0.05, 1), "axis-ish");
+  expectTruth(*scene, Vec3d(-1, -0.7, -0.8), Vec3d(1.3, 1.1, 1), "oblique");
+}
+
 TEST_F(LinearMeshTest, HexahedraAndWedgesSplitIntoTheSameField) {
   // The same cube as 8 hexahedra, and as 16 wedges: the split (centre fan, min-index quad
   // diagonals) is conforming and the centre value is exact for a linear field.
@@ -437,10 +473,6 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
   const FemMesh good = referenceMesh();
   FemMesh outOfRange = good;
   outOfRange.cells[3][2] = 999;
-  FemMesh degenerate = good;
-  degenerate.cells[1][3] = degenerate.cells[1][2];
-  FemMesh inverted = good;
-  std::swap(inverted.cells[2][0], inverted.cells[2][1]);
   const std::string text = test::legacyVtk(good, false);
   std::string wrongCount = text;
   wrongCount.replace(wrongCount.find("CELL_TYPES 12"), 13, "CELL_TYPES 11");
@@ -470,8 +502,6 @@ TEST(MeshReaders, MalformedFilesExitTwoWithTheFileAndPath) {
       {"hugecells.vtk", hugeCells, "exceeds the file"},
       {"hugepoints.vtu", hugePoints, "impossible"},
       {"range.vtk", test::legacyVtk(outOfRange, false), "out of range"},
-      {"degenerate.vtk", test::legacyVtk(degenerate, false), "degenerate"},
-      {"inverted.msh", test::gmsh(inverted, false), "inverted"},
       {"count.vtk", wrongCount, "CELL_TYPES"},
       {"truncated.vtk", binary.substr(0, binary.size() / 2), "ends"},
       {"truncated.vtu", zlib.substr(0, zlib.size() / 2), "XML"},

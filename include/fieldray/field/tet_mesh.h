@@ -45,12 +45,15 @@ struct TetMesh {
   std::string arrayName;
   bool arrayWasPerCell = false;
   std::vector<std::string> notes;  ///< what the conversion did, for `fieldray info`
+  /// Flaws of the file that were repaired (inverted, degenerate, duplicate or overlapping
+  /// tets), each with its count: a warning at every load, and listed by `fieldray info`.
+  std::vector<std::string> repairs;
 };
 
 /// Tetrahedralises `cells` (see the file comment) and picks the point scalar `array`
 /// (empty: the first array, point arrays before cell arrays). Throws InputError naming
-/// `file` and `jsonPath` for indices out of range, unsupported cells, degenerate tets and
-/// inverted tets (negative volume in VTK's node order), non-finite coordinates.
+/// `file` and `jsonPath` for indices out of range, unsupported cells and non-finite
+/// coordinates; inverted tets are turned over and degenerate ones dropped (TetMesh::repairs).
 TetMesh toTetMesh(UnstructuredCells cells, const std::string& array, const std::string& file,
                   const std::string& jsonPath);
 }  // namespace fieldray
