@@ -132,11 +132,13 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
   checkIndexMap(data->field, desc.field);
   if (const auto* grid = std::get_if<GridField>(&data->field)) data->info = grid->info;
   if (const auto* sparse = std::get_if<SparseGridField>(&data->field)) data->info = sparse->info;
-  if (desc.field.frame) data->info.frame = *desc.field.frame;
-  if (const auto* mesh = std::get_if<TetMeshField>(&data->field))
+  if (const auto* mesh = std::get_if<TetMeshField>(&data->field)) {
+    data->info = fieldInfoFromName(mesh->mesh.arrayName);
     for (const std::string& repair : mesh->mesh.repairs)
       data->warnings.push_back(desc.field.file + ": " + desc.field.path +
                                ".file: the mesh is flawed; rendered without its flaws: " + repair);
+  }
+  if (desc.field.frame) data->info.frame = *desc.field.frame;
   Vec3d lo, hi;
   std::visit([&](const auto& f) { meshBounds(f.extentMesh(), lo, hi); }, data->field);
   for (int a = 0; a < 3; ++a)

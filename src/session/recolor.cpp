@@ -16,6 +16,8 @@ LegendUnits legendUnitsOf(const ImageMetadata& metadata, const SceneDesc& desc) 
     std::istringstream in(value);
     if (key == "fieldray:field_range") in >> units.fieldLo >> units.fieldHi;
     if (key == "fieldray:world_per_fitted") in >> units.worldPerFitted;
+    if (key == "fieldray:field_name") units.fieldName = value;
+    if (key == "fieldray:field_units") units.fieldUnits = value;
   }
   if (!std::isfinite(units.fieldLo) || !std::isfinite(units.fieldHi)) units = LegendUnits{};
   if (!(units.worldPerFitted > 0) || !std::isfinite(units.worldPerFitted)) units.worldPerFitted = 1;
@@ -27,7 +29,8 @@ ImageMetadata colorIndependentMetadata(const ImageMetadata& metadata) {
   ImageMetadata kept;
   for (const auto& [key, value] : metadata)
     if (key == "fieldray:field_range" || key == "fieldray:model" ||
-        key == "fieldray:world_per_fitted")
+        key == "fieldray:world_per_fitted" || key == "fieldray:field_name" ||
+        key == "fieldray:field_units" || key == "fieldray:frame")
       kept.emplace_back(key, value);
   return kept;
 }

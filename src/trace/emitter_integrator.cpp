@@ -212,7 +212,7 @@ std::vector<float> EmitterIntegrator::colour(const RenderContext& context, Film&
   properties = propertiesFromFilm(film);
   const View& view = context.view;
   return colorize(view.color, view.mode, view.xray, properties, ranges,
-                  legendUnitsOf(context.view, 1 / context.data.fitScale), used);
+                  legendUnitsOf(context.data, context.view), used);
 }
 
 void EmitterIntegrator::develop(const RenderContext& context, Film& film,
@@ -223,7 +223,7 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   image.rgb = colour(context, film, properties, ranges, &used);
   addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
-                    legendUnitsOf(context.view, 1 / context.data.fitScale),
+                    legendUnitsOf(context.data, context.view),
                     context.view.image.width, context.view.image.height);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,

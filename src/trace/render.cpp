@@ -92,7 +92,12 @@ RenderedImage developFilm(const RenderContext& context, const TileIntegrator& in
                              " gamma=" + std::to_string(view.model.gamma) +
                              " step=" + std::to_string(view.model.step)},
       {"fieldray:world_per_fitted", numberText(1 / data.fitScale)},
+      {"fieldray:frame", worldFrameName(data.info.frame)},
   };
+  // What the picture shows (docs/design.md §3): the field's own name and units.
+  if (!data.info.name.empty()) image.metadata.emplace_back("fieldray:field_name", data.info.name);
+  if (!data.info.units.empty())
+    image.metadata.emplace_back("fieldray:field_units", data.info.units);
   integrator.develop(context, film, image);
   return image;
 }
@@ -141,6 +146,13 @@ LegendUnits legendUnitsOf(const View& view, double worldPerFitted) {
   units.fieldHi = view.normalization.hi();
   units.transfer = view.normalization.isTransfer();
   units.worldPerFitted = worldPerFitted;
+  return units;
+}
+
+LegendUnits legendUnitsOf(const SceneData& data, const View& view) {
+  LegendUnits units = legendUnitsOf(view, 1 / data.fitScale);
+  units.fieldName = data.info.name;
+  units.fieldUnits = data.info.units;
   return units;
 }
 

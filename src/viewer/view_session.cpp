@@ -91,7 +91,9 @@ json unitsJson(const LegendUnits& u) {
   return {{"fieldLo", u.fieldLo},
           {"fieldHi", u.fieldHi},
           {"transfer", u.transfer},
-          {"worldPerFitted", u.worldPerFitted}};
+          {"worldPerFitted", u.worldPerFitted},
+          {"fieldName", u.fieldName},
+          {"fieldUnits", u.fieldUnits}};
 }
 
 /// Reads a whole file (an export just written into the session's private folder).
@@ -321,7 +323,7 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     // Threshold and slice images are shaded by the server; the page shows their RGB as is.
     // The emitter's and the x-ray's colour is the page's: their film is all it needs.
     const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
-    const LegendUnits units = legendUnitsOf(view, 1 / data_->fitScale);
+    const LegendUnits units = legendUnitsOf(*data_, view);
     RenderedImage image;
     json lookColor;  // an automatic look, as chosen for this frame
     if (serverColour) {

@@ -384,6 +384,27 @@ TEST(Segy, TheSpacingIsTheHeadersBinsAndSampleInterval) {
   EXPECT_EQ(loadSegyField(plain).worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1, 1, 1));
 }
 
+TEST(Segy, ACubeWhoseLinesTurnAsEastAndNorthIsTurnedRightHanded) {
+  // Crosslines east, inlines north (F3's layout): (crossline, inline, time down) is a
+  // left-handed frame, any view of which is the survey's mirror image; the samples then run
+  // along −z (the world is east, north, elevation: z-up). Turning the other way, the lattice
+  // stays as it is (depth-down).
+  TempDir dir;
+  auto value = [](int xl, int il, int k) { return float(xl + 2 * il + 3 * k); };
+  for (const int turn : {1, -1}) {
+    writeSegy(dir.file("t.sgy"), 5, 4, 6, value, [&](int il, int xl) {
+      return test::TracePosition{600000 + 25 * xl, 6000000 + turn * 25 * il + 1, 1};
+    });
+    FieldDesc d;
+    d.file = dir.file("t.sgy");
+    const GridField field = loadSegyField(d);
+    const Mat3d& m = field.worldFromIndex.linear;
+    EXPECT_EQ(Vec3d(m(0, 0), m(1, 1), m(2, 2)), Vec3d(25, 25, turn > 0 ? -4 : 4)) << turn;
+    EXPECT_EQ(field.info.frame, turn > 0 ? WorldFrame::ZUp : WorldFrame::DepthDown);
+    EXPECT_EQ(field.info.name, "amplitude");
+  }
+}
+
 TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
   // A cosine with a whole number of periods per trace: its analytic signal is A·e^{iωk}, so
   // the envelope is A at every sample, for odd and even trace lengths; a phase shift
@@ -473,6 +494,36 @@ TEST(Mhd, DetachedAndLocalDataMatchRaw) {
   const GridField mhd = loadMhdField(d);
   expectSameSamples(mhd, loadRawField(rawDesc(dir.file("d.raw"), nx, ny, nz)));
   EXPECT_EQ(mhd.worldFromIndex.apply(Vec3d(1, 1, 1)), Vec3d(1.5, 3, 5));
+  EXPECT_EQ(mhd.info.frame, WorldFrame::Unknown);  // no orientation stated
+  // TransformMatrix: its first three numbers are where i points (ITK's order); a flip of i
+  // (the header that once rendered as the mirror image) moves sample (1, 0, 0) to −x.
+  test::writeText(dir.file("f.mhd"),
+                  "NDims = 3\nDimSize = 5 3 4\nElementSpacing = 0.5 1 2\nOffset = 1 2 3\n"
+                  "TransformMatrix = -1 0 0 0 0 1 0 1 0\nElementType = MET_FLOAT\n"
+                  "ElementDataFile = d.raw\n");
+  d.file = dir.file("f.mhd");
+  const GridField flipped = loadMhdField(d);
+  expectSameSamples(flipped, mhd);
+  EXPECT_EQ(flipped.worldFromIndex.apply(Vec3d(1, 0, 0)), Vec3d(0.5, 2, 3));
+  EXPECT_EQ(flipped.worldFromIndex.apply(Vec3d(0, 1, 0)), Vec3d(1, 2, 4));
+  EXPECT_EQ(flipped.worldFromIndex.apply(Vec3d(0, 0, 1)), Vec3d(1, 4, 3));
+  EXPECT_EQ(flipped.info.frame, WorldFrame::LPS);
+  // AnatomicalOrientation without a matrix: "LPI" is i from left to right (−x), j from
+  // posterior to anterior (−y), k from inferior to superior (+z).
+  test::writeText(dir.file("o.mhd"),
+                  "NDims = 3\nDimSize = 5 3 4\nAnatomicalOrientation = LPI\nElementType = "
+                  "MET_FLOAT\nElementDataFile = d.raw\n");
+  d.file = dir.file("o.mhd");
+  const GridField oriented = loadMhdField(d);
+  EXPECT_EQ(oriented.worldFromIndex.applyLinear(Vec3d(1, 1, 1)), Vec3d(-1, -1, 1));
+  for (const char* bad : {"TransformMatrix = 1 0 0 1 0 0 0 0 1", "TransformMatrix = 1 0 0",
+                          "AnatomicalOrientation = RRI", "TransformMatrix = 1 0 0 0 1 0 0 0 nan"}) {
+    test::writeText(dir.file("b.mhd"), std::string("NDims = 3\nDimSize = 5 3 4\n") + bad +
+                                           "\nElementType = MET_FLOAT\nElementDataFile = d.raw\n");
+    d.file = dir.file("b.mhd");
+    EXPECT_THROW(loadMhdField(d), InputError) << bad;
+  }
+  d.file = dir.file("d.mhd");
   std::ifstream in(dir.file("d.raw"), std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
   const std::string header =

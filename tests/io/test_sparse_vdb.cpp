@@ -237,6 +237,44 @@ TEST(SparseVdb, WithoutAGridNameTheDensityOrTheFirstNonEmptyGridIsRead) {
       << err;
 }
 
+TEST(SparseVdb, AMantaflowCacheIsZUpAndInfoListsEveryGrid) {
+  // Blender's fluid caches (Mantaflow) hold `flags` and `phi_*` grids beside the smoke, some of
+  // them empty level sets or of other types: the world is z-up, and info lists every grid.
+  TempDir dir;
+  auto named = [](openvdb::GridBase::Ptr g, const std::string& name) {
+    g->setName(name);
+    return g;
+  };
+  auto emptyLevelSet = openvdb::FloatGrid::create(0.1f);
+  emptyLevelSet->setGridClass(openvdb::GRID_LEVEL_SET);
+  const std::string cache = dir.file("fluid_data_0001.vdb");
+  openvdb::io::File(cache).write({named(blobGrid(), "density"),
+                                  named(openvdb::Int32Grid::create(0), "flags"),
+                                  named(emptyLevelSet, "phi_obs"),
+                                  named(openvdb::Vec3SGrid::create(), "velocity"),
+                                  named(openvdb::FloatGrid::create(0), "temperature")});
+  json scene = {{"field", {{"type", "vdb"}, {"file", cache}}},
+                {"image", {{"width", 24}, {"height", 20}}}};
+  const auto look = buildScene(parseScene(scene, dir.file("scene.json")));
+  EXPECT_EQ(look->data->info.frame, WorldFrame::ZUp);
+  EXPECT_EQ(look->data->info.name, "density");
+  EXPECT_NEAR(look->view.camera.up.z(), 1, 1e-12);  // the framing camera keeps z up
+  // Without the tell-tale grids the same smoke is y-up (OpenVDB's and Houdini's convention).
+  auto smoke = blobGrid();
+  smoke->setName("density");
+  const std::string plain = writeGrid(dir, "plain.vdb", smoke);
+  scene["field"]["file"] = plain;
+  const auto yUp = buildScene(parseScene(scene, dir.file("scene.json")));
+  EXPECT_EQ(yUp->data->info.frame, WorldFrame::Unknown);
+  // info: every grid, the empty ones as empty, no ±2147483647 box, exit 0.
+  const std::string text = test::infoOf(dir, cache);
+  for (const char* line : {"grid \"density\"", "grid \"flags\"", "grid \"phi_obs\"",
+                           "grid \"velocity\"", "grid \"temperature\"", "frame         z-up"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << " not in\n" << text;
+  EXPECT_NE(text.find("active voxels 0 (empty)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("2147483647"), std::string::npos) << text;
+}
+
 // Nodes at the ends of the 32-bit index range, under a small recorded extent (fieldray:extent
 // metadata its leaves do not keep, as an input of the VDB fuzzer had): refused with exit 2 in
 // both storages and by info, where the walk's box and the dilation once overflowed (a

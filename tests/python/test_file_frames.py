@@ -338,3 +338,36 @@ def test_quick_look_of_an_lps_nrrd_faces_the_patient_and_names_its_views(tmp_pat
                            "-q", "--view", "anterior"], capture_output=True, text=True,
                           timeout=60, env=env)
     assert done.returncode == 2 and "camera.view" in done.stderr and "LPS or RAS" in done.stderr
+
+
+def metadata_of(exr):
+    """`fieldray info` of a property image: its metadata lines as key → value."""
+    text = run_cli("info", exr).stdout
+    out = {}
+    for line in text.splitlines():
+        parts = line.split(None, 1)
+        if parts and parts[0].startswith("fieldray:"):
+            out[parts[0]] = parts[1].strip() if len(parts) > 1 else ""
+    return out
+
+
+def test_names_and_units_travel_to_the_metadata_and_the_legend(tmp_path):
+    a = volume()
+    write_raw(tmp_path / "p.raw", a)
+    nx, ny, nz = a.shape
+    (tmp_path / "p.nhdr").write_text(
+        "NRRD0004\ndimension: 3\ntype: float\nendian: little\nencoding: raw\n"
+        f"sizes: {nx} {ny} {nz}\ncontent: pore pressure\nsample units: MPa\n"
+        "data file: p.raw\n")
+    props = render(tmp_path, "named", {"type": "nrrd", "file": str(tmp_path / "p.nhdr")},
+                   color={"hue": "M", "value": "I", "legend": True})
+    meta = metadata_of(tmp_path / "named.exr")
+    assert meta.get("fieldray:field_name") == "pore pressure", meta
+    assert meta.get("fieldray:field_units") == "MPa", meta
+    assert meta.get("fieldray:frame") == "y-up", meta
+    # A CT series' values are Hounsfield units; its frame is LPS.
+    write_dicom_series(tmp_path / "ct", np.round(a * 1000) / 1000, np.array([1.0, 0, 0]),
+                       np.array([0, 1.0, 0]), (1, 1, 1), (0, 0, 0), slope=1 / 1000)
+    render(tmp_path, "ct", {"type": "dicom", "file": str(tmp_path / "ct")})
+    meta = metadata_of(tmp_path / "ct.exr")
+    assert meta.get("fieldray:field_units") == "HU" and meta.get("fieldray:frame") == "LPS", meta

@@ -21,6 +21,7 @@ struct LegendUnits {
   double fieldLo = 0, fieldHi = 1;  ///< the raw values that ρ = 0 and ρ = 1 stand for
   bool transfer = false;            ///< ρ is a transfer function of v: M is labelled as ρ
   double worldPerFitted = 1;        ///< data world length of one fitted unit (1 / fit scale)
+  std::string fieldName, fieldUnits;  ///< what the field is (FieldInfo): the caption of M
 };
 
 /// The colour image of a property image under a mode (emitter HSV, or x-ray grey) and colour

@@ -1,6 +1,6 @@
 // What a data file says about its own world and values, beside the samples (docs/design.md §2
-// "A file's own frame"): which physical frame its world coordinates are in, and, later, the
-// field's name and units. Readers fill it; the view uses the frame to choose the default view
+// "A file's own frame"): which physical frame its world coordinates are in, and the field's
+// name and units, which the legend's caption and the image metadata carry. Readers fill it; the view uses the frame to choose the default view
 // (trace/view_convention.h), `info` and the image metadata name it.
 #pragma once
 
@@ -40,6 +40,31 @@ inline bool isAnatomical(WorldFrame frame) {
 
 struct FieldInfo {
   WorldFrame frame = WorldFrame::Unknown;
+  std::string name;   ///< the grid's or array's name, or the file's label ("" when none)
+  std::string units;  ///< of the values, where the file gives them ("HU", "psi")
 };
+
+/// A name as solvers write it, its units in trailing brackets ("Equivalent (von-Mises) Stress
+/// (psi)", "pressure [Pa]"): the name before them, the units inside. Control characters are
+/// dropped (a name goes into captions and metadata), and the name is cut at 120 characters.
+inline FieldInfo fieldInfoFromName(std::string name) {
+  std::string clean;
+  for (char c : name)
+    if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) clean += c;
+  while (!clean.empty() && clean.back() == ' ') clean.pop_back();
+  if (clean.size() > 120) clean.resize(120);
+  FieldInfo info;
+  info.name = clean;
+  if (clean.size() > 2 && (clean.back() == ')' || clean.back() == ']')) {
+    const char open = clean.back() == ')' ? '(' : '[';
+    const auto at = clean.rfind(open);
+    if (at != std::string::npos && at > 0 && at + 2 < clean.size()) {
+      info.units = clean.substr(at + 1, clean.size() - at - 2);
+      info.name = clean.substr(0, at);
+      while (!info.name.empty() && info.name.back() == ' ') info.name.pop_back();
+    }
+  }
+  return info;
+}
 
 }  // namespace fieldray

@@ -79,6 +79,8 @@ RenderedImage renderNearestHitSlab(const SceneData& data, const View& view, cons
 /// What ρ and the lengths of a render of `view` stand for (colorize.h): the legend's units, and
 /// the field's sign for the automatic look. `worldPerFitted`: 1 / the data's fit scale.
 LegendUnits legendUnitsOf(const View& view, double worldPerFitted = 1);
+/// The same for a render of `data`: its fit, and the field's name and units for the caption.
+LegendUnits legendUnitsOf(const SceneData& data, const View& view);
 
 const std::vector<float>* findChannel(const RenderedImage& image, const std::string& name);
 

@@ -42,7 +42,7 @@ std::string tagText(const gdcm::DataSet& ds, std::uint16_t group, std::uint16_t 
 
 /// What one file says of its place in a series.
 struct Slice {
-  std::string file, seriesUid, seriesDescription, seriesNumber;
+  std::string file, seriesUid, seriesDescription, seriesNumber, modality, rescaleType;
   unsigned columns = 0, rows = 0, frames = 1;
   Vec3d position{0, 0, 0}, rowDirection{1, 0, 0}, columnDirection{0, 1, 0};
   double spacing[3] = {1, 1, 1};  ///< between columns, between rows, between frames
@@ -58,6 +58,8 @@ bool readSlice(const std::string& file, Slice& slice, gdcm::ImageReader& reader)
   slice.seriesUid = tagText(ds, 0x0020, 0x000e);
   slice.seriesDescription = tagText(ds, 0x0008, 0x103e);
   slice.seriesNumber = tagText(ds, 0x0020, 0x0011);
+  slice.modality = tagText(ds, 0x0008, 0x0060);
+  slice.rescaleType = fieldInfoFromName(tagText(ds, 0x0028, 0x1054)).name;
   slice.columns = image.GetDimension(0);
   slice.rows = image.GetDimension(1);
   slice.frames = image.GetNumberOfDimensions() > 2 ? image.GetDimension(2) : 1;
@@ -244,6 +246,14 @@ GridField loadDicom(const FieldDesc& desc) {
     for (int r = 0; r < 3; ++r) field.worldFromIndex.linear(r, a) = axes[a][r];
   field.worldFromIndex.offset = slices.front().position;
   field.info.frame = WorldFrame::LPS;
+  // The values' name and units: the series' description, and Hounsfield units for a rescaled
+  // CT (RescaleType names others).
+  field.info.name = fieldInfoFromName(first.seriesDescription.empty() ? first.modality
+                                                                      : first.seriesDescription)
+                        .name;
+  field.info.units = !first.rescaleType.empty() ? first.rescaleType
+                     : first.modality == "CT"   ? "HU"
+                                                : "";
   return field;
 }
 

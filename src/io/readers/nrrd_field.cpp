@@ -157,6 +157,10 @@ GridField loadNrrd(const FieldDesc& desc) {
   normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(nx - 1, ny - 1, nz - 1);
 
+  // `content` names the field, `sample units` its values' units.
+  field.info = fieldInfoFromName(nrrd->content ? nrrd->content : "");
+  if (nrrd->sampleUnits && *nrrd->sampleUnits)
+    field.info.units = fieldInfoFromName(nrrd->sampleUnits).name;
   // Space directions and origin when the header has them, else per-axis spacings (or 1).
   bool directions = nrrd->spaceDim == 3;
   for (int a = 0; a < 3 && directions; ++a)

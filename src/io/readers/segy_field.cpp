@@ -173,6 +173,20 @@ bool tracePosition(const SegyCube& c, int trace, double& x, double& y) {
   return false;
 }
 
+/// Which way the crossline and inline axes turn on the map, from the corner traces' positions:
+/// +1 counter-clockwise (as east and north), −1 clockwise, 0 when the headers hold no positions.
+int mapTurn(const SegyCube& c) {
+  const bool byInline = c.sorting == SEGY_INLINE_SORTING;
+  const int alongCrossline = byInline ? c.crosslines - 1 : (c.crosslines - 1) * c.inlines,
+            alongInline = byInline ? (c.inlines - 1) * c.crosslines : c.inlines - 1;
+  double x0, y0, x1, y1, x2, y2;
+  if (!tracePosition(c, 0, x0, y0) || !tracePosition(c, alongCrossline, x1, y1) ||
+      !tracePosition(c, alongInline, x2, y2))
+    return 0;
+  const double turn = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
+  return turn > 0 ? 1 : turn < 0 ? -1 : 0;
+}
+
 /// The bins from the corner traces' positions (distance over line count, so a rotated survey
 /// gives its true bin size) and the sample interval: crossline, inline, sample.
 void readHeaderSpacing(const SegyCube& c, SegyGeometry& g) {
@@ -241,6 +255,15 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
     readHeaderSpacing(cube, g);
     if (g.headerSpacing) spacing = *g.headerSpacing;
   }
+  // k is time or depth, drawn downwards. When the crossline and inline axes turn as east and
+  // north do, (crossline, inline, down) is a left-handed frame, which any view of a
+  // right-handed world shows mirrored: k then runs along −z, and the world is (crossline,
+  // inline, elevation), z up. Turning the other way, (crossline, inline, down) is
+  // right-handed as it stands.
+  const bool elevation = mapTurn(cube) > 0;
+  Vec3d steps = spacing;
+  if (elevation) steps[2] = -steps[2];
+  const Affine worldFromIndex = Affine::scaleTranslate(steps, desc.origin);
   const int format = cube.format, samples = cube.samples, bsize = cube.bsize, traces = cube.traces,
             sorting = cube.sorting, inlines = cube.inlines, crosslines = cube.crosslines;
   const long trace0 = cube.trace0;
@@ -250,7 +273,7 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
   const int full[3] = {crosslines, inlines, samples};
   int lo[3] = {0, 0, 0}, n[3] = {crosslines, inlines, samples};
   if (window)
-    if (const auto w = window(Affine::scaleTranslate(spacing, desc.origin), full)) {
+    if (const auto w = window(worldFromIndex, full)) {
       lo[w->axis] = std::clamp(w->lo, 0, full[w->axis] - 1);
       n[w->axis] = std::clamp(w->hi, lo[w->axis], full[w->axis] - 1) - lo[w->axis] + 1;
     }
@@ -279,8 +302,11 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
   // A window of the whole cube: its map, extent and sample positions are the whole one's.
   field.samples.setFirstIndex({lo[0], lo[1], lo[2]});
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
-  field.worldFromIndex = Affine::scaleTranslate(spacing, desc.origin);
-  field.info.frame = WorldFrame::DepthDown;  // k is time or depth
+  field.worldFromIndex = worldFromIndex;
+  field.info.name = desc.segyValue == FieldDesc::SegyValue::Abs        ? "|amplitude|"
+                    : desc.segyValue == FieldDesc::SegyValue::Envelope ? "amplitude envelope"
+                                                                       : "amplitude";
+  field.info.frame = elevation ? WorldFrame::ZUp : WorldFrame::DepthDown;
   return field;
 }
 

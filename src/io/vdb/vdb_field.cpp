@@ -53,6 +53,24 @@ void checkIndexRange(const openvdb::GridBase& base, const std::string& file,
                          std::to_string(kIndexLimit) + ", which fieldray does not read");
 }
 
+/// The frame a VDB's world is in: the one `fieldray convert` recorded (fieldray:frame), else
+/// z-up for a Blender (Mantaflow) cache, which its grids give away (`flags`, `phi_*`, the
+/// `file_base_resolution` metadata Mantaflow writes), else y-up (OpenVDB's and Houdini's).
+WorldFrame frameOfVdb(openvdb::io::File& file, const openvdb::GridBase& grid) {
+  if (const auto recorded = grid.getMetadata<openvdb::StringMetadata>("fieldray:frame"))
+    for (WorldFrame f : {WorldFrame::LPS, WorldFrame::RAS, WorldFrame::ZUp, WorldFrame::DepthDown})
+      if (recorded->value() == worldFrameName(f)) return f;
+  for (auto it = file.beginName(); it != file.endName(); ++it) {
+    const std::string name = *it;
+    if (name == "flags" || name.rfind("phi_", 0) == 0) return WorldFrame::ZUp;
+    const openvdb::GridBase::Ptr meta = file.readGridMetadata(*it);
+    if ((*meta)["file_base_resolution"]) return WorldFrame::ZUp;
+  }
+  const openvdb::MetaMap::Ptr fileMeta = file.getMetadata();
+  if (fileMeta && (*fileMeta)["file_base_resolution"]) return WorldFrame::ZUp;
+  return WorldFrame::Unknown;
+}
+
 namespace {
 
 /// The index box of the samples a field spans: the support of the trilinear field, the active
@@ -82,24 +100,6 @@ openvdb::CoordBBox fieldExtent(const openvdb::FloatGrid& grid, const FieldDesc& 
 /// or its topology alone (masks, tiles, no leaf values: for readTopology). A grid the check
 /// laid out is read with its leaves decoded in parallel (vdb_grid_read.cpp); an instance of
 /// another grid goes through OpenVDB's serial read, whole.
-/// The frame a VDB's world is in: the one `fieldray convert` recorded (fieldray:frame), else
-/// z-up for a Blender (Mantaflow) cache, which its grids give away (`flags`, `phi_*`, the
-/// `file_base_resolution` metadata Mantaflow writes), else y-up (OpenVDB's and Houdini's).
-WorldFrame frameOfVdb(openvdb::io::File& file, const openvdb::GridBase& grid) {
-  if (const auto recorded = grid.getMetadata<openvdb::StringMetadata>("fieldray:frame"))
-    for (WorldFrame f : {WorldFrame::LPS, WorldFrame::RAS, WorldFrame::ZUp, WorldFrame::DepthDown})
-      if (recorded->value() == worldFrameName(f)) return f;
-  for (auto it = file.beginName(); it != file.endName(); ++it) {
-    const std::string name = *it;
-    if (name == "flags" || name.rfind("phi_", 0) == 0) return WorldFrame::ZUp;
-    const openvdb::GridBase::Ptr meta = file.readGridMetadata(*it);
-    if ((*meta)["file_base_resolution"]) return WorldFrame::ZUp;
-  }
-  const openvdb::MetaMap::Ptr fileMeta = file.getMetadata();
-  if (fileMeta && (*fileMeta)["file_base_resolution"]) return WorldFrame::ZUp;
-  return WorldFrame::Unknown;
-}
-
 openvdb::FloatGrid::Ptr readFloatGrid(const FieldDesc& desc, const openvdb::BBoxd* clip = nullptr,
                                       bool topologyOnly = false, WorldFrame* frame = nullptr) {
   initializeOpenVdb();
@@ -315,6 +315,7 @@ GridField loadDenseField(const FieldDesc& desc) {
         p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
     field.activeSpans = makeActiveSpans(grid, extent.min());
     field.info.frame = p.frame;
+    field.info.name = fieldInfoFromName(grid.getName()).name;
     return field;
   });
 }
@@ -392,6 +393,7 @@ SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
     field.worldFromIndex = p.worldFromIndex;
     field.activeSpans = makeLeafActiveSpans(p.grid);
     field.info.frame = p.frame;
+    field.info.name = fieldInfoFromName(grid.getName()).name;
     return field;
   });
 }

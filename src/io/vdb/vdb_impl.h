@@ -68,6 +68,8 @@ void checkIndexRange(const openvdb::GridBase& grid, const std::string& file,
 /// the file has a float grid of that name, else the first float grid with active voxels, else
 /// the first float grid; "" when there is none.
 std::string defaultGridName(openvdb::io::File& file);
+/// The frame of the file's world (docs/design.md §2): fieldray:frame, Mantaflow's z-up, y-up.
+WorldFrame frameOfVdb(openvdb::io::File& file, const openvdb::GridBase& grid);
 
 /// loadVdbField, loadSparseVdbField, readVdbTopology (field_loaders.h).
 GridField loadDenseField(const FieldDesc& desc);

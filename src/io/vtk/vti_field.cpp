@@ -100,6 +100,12 @@ GridField loadVtiField(const FieldDesc& desc) {
   field.worldFromIndex.offset = Vec3d(origin[0], origin[1], origin[2]) +
                                 field.worldFromIndex.linear * Vec3d(whole[0], whole[2], whole[4]);
   if (std::abs(field.worldFromIndex.linear.det()) < 1e-300) doc.fail("Direction is singular");
+  const pugi::xml_node points = image.child("Piece").child("PointData");
+  field.info = fieldInfoFromName(
+      vtk_xml::findArray(points, !desc.array.empty() ? desc.array
+                                                     : points.attribute("Scalars").as_string())
+          .attribute("Name")
+          .as_string());
   return field;
 }
 

@@ -130,6 +130,7 @@ GridField readStructuredPoints(const FieldDesc& desc, std::vector<VtkGridArray>*
       for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0)) throw fail("SPACING must be > 0");
       field.worldFromIndex = Affine::scaleTranslate(spacing, origin);
+      field.info = fieldInfoFromName(name);
       if (!arrays) return field;
       found = std::move(field);
     } else if (word == "FIELD" || word == "TENSORS" || word == "CELL_DATA") {

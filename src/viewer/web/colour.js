@@ -103,7 +103,8 @@
       return v;
     };
     const captions = {
-      M: units.transfer ? 'peak density ρ (M)' : 'peak value M (field units)',
+      M: units.transfer ? 'peak density ρ (M)'
+        : `peak ${units.fieldName || 'value'} M (${units.fieldUnits || 'field units'})`,
       D: 'depth of the peak D (data world units)', I: 'intensity I', C: 'centroid depth C (data world units)',
       A: 'opacity A',
     };
