@@ -9,12 +9,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
+#include "fieldray/color/colorize.h"
 #include "fieldray/io/formats.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/mesh/tet_mesh_files.h"
@@ -97,6 +99,27 @@ Affine withSpacing(Affine worldFromIndex, const Vec3d& spacing) {
   return worldFromIndex;
 }
 
+/// A map OpenVDB can hold and fieldray render: OpenVDB refuses a determinant below 3·10⁻¹⁵
+/// ("nearly singular", its Maps.h), i.e. voxels under ~1.4·10⁻⁵ a side, and voxels beyond
+/// 10¹⁰⁰ make an extent render cannot fit. Checked before the module is asked to write.
+void checkVdbMap(const Affine& worldFromIndex, const std::string& input) {
+  const double det = std::abs(worldFromIndex.linear.det());
+  double longest = 0;
+  for (int a = 0; a < 3; ++a)
+    longest = std::max(longest, Vec3d(worldFromIndex.linear(0, a), worldFromIndex.linear(1, a),
+                                      worldFromIndex.linear(2, a))
+                                    .length());
+  if (!(det >= 3e-15))
+    throw InputError(input, "--spacing",
+                     "voxels this small (a voxel's volume " + numberText(det) +
+                         ") are below what OpenVDB's transforms hold (3e-15): give the spacing "
+                         "in larger units (mm rather than m)");
+  if (!(longest <= 1e100) || !std::isfinite(worldFromIndex.offset.length()))
+    throw InputError(input, "--spacing",
+                     "a voxel spacing of " + numberText(longest) +
+                         " is beyond what can be rendered (at most 1e100)");
+}
+
 /// A grid input: streamed when it holds plain samples, else loaded whole.
 VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWrite& write) {
   VdbWritten written;
@@ -106,6 +129,7 @@ VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWri
   }
   if (auto raw = plainSamples(input)) {
     if (spacing) raw->spacing = *spacing;
+    checkVdbMap(Affine::scaleTranslate(raw->spacing, raw->origin), input.file);
     write.frame = input.frame                            ? *input.frame
                   : input.type == FieldDesc::Type::Mhd ? readMhdHeader(input).frame
                                                        : WorldFrame::Unknown;
@@ -114,6 +138,7 @@ VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWri
   }
   GridField field = loadGridField(input);
   if (spacing) field.worldFromIndex = withSpacing(field.worldFromIndex, *spacing);
+  checkVdbMap(field.worldFromIndex, input.file);
   write.frame = input.frame ? *input.frame : field.info.frame;
   if (!write.range) write.range = input.range;  // a scene's field.range counts
   throwIfFailed(vdbModule().convertDense(field, write, written));
@@ -134,8 +159,15 @@ int runConvert(const ConvertOptions& options) {
                      "output folder \"" + folder.string() + "\" does not exist");
 
   // A level set is converted only when asked (--fog): the values change meaning.
-  if (lowerExtension(options.input) == ".vdb")
-    throwIfFailed(vdbModule().checkLevelSet(options.input, options.fog));
+  if (lowerExtension(options.input) == ".vdb") {
+    std::string grid;
+    bool levelSet = false;
+    throwIfFailed(vdbModule().defaultGrid(options.input, grid, levelSet));
+    if (levelSet && !options.fog)
+      throw InputError(options.input, "",
+                       "grid \"" + grid + "\" is a level set; --fog converts it to a fog volume " +
+                           "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
+  }
   std::vector<AttributeDesc> attributes;
   const FieldDesc input = inputField(options.input, &attributes);
   for (const AttributeDesc& a : attributes)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "fieldray/color/color_map.h"
 #include "fieldray/color/named_maps.h"
@@ -34,13 +35,24 @@ ChannelDesc propertyChannel(Property p, double lo, double hi) {
 /// median luminance at 0.16, near the quick-look bar of 0.15).
 constexpr double kSequentialStart = 0.3;
 
-ChannelDesc autoHue(const PropertyImage& image, bool diverging) {
+/// `zero`: the M of a raw value of 0 when the field has both signs (a diverging map's neutral
+/// belongs there), else none.
+ChannelDesc autoHue(const PropertyImage& image, bool diverging, std::optional<double> zero) {
+  // Over every covered pixel: a hue from the shown ones only (A ≥ 5 % of its largest) clamps
+  // the faint fringe, most of a quick look's pixels, to the map's darkest colour (it took the
+  // blobs' median luminance from 0.48 to 0.13, FirstPicture.AFieldOfOurOwnIsOneAUserKeeps).
   std::vector<float> m = coveredValues(image.M, image);
-  const double lo = selectedPercentile(m, 1), hi = selectedPercentile(m, 99);
+  double lo = selectedPercentile(m, 1), hi = selectedPercentile(m, 99);
+  if (diverging && zero) {
+    // Symmetric about zero, so the neutral colour means 0 and blue and red mean the same
+    // magnitude of either sign.
+    const double half = std::max(std::abs(lo - *zero), std::abs(hi - *zero));
+    lo = *zero - half, hi = *zero + half;
+  }
   ChannelDesc ch = hi > lo ? propertyChannel(Property::M, lo, hi)
                            // A flat peak (a uniform fog) sits at the map's middle: no variation.
                            : propertyChannel(Property::M, lo - 1, lo + 1);
-  ch.logScale = hi > lo && lo > 0 && hi / lo >= 1000;
+  ch.logScale = !diverging && hi > lo && lo > 0 && hi / lo >= 1000;
   if (!diverging) ch.to = {kSequentialStart, 1};
   return ch;
 }
@@ -91,11 +103,14 @@ ColorDesc resolveLook(const ColorDesc& color, const PropertyImage& image,
                        : signedField(units) ? NamedMap::Coolwarm
                                             : NamedMap::Inferno;
   const bool diverging = !isSequential(map);
+  // M is ρ-normalised raw value: a raw 0 is at −lo / (hi − lo).
+  std::optional<double> zero;
+  if (signedField(units)) zero = -units.fieldLo / (units.fieldHi - units.fieldLo);
   const bool covered = std::any_of(image.A.begin(), image.A.end(), [](float a) { return a > 0; });
   if (covered) {  // three independent choices, each from its own copy of a property
     tbb::parallel_invoke(
         [&] {
-          if (!c.given.hue) c.hue = autoHue(image, diverging);
+          if (!c.given.hue) c.hue = autoHue(image, diverging, zero);
         },
         [&] {
           if (!c.given.saturation) c.saturation = autoSaturation(image);

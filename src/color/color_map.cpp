@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace fieldray {
@@ -43,6 +44,42 @@ double normalized(const ChannelDesc& ch, const ValueRange& r, double x) {
 }
 
 }  // namespace
+
+std::vector<float> shownValues(const std::vector<float>& values, const PropertyImage& image) {
+  const float top = image.A.empty() ? 0.0f : *std::max_element(image.A.begin(), image.A.end());
+  std::vector<float> shown;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (image.A[i] > 0 && image.A[i] >= float(kShownShare) * top) shown.push_back(values[i]);
+  return shown.size() >= 16 ? shown : coveredValues(values, image);
+}
+
+std::vector<std::string> flatChannelWarnings(const ColorDesc& color, const ColorRanges& ranges,
+                                             const PropertyImage& image) {
+  std::vector<std::string> out;
+  const std::pair<const char*, const ChannelDesc*> channels[] = {
+      {"hue", &color.hue}, {"saturation", &color.saturation}, {"value", &color.value}};
+  const ValueRange* used[] = {&ranges.hue, &ranges.saturation, &ranges.value};
+  for (int c = 0; c < 3; ++c) {
+    const ChannelDesc& ch = *channels[c].second;
+    if (ch.source != ChannelDesc::Source::Property || ch.rangeMode != ChannelDesc::RangeMode::Fixed)
+      continue;
+    if (!ch.attribute.empty() && !image.attributeProperty(ch.attribute)) continue;
+    const std::vector<float> shown = shownValues(channelValues(ch, image), image);
+    if (shown.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(shown.begin(), shown.end());
+    const ValueRange& r = *used[c];
+    if (*hi < r.lo || *lo > r.hi) {
+      std::ostringstream line;
+      line << "color." << channels[c].first << ": every visible " << channelPropertyName(ch)
+           << " (" << *lo << " … " << *hi << ") lies " << (*hi < r.lo ? "below" : "above")
+           << " its range [" << r.lo << ", " << r.hi
+           << "], so the channel is flat over the picture (compare the range with the data's, "
+              "e.g. fieldray info)";
+      out.push_back(line.str());
+    }
+  }
+  return out;
+}
 
 std::vector<float> coveredValues(const std::vector<float>& values, const PropertyImage& image,
                                  bool positiveOnly) {

@@ -398,6 +398,8 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
     }
     if (const std::string empty = emptyImageWarning(desc, image); !empty.empty())
       std::fprintf(stderr, "fieldray: warning: %s\n", empty.c_str());
+    for (const std::string& w : image.warnings)
+      std::fprintf(stderr, "fieldray: warning: %s: %s\n", desc.file.c_str(), w.c_str());
     writeRendered(image, outputs);
   });
   if (status || sample) return status;

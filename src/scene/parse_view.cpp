@@ -179,6 +179,7 @@ ImageDesc parseImage(const JsonNode& node) {
   ImageDesc im;
   if (auto w = obj.get("width")) im.width = int(w->integer(1, 16384));
   if (auto h = obj.get("height")) im.height = int(h->integer(1, 16384));
+  if (auto a = obj.get("aspect")) im.aspectFromData = a->choice({"fixed", "data"}) == "data";
   if (double(im.width) * im.height > 64.0 * 1024 * 1024)
     node.fail("image of " + std::to_string(im.width) + "x" + std::to_string(im.height) +
               " exceeds the limit of 64 Mpixel");

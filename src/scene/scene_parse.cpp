@@ -59,6 +59,12 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw InputError("", "", "--set expects KEY=VALUE, got \"" + assignment + "\"");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  // Each component nests the scene a level deeper, so the key path has the nesting cap of a
+  // file (a key of 65,000 components overflowed the stack where the scene was destroyed).
+  if (std::count_if(key.begin(), key.end(), [](char c) { return c == '.' || c == '['; }) >=
+      kMaxJsonDepth)
+    throw InputError("", "", "--set \"" + key.substr(0, 40) + "…\": the key nests deeper than " +
+                                 std::to_string(kMaxJsonDepth) + " levels");
   try {  // a scene is UTF-8 JSON: refuse bytes that its writer (dump) would throw on later
     (void)nlohmann::json(assignment).dump();
   } catch (const nlohmann::json::type_error&) {
@@ -165,10 +171,20 @@ std::vector<AttributeDesc> parseAttributes(const JsonNode& node, const FieldDesc
     bool valid =
         !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
     for (char c : name) valid &= std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-    if (!valid)
-      entry.fail(
-          "an attribute's name is a letter or _ then letters, digits or _ (its properties "
-          "are name.peak and name.mean)");
+    if (!valid || name.size() > kMaxAttributeName) {
+      // Named by the attributes block: the key itself may hold a NUL or be thousands long.
+      std::string shown;
+      for (char c : name.substr(0, 40))
+        shown += std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c) : "?";
+      const std::string why =
+          valid ? "a name is at most " + std::to_string(kMaxAttributeName) +
+                      " characters (an EXR channel name, NAME.peak, holds at most 255 bytes)"
+                : std::string("an attribute's name is a letter or _ then letters, digits or _ "
+                              "(its properties are name.peak and name.mean)");
+      // A short, printable key names its own path; another is named by the block.
+      if (shown == name) entry.fail(why);
+      node.fail("attribute \"" + shown + (name.size() > 40 ? "…" : "") + "\": " + why);
+    }
     if (out.size() == std::size_t(kMaxAttributes))
       entry.fail("at most " + std::to_string(kMaxAttributes) + " attributes");
     if (!entry.isObject())

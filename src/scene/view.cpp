@@ -185,6 +185,35 @@ CameraDesc fitSilhouette(const View& view, const CameraDesc& framed, const Opaci
   return kept;
 }
 
+namespace {
+
+/// An image of about `image`'s pixels whose aspect is the framed box's as the framing camera
+/// sees it (its corners' spread across and up the view), within 3:1 either way; a box within
+/// 5:4 of square keeps the image as it is.
+ImageDesc imageShapedTo(const Vec3d& lo, const Vec3d& hi, const CameraDesc& request,
+                        const ImageDesc& image, WorldFrame frame) {
+  const CameraDesc square = framingCamera(lo, hi, request, 64, 64, frame);
+  const Vec3d forward = (square.target - square.eye).unitSafe();
+  const Vec3d right = forward.cross(square.up).unitSafe(), up = right.cross(forward);
+  double across = 0, upward = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3d corner(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+    const Vec3d q = corner - square.target;
+    across = std::max(across, std::abs(q.dot(right)));
+    upward = std::max(upward, std::abs(q.dot(up)));
+  }
+  if (!(across > 0 && upward > 0)) return image;
+  const double aspect = std::clamp(across / upward, 1.0 / 3, 3.0);
+  if (aspect > 0.8 && aspect < 1.25) return image;
+  const double pixels = double(image.width) * image.height;
+  ImageDesc shaped = image;
+  shaped.width = std::clamp(int(std::lround(std::sqrt(pixels * aspect))), 1, 16384);
+  shaped.height = std::clamp(int(std::lround(std::sqrt(pixels / aspect))), 1, 16384);
+  return shaped;
+}
+
+}  // namespace
+
 View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& givenOpacity) {
   const OpacityFn opacity =
       givenOpacity ? givenOpacity : [&data](const View& look) { return renderOpacity(data, look); };
@@ -271,8 +300,9 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
     } else if (framesVisible) {
       visibleBox(view, lo, hi, opacity);
     }
+    if (desc.image.aspectFromData) view.image = imageShapedTo(lo, hi, request, view.image, data.info.frame);
     view.camera =
-        framingCamera(lo, hi, request, desc.image.width, desc.image.height, data.info.frame);
+        framingCamera(lo, hi, request, view.image.width, view.image.height, data.info.frame);
     if (framesVisible) {  // at zoom 1, which then magnifies the fitted frame
       CameraDesc unzoomed = view.camera;
       unzoomed.zoom = 1;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "fieldray/io/formats.h"
+#include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/util/error.h"
 
@@ -29,6 +30,7 @@ void applyShorthands(json& scene, const Shorthands& s) {
       throw InputError("", "--size", "expected WxH, e.g. 800x600, got \"" + s.size + "\"");
     scene["image"]["width"] = w;
     scene["image"]["height"] = h;
+    if (scene["image"].is_object()) scene["image"].erase("aspect");  // the size given is kept
   }
   if (!s.view.empty()) {
     if (!scene.contains("camera") || !scene["camera"].is_object() ||
@@ -71,9 +73,27 @@ json Session::quickLookScene(const std::string& dataFile) {
     throw InputError(dataFile, "", "is a directory, not a scene, a field file or a DICOM series");
   // Absolute, so that a saved scene (--save-scene, the viewer's export) renders from anywhere.
   const std::string absolute = std::filesystem::absolute(dataFile, ec).lexically_normal().string();
-  return {{"description", "quick look at " + dataFile + " (fieldray render FILE)"},
-          {"field", {{"type", "auto"}, {"file", ec ? dataFile : absolute}}},
-          {"camera", {{"view", "auto"}}}};
+  json field = {{"type", "auto"}, {"file", ec ? dataFile : absolute}};
+  // A seismic cube is seen by its reflection strength, as interpreters look at it: the peak
+  // of a signed amplitude is biased towards whichever sign is larger.
+  const auto format = formatOfFile(dataFile);
+  if (format && format->format == DataFormat::Segy) field["value"] = "envelope";
+  json scene = {{"description", "quick look at " + dataFile + " (fieldray render FILE)"},
+                {"field", field},
+                {"camera", {{"view", "auto"}}},
+                {"image", {{"aspect", "data"}}}};
+  // A level set is a surface: its quick look shows it, lit, where its fog volume (1 inside, a
+  // ramp across the inner half of the band) crosses one half, as Houdini draws an SDF.
+  if (format && format->format == DataFormat::Vdb) {
+    std::string grid;
+    bool levelSet = false;
+    throwIfFailed(vdbModule().defaultGrid(dataFile, grid, levelSet));
+    if (levelSet) {
+      scene["mode"] = "threshold";
+      scene["threshold"] = {{"value", 0.5}};
+    }
+  }
+  return scene;
 }
 
 std::unique_ptr<Session> Session::open(const std::string& path) {
@@ -177,6 +197,7 @@ Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
   out.renderSeconds = seconds(Clock::now() - t1);
   if (std::string empty = emptyImageWarning(desc, out.image); !empty.empty())
     out.warnings.push_back(std::move(empty));
+  for (const std::string& w : out.image.warnings) out.warnings.push_back(desc.file + ": " + w);
   return out;
 }
 

@@ -222,6 +222,8 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   ColorDesc used;
   image.rgb = colour(context, film, properties, ranges, &used);
   addColorMetadata(image.metadata, context.view.sceneJson, used, ranges);
+  if (context.view.mode == Mode::Emitter)
+    image.warnings = flatChannelWarnings(used, ranges, properties);
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
                     legendUnitsOf(context.data, context.view),
                     context.view.image.width, context.view.image.height);

@@ -1,6 +1,8 @@
 // The first hour of a new user: `fieldray render FILE` (a quick look at a field
 // file, the framing camera, --size, --view, --save-scene), warnings, messages and info.
 #include <OpenImageIO/imageio.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetSphere.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,6 +91,55 @@ TEST(QuickLook, AFieldFileRendersFramedOnItsBroadestSide) {
     EXPECT_GT(coveredShare(dir.file("v.exr")), 0.02) << view;
   }
   EXPECT_GT(coveredShare(dir.file("v.exr")), 0.1) << "iso";
+}
+
+TEST(QuickLook, ALongFieldGetsAWideImageUnlessASizeIsGiven) {
+  // 10:1 along x: framed in a square image it filled 12 % of the height; the quick look's
+  // image follows the silhouette (up to 3:1) with about the same pixel count.
+  TempDir dir;
+  writeVtkGrid(dir.file("pipe.vtk"), 61, 7, 7, [](int, int j, int k) {
+    return std::exp(-((j - 3.0) * (j - 3.0) + (k - 3.0) * (k - 3.0)) / 6);
+  });
+  ASSERT_EQ(runFieldray("render " + dir.file("pipe.vtk") + " -q -o " + dir.file("p.exr") +
+                        " --save-scene " + dir.file("p.json")),
+            0);
+  const nlohmann::json saved = nlohmann::json::parse(test::readText(dir.file("p.json")));
+  const int w = saved["image"]["width"], h = saved["image"]["height"];
+  EXPECT_GE(double(w) / h, 2.5) << saved["image"].dump();
+  EXPECT_NEAR(double(w) * h, 512.0 * 512.0, 0.02 * 512 * 512);
+  EXPECT_GT(coveredShare(dir.file("p.exr")), 0.2);
+  // --size is kept as given.
+  ASSERT_EQ(runFieldray("render " + dir.file("pipe.vtk") + " -q -o " + dir.file("s.exr") +
+                        " --size 64x64 --save-scene " + dir.file("s.json")),
+            0);
+  EXPECT_EQ(nlohmann::json::parse(test::readText(dir.file("s.json")))["image"],
+            nlohmann::json({{"width", 64}, {"height", 64}}));
+}
+
+TEST(QuickLook, ALevelSetShowsItsSurface) {
+  // A level set's fog (1 inside, a ramp across the inner band) seen as an emitter is a flat
+  // disc; its quick look is the surface where the fog crosses one half, lit.
+  TempDir dir;
+  openvdb::initialize();
+  auto sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(1.0f, openvdb::Vec3f(0),
+                                                                        0.05f);
+  sphere->setName("surface");
+  openvdb::io::File(dir.file("ball.vdb")).write({sphere});
+  ASSERT_EQ(runFieldray("render " + dir.file("ball.vdb") + " -q --size 48x48 -o " +
+                        dir.file("b.png") + " --save-scene " + dir.file("b.json")),
+            0);
+  const nlohmann::json saved = nlohmann::json::parse(test::readText(dir.file("b.json")));
+  EXPECT_EQ(saved["mode"], "threshold") << saved.dump();
+  EXPECT_EQ(saved["threshold"]["value"], 0.5);
+  // A fog volume keeps the emitter.
+  auto fog = openvdb::FloatGrid::create(0.0f);
+  fog->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
+  fog->tree().setValue(openvdb::Coord(3, 1, 2), 0.5f);
+  openvdb::io::File(dir.file("fog.vdb")).write({fog});
+  ASSERT_EQ(runFieldray("render " + dir.file("fog.vdb") + " -q --size 48x48 -o " +
+                        dir.file("f.png") + " --save-scene " + dir.file("f.json")),
+            0);
+  EXPECT_FALSE(nlohmann::json::parse(test::readText(dir.file("f.json"))).contains("mode"));
 }
 
 TEST(QuickLook, BadShorthandsAreOneLineErrors) {

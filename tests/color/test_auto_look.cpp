@@ -61,7 +61,9 @@ TEST(AutoLook, ASceneWithoutAColourBlockChoosesFromTheProperties) {
   const ColorDesc signedLook = resolveLook(desc.color, ramp(), bothSigns());
   EXPECT_EQ(signedLook.map, NamedMap::Coolwarm);
   EXPECT_EQ(signedLook.hue.to.lo, 0);
-  EXPECT_EQ(signedLook.hue.range.lo, c.hue.range.lo);
+  // … symmetric about the raw 0 (M = 3/8 for raw −3 … 5), so its neutral grey means 0.
+  EXPECT_NEAR(signedLook.hue.range.hi, c.hue.range.hi, 1e-6);
+  EXPECT_NEAR(signedLook.hue.range.lo, 0.75 - c.hue.range.hi, 1e-6);
   LegendUnits transfer = bothSigns();
   transfer.transfer = true;
   EXPECT_EQ(resolveLook(desc.color, ramp(), transfer).map, NamedMap::Inferno);
@@ -138,10 +140,12 @@ TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheMapsMiddle) {
   EXPECT_TRUE(resolveLook(color("auto"), p, oneSigned()).hue.logScale);
   for (float& m : p.M) m = 0.7f;
   // The flat peak normalises to the middle of the hue's stretch: inferno's 0.65 for a field
-  // of one sign; cool-warm's grey for one of both, which stays grey whatever the saturation.
+  // of one sign; cool-warm's grey for one of both at zero, which stays grey whatever the
+  // saturation.
   const ColorDesc sequential = resolveLook(color("auto"), p, oneSigned());
   EXPECT_EQ(sequential.hue.range.lo, 0.7f - 1);  // 0.7 is x̂ = 1/2
   EXPECT_NEAR(shapedValue(sequential.hue, 0.5), 0.65, 1e-12);
+  for (float& m : p.M) m = 0.375f;  // a raw 0 of −3 … 5: both ends of the range meet there
   const ColorDesc flat = resolveLook(color("auto"), p, bothSigns());
   ColorRanges ranges;
   const auto rgb = colorize(flat, Mode::Emitter, {}, p, ranges, bothSigns());
@@ -149,6 +153,34 @@ TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheMapsMiddle) {
   sampleNamedMap(NamedMap::Coolwarm, 0.5, middle);
   const double v = shapedValue(flat.value, p.I[50] / flat.value.range.hi);
   EXPECT_NEAR(rgb[3 * 50 + 0], v * middle[0], 1e-3);
+}
+
+TEST(AutoLook, ASignedFieldIsCentredAtZero) {
+  // Both signs (raw −3 … 5, so a raw 0 is M = 3/8): the diverging map's neutral is at 0, the
+  // range symmetric about it.
+  PropertyImage p = ramp();
+  for (int k = 1; k < 100; ++k) p.M[k] = float(0.4 + 0.5 * k / 99.0);
+  const ColorDesc signedLook = resolveLook(color("auto"), p, bothSigns());
+  EXPECT_EQ(signedLook.map, NamedMap::Coolwarm);
+  EXPECT_NEAR(0.5 * (signedLook.hue.range.lo + signedLook.hue.range.hi), 0.375, 1e-6);
+  EXPECT_NEAR(signedLook.hue.range.hi, 0.9, 0.01);
+  EXPECT_FALSE(signedLook.hue.logScale);
+}
+
+TEST(AutoLook, AColourRangeNoVisibleValueReachesIsReported) {
+  PropertyImage p = ramp();  // M 0.01 … 0.99 where covered
+  ColorDesc c = color("paper");
+  c.hue.rangeMode = ChannelDesc::RangeMode::Fixed;
+  c.hue.range = {10, 20};  // kelvin on a field of 0 … 1
+  ColorRanges ranges;
+  colorize(c, Mode::Emitter, {}, p, ranges);
+  const auto warnings = flatChannelWarnings(c, ranges, p);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("color.hue"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("below"), std::string::npos) << warnings[0];
+  c.hue.range = {0.5, 20};  // some values reach it: nothing to say
+  colorize(c, Mode::Emitter, {}, p, ranges);
+  EXPECT_TRUE(flatChannelWarnings(c, ranges, p).empty());
 }
 
 TEST(AutoLook, BadLooksAndShapesAreRefused) {

@@ -148,6 +148,15 @@ TEST(Convert, TheSpacingIsKeptOrGiven) {
   EXPECT_EQ(readDensity(dir.file("m.vdb"))->voxelSize(), openvdb::Vec3d(1, 2, 3));
   test::expectRejected(
       "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1,0,3", {"--spacing"});
+  // Voxels below what OpenVDB's transforms hold (it threw "nearly singular", exit 1) or beyond
+  // what renders (1e300 was written, then refused by render): exit 2 before anything is written.
+  test::expectRejected("convert " + dir.file("a.mha") + " " + dir.file("x.vdb") +
+                           " --spacing 1e-10,1e-10,1e-10",
+                       {"a.mha", "--spacing", "OpenVDB"});
+  test::expectRejected(
+      "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1e300,1,1",
+      {"a.mha", "--spacing", "1e100"});
+  EXPECT_FALSE(test::fs::exists(dir.file("x.vdb")));
   test::writeText(dir.file("t.vtk"),
                   "# vtk DataFile Version 3.0\nt\nASCII\n"
                   "DATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n"

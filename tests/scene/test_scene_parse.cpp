@@ -67,6 +67,34 @@ TEST(SceneParse, OverridesUseDottedPathsAndJsonValues) {
   EXPECT_EQ(s["field"]["charges"][0]["charge"], -2);
   EXPECT_THROW(applyOverride(s, "noequals"), InputError);
   EXPECT_THROW(applyOverride(s, "field.charges[5].charge=1"), InputError);
+  // A key path deeper than a file may nest is refused before it is walked (65,000 components
+  // overflowed the stack); one at the cap's edge is fine.
+  std::string deep = "model";
+  for (int i = 0; i < 70000; ++i) deep += ".a";
+  try {
+    applyOverride(s, deep + "=1");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nests deeper than 256"), std::string::npos) << e.what();
+    EXPECT_LT(std::string(e.what()).size(), 200u);
+  }
+  std::string fine = "x";
+  for (int i = 0; i < 200; ++i) fine += ".a";
+  EXPECT_NO_THROW(applyOverride(s, fine + "=1"));
+}
+
+TEST(SceneParse, AttributeNamesAreShortAndPlainAtParseTime) {
+  // OpenEXR cuts channel names at 255 bytes, so a name of 300 made NAME.peak and NAME.mean one
+  // channel; a NUL in a name cut the message short.
+  json s = minimal();
+  s["field"]["attributes"] = {{std::string(300, 't'), {{"grid", "temperature"}}}};
+  const std::string longName = expectError(s, "field.attributes");
+  EXPECT_NE(longName.find("at most 64 characters"), std::string::npos) << longName;
+  EXPECT_LT(longName.size(), 300u);
+  s["field"]["attributes"] = {{std::string("te\0mp", 6), {{"grid", "temperature"}}}};
+  const std::string nul = expectError(s, "field.attributes");
+  EXPECT_NE(nul.find("te?mp"), std::string::npos) << nul;
+  EXPECT_NE(nul.find("letter or _"), std::string::npos) << nul;
 }
 
 TEST(SceneParse, ErrorsNameTheJsonPath) {

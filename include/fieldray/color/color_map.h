@@ -27,6 +27,17 @@ const std::vector<float>& channelValues(const ChannelDesc& ch, const PropertyIma
 /// `positiveOnly` (a log scale's).
 std::vector<float> coveredValues(const std::vector<float>& values, const PropertyImage& image,
                                  bool positiveOnly = false);
+/// The values of the pixels that show (A at least kShownShare of the image's largest A, as
+/// framing counts them), in pixel order; the covered ones when fewer than 16 pixels show.
+std::vector<float> shownValues(const std::vector<float>& values, const PropertyImage& image);
+inline constexpr double kShownShare = 0.05;
+
+/// One line per channel of `color` driven by a property whose range `ranges` no shown value
+/// reaches: the channel then paints every pixel alike (a kelvin range on a cache whose
+/// temperature runs 0–3 in its own units).
+std::vector<std::string> flatChannelWarnings(const ColorDesc& color, const ColorRanges& ranges,
+                                             const PropertyImage& image);
+
 /// The nearest-rank percentile pct ∈ [0, 100] of sorted, non-empty values.
 double nearestRankPercentile(const std::vector<float>& sorted, double pct);
 

@@ -24,6 +24,9 @@ namespace fieldray {
 
 /// The most attributes one scene may carry (AttributeSink's fixed scratch).
 inline constexpr int kMaxAttributes = 16;
+/// The longest attribute name: its channels NAME.peak and NAME.mean stay far inside the 255
+/// bytes of an EXR channel name.
+inline constexpr std::size_t kMaxAttributeName = 64;
 
 /// One attribute's sums over a contiguous part of a ray (docs/design.md §12 composes them).
 struct AttributePartial {

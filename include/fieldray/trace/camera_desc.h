@@ -45,6 +45,9 @@ struct CameraDesc {
 
 struct ImageDesc {
   int width = 512, height = 512;
+  /// `"aspect": "data"` (a quick look's): a framing camera shapes the image to what it frames,
+  /// about width × height pixels, up to 3:1 either way (a 10:1 pipe gets a wide image).
+  bool aspectFromData = false;
 };
 
 }  // namespace fieldray

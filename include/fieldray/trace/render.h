@@ -33,6 +33,9 @@ struct RenderedImage {
   std::vector<float> rgb;                                            ///< interleaved
   std::vector<std::pair<std::string, std::vector<float>>> channels;  ///< written to .exr
   ImageMetadata metadata;
+  /// For the user, once per image: what the colour phase found wrong (a colour range that no
+  /// visible value reaches, so the channel is flat).
+  std::vector<std::string> warnings;
   /// The channel named `name` (M, D, I, C, A, …), row-major, y down; std::out_of_range when
   /// the mode has none of that name.
   const std::vector<float>& channel(const std::string& name) const;

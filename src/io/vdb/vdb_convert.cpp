@@ -60,19 +60,15 @@ VdbWritten resampleAndWrite(ConvertedGrid& made, const VdbWrite& write) {
 
 }  // namespace
 
-void checkLevelSet(const std::string& input, bool fog) {
+bool defaultGrid(const std::string& input, std::string& name) {
   initializeOpenVdb();
   checkFile(input, "");
   try {
     openvdb::io::File file(input);
     file.open(false);
-    const std::string name = defaultGridName(file);  // the grid convert reads
-    if (!name.empty() && file.readGridMetadata(name)->getGridClass() == openvdb::GRID_LEVEL_SET &&
-        !fog)
-      throw InputError(
-          input, "",
-          "grid \"" + name + "\" is a level set; --fog converts it to a fog volume " +
-              "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
+    name = defaultGridName(file);
+    return !name.empty() &&
+           file.readGridMetadata(name)->getGridClass() == openvdb::GRID_LEVEL_SET;
   } catch (const openvdb::Exception& e) {
     throw InputError(input, "", std::string("cannot read VDB: ") + e.what());
   }

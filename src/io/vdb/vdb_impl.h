@@ -79,8 +79,9 @@ std::optional<VdbTopology> readTopology(const FieldDesc& desc);
 /// VdbModule::describe.
 void describeFile(const std::string& file, std::string& text);
 
-/// VdbModule::checkLevelSet, convertRaw, convertDense, convertMesh (vdb_convert.cpp).
-void checkLevelSet(const std::string& file, bool fog);
+/// VdbModule::defaultGrid, convertRaw, convertDense, convertMesh (vdb_convert.cpp): the
+/// default grid's name, and whether it is a level set.
+bool defaultGrid(const std::string& file, std::string& name);
 VdbWritten convertRaw(const FieldDesc& raw, const VdbWrite& write);
 VdbWritten convertDense(GridField& field, const VdbWrite& write);
 VdbWritten convertMesh(const TetMeshField& field, const VdbWrite& write);

@@ -27,8 +27,9 @@ class OpenVdbModule final : public VdbModule {
   ModuleStatus describe(const std::string& file, std::string& text) const override {
     return guardedCall([&] { describeFile(file, text); });
   }
-  ModuleStatus checkLevelSet(const std::string& file, bool fog) const override {
-    return guardedCall([&] { vdb::checkLevelSet(file, fog); });
+  ModuleStatus defaultGrid(const std::string& file, std::string& name,
+                           bool& levelSet) const override {
+    return guardedCall([&] { levelSet = vdb::defaultGrid(file, name); });
   }
   ModuleStatus convertRaw(const FieldDesc& raw, const VdbWrite& write,
                           VdbWritten& out) const override {

@@ -63,8 +63,11 @@ class VdbModule {
   /// voxels, value range and memory. `text` holds what was found before any failure.
   virtual ModuleStatus describe(const std::string& file, std::string& text) const = 0;
 
-  /// convert: refuses a level set as the first grid unless `fog`.
-  virtual ModuleStatus checkLevelSet(const std::string& file, bool fog) const = 0;
+  /// The name of the grid a scene without field.grid reads (density, else the first non-empty
+  /// float grid) and whether it is a level set: convert refuses one without --fog, and a quick
+  /// look shows its surface.
+  virtual ModuleStatus defaultGrid(const std::string& file, std::string& name,
+                                   bool& levelSet) const = 0;
   /// convert from a raw or plain MetaImage description, streamed in slabs with no dense copy;
   /// `out.written` false (and nothing written) when it holds non-finite values.
   virtual ModuleStatus convertRaw(const FieldDesc& raw, const VdbWrite& write,
