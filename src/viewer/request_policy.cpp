@@ -120,6 +120,23 @@ json requestPatch(const std::string& body) {
   return patch;
 }
 
+std::string loggable(const std::string& text, std::size_t maxBytes) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < maxBytes; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += char(c);
+    } else {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (text.size() > maxBytes) out += "...";
+  return out;
+}
+
 std::string errorJson(const std::string& message) {
   return json{{"error", message}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }

@@ -54,6 +54,13 @@ std::string makeSessionToken();
 /// anything else, with the file named "request".
 nlohmann::json requestPatch(const std::string& body);
 
+/// Text a request controls (its method, its decoded path, an exception that quotes them) as
+/// the terminal may print it: every byte that is not printable ASCII (controls, DEL, every byte
+/// of a non-ASCII character, which may be a C1 control) becomes \xHH, and it is cut at
+/// `maxBytes` with "…". A page can send any request to a loopback server; none may write
+/// escape sequences, a clear-screen or a forged line to the user's terminal.
+std::string loggable(const std::string& text, std::size_t maxBytes = 120);
+
 /// `{"error": message}` as JSON text; bytes that are not UTF-8 become U+FFFD, so a message
 /// quoting a hostile body can always be sent.
 std::string errorJson(const std::string& message);

@@ -170,8 +170,8 @@ class Routes {
       return errorReply(503, "out of memory");
     } catch (const std::exception& e) {
       // The page learns nothing of the server's internals; its console does.
-      std::fprintf(stderr, "fieldray: internal error: %s %s: %s\n", method.c_str(), path.c_str(),
-                   e.what());
+      std::fprintf(stderr, "fieldray: internal error: %s %s: %s\n", loggable(method, 16).c_str(),
+                   loggable(path).c_str(), loggable(e.what(), 400).c_str());
       return errorReply(500, "internal error");
     }
   }
@@ -223,6 +223,8 @@ struct ServerContext {
   Routes& routes;
   ConnectionDeadlines& deadlines;
   bool quiet;
+  /// Refusals (4xx) are logged once, the first, so a page cannot flood the terminal.
+  mutable std::atomic<bool> refusalLogged{false};
 };
 
 MHD_Result queueReply(MHD_Connection* c, const Reply& reply, const ServerContext& server,
@@ -241,8 +243,13 @@ MHD_Result queueReply(MHD_Connection* c, const Reply& reply, const ServerContext
   if (reply.status >= 400) MHD_add_response_header(response, "Connection", "close");
   const MHD_Result queued = MHD_queue_response(c, unsigned(reply.status), response);
   MHD_destroy_response(response);
-  if (!server.quiet && reply.status >= 400)
-    std::fprintf(stderr, "fieldray: %s %s -> %d\n", method, url, reply.status);
+  // What a request controls is escaped before it reaches the terminal. A superseded render
+  // (409) is the page's normal course while dragging: not logged.
+  const bool refusal = reply.status >= 400 && reply.status < 500 && reply.status != 409;
+  if (!server.quiet && (reply.status >= 500 || (refusal && !server.refusalLogged.exchange(true))))
+    std::fprintf(stderr, "fieldray: %s %s -> %d%s\n", loggable(method, 16).c_str(),
+                 loggable(url).c_str(), reply.status,
+                 refusal ? " (further refusals are not logged)" : "");
   return queued;
 }
 

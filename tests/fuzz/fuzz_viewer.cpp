@@ -2,7 +2,8 @@
 // its parts, one per line — Host, Origin ("-" for none), token, "METHOD PATH" — then the
 // body. It is screened by the server's RequestPolicy; a request that passes has its body
 // parsed and rendered by a ViewSession over an analytic scene, its image held to 4×4 so that
-// every input is quick. The contract: only a Refusal, an InputError or RenderCancelled, never
+// every input is quick; the request's log line is checked to hold printable ASCII only. The
+// contract: only a Refusal, an InputError or RenderCancelled, never
 // another exception, a crash or a hang.
 #include <sstream>
 
@@ -36,6 +37,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string method = start.substr(0, start.find(' '));
   const std::string path =
       start.find(' ') == std::string::npos ? "" : start.substr(start.find(' ') + 1);
+  // What the terminal log prints of a request: printable ASCII only, bounded.
+  for (const std::string& text : {method, path, body}) {
+    const std::string line = fieldray::viewer::loggable(text);
+    if (line.size() > 4 * 120 + 3) __builtin_trap();
+    for (char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f)
+        __builtin_trap();
+  }
   const fieldray::viewer::RequestPolicy policy("127.0.0.1", 8765, kToken);
   if (policy.screen(method, path, host.c_str(), origin == "-" ? nullptr : origin.c_str(),
                     token.c_str(), nullptr, static_cast<long long>(body.size())))

@@ -25,9 +25,9 @@ def check(condition, what):
 
 
 class Viewer:
-    def __init__(self):
-        self.proc = subprocess.Popen([BINARY, "view", SCENE, "--port", "0", "-q"],
-                                     stderr=subprocess.PIPE, text=True)
+    def __init__(self, quiet=True):
+        self.proc = subprocess.Popen([BINARY, "view", SCENE, "--port", "0"] + (["-q"] if quiet else []),
+                                     stderr=subprocess.PIPE, text=True, errors="replace")
         line = self.proc.stderr.readline()
         m = re.search(r"at http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})", line)
         if not m:
@@ -268,6 +268,24 @@ finally:
     if v.proc.poll() is None:
         v.proc.kill()
         v.proc.wait()
+
+# The terminal log: a page may send any path (no token needed for a 403 or a 404); what it
+# controls is escaped, and refusals are logged once, so no page writes escape sequences, a
+# clear-screen or a forged "viewer stopped" line to the user's terminal.
+logged = Viewer(quiet=False)
+try:
+    for path in ["/%1b]0;pwned%07", "/%1b[2J%1b[H", "/x%0d%0afieldray: viewer stopped%0a",
+                 "/%c2%9b31m", "/api/render%1b[5m"]:
+        for _ in range(3):
+            request(logged, "GET", path, token=False)
+    request(logged, "GET", "/%1b[2Jnot-found")
+finally:
+    logged.stop()
+log = logged.proc.stderr.read()
+check(not any(c in log for c in "\x1b\x07\r\x9b"), "the request log holds no control character")
+check(log.count("fieldray: viewer stopped") == 1, "no forged line: 'viewer stopped' is logged once")
+check(log.count(" -> 40") == 1, f"refusals are logged once: {log.count(' -> 40')}")
+check("\\x1b" in log, "an escape in a path is shown as \\x1b")
 
 leftovers = [n for n in os.listdir("/tmp") if n.startswith(f"fieldray-view-{v.proc.pid}-")]
 check(not leftovers, "no export file under the shared /tmp by the old predictable name")
