@@ -60,14 +60,22 @@ class ProgressReporter {
 
 /// The scene as rendered, pretty-printed; written beside the target and renamed, so a failed
 /// write leaves no partial file.
-void checkSceneFilePath(const std::string& path) {
+/// --save-scene's file: a .json that is not the scene being rendered (it was overwritten
+/// without a word), and, where it exists, a regular file (through a link, as -o writes).
+void checkSceneFilePath(const std::string& path, const std::string& input) {
+  if (path.empty()) throw InputError("", "--save-scene", "needs a file name (S.json)");
   if (lowerExtension(path) != ".json")
     throw InputError(path, "", "--save-scene writes a .json file");
+  std::error_code ec;
+  if (std::filesystem::equivalent(path, input, ec))
+    throw InputError(path, "--save-scene",
+                     "would overwrite the scene being rendered; save to another file");
+  (void)outputTarget(path);  // refuses a folder, a FIFO or a device where the file would go
 }
 
 void writeSceneFile(const std::string& path, const nlohmann::json& scene) {
-  checkSceneFilePath(path);
-  const std::filesystem::path target(path), temp = target.string() + ".tmp";
+  // Written through a symbolic link, like an image: the link stays, its target gets the file.
+  const std::filesystem::path target(outputTarget(path)), temp = target.string() + ".tmp";
   {
     std::ofstream out(temp);
     out << scene.dump(2) << "\n";
@@ -126,14 +134,14 @@ int renderScene(const RenderOptions& options) {
   if (outputs.empty())
     throw InputError(options.scene, "output", "no output: give -o FILE or \"output\"");
   for (const std::string& out : outputs) checkOutputPath(out);
-  if (!options.saveScene.empty()) checkSceneFilePath(options.saveScene);
+  if (options.saveSceneGiven) checkSceneFilePath(options.saveScene, options.scene);
 
   if (desc.animation.frames == 0) {
     if (!options.frames.empty())
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
     Rendering rendering = renderReporting(*session, desc, options);
     // The scene as rendered, every default spelled out, for the user to edit.
-    if (!options.saveScene.empty())
+    if (options.saveSceneGiven)
       writeSceneFile(options.saveScene, effectiveScene(json, rendering));
     writeRendered(rendering.image, outputs);
     if (!options.quiet)
@@ -144,7 +152,7 @@ int renderScene(const RenderOptions& options) {
   const FrameRange range = parseFrameRange(options.frames, desc.animation.frames);
   // The framing and the colour ranges hold still over the whole animation.
   const AnimationLook look = resolveAnimationLook(*session, json, desc);
-  if (!options.saveScene.empty()) {
+  if (options.saveSceneGiven) {
     // An animation's camera moves; its fixed colour block is what the frames share.
     nlohmann::json saved = json;
     if (look.color) saved["color"] = colorToJson(*look.color);

@@ -21,6 +21,7 @@ struct RenderOptions {
   std::string view;       ///< camera.view of a framing camera
   std::string zoom;       ///< camera.zoom
   std::string saveScene;  ///< write the scene as rendered here
+  bool saveSceneGiven = false;
 };
 
 struct ColorOptions {

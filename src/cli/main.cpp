@@ -72,8 +72,9 @@ int main(int argc, char** argv) {
                         "frame the field from front, back, left, right, top, bottom, iso or "
                         "auto, or for scans anterior, posterior, superior, inferior (sets "
                         "camera.view)");
-  renderCmd->add_option("--save-scene", render.saveScene,
-                        "also write the scene as rendered (overrides applied) to this JSON file");
+  CLI::Option* saveScene =
+      renderCmd->add_option("--save-scene", render.saveScene,
+                            "also write the scene as rendered (overrides applied) to this JSON file");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");
@@ -178,7 +179,10 @@ int main(int argc, char** argv) {
     if (threads > 0)
       parallelism = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, threads);
-    if (*renderCmd) return cli::runRender(render);
+    if (*renderCmd) {
+      render.saveSceneGiven = saveScene->count() > 0;  // `--save-scene ""` is an error, not none
+      return cli::runRender(render);
+    }
     if (*colorCmd) return cli::runColor(color);
     if (*sweepCmd) return cli::runSweep(sweep);
     if (*convertCmd) {

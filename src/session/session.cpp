@@ -41,7 +41,9 @@ void applyShorthands(json& scene, const Shorthands& s) {
   if (!s.zoom.empty()) {
     char* end = nullptr;
     const double zoom = std::strtod(s.zoom.c_str(), &end);
-    if (end == s.zoom.c_str() || *end != 0 || !(zoom >= 1e-3 && zoom <= 1e3))
+    // A decimal number only: strtod also reads hexadecimal (0x10 was taken as 16).
+    const bool decimal = s.zoom.find_first_not_of("0123456789.eE+-") == std::string::npos;
+    if (!decimal || end == s.zoom.c_str() || *end != 0 || !(zoom >= 1e-3 && zoom <= 1e3))
       throw InputError("", "--zoom",
                        "expected a magnification in [0.001, 1000], got \"" + s.zoom + "\"");
     if (!scene.contains("camera") || !scene["camera"].is_object())

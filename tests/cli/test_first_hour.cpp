@@ -5,6 +5,8 @@
 #include <openvdb/tools/LevelSetSphere.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -142,6 +144,27 @@ TEST(QuickLook, ALevelSetShowsItsSurface) {
   EXPECT_FALSE(nlohmann::json::parse(test::readText(dir.file("f.json"))).contains("mode"));
 }
 
+TEST(QuickLook, SaveSceneNeverOverwritesTheInputAndWritesThroughLinks) {
+  TempDir dir;
+  const std::string scene = dir.file("s.json");
+  const std::string text =
+      R"({"field": {"type": "charges", "charges": [{"position": [0, 0, 0]}]},
+          "image": {"width": 8, "height": 8}})";
+  test::writeText(scene, text);
+  const std::string render = "render " + scene + " -q -o " + dir.file("o.png") + " --save-scene ";
+  test::expectRejected(render + scene, {"s.json", "would overwrite"});
+  EXPECT_EQ(test::readText(scene), text);
+  test::expectRejected(render + "''", {"--save-scene", "needs a file name"});
+  ASSERT_EQ(::mkfifo(dir.file("fifo.json").c_str(), 0600), 0);
+  test::expectRejected(render + dir.file("fifo.json"), {"fifo.json", "not a regular file"});
+  // Through a link, as -o writes: the link stays a link, its target gets the scene.
+  test::writeText(dir.file("real.json"), "{}");
+  test::fs::create_symlink(dir.file("real.json"), dir.file("link.json"));
+  ASSERT_EQ(test::runFieldray(render + dir.file("link.json")), 0);
+  EXPECT_TRUE(test::fs::is_symlink(dir.file("link.json")));
+  EXPECT_NE(test::readText(dir.file("real.json")).find("\"camera\""), std::string::npos);
+}
+
 TEST(QuickLook, BadShorthandsAreOneLineErrors) {
   TempDir dir;
   writeVtkGrid(dir.file("g.vtk"), 3, 3, 3, [](int i, int, int) { return double(i); });
@@ -155,6 +178,15 @@ TEST(QuickLook, BadShorthandsAreOneLineErrors) {
                   &err),
       2);
   EXPECT_NE(err.find("camera.view"), std::string::npos) << err;
+  // A hexadecimal zoom (strtod reads 0x10 as 16) is no magnification a user types.
+  for (const char* zoom : {"0x10", "inf", "nan", "2x"}) {
+    EXPECT_EQ(runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") +
+                              " --zoom " + zoom,
+                          &err),
+              2)
+        << zoom;
+    EXPECT_NE(err.find("--zoom"), std::string::npos) << err;
+  }
   EXPECT_EQ(runFieldray("render " + dir.file("") + " -o " + dir.file("x.png"), &err), 2);
   EXPECT_FALSE(test::fs::exists(dir.file("x.png")));
 }
