@@ -64,6 +64,7 @@ add_library(fieldray_core STATIC
   src/scene/json_reader.cpp
   src/scene/parse_view.cpp
   src/scene/scene_data.cpp
+  src/scene/scene_check.cpp
   src/scene/scene_parse.cpp
   src/scene/view.cpp
   src/session/animation_look.cpp

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fieldray/io/formats.h"
+#include "fieldray/scene/scene_check.h"
 #include "fieldray/model/attribute_integrator.h"
 #include "fieldray/util/error.h"
 #include "scene_blocks.h"
@@ -486,6 +487,7 @@ SceneDesc parseScene(const nlohmann::json& scene, const std::string& file) {
     d.color.look = ColorDesc::Look::Auto;  // docs/design.md §3: a look chosen from the data
   if (auto o = obj.get("output")) d.output = resolvePath(d.folder, o->string());
   obj.finish();
+  checkSceneDesc(d);  // what the blocks made, as Session::render checks what it is given
   return d;
 }
 

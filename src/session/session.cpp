@@ -11,6 +11,7 @@
 
 #include "fieldray/io/formats.h"
 #include "fieldray/io/vdb/vdb_module.h"
+#include "fieldray/scene/scene_check.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/util/error.h"
 
@@ -145,6 +146,9 @@ json Session::withOverrides(const json& patch, const std::vector<std::string>& a
   // block, so that `--set color.map=magma` changes only the map (as `fieldray color` does).
   const bool noBlock = !scene.contains("color");
   colorBlockAsObject(scene);
+  if (!patch.is_null() && !patch.is_object())
+    throw InputError(file_, "", "a patch is a JSON object of scene keys, not " +
+                                    std::string(patch.type_name()));
   if (!patch.is_null()) scene.merge_patch(patch);
   try {
     applyShorthands(scene, shorthands);
@@ -184,6 +188,7 @@ std::shared_ptr<const SceneData> Session::data(const SceneDesc& desc,
 }
 
 Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
+  checkSceneDesc(desc);  // a description edited after parse() meets the parser's limits
   Rendering out;
   const auto t0 = Clock::now();
   const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);

@@ -2,8 +2,14 @@
 // file and the JSON path.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
 #include "fieldray/scene/scene_parse.h"
+#include "fieldray/session/session.h"
 #include "fieldray/util/error.h"
+#include "test_util.h"
 
 namespace fieldray {
 namespace {
@@ -95,6 +101,47 @@ TEST(SceneParse, AttributeNamesAreShortAndPlainAtParseTime) {
   const std::string nul = expectError(s, "field.attributes");
   EXPECT_NE(nul.find("te?mp"), std::string::npos) << nul;
   EXPECT_NE(nul.find("letter or _"), std::string::npos) << nul;
+}
+
+TEST(SceneParse, ADescriptionEditedAfterParseIsCheckedAsTheParserChecksIt) {
+  // The C++ API: a SceneDesc edited after parse() reached Embree's assertions (width 0, eye ==
+  // target, zoom 0, up 0), a march that never ended (step 0 or NaN) or NaN pixels (τ NaN).
+  auto session = Session::fromJson(minimal(), "api.json");
+  const SceneDesc good = session->parse(session->withOverrides({}, {"image.width=8",
+                                                                    "image.height=8"}));
+  const std::vector<std::pair<std::string, std::function<void(SceneDesc&)>>> edits = {
+      {"image.width", [](SceneDesc& d) { d.image.width = 0; }},
+      {"image.width", [](SceneDesc& d) { d.image.width = -5; }},
+      {"camera.zoom", [](SceneDesc& d) { d.camera.zoom = 0; }},
+      {"camera.zoom", [](SceneDesc& d) { d.camera.zoom = NAN; }},
+      {"camera.up", [](SceneDesc& d) { d.camera.up = Vec3d(0, 0, 0); }},
+      {"camera", [](SceneDesc& d) { d.camera.given = true, d.camera.eye = d.camera.target; }},
+      {"model.step", [](SceneDesc& d) { d.model.step = 0; }},
+      {"model.step", [](SceneDesc& d) { d.model.step = NAN; }},
+      {"model.tau", [](SceneDesc& d) { d.model.tau = NAN; }},
+  };
+  for (const auto& [path, edit] : edits) {
+    SceneDesc d = good;
+    edit(d);
+    try {
+      session->render(d);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.jsonPath(), path) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(session->render(good));
+  // A patch that is not an object is refused as input, not a nlohmann::type_error.
+  EXPECT_THROW(session->withOverrides(json::array({1, 2})), InputError);
+  // writeRendered checks the image it is given (a wrong width read past the buffer).
+  RenderedImage image = session->render(good).image;
+  image.width = 9;
+  test::TempDir dir;
+  EXPECT_THROW(writeRendered(image, {dir.file("x.png")}), InputError);
+  image.width = 8;
+  image.channels.front().second.pop_back();
+  EXPECT_THROW(writeRendered(image, {dir.file("x.exr")}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
 }
 
 TEST(SceneParse, ErrorsNameTheJsonPath) {
