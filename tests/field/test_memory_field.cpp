@@ -49,6 +49,22 @@ TEST(MemoryField, AFiniteLatticeIsBorrowedAndSamplesTrilinearly) {
   EXPECT_EQ(field.worldFromIndex.apply(Vec3d(2, 2, 2)), Vec3d(2, 1, 1));
 }
 
+TEST(MemoryField, NeighboursNearTheFloatLimitInterpolateWithoutOverflow) {
+  // ±2e38 are finite float32 values whose float difference (4e38) is not: the trilinear value
+  // between them was inf and an attribute read 0 in every pixel. In double it is exact.
+  DenseSamples s(2, 2, 2, 0.0f);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j) {
+      s.at(0, j, k) = -2e38f;
+      s.at(1, j, k) = 2e38f;
+    }
+  EXPECT_EQ(s.sample(Vec3d(0.5, 0.5, 0.5)), 0.0);
+  EXPECT_DOUBLE_EQ(s.sample(Vec3d(0.75, 0.2, 0.9)), 0.5 * double(2e38f));
+  Vec3d g;
+  EXPECT_DOUBLE_EQ(s.sample(Vec3d(0.25, 0.5, 0.5), g), -0.5 * double(2e38f));
+  EXPECT_DOUBLE_EQ(g.x(), 2 * double(2e38f));
+}
+
 TEST(MemoryField, NonFiniteSamplesAreCopiedAndReplacedLeavingTheCallersMemory) {
   auto values = std::make_shared<std::vector<float>>(8, 1.0f);
   (*values)[0] = NAN;

@@ -371,3 +371,14 @@ def test_names_and_units_travel_to_the_metadata_and_the_legend(tmp_path):
     render(tmp_path, "ct", {"type": "dicom", "file": str(tmp_path / "ct")})
     meta = metadata_of(tmp_path / "ct.exr")
     assert meta.get("fieldray:field_units") == "HU" and meta.get("fieldray:frame") == "LPS", meta
+
+
+def test_convert_keeps_the_geometry_and_the_frame(tmp_path):
+    """A NIfTI converted to a VDB renders like its source and is seen in its source's frame."""
+    a = volume().astype(np.float32)
+    nibabel.save(nibabel.Nifti1Image(a, AFFINE), str(tmp_path / "a.nii"))
+    run_cli("convert", tmp_path / "a.nii", tmp_path / "a.vdb")
+    got = render(tmp_path, "vdb", {"type": "vdb", "file": str(tmp_path / "a.vdb"), "range": [0, 1.6]})
+    want = render(tmp_path, "nii", {"type": "nifti", "file": str(tmp_path / "a.nii"), "range": [0, 1.6]})
+    expect_same_render(got, want)
+    assert "frame         RAS" in run_cli("info", tmp_path / "a.vdb").stdout

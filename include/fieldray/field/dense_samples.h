@@ -55,10 +55,13 @@ class DenseSamples {
   double sample(const Vec3d& p) const {
     Cell c = locate(p);
     const float* v = values_ + c.base;
-    const double x00 = v[0] + c.fx * (v[1] - v[0]);
-    const double x10 = v[nx_] + c.fx * (v[nx_ + 1] - v[nx_]);
-    const double x01 = v[sliceSize_] + c.fx * (v[sliceSize_ + 1] - v[sliceSize_]);
-    const double x11 = v[sliceSize_ + nx_] + c.fx * (v[sliceSize_ + nx_ + 1] - v[sliceSize_ + nx_]);
+    // Differences in double: two finite floats of opposite sign near 3.4e38 overflow a float
+    // difference (an attribute's ±2e38 neighbours gave inf, then no value at all).
+    const double x00 = v[0] + c.fx * (double(v[1]) - v[0]);
+    const double x10 = v[nx_] + c.fx * (double(v[nx_ + 1]) - v[nx_]);
+    const double x01 = v[sliceSize_] + c.fx * (double(v[sliceSize_ + 1]) - v[sliceSize_]);
+    const double x11 =
+        v[sliceSize_ + nx_] + c.fx * (double(v[sliceSize_ + nx_ + 1]) - v[sliceSize_ + nx_]);
     const double y0 = x00 + c.fy * (x10 - x00), y1 = x01 + c.fy * (x11 - x01);
     return y0 + c.fz * (y1 - y0);
   }

@@ -75,11 +75,11 @@ class LeafSamples {
     double fx, fy, fz;
     float v[8];
     corners(p, cache, fx, fy, fz, v);
-    // The dense lattice's arithmetic (dense_samples.h): float differences, double weights.
-    const double x00 = v[0] + fx * (v[1] - v[0]);
-    const double x10 = v[2] + fx * (v[3] - v[2]);
-    const double x01 = v[4] + fx * (v[5] - v[4]);
-    const double x11 = v[6] + fx * (v[7] - v[6]);
+    // The dense lattice's arithmetic (dense_samples.h): double differences and weights.
+    const double x00 = v[0] + fx * (double(v[1]) - v[0]);
+    const double x10 = v[2] + fx * (double(v[3]) - v[2]);
+    const double x01 = v[4] + fx * (double(v[5]) - v[4]);
+    const double x11 = v[6] + fx * (double(v[7]) - v[6]);
     const double y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
     return y0 + fz * (y1 - y0);
   }
