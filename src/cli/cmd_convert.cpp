@@ -130,7 +130,7 @@ VdbWritten fromGrid(FieldDesc input, const std::optional<Vec3d>& spacing, VdbWri
   if (auto raw = plainSamples(input)) {
     if (spacing) raw->spacing = *spacing;
     checkVdbMap(Affine::scaleTranslate(raw->spacing, raw->origin), input.file);
-    write.frame = input.frame                            ? *input.frame
+    write.frame = input.frame                          ? *input.frame
                   : input.type == FieldDesc::Type::Mhd ? readMhdHeader(input).frame
                                                        : WorldFrame::Unknown;
     throwIfFailed(vdbModule().convertRaw(*raw, write, written));
@@ -164,9 +164,10 @@ int runConvert(const ConvertOptions& options) {
     bool levelSet = false;
     throwIfFailed(vdbModule().defaultGrid(options.input, grid, levelSet));
     if (levelSet && !options.fog)
-      throw InputError(options.input, "",
-                       "grid \"" + grid + "\" is a level set; --fog converts it to a fog volume " +
-                           "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
+      throw InputError(
+          options.input, "",
+          "grid \"" + grid + "\" is a level set; --fog converts it to a fog volume " +
+              "(inside 1, a ramp across the inner half of the narrow band, outside 0)");
   }
   std::vector<AttributeDesc> attributes;
   const FieldDesc input = inputField(options.input, &attributes);

@@ -141,8 +141,7 @@ int renderScene(const RenderOptions& options) {
       throw InputError(options.scene, "animation", "--frames needs an \"animation\" block");
     Rendering rendering = renderReporting(*session, desc, options);
     // The scene as rendered, every default spelled out, for the user to edit.
-    if (options.saveSceneGiven)
-      writeSceneFile(options.saveScene, effectiveScene(json, rendering));
+    if (options.saveSceneGiven) writeSceneFile(options.saveScene, effectiveScene(json, rendering));
     writeRendered(rendering.image, outputs);
     if (!options.quiet)
       for (const std::string& out : outputs)

@@ -72,9 +72,9 @@ int main(int argc, char** argv) {
                         "frame the field from front, back, left, right, top, bottom, iso or "
                         "auto, or for scans anterior, posterior, superior, inferior (sets "
                         "camera.view)");
-  CLI::Option* saveScene =
-      renderCmd->add_option("--save-scene", render.saveScene,
-                            "also write the scene as rendered (overrides applied) to this JSON file");
+  CLI::Option* saveScene = renderCmd->add_option(
+      "--save-scene", render.saveScene,
+      "also write the scene as rendered (overrides applied) to this JSON file");
 
   cli::ColorOptions color;
   auto* colorCmd = app.add_subcommand("color", "re-map a saved property image (.exr) into colour");

@@ -70,9 +70,9 @@ std::vector<std::string> flatChannelWarnings(const ColorDesc& color, const Color
     const ValueRange& r = *used[c];
     if (*hi < r.lo || *lo > r.hi) {
       std::ostringstream line;
-      line << "color." << channels[c].first << ": every visible " << channelPropertyName(ch)
-           << " (" << *lo << " … " << *hi << ") lies " << (*hi < r.lo ? "below" : "above")
-           << " its range [" << r.lo << ", " << r.hi
+      line << "color." << channels[c].first << ": every visible " << channelPropertyName(ch) << " ("
+           << *lo << " … " << *hi << ") lies " << (*hi < r.lo ? "below" : "above") << " its range ["
+           << r.lo << ", " << r.hi
            << "], so the channel is flat over the picture (compare the range with the data's, "
               "e.g. fieldray info)";
       out.push_back(line.str());

@@ -176,10 +176,10 @@ std::string caption(const ChannelDesc& ch, const LegendUnits& units) {
   }
   switch (ch.property) {
     case Property::M:
-      return units.transfer ? "M: peak density (transfer function)"
-                            : "M: peak " + (units.fieldName.empty() ? "value" : units.fieldName) +
-                                  " (" + (units.fieldUnits.empty() ? "data units" : units.fieldUnits) +
-                                  ")";
+      return units.transfer
+                 ? "M: peak density (transfer function)"
+                 : "M: peak " + (units.fieldName.empty() ? "value" : units.fieldName) + " (" +
+                       (units.fieldUnits.empty() ? "data units" : units.fieldUnits) + ")";
     case Property::D:
       return "D: distance of the peak (world units)";
     case Property::C:

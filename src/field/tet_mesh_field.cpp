@@ -108,7 +108,8 @@ void dropOverlappingTets(TetMesh& mesh, const std::string& file, const std::stri
   }
   if (mesh.tets.empty()) throw InputError(file, jsonPath + ".file", "the mesh has no valid tets");
   if (duplicates)
-    mesh.repairs.push_back(std::to_string(duplicates) + " duplicate tets (the same four nodes) "
+    mesh.repairs.push_back(std::to_string(duplicates) +
+                           " duplicate tets (the same four nodes) "
                            "dropped");
   if (overlapping)
     mesh.repairs.push_back(std::to_string(overShared) + " faces shared by more than two tets: " +

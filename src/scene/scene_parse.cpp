@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "fieldray/io/formats.h"
-#include "fieldray/scene/scene_check.h"
 #include "fieldray/model/attribute_integrator.h"
+#include "fieldray/scene/scene_check.h"
 #include "fieldray/util/error.h"
 #include "scene_blocks.h"
 
@@ -64,8 +64,9 @@ void applyOverride(nlohmann::json& scene, const std::string& assignment) {
   // file (a key of 65,000 components overflowed the stack where the scene was destroyed).
   if (std::count_if(key.begin(), key.end(), [](char c) { return c == '.' || c == '['; }) >=
       kMaxJsonDepth)
-    throw InputError("", "", "--set \"" + key.substr(0, 40) + "…\": the key nests deeper than " +
-                                 std::to_string(kMaxJsonDepth) + " levels");
+    throw InputError("", "",
+                     "--set \"" + key.substr(0, 40) + "…\": the key nests deeper than " +
+                         std::to_string(kMaxJsonDepth) + " levels");
   try {  // a scene is UTF-8 JSON: refuse bytes that its writer (dump) would throw on later
     (void)nlohmann::json(assignment).dump();
   } catch (const nlohmann::json::type_error&) {
@@ -180,8 +181,9 @@ std::vector<AttributeDesc> parseAttributes(const JsonNode& node, const FieldDesc
       const std::string why =
           valid ? "a name is at most " + std::to_string(kMaxAttributeName) +
                       " characters (an EXR channel name, NAME.peak, holds at most 255 bytes)"
-                : std::string("an attribute's name is a letter or _ then letters, digits or _ "
-                              "(its properties are name.peak and name.mean)");
+                : std::string(
+                      "an attribute's name is a letter or _ then letters, digits or _ "
+                      "(its properties are name.peak and name.mean)");
       // A short, printable key names its own path; another is named by the block.
       if (shown == name) entry.fail(why);
       node.fail("attribute \"" + shown + (name.size() > 40 ? "…" : "") + "\": " + why);
@@ -239,9 +241,8 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
   ObjectReader obj(node);
   FieldDesc f;
   f.path = node.path();
-  std::string type = obj.require("type").choice(
-      {"vdb", "raw", "charges", "nrrd", "vtk", "vti", "segy", "mhd", "nifti", "dicom", "mesh",
-       "auto"});
+  std::string type = obj.require("type").choice({"vdb", "raw", "charges", "nrrd", "vtk", "vti",
+                                                 "segy", "mhd", "nifti", "dicom", "mesh", "auto"});
   if (type == "auto") {
     // By the file's extension.
     const JsonNode file = obj.require("file");
@@ -270,8 +271,8 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
     f.type = FieldDesc::Type::Mesh;
     f.file = resolvePath(folder, obj.require("file").string());
     if (auto a = obj.get("array")) f.array = a->string();
-  } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd" ||
-             type == "nifti" || type == "dicom") {
+  } else if (type == "nrrd" || type == "vtk" || type == "vti" || type == "mhd" || type == "nifti" ||
+             type == "dicom") {
     f.type = type == "nrrd"    ? FieldDesc::Type::Nrrd
              : type == "vtk"   ? FieldDesc::Type::Vtk
              : type == "vti"   ? FieldDesc::Type::Vti

@@ -300,7 +300,8 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
     } else if (framesVisible) {
       visibleBox(view, lo, hi, opacity);
     }
-    if (desc.image.aspectFromData) view.image = imageShapedTo(lo, hi, request, view.image, data.info.frame);
+    if (desc.image.aspectFromData)
+      view.image = imageShapedTo(lo, hi, request, view.image, data.info.frame);
     view.camera =
         framingCamera(lo, hi, request, view.image.width, view.image.height, data.info.frame);
     if (framesVisible) {  // at zoom 1, which then magnifies the fitted frame

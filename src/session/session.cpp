@@ -147,8 +147,8 @@ json Session::withOverrides(const json& patch, const std::vector<std::string>& a
   const bool noBlock = !scene.contains("color");
   colorBlockAsObject(scene);
   if (!patch.is_null() && !patch.is_object())
-    throw InputError(file_, "", "a patch is a JSON object of scene keys, not " +
-                                    std::string(patch.type_name()));
+    throw InputError(
+        file_, "", "a patch is a JSON object of scene keys, not " + std::string(patch.type_name()));
   if (!patch.is_null()) scene.merge_patch(patch);
   try {
     applyShorthands(scene, shorthands);

@@ -57,13 +57,17 @@ CameraDesc framingCamera(const Vec3d& boxMin, const Vec3d& boxMax, const CameraD
     const Vec3d upAcross = request.upGiven ? givenUp : U;
     const bool constrained = request.upGiven || basis.stated;
     const auto across = [&](int axis) { return !constrained || std::abs(upAcross[axis]) < 0.9; };
-    auto axisOf = [](const Vec3d& v) { return std::abs(v.x()) > 0.9 ? 0 : std::abs(v.y()) > 0.9 ? 1 : 2; };
+    auto axisOf = [](const Vec3d& v) {
+      return std::abs(v.x()) > 0.9 ? 0 : std::abs(v.y()) > 0.9 ? 1 : 2;
+    };
     const int order[3] = {axisOf(F), axisOf(R), axisOf(U)};
     int best = -1;
     for (int axis : order)
       if (across(axis) && (best < 0 || size[axis] < size[best])) best = axis;
     if (best < 0) best = order[0];
-    view = best == order[0] ? CameraView::Front : best == order[1] ? CameraView::Right : CameraView::Top;
+    view = best == order[0]   ? CameraView::Front
+           : best == order[1] ? CameraView::Right
+                              : CameraView::Top;
   }
   // Anatomical data: left and right are the patient's sides, which face the front view's
   // right and left.

@@ -225,8 +225,8 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   if (context.view.mode == Mode::Emitter)
     image.warnings = flatChannelWarnings(used, ranges, properties);
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
-                    legendUnitsOf(context.data, context.view),
-                    context.view.image.width, context.view.image.height);
+                    legendUnitsOf(context.data, context.view), context.view.image.width,
+                    context.view.image.height);
   std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
                                   &properties.C,        &properties.A,        &properties.surfaceW,
                                   &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,

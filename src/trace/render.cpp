@@ -63,18 +63,20 @@ void writeRendered(const RenderedImage& image, const std::vector<std::string>& p
   // channel one value per pixel (a short one was read past its end).
   const std::string where = paths.empty() ? std::string() : paths.front();
   if (image.width < 1 || image.height < 1 || image.width > 16384 || image.height > 16384)
-    throw InputError(where, "", "the image to write is " + std::to_string(image.width) + "x" +
-                                    std::to_string(image.height) + " pixels");
+    throw InputError(where, "",
+                     "the image to write is " + std::to_string(image.width) + "x" +
+                         std::to_string(image.height) + " pixels");
   const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
   if (image.rgb.size() % (3 * std::size_t(image.width)) != 0 || image.rgb.size() < 3 * pixels)
-    throw InputError(where, "", "the image's colour holds " + std::to_string(image.rgb.size()) +
-                                    " values, not whole RGB rows of " +
-                                    std::to_string(image.width) + " pixels");
+    throw InputError(where, "",
+                     "the image's colour holds " + std::to_string(image.rgb.size()) +
+                         " values, not whole RGB rows of " + std::to_string(image.width) +
+                         " pixels");
   for (const auto& [name, values] : image.channels)
     if (values.size() != pixels)
-      throw InputError(where, "", "channel " + name + " holds " + std::to_string(values.size()) +
-                                      " values, not one per pixel (" + std::to_string(pixels) +
-                                      ")");
+      throw InputError(where, "",
+                       "channel " + name + " holds " + std::to_string(values.size()) +
+                           " values, not one per pixel (" + std::to_string(pixels) + ")");
   std::vector<NamedChannel> channels;
   for (const auto& [name, values] : image.channels) channels.push_back({name, &values});
   writeImages(paths, image.width, image.height, image.rgb, channels, image.metadata);

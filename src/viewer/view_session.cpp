@@ -88,12 +88,9 @@ json mapTables() {
 }
 
 json unitsJson(const LegendUnits& u) {
-  return {{"fieldLo", u.fieldLo},
-          {"fieldHi", u.fieldHi},
-          {"transfer", u.transfer},
-          {"worldPerFitted", u.worldPerFitted},
-          {"fieldName", u.fieldName},
-          {"fieldUnits", u.fieldUnits}};
+  return {{"fieldLo", u.fieldLo},     {"fieldHi", u.fieldHi},
+          {"transfer", u.transfer},   {"worldPerFitted", u.worldPerFitted},
+          {"fieldName", u.fieldName}, {"fieldUnits", u.fieldUnits}};
 }
 
 /// Reads a whole file (an export just written into the session's private folder).

@@ -1,10 +1,9 @@
 // The first hour of a new user: `fieldray render FILE` (a quick look at a field
 // file, the framing camera, --size, --view, --save-scene), warnings, messages and info.
 #include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetSphere.h>
-#include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <cmath>
@@ -123,8 +122,8 @@ TEST(QuickLook, ALevelSetShowsItsSurface) {
   // disc; its quick look is the surface where the fog crosses one half, lit.
   TempDir dir;
   openvdb::initialize();
-  auto sphere = openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(1.0f, openvdb::Vec3f(0),
-                                                                        0.05f);
+  auto sphere =
+      openvdb::tools::createLevelSetSphere<openvdb::FloatGrid>(1.0f, openvdb::Vec3f(0), 0.05f);
   sphere->setName("surface");
   openvdb::io::File(dir.file("ball.vdb")).write({sphere});
   ASSERT_EQ(runFieldray("render " + dir.file("ball.vdb") + " -q --size 48x48 -o " +
@@ -180,10 +179,10 @@ TEST(QuickLook, BadShorthandsAreOneLineErrors) {
   EXPECT_NE(err.find("camera.view"), std::string::npos) << err;
   // A hexadecimal zoom (strtod reads 0x10 as 16) is no magnification a user types.
   for (const char* zoom : {"0x10", "inf", "nan", "2x"}) {
-    EXPECT_EQ(runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") +
-                              " --zoom " + zoom,
-                          &err),
-              2)
+    EXPECT_EQ(
+        runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") + " --zoom " + zoom,
+                    &err),
+        2)
         << zoom;
     EXPECT_NE(err.find("--zoom"), std::string::npos) << err;
   }

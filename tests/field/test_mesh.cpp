@@ -134,7 +134,7 @@ TEST_F(LinearMeshTest, FlawedMeshesRenderTheirValidPartExactlyWithAWarning) {
   // inverted tet, a duplicate, a degenerate one, and an overlapping tet on an inner face.
   FemMesh flawed = mesh;
   std::swap(flawed.cells[5][1], flawed.cells[5][2]);  // inverted
-  flawed.cells.push_back(flawed.cells[7]);           // duplicate
+  flawed.cells.push_back(flawed.cells[7]);            // duplicate
   flawed.types.push_back(10);
   flawed.cells.push_back({flawed.cells[0][0], flawed.cells[0][1], flawed.cells[0][2],
                           flawed.cells[0][2]});  // degenerate: a repeated node

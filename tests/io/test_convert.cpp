@@ -150,9 +150,9 @@ TEST(Convert, TheSpacingIsKeptOrGiven) {
       "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1,0,3", {"--spacing"});
   // Voxels below what OpenVDB's transforms hold (it threw "nearly singular", exit 1) or beyond
   // what renders (1e300 was written, then refused by render): exit 2 before anything is written.
-  test::expectRejected("convert " + dir.file("a.mha") + " " + dir.file("x.vdb") +
-                           " --spacing 1e-10,1e-10,1e-10",
-                       {"a.mha", "--spacing", "OpenVDB"});
+  test::expectRejected(
+      "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1e-10,1e-10,1e-10",
+      {"a.mha", "--spacing", "OpenVDB"});
   test::expectRejected(
       "convert " + dir.file("a.mha") + " " + dir.file("x.vdb") + " --spacing 1e300,1,1",
       {"a.mha", "--spacing", "1e100"});

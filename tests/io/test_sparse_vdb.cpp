@@ -248,11 +248,10 @@ TEST(SparseVdb, AMantaflowCacheIsZUpAndInfoListsEveryGrid) {
   auto emptyLevelSet = openvdb::FloatGrid::create(0.1f);
   emptyLevelSet->setGridClass(openvdb::GRID_LEVEL_SET);
   const std::string cache = dir.file("fluid_data_0001.vdb");
-  openvdb::io::File(cache).write({named(blobGrid(), "density"),
-                                  named(openvdb::Int32Grid::create(0), "flags"),
-                                  named(emptyLevelSet, "phi_obs"),
-                                  named(openvdb::Vec3SGrid::create(), "velocity"),
-                                  named(openvdb::FloatGrid::create(0), "temperature")});
+  openvdb::io::File(cache).write(
+      {named(blobGrid(), "density"), named(openvdb::Int32Grid::create(0), "flags"),
+       named(emptyLevelSet, "phi_obs"), named(openvdb::Vec3SGrid::create(), "velocity"),
+       named(openvdb::FloatGrid::create(0), "temperature")});
   json scene = {{"field", {{"type", "vdb"}, {"file", cache}}},
                 {"image", {{"width", 24}, {"height", 20}}}};
   const auto look = buildScene(parseScene(scene, dir.file("scene.json")));

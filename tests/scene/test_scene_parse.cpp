@@ -107,8 +107,8 @@ TEST(SceneParse, ADescriptionEditedAfterParseIsCheckedAsTheParserChecksIt) {
   // The C++ API: a SceneDesc edited after parse() reached Embree's assertions (width 0, eye ==
   // target, zoom 0, up 0), a march that never ended (step 0 or NaN) or NaN pixels (τ NaN).
   auto session = Session::fromJson(minimal(), "api.json");
-  const SceneDesc good = session->parse(session->withOverrides({}, {"image.width=8",
-                                                                    "image.height=8"}));
+  const SceneDesc good =
+      session->parse(session->withOverrides({}, {"image.width=8", "image.height=8"}));
   const std::vector<std::pair<std::string, std::function<void(SceneDesc&)>>> edits = {
       {"image.width", [](SceneDesc& d) { d.image.width = 0; }},
       {"image.width", [](SceneDesc& d) { d.image.width = -5; }},

@@ -18,9 +18,9 @@ namespace fieldray {
 /// What the legend needs to label a property in data units: M as the field's raw value,
 /// D and C in the data's world units (docs/design.md §2), I and A as they are.
 struct LegendUnits {
-  double fieldLo = 0, fieldHi = 1;  ///< the raw values that ρ = 0 and ρ = 1 stand for
-  bool transfer = false;            ///< ρ is a transfer function of v: M is labelled as ρ
-  double worldPerFitted = 1;        ///< data world length of one fitted unit (1 / fit scale)
+  double fieldLo = 0, fieldHi = 1;    ///< the raw values that ρ = 0 and ρ = 1 stand for
+  bool transfer = false;              ///< ρ is a transfer function of v: M is labelled as ρ
+  double worldPerFitted = 1;          ///< data world length of one fitted unit (1 / fit scale)
   std::string fieldName, fieldUnits;  ///< what the field is (FieldInfo): the caption of M
 };
 

@@ -1,7 +1,8 @@
 // What a data file says about its own world and values, beside the samples (docs/design.md §2
 // "A file's own frame"): which physical frame its world coordinates are in, and the field's
-// name and units, which the legend's caption and the image metadata carry. Readers fill it; the view uses the frame to choose the default view
-// (trace/view_convention.h), `info` and the image metadata name it.
+// name and units, which the legend's caption and the image metadata carry. Readers fill it; the
+// view uses the frame to choose the default view (trace/view_convention.h), `info` and the image
+// metadata name it.
 #pragma once
 
 #include <string>

@@ -2,9 +2,9 @@
 // are costly to load and rarely needed live in a separate shared object,
 // `libfieldray_readers.so`, opened with dlopen the first time one of their files is read:
 // assimp (OBJ, STL, glTF and the other mesh formats of loadTriangleMesh), teem's libnrrd (NRRD),
-// niftilib (NIfTI), GDCM (DICOM) and libsegyio with FFTW (SEG-Y). Linked into the binary they cost every process ~17 ms
-// before `main` and made each later dlopen (the VDB module's) bind its symbols through a
-// longer scope, ~12 ms more (tests/bench/ab_startup.sh measures both).
+// niftilib (NIfTI), GDCM (DICOM) and libsegyio with FFTW (SEG-Y). Linked into the binary they cost
+// every process ~17 ms before `main` and made each later dlopen (the VDB module's) bind its symbols
+// through a longer scope, ~12 ms more (tests/bench/ab_startup.sh measures both).
 //
 // What crosses: fieldray's own plain types (FieldDesc, GridField, TriangleMesh, SegyGeometry)
 // and a LatticeWindowFn, so, like the VDB module (vdb_module.h), the module accepts only the

@@ -4,8 +4,8 @@
 // the eye perpendicular to the view direction (orthographic).
 #pragma once
 
-#include "fieldray/math/geometry.h"
 #include "fieldray/field/field_info.h"
+#include "fieldray/math/geometry.h"
 #include "fieldray/trace/camera_desc.h"
 
 namespace fieldray {

@@ -13,13 +13,23 @@ enum class Projection { Perspective, Orthographic };
 /// patient's sides; `front`, `back`, `top` and `bottom` are anterior, posterior, superior and
 /// inferior there, and `left` and `right` the patient's.
 enum class CameraView {
-  Auto, Front, Back, Left, Right, Top, Bottom, Iso,
-  Anterior, Posterior, Superior, Inferior
+  Auto,
+  Front,
+  Back,
+  Left,
+  Right,
+  Top,
+  Bottom,
+  Iso,
+  Anterior,
+  Posterior,
+  Superior,
+  Inferior
 };
 /// The names of CameraView, in its order (the scene's `camera.view`, `--view`).
-inline constexpr const char* kCameraViewNames[] = {
-    "auto", "front", "back", "left", "right", "top", "bottom", "iso",
-    "anterior", "posterior", "superior", "inferior"};
+inline constexpr const char* kCameraViewNames[] = {"auto",     "front",     "back",     "left",
+                                                   "right",    "top",       "bottom",   "iso",
+                                                   "anterior", "posterior", "superior", "inferior"};
 inline constexpr int kCameraViewCount = int(sizeof kCameraViewNames / sizeof *kCameraViewNames);
 /// The views that only anatomical data has.
 inline bool isAnatomicalView(CameraView v) { return v >= CameraView::Anterior; }

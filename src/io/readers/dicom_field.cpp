@@ -169,9 +169,8 @@ GridField loadDicom(const FieldDesc& desc) {
             [](const Slice& a, const Slice& b) { return a.along < b.along; });
   const std::size_t depth = multiFrame ? first.frames : slices.size();
   if (first.columns < 2 || first.rows < 2 || depth < 2)
-    throw fail("the series is " + std::to_string(first.columns) + "×" +
-               std::to_string(first.rows) + "×" + std::to_string(depth) +
-               ": a volume needs at least 2 samples on every axis");
+    throw fail("the series is " + std::to_string(first.columns) + "×" + std::to_string(first.rows) +
+               "×" + std::to_string(depth) + ": a volume needs at least 2 samples on every axis");
   for (std::size_t k = 1; k < slices.size(); ++k)
     if (!(slices[k].along - slices[k - 1].along > 1e-6))
       throw fail(slices[k].file + " and " + slices[k - 1].file +
@@ -181,10 +180,9 @@ GridField loadDicom(const FieldDesc& desc) {
     const double step = (slices.back().along - slices.front().along) / double(slices.size() - 1);
     for (std::size_t k = 1; k < slices.size(); ++k)
       if (std::abs(slices[k].along - slices[k - 1].along - step) > 0.01 * step + 1e-6)
-        throw fail("uneven slice spacing between " + slices[k - 1].file + " and " +
-                   slices[k].file + " (a missing slice?): " +
-                   std::to_string(slices[k].along - slices[k - 1].along) + " mm against " +
-                   std::to_string(step) + " mm on average");
+        throw fail("uneven slice spacing between " + slices[k - 1].file + " and " + slices[k].file +
+                   " (a missing slice?): " + std::to_string(slices[k].along - slices[k - 1].along) +
+                   " mm against " + std::to_string(step) + " mm on average");
   }
   const double count = double(first.columns) * double(first.rows) * double(depth);
   checkGridSamples(count, desc.file, path);
@@ -210,7 +208,8 @@ GridField loadDicom(const FieldDesc& desc) {
     if (buffer.size() < need)
       throw fail(slices[s].file + ": pixel data is " + std::to_string(buffer.size()) +
                  " bytes, the header implies " + std::to_string(need));
-    const double slope = std::isfinite(image.GetSlope()) && image.GetSlope() != 0 ? image.GetSlope() : 1;
+    const double slope =
+        std::isfinite(image.GetSlope()) && image.GetSlope() != 0 ? image.GetSlope() : 1;
     const double intercept = std::isfinite(image.GetIntercept()) ? image.GetIntercept() : 0;
     float* out = field.samples.data() + s * plane;
     const std::size_t n = plane * frames;
@@ -220,14 +219,30 @@ GridField loadDicom(const FieldDesc& desc) {
       for (std::size_t i = 0; i < n; ++i) out[i] = float(double(in[i]) * slope + intercept);
     };
     switch (format.GetScalarType()) {
-      case gdcm::PixelFormat::UINT8: convert(std::uint8_t{}); break;
-      case gdcm::PixelFormat::INT8: convert(std::int8_t{}); break;
-      case gdcm::PixelFormat::UINT16: convert(std::uint16_t{}); break;
-      case gdcm::PixelFormat::INT16: convert(std::int16_t{}); break;
-      case gdcm::PixelFormat::UINT32: convert(std::uint32_t{}); break;
-      case gdcm::PixelFormat::INT32: convert(std::int32_t{}); break;
-      case gdcm::PixelFormat::FLOAT32: convert(float{}); break;
-      case gdcm::PixelFormat::FLOAT64: convert(double{}); break;
+      case gdcm::PixelFormat::UINT8:
+        convert(std::uint8_t{});
+        break;
+      case gdcm::PixelFormat::INT8:
+        convert(std::int8_t{});
+        break;
+      case gdcm::PixelFormat::UINT16:
+        convert(std::uint16_t{});
+        break;
+      case gdcm::PixelFormat::INT16:
+        convert(std::int16_t{});
+        break;
+      case gdcm::PixelFormat::UINT32:
+        convert(std::uint32_t{});
+        break;
+      case gdcm::PixelFormat::INT32:
+        convert(std::int32_t{});
+        break;
+      case gdcm::PixelFormat::FLOAT32:
+        convert(float{});
+        break;
+      case gdcm::PixelFormat::FLOAT64:
+        convert(double{});
+        break;
       default:
         throw fail(slices[s].file + ": pixel format " + format.GetScalarTypeAsString() +
                    " is not supported");
@@ -237,9 +252,9 @@ GridField loadDicom(const FieldDesc& desc) {
   field.extentMax = Vec3d(first.columns - 1.0, first.rows - 1.0, double(depth - 1));
   // i runs along a row (the row direction, column spacing), j down the columns, k along the
   // sorted positions (or the frames' normal).
-  const Vec3d kStep = multiFrame ? normal * first.spacing[2]
-                                 : (slices.back().position - slices.front().position) /
-                                       double(slices.size() - 1);
+  const Vec3d kStep =
+      multiFrame ? normal * first.spacing[2]
+                 : (slices.back().position - slices.front().position) / double(slices.size() - 1);
   const Vec3d axes[3] = {first.rowDirection * first.spacing[0],
                          first.columnDirection * first.spacing[1], kStep};
   for (int a = 0; a < 3; ++a)
@@ -248,9 +263,9 @@ GridField loadDicom(const FieldDesc& desc) {
   field.info.frame = WorldFrame::LPS;
   // The values' name and units: the series' description, and Hounsfield units for a rescaled
   // CT (RescaleType names others).
-  field.info.name = fieldInfoFromName(first.seriesDescription.empty() ? first.modality
-                                                                      : first.seriesDescription)
-                        .name;
+  field.info.name =
+      fieldInfoFromName(first.seriesDescription.empty() ? first.modality : first.seriesDescription)
+          .name;
   field.info.units = !first.rescaleType.empty() ? first.rescaleType
                      : first.modality == "CT"   ? "HU"
                                                 : "";

@@ -118,12 +118,15 @@ GridField loadNifti(const FieldDesc& desc) {
   bool finite = std::isfinite(det) && det != 0;
   for (int r = 0; r < 3; ++r) finite &= std::isfinite(worldFromIndex.offset[r]) != 0;
   if (!finite)
-    throw fail(std::string("NIfTI ") + (sform ? "sform" : qform ? "qform" : "pixdim") +
+    throw fail(std::string("NIfTI ") +
+               (sform   ? "sform"
+                : qform ? "qform"
+                        : "pixdim") +
                " is singular or not finite");
 
   // scl_slope = 0 means "no scaling" (the standard); a non-finite one is not a scaling either.
-  const bool scaled = image->scl_slope != 0 && std::isfinite(image->scl_slope) &&
-                      std::isfinite(image->scl_inter);
+  const bool scaled =
+      image->scl_slope != 0 && std::isfinite(image->scl_slope) && std::isfinite(image->scl_inter);
   const double slope = scaled ? image->scl_slope : 1, inter = scaled ? image->scl_inter : 0;
   GridField field;
   field.samples = DenseSamples(int(n[0]), int(n[1]), int(n[2]));

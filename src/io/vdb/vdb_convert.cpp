@@ -67,8 +67,7 @@ bool defaultGrid(const std::string& input, std::string& name) {
     openvdb::io::File file(input);
     file.open(false);
     name = defaultGridName(file);
-    return !name.empty() &&
-           file.readGridMetadata(name)->getGridClass() == openvdb::GRID_LEVEL_SET;
+    return !name.empty() && file.readGridMetadata(name)->getGridClass() == openvdb::GRID_LEVEL_SET;
   } catch (const openvdb::Exception& e) {
     throw InputError(input, "", std::string("cannot read VDB: ") + e.what());
   }

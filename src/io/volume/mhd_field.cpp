@@ -113,7 +113,8 @@ MhdData readMhdHeader(const FieldDesc& desc) {
   }
   for (int axis = 0; axis < 3; ++axis) {
     Vec3d column(direction(0, axis), direction(1, axis), direction(2, axis));
-    if (!(column.length() > 0)) throw fail(matrixKey + ": axis " + std::to_string(axis) + " is zero");
+    if (!(column.length() > 0))
+      throw fail(matrixKey + ": axis " + std::to_string(axis) + " is zero");
     column /= column.length();  // ITK's directions are unit; spacing carries the length
     for (int r = 0; r < 3; ++r) out.worldFromIndex.linear(r, axis) = column[r] * raw.spacing[axis];
   }

@@ -102,8 +102,8 @@ GridField loadVtiField(const FieldDesc& desc) {
   if (std::abs(field.worldFromIndex.linear.det()) < 1e-300) doc.fail("Direction is singular");
   const pugi::xml_node points = image.child("Piece").child("PointData");
   field.info = fieldInfoFromName(
-      vtk_xml::findArray(points, !desc.array.empty() ? desc.array
-                                                     : points.attribute("Scalars").as_string())
+      vtk_xml::findArray(points,
+                         !desc.array.empty() ? desc.array : points.attribute("Scalars").as_string())
           .attribute("Name")
           .as_string());
   return field;

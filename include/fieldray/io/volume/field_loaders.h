@@ -135,7 +135,7 @@ struct MhdData {
   FieldDesc raw;
   bool compressed = false;
   Affine worldFromIndex;
-  bool axisAligned = true;  ///< TransformMatrix is the identity (or absent)
+  bool axisAligned = true;                 ///< TransformMatrix is the identity (or absent)
   WorldFrame frame = WorldFrame::Unknown;  ///< LPS when the header gives an orientation
 };
 MhdData readMhdHeader(const FieldDesc& desc);
