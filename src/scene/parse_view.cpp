@@ -120,14 +120,20 @@ CameraDesc parseCamera(const JsonNode& node) {
     c.projection = p->choice({"perspective", "orthographic"}) == "perspective"
                        ? Projection::Perspective
                        : Projection::Orthographic;
-  if (auto v = obj.get("view")) {
-    // A framing camera from a named direction: eye, target and up follow from the extent.
-    for (const char* key : {"eye", "target"})
-      if (obj.has(key)) v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
-    const std::string view = v->choice(
-        std::vector<std::string>(std::begin(kCameraViewNames), std::end(kCameraViewNames)));
-    for (int i = 0; i < kCameraViewCount; ++i)
-      if (view == kCameraViewNames[i]) c.view = CameraView(i);
+  const auto v = obj.get("view");
+  // A framing camera from a named direction, or from `auto` when a block names neither view
+  // nor eye (`--set camera.zoom=2` on a scene without a camera): eye, target and up follow
+  // from the extent.
+  if (v || (!obj.has("eye") && !obj.has("target"))) {
+    if (v) {
+      for (const char* key : {"eye", "target"})
+        if (obj.has(key))
+          v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
+      const std::string view = v->choice(
+          std::vector<std::string>(std::begin(kCameraViewNames), std::end(kCameraViewNames)));
+      for (int i = 0; i < kCameraViewCount; ++i)
+        if (view == kCameraViewNames[i]) c.view = CameraView(i);
+    }
     if (auto f = obj.get("fov")) c.fovDegrees = f->number(1e-3, 179);
     if (auto z = obj.get("zoom")) c.zoom = z->number(1e-3, 1e3);
     if (auto f = obj.get("frame")) c.frameExtent = f->choice({"data", "extent"}) == "extent";

@@ -144,6 +144,19 @@ TEST(SceneParse, ADescriptionEditedAfterParseIsCheckedAsTheParserChecksIt) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
 }
 
+TEST(SceneParse, ACameraBlockWithoutEyeOrViewIsAFramingCamera) {
+  // `--set camera.zoom=2` on a scene without a camera block made {"camera": {"zoom": 2}}, and
+  // parsing said "missing required key eye" where `--zoom 2` worked.
+  json s = minimal();
+  applyOverride(s, "camera.zoom=2");
+  const SceneDesc d = parseScene(s, "s.json");
+  EXPECT_FALSE(d.camera.given);
+  EXPECT_EQ(d.camera.view, CameraView::Auto);
+  EXPECT_EQ(d.camera.zoom, 2);
+  s["camera"] = {{"target", {0, 0, 0}}};  // a target without an eye is still an error
+  expectError(s, "camera");
+}
+
 TEST(SceneParse, ErrorsNameTheJsonPath) {
   json s = minimal();
   s["model"] = {{"tau", -1}};
