@@ -127,8 +127,7 @@ CameraDesc parseCamera(const JsonNode& node) {
   if (v || (!obj.has("eye") && !obj.has("target"))) {
     if (v) {
       for (const char* key : {"eye", "target"})
-        if (obj.has(key))
-          v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
+        if (obj.has(key)) v->fail(std::string("give either \"view\" or \"") + key + "\", not both");
       const std::string view = v->choice(
           std::vector<std::string>(std::begin(kCameraViewNames), std::end(kCameraViewNames)));
       for (int i = 0; i < kCameraViewCount; ++i)
