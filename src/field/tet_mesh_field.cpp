@@ -47,8 +47,10 @@ std::vector<Face> sortedFaces(const TetMesh& mesh) {
 /// Drops the tets that repeat another's four nodes, and of the tets that share a face more
 /// than two ways (overlapping tets, which a real ElmerSolver mesh has) keeps the first on
 /// each side of the face; counts both into mesh.repairs. Repeats until every face is shared
-/// by at most two tets (dropping one overlap never makes another).
-void dropOverlappingTets(TetMesh& mesh, const std::string& file, const std::string& jsonPath) {
+/// by at most two tets (dropping one overlap never makes another). Returns the sorted faces of
+/// the tets kept, which the adjacency is built from.
+std::vector<Face> dropOverlappingTets(TetMesh& mesh, const std::string& file,
+                                      const std::string& jsonPath) {
   std::size_t duplicates = 0, overlapping = 0, overShared = 0;
   {
     std::vector<std::pair<std::array<std::int32_t, 4>, std::uint32_t>> sorted;
@@ -69,8 +71,9 @@ void dropOverlappingTets(TetMesh& mesh, const std::string& file, const std::stri
       mesh.tets.resize(kept);
     }
   }
+  std::vector<Face> faces;
   for (int pass = 0;; ++pass) {
-    const std::vector<Face> faces = sortedFaces(mesh);
+    faces = sortedFaces(mesh);
     std::vector<bool> drop(mesh.tets.size(), false);
     bool any = false;
     for (std::size_t i = 0; i < faces.size();) {
@@ -114,20 +117,20 @@ void dropOverlappingTets(TetMesh& mesh, const std::string& file, const std::stri
   if (overlapping)
     mesh.repairs.push_back(std::to_string(overShared) + " faces shared by more than two tets: " +
                            std::to_string(overlapping) + " overlapping tets dropped");
+  return faces;
 }
 
 }  // namespace
 
 TetMeshField TetMeshField::fromMesh(TetMesh mesh, const std::string& file,
                                     const std::string& jsonPath) {
-  dropOverlappingTets(mesh, file, jsonPath);
+  const std::vector<Face> faces = dropOverlappingTets(mesh, file, jsonPath);
   TetMeshField f;
   const std::size_t n = mesh.tets.size();
   f.tets.resize(n);
   // Face adjacency from the sorted faces (at most two tets a face now).
   for (auto& tet : f.tets)
     for (int i = 0; i < 4; ++i) tet.neighbor[i] = tet.neighborFace[i] = -1;
-  const std::vector<Face> faces = sortedFaces(mesh);
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i + 1;
     while (j < faces.size() && faces[j].key == faces[i].key) ++j;

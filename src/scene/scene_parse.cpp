@@ -333,10 +333,9 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
   }
   if (auto fr = obj.get("frame")) {
     // The frame the data's world is in, when the file does not say or says wrong.
-    const std::string name = fr->choice({"y-up", "z-up", "depth-down", "LPS", "RAS"});
-    for (WorldFrame w : {WorldFrame::Unknown, WorldFrame::ZUp, WorldFrame::DepthDown,
-                         WorldFrame::LPS, WorldFrame::RAS})
-      if (name == worldFrameName(w)) f.frame = w;
+    std::vector<std::string> names;
+    for (WorldFrame w : kWorldFrames) names.push_back(worldFrameName(w));
+    f.frame = worldFrameNamed(fr->choice(names));
   }
   f.range = parseRange(obj);
   if (auto t = obj.get("transfer")) {

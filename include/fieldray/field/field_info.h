@@ -5,6 +5,7 @@
 // metadata name it.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace fieldray {
@@ -33,6 +34,18 @@ inline const char* worldFrameName(WorldFrame frame) {
       break;
   }
   return "y-up";
+}
+
+/// Every frame, in the order the scene's `field.frame` lists them.
+inline constexpr WorldFrame kWorldFrames[] = {WorldFrame::Unknown, WorldFrame::ZUp,
+                                              WorldFrame::DepthDown, WorldFrame::LPS,
+                                              WorldFrame::RAS};
+
+/// The frame worldFrameName gives `name`, or none.
+inline std::optional<WorldFrame> worldFrameNamed(const std::string& name) {
+  for (WorldFrame f : kWorldFrames)
+    if (name == worldFrameName(f)) return f;
+  return std::nullopt;
 }
 
 inline bool isAnatomical(WorldFrame frame) {

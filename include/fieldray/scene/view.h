@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fieldray/color/color_map.h"
 #include "fieldray/scene/scene_data.h"
 #include "fieldray/trace/render_inputs.h"
 
@@ -40,7 +41,7 @@ void visibleBox(const View& view, Vec3d& lo, Vec3d& hi, const OpacityFn& opacity
 inline constexpr int kVisibilityLookSize = 64;
 /// What framing counts as visible: a pixel whose A reaches this share of the look's largest A
 /// (the visibility looks and the silhouette previews alike).
-inline constexpr double kVisibleShare = 0.05;
+inline constexpr double kVisibleShare = kShownShare;  // color/color_map.h: one share
 std::array<View, 3> visibilityLooks(const View& view, const Vec3d& lo, const Vec3d& hi);
 /// `A`: each look's opacity, row-major, one value per pixel of the look.
 void boxFromLooks(const std::array<View, 3>& looks, const std::array<std::vector<float>, 3>& A,

@@ -58,8 +58,7 @@ void checkIndexRange(const openvdb::GridBase& base, const std::string& file,
 /// `file_base_resolution` metadata Mantaflow writes), else y-up (OpenVDB's and Houdini's).
 WorldFrame frameOfVdb(openvdb::io::File& file, const openvdb::GridBase& grid) {
   if (const auto recorded = grid.getMetadata<openvdb::StringMetadata>("fieldray:frame"))
-    for (WorldFrame f : {WorldFrame::LPS, WorldFrame::RAS, WorldFrame::ZUp, WorldFrame::DepthDown})
-      if (recorded->value() == worldFrameName(f)) return f;
+    if (const auto frame = worldFrameNamed(recorded->value())) return *frame;
   for (auto it = file.beginName(); it != file.endName(); ++it) {
     const std::string name = *it;
     if (name == "flags" || name.rfind("phi_", 0) == 0) return WorldFrame::ZUp;
