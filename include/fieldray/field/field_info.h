@@ -37,9 +37,8 @@ inline const char* worldFrameName(WorldFrame frame) {
 }
 
 /// Every frame, in the order the scene's `field.frame` lists them.
-inline constexpr WorldFrame kWorldFrames[] = {WorldFrame::Unknown, WorldFrame::ZUp,
-                                              WorldFrame::DepthDown, WorldFrame::LPS,
-                                              WorldFrame::RAS};
+inline constexpr WorldFrame kWorldFrames[] = {
+    WorldFrame::Unknown, WorldFrame::ZUp, WorldFrame::DepthDown, WorldFrame::LPS, WorldFrame::RAS};
 
 /// The frame worldFrameName gives `name`, or none.
 inline std::optional<WorldFrame> worldFrameNamed(const std::string& name) {
