@@ -49,10 +49,22 @@ ChannelDesc autoHue(const PropertyImage& image, bool diverging, std::optional<do
     const double half = std::max(std::abs(lo - *zero), std::abs(hi - *zero));
     lo = *zero - half, hi = *zero + half;
   }
+  bool logScale = !diverging && hi > lo && lo > 0 && hi / lo >= 1000;
+  if (logScale) {
+    // Decades of peak values: the covered pixels' 1st percentile is a ray grazing the edge
+    // (smoke's 5.6e-6 against a peak of 0.8), and a log scale from there spends most of the
+    // map on what no pixel shows, so the plume came out one colour. The scale starts at what
+    // the shown pixels reach instead; the faint fringe below it takes the map's start, which
+    // is a colour (kSequentialStart), and its value channel keeps it faint.
+    std::vector<float> shown = shownValues(image.M, image);
+    const double shownLo = selectedPercentile(shown, 1);
+    if (shownLo > lo && shownLo < hi) lo = shownLo;
+    logScale = hi / lo >= 10;  // under a decade a linear scale shows more
+  }
   ChannelDesc ch = hi > lo ? propertyChannel(Property::M, lo, hi)
                            // A flat peak (a uniform fog) sits at the map's middle: no variation.
                            : propertyChannel(Property::M, lo - 1, lo + 1);
-  ch.logScale = !diverging && hi > lo && lo > 0 && hi / lo >= 1000;
+  ch.logScale = logScale;
   if (!diverging) ch.to = {kSequentialStart, 1};
   return ch;
 }

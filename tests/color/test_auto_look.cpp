@@ -155,6 +155,29 @@ TEST(AutoLook, PeaksOverDecadesGetALogHueAndAFlatPeakTheMapsMiddle) {
   EXPECT_NEAR(rgb[3 * 50 + 0], v * middle[0], 1e-3);
 }
 
+TEST(AutoLook, ALogHueStartsWhereTheShownPixelsDo) {
+  // Smoke's shape: a faint fringe (A far under 5 % of the top) with peaks down to 1e-6
+  // around shown pixels whose peaks span 0.03 … 0.8. The log hue starts at the shown ones'
+  // 1st percentile, not the fringe's, so the plume's decades fill the map.
+  PropertyImage p(200, 1);
+  for (int k = 0; k < 200; ++k) {
+    const bool shown = k >= 100;
+    p.M[k] = float(shown ? 0.03 * std::pow(0.8 / 0.03, (k - 100) / 99.0)
+                         : std::pow(10.0, -6 + 4 * k / 99.0));
+    p.I[k] = p.A[k] = shown ? 0.5f : 0.001f;
+    p.C[k] = 1, p.D[k] = 1;
+  }
+  const ColorDesc c = resolveLook(color("auto"), p, oneSigned());
+  EXPECT_TRUE(c.hue.logScale);
+  EXPECT_NEAR(c.hue.range.lo, p.M[101], 1e-7);  // the 1st percentile of the 100 shown: k = 1
+  EXPECT_NEAR(c.hue.range.hi, p.M[197], 1e-7);  // the 99th of all 200 covered
+  // Shown peaks within a decade: a linear hue over them.
+  for (int k = 100; k < 200; ++k) p.M[k] = float(0.3 + 0.5 * (k - 100) / 99.0);
+  const ColorDesc linear = resolveLook(color("auto"), p, oneSigned());
+  EXPECT_FALSE(linear.hue.logScale);
+  EXPECT_NEAR(linear.hue.range.lo, p.M[101], 1e-7);
+}
+
 TEST(AutoLook, ASignedFieldIsCentredAtZero) {
   // Both signs (raw −3 … 5, so a raw 0 is M = 3/8): the diverging map's neutral is at 0, the
   // range symmetric about it.
