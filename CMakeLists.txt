@@ -260,7 +260,7 @@ endif()
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++; not the deprecated C++ bindings
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_executable(fieldray-mpi src/mpi/main_mpi.cpp)
+  add_executable(fieldray-mpi src/mpi/main_mpi.cpp src/mpi/whole_field.cpp)
   target_link_libraries(fieldray-mpi PRIVATE fieldray_core MPI::MPI_CXX CLI11::CLI11)
   set_target_properties(fieldray-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   fieldray_target_options(fieldray-mpi)

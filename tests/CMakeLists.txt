@@ -159,6 +159,22 @@ if(TARGET fieldray-mpi)
         ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")
     endforeach()
   endforeach()
+  # Fields written by the test: the ranks agree on the substitutes for NaN and ±inf and on
+  # field.value auto (mpi/whole_field.h), where each slab alone would choose differently.
+  if(Python3_Interpreter_FOUND)
+    foreach(case inf nan-half minus-inf signed)
+      foreach(np 2 3)
+        add_test(NAME MPI.written-${case}.np${np}
+          COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
+                  -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=${np}
+                  -DPYTHON=${Python3_EXECUTABLE} -DWRITER=${CMAKE_CURRENT_SOURCE_DIR}/mpi/write_nonfinite.py
+                  -DCASE=${case} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/written-${case}.np${np}
+                  -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_written_check.cmake)
+        set_tests_properties(MPI.written-${case}.np${np} PROPERTIES TIMEOUT 300
+          ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")
+      endforeach()
+    endforeach()
+  endif()
   add_test(NAME MPI.ErrorsStopEveryRank
     COMMAND ${CMAKE_COMMAND} -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
             -DSCENE=${PROJECT_SOURCE_DIR}/scenes/two-charges.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi

@@ -31,80 +31,14 @@
 #include "fieldray/trace/render.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/memory_budget.h"
+#include "stages.h"
+#include "whole_field.h"
 
 namespace fieldray::mpi {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-/// MPI_Init … MPI_Finalize (funneled: only the main thread calls MPI; TBB's threads trace).
-class MpiSession {
- public:
-  MpiSession(int& argc, char**& argv) {
-    int provided = 0;
-    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  }
-  ~MpiSession() { MPI_Finalize(); }
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-
- private:
-  int rank_ = 0, size_ = 1;
-};
-
-/// Runs one stage on every rank, then agrees: the job goes on only if every rank succeeded;
-/// otherwise rank 0 prints the first failing rank's message and every rank gets the status.
-class Stages {
- public:
-  explicit Stages(const MpiSession& mpi) : mpi_(mpi) {}
-  template <class Fn>
-  int run(Fn&& fn) {
-    int status = 0;
-    std::string message;
-    try {
-      fn();
-    } catch (const InputError& e) {
-      status = 2, message = e.what();
-    } catch (const std::bad_alloc&) {
-      status = 2, message = "out of memory on rank " + std::to_string(mpi_.rank()) +
-                            " (a smaller image, or more ranks for the data)";
-    } catch (const std::exception& e) {
-      status = 1, message = std::string("internal: ") + e.what();
-    }
-    int worst = 0;
-    MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    if (worst == 0) return 0;
-    // The first failing rank's message reaches rank 0.
-    const int mine = status ? mpi_.rank() : mpi_.size();
-    int first = 0;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-    if (first != 0 && mpi_.rank() == first) {
-      const int length = int(message.size());
-      MPI_Send(&length, 1, MPI_INT, 0, 1, MPI_COMM_WORLD);
-      MPI_Send(message.data(), length, MPI_CHAR, 0, 2, MPI_COMM_WORLD);
-    }
-    if (mpi_.rank() == 0) {
-      if (first != 0) {
-        int length = 0;
-        MPI_Recv(&length, 1, MPI_INT, first, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        message.resize(std::size_t(length));
-        MPI_Recv(message.data(), length, MPI_CHAR, first, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      }
-      std::fprintf(stderr, "fieldray: error: %s%s\n",
-                   first != 0 ? ("rank " + std::to_string(first) + ": ").c_str() : "",
-                   message.c_str());
-    }
-    return worst;
-  }
-
- private:
-  const MpiSession& mpi_;
-};
 
 /// FNV-1a, 64 bits: a hash that is the same on every rank and build.
 std::uint64_t fnv1a(const std::string& bytes) {
@@ -270,7 +204,11 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
       }
       if (const auto planes = decomposeRawField(samples, mpi.size())) {
         const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
-        part = buildSceneData(desc, Field(loadRawFieldSlices(samples.field, k0, k1)), attributes());
+        part = buildSceneData(
+            desc,
+            Field(loadSlab(stages, samples.field,
+                           [&](const FieldDesc& d) { return loadRawFieldSlices(d, k0, k1); })),
+            attributes());
         decomposition = *planes;
       } else if (const auto topology =
                      desc.field.type == FieldDesc::Type::Vdb && !desc.field.denseVdb
@@ -279,19 +217,25 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
         // A sparse VDB: planes from its topology, then a clipped read of the slab and ghost.
         decomposition = decomposeSparseVdb(desc, *topology, mpi.size());
         const VdbClip clip = vdbSlabClip(desc, *topology, decomposition, mpi.rank());
-        part = buildSceneData(desc, Field(loadSparseVdbField(desc.field, &clip)), attributes());
+        part = buildSceneData(
+            desc,
+            Field(loadSlab(stages, desc.field,
+                           [&](const FieldDesc& d) { return loadSparseVdbField(d, &clip); })),
+            attributes());
       } else if (desc.field.type == FieldDesc::Type::Segy) {
         // SEG-Y: the headers give the cube; only the slab's traces (or samples) are read.
         std::optional<LatticeSlab> slab;
-        GridField grid = loadSegyField(
-            desc.field,
-            [&](const Affine& worldFromIndex, const int dims[3]) -> std::optional<LatticeWindow> {
-              slab =
-                  latticeSlab(desc, worldFromIndex, dims, Vec3d(0, 0, 0),
-                              Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1), mpi.size(), mpi.rank());
-              if (!slab) return std::nullopt;
-              return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
-            });
+        GridField grid = loadSlab(stages, desc.field, [&](const FieldDesc& d) {
+          return loadSegyField(
+              d,
+              [&](const Affine& worldFromIndex, const int dims[3]) -> std::optional<LatticeWindow> {
+                slab = latticeSlab(desc, worldFromIndex, dims, Vec3d(0, 0, 0),
+                                   Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1), mpi.size(),
+                                   mpi.rank());
+                if (!slab) return std::nullopt;
+                return LatticeWindow{slab->decomposition.axis, slab->k0, slab->k1};
+              });
+        });
         part = buildSceneData(desc, Field(std::move(grid)), attributes());
         decomposition = slab ? slab->decomposition : decompose(*part, mpi.size());
       } else {

@@ -134,6 +134,7 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
   if (const auto* sparse = std::get_if<SparseGridField>(&data->field)) data->info = sparse->info;
   if (const auto* mesh = std::get_if<TetMeshField>(&data->field)) {
     data->info = fieldInfoFromName(mesh->mesh.arrayName);
+    if (mesh->mesh.magnitude) markMagnitude(data->info);
     for (const std::string& repair : mesh->mesh.repairs)
       data->warnings.push_back(desc.field.file + ": " + desc.field.path +
                                ".file: the mesh is flawed; rendered without its flaws: " + repair);

@@ -255,12 +255,6 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
   if (type == "segy") {
     f.type = FieldDesc::Type::Segy;
     f.file = resolvePath(folder, obj.require("file").string());
-    if (auto v = obj.get("value")) {
-      const std::string value = v->choice({"raw", "abs", "envelope"});
-      f.segyValue = value == "abs"        ? FieldDesc::SegyValue::Abs
-                    : value == "envelope" ? FieldDesc::SegyValue::Envelope
-                                          : FieldDesc::SegyValue::Raw;
-    }
     if (auto s = obj.get("spacing")) {
       f.spacing = s->vec3();
       f.spacingGiven = true;
@@ -330,6 +324,16 @@ FieldDesc parseField(const JsonNode& node, const std::string& folder,
       for (int a = 0; a < 3; ++a)
         if (!(f.boxMax[a] > f.boxMin[a])) box->fail("box max must exceed min on every axis");
     }
+  }
+  if (auto v = f.type == FieldDesc::Type::Charges ? std::nullopt : obj.get("value")) {
+    // What of the values is ρ's: a file's field only (the charges' potential is analytic).
+    std::vector<std::string> choices = {"raw", "abs", "auto"};
+    if (f.type == FieldDesc::Type::Segy) choices.push_back("envelope");
+    const std::string value = v->choice(choices);
+    f.value = value == "abs"        ? FieldDesc::Value::Abs
+              : value == "envelope" ? FieldDesc::Value::Envelope
+              : value == "auto"     ? FieldDesc::Value::Auto
+                                    : FieldDesc::Value::Raw;
   }
   if (auto fr = obj.get("frame")) {
     // The frame the data's world is in, when the file does not say or says wrong.

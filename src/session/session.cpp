@@ -77,10 +77,11 @@ json Session::quickLookScene(const std::string& dataFile) {
   // Absolute, so that a saved scene (--save-scene, the viewer's export) renders from anywhere.
   const std::string absolute = std::filesystem::absolute(dataFile, ec).lexically_normal().string();
   json field = {{"type", "auto"}, {"file", ec ? dataFile : absolute}};
-  // A seismic cube is seen by its reflection strength, as interpreters look at it: the peak
-  // of a signed amplitude is biased towards whichever sign is larger.
+  // A signed amplitude is seen by its strength, as interpreters look at it: the peak of the
+  // raw values is biased towards whichever sign is larger. A seismic cube by its envelope,
+  // anything else by its magnitude when it is one (signedAmplitude: not a CT's HU).
   const auto format = formatOfFile(dataFile);
-  if (format && format->format == DataFormat::Segy) field["value"] = "envelope";
+  field["value"] = format && format->format == DataFormat::Segy ? "envelope" : "auto";
   json scene = {{"description", "quick look at " + dataFile + " (fieldray render FILE)"},
                 {"field", field},
                 {"camera", {{"view", "auto"}}},

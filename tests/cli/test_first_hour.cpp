@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fieldray/field/field_info.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/util/plugin_module.h"
@@ -141,6 +142,60 @@ TEST(QuickLook, ALevelSetShowsItsSurface) {
                         dir.file("f.png") + " --save-scene " + dir.file("f.json")),
             0);
   EXPECT_FALSE(nlohmann::json::parse(test::readText(dir.file("f.json"))).contains("mode"));
+}
+
+TEST(QuickLook, ASignedAmplitudeIsSeenByItsMagnitude) {
+  // A dipole: +1 lobe at i = 4, −1 lobe at i = 16. The peak of the raw values shows only the
+  // positive lobe; the quick look renders |v| (field.value auto), so both lobes peak at 1.
+  TempDir dir;
+  const auto lobe = [](int i, int j, int k, int c) {
+    return std::exp(-((i - c) * (i - c) + (j - 5.0) * (j - 5.0) + (k - 5.0) * (k - 5.0)) / 4);
+  };
+  writeVtkGrid(dir.file("dipole.vtk"), 21, 11, 11,
+               [&](int i, int j, int k) { return lobe(i, j, k, 4) - lobe(i, j, k, 16); });
+  ASSERT_EQ(runFieldray("render " + dir.file("dipole.vtk") + " -q --size 84x44 --view front -o " +
+                        dir.file("d.exr") + " --save-scene " + dir.file("d.json")),
+            0);
+  ImageMetadata meta;
+  const PropertyImage img = readPropertyImage(dir.file("d.exr"), meta);
+  EXPECT_EQ(test::metadataValue(meta, "fieldray:field_name"), "|v|");
+  float left = 0, right = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      float& side = x < img.width / 2 ? left : right;
+      side = std::max(side, img.M[std::size_t(y) * img.width + x]);
+    }
+  EXPECT_NEAR(left, right, 0.02) << "both lobes peak alike";
+  EXPECT_GT(left, 0.9);
+  const nlohmann::json saved = nlohmann::json::parse(test::readText(dir.file("d.json")));
+  EXPECT_EQ(saved["field"]["value"], "auto");
+  EXPECT_GE(saved["field"]["range"][0].get<double>(), 0) << "the range of |v|";
+  // Hounsfield units are an offset scale (air −1000), not an amplitude; nor are a few small
+  // negatives beside large positives: the raw values.
+  FieldInfo hu;
+  hu.units = "HU";
+  EXPECT_FALSE(signedAmplitude(-1000, 3000, hu));
+  EXPECT_FALSE(signedAmplitude(-3, 1500, FieldInfo{}));
+  EXPECT_TRUE(signedAmplitude(-0.5, 1, FieldInfo{}));
+  EXPECT_FALSE(signedAmplitude(0, 1, FieldInfo{}));
+  // Given, field.value wins: raw shows the positive lobe only; abs on a positive field is it.
+  ASSERT_EQ(runFieldray("render " + dir.file("dipole.vtk") + " -q --size 84x44 --view front -o " +
+                        dir.file("raw.exr") + " --set field.value=raw"),
+            0);
+  const PropertyImage raw = readPropertyImage(dir.file("raw.exr"), meta);
+  float rawLeft = 0, rawRight = 0;
+  for (int y = 0; y < raw.height; ++y)
+    for (int x = 0; x < raw.width; ++x) {
+      float& side = x < raw.width / 2 ? rawLeft : rawRight;
+      side = std::max(side, raw.M[std::size_t(y) * raw.width + x]);
+    }
+  EXPECT_GT(std::abs(rawLeft - rawRight), 0.4);
+  std::string err;
+  EXPECT_EQ(runFieldray("render " + dir.file("dipole.vtk") + " -q -o " + dir.file("e.png") +
+                            " --set field.value=envelope",
+                        &err),
+            2);
+  EXPECT_NE(err.find("field.value"), std::string::npos) << err;
 }
 
 TEST(QuickLook, SaveSceneNeverOverwritesTheInputAndWritesThroughLinks) {

@@ -328,7 +328,7 @@ TEST(Segy, WrittenCubeMatchesRawWithAxesCrosslineInlineSample) {
   d.file = dir.file("c.sgy");
   const GridField segy = loadSegyField(d);
   expectSameSamples(segy, loadRawField(rawDesc(dir.file("c.raw"), 3, 4, 6)));
-  d.segyValue = FieldDesc::SegyValue::Abs;
+  d.value = FieldDesc::Value::Abs;
   const GridField abs = loadSegyField(d);
   for (std::size_t i = 0; i < abs.samples.size(); ++i)
     ASSERT_EQ(abs.samples.data()[i], std::abs(segy.samples.data()[i]));
@@ -420,7 +420,7 @@ TEST(Segy, EnvelopeOfACosineIsItsAmplitude) {
     writeSegy(dir.file("e.sgy"), 3, 2, n, value);
     FieldDesc d;
     d.file = dir.file("e.sgy");
-    d.segyValue = FieldDesc::SegyValue::Envelope;
+    d.value = FieldDesc::Value::Envelope;
     const GridField e = loadSegyField(d);
     for (int il = 0; il < 3; ++il)
       for (int xl = 0; xl < 2; ++xl)

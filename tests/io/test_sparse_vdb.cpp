@@ -179,6 +179,34 @@ TEST(SparseVdb, MemoryFollowsTheActiveVoxelsNotTheBox) {
   EXPECT_LT(large, 1e-3 * 4 * std::pow(2049.0, 3));
 }
 
+TEST(SparseVdb, FieldValueAbsTakesTheMagnitudeOfActiveValuesAndTheBackground) {
+  TempDir dir;
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(-0.25f);
+  grid->setName("velocity_x");
+  grid->tree().setValue(openvdb::Coord(0, 0, 0), -2.0f);
+  grid->tree().setValue(openvdb::Coord(9, 3, 1), 1.0f);
+  grid->tree().setValue(openvdb::Coord(4, 4, 4), -std::numeric_limits<float>::infinity());
+  FieldDesc desc;
+  desc.file = writeGrid(dir, "v.vdb", grid);
+  desc.value = FieldDesc::Value::Abs;
+  const SparseGridField sparse = loadSparseVdbField(desc);
+  // −inf is the finite min (−2) before the magnitude: |−2| = 2.
+  EXPECT_EQ(sparse.valueRange.lo, 1);
+  EXPECT_EQ(sparse.valueRange.hi, 2);
+  EXPECT_EQ(sparse.samples.background(), 0.25f);
+  EXPECT_EQ(sparse.info.name, "|velocity_x|");
+  EXPECT_EQ(sparse.info.nonFinite, 1u);
+  const GridField dense = loadVdbField(desc);
+  EXPECT_EQ(dense.valueRange.lo, 1);
+  EXPECT_EQ(dense.info.name, "|velocity_x|");
+  // Raw: the values as they are; auto: −2 … 1 is a signed amplitude, so its magnitude.
+  desc.value = FieldDesc::Value::Raw;
+  EXPECT_EQ(loadSparseVdbField(desc).valueRange.lo, -2);
+  desc.value = FieldDesc::Value::Auto;
+  EXPECT_EQ(loadSparseVdbField(desc).valueRange.lo, 1);
+}
+
 TEST(SparseVdb, TruncatedAndDamagedFilesExitTwo) {
   TempDir dir;
   const std::string whole = writeGrid(dir, "blobs.vdb", blobGrid());

@@ -5,6 +5,8 @@
 // metadata name it.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -53,9 +55,23 @@ inline bool isAnatomical(WorldFrame frame) {
 
 struct FieldInfo {
   WorldFrame frame = WorldFrame::Unknown;
-  std::string name;   ///< the grid's or array's name, or the file's label ("" when none)
-  std::string units;  ///< of the values, where the file gives them ("HU", "psi")
+  std::string name;             ///< the grid's or array's name, or the file's label ("" when none)
+  std::string units;            ///< of the values, where the file gives them ("HU", "psi")
+  bool magnitude = false;       ///< the values are |raw| (field.value abs, or auto on an amplitude)
+  std::uint64_t nonFinite = 0;  ///< samples read as NaN or ±inf (replaced by finite extremes)
+  /// The finite min and max of the values as read, before field.value (lo > hi: none).
+  double finiteLo = 1, finiteHi = 0;
 };
+
+/// Whether values over [lo, hi] are a signed amplitude, whose two signs mean the same thing
+/// (seismic, a potential, a velocity component), so that a quick look shows the magnitude:
+/// both signs, the smaller side at least a tenth of the larger. Not an offset scale, whose
+/// negatives are just low (Hounsfield units: air is −1000, attenuation is never negative),
+/// nor a scan's few negative interpolation overshoots.
+inline bool signedAmplitude(double lo, double hi, const FieldInfo& info) {
+  if (!(lo < 0 && hi > 0) || info.units == "HU") return false;
+  return std::min(-lo, hi) >= 0.1 * std::max(-lo, hi);
+}
 
 /// A name as solvers write it, its units in trailing brackets ("Equivalent (von-Mises) Stress
 /// (psi)", "pressure [Pa]"): the name before them, the units inside. Control characters are

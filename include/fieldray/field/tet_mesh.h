@@ -44,6 +44,7 @@ struct TetMesh {
   std::vector<std::array<std::int32_t, 4>> tets;  ///< positively oriented (VTK's convention)
   std::string arrayName;
   bool arrayWasPerCell = false;
+  bool magnitude = false;  ///< values are |v| of the array's (field.value)
   std::vector<std::string> notes;  ///< what the conversion did, for `fieldray info`
   /// Flaws of the file that were repaired (inverted, degenerate, duplicate or overlapping
   /// tets), each with its count: a warning at every load, and listed by `fieldray info`.

@@ -23,17 +23,26 @@ struct PointCharge {
 
 struct FieldDesc {
   enum class Type { Vdb, Raw, Charges, Nrrd, Vtk, Vti, Segy, Mhd, Nifti, Dicom, Mesh };
-  enum class SegyValue { Raw, Abs, Envelope };
+  /// What of the raw values becomes ρ: the values, their magnitude, a seismic trace's
+  /// envelope (segy only), or the magnitude when the field is a signed amplitude
+  /// (signedAmplitude, field_info.h) and the values otherwise: a quick look's choice.
+  enum class Value { Raw, Abs, Envelope, Auto };
   Type type = Type::Charges;
-  std::string path = "field";            ///< JSON path of the block, for errors
-  std::string file;                      ///< resolved against the scene's folder (vdb, raw)
-  std::string grid;                      ///< vdb: grid name; empty = first float grid
-  std::string array;                     ///< vtk, vti, mesh: array name; empty = the first
-  std::string series;                    ///< dicom: SeriesInstanceUID or series number
-  SegyValue segyValue = SegyValue::Raw;  ///< segy: amplitude → density
-  bool denseVdb = false;                 ///< vdb: `"storage": "dense"` (default: leaves in place)
+  std::string path = "field";  ///< JSON path of the block, for errors
+  std::string file;            ///< resolved against the scene's folder (vdb, raw)
+  std::string grid;            ///< vdb: grid name; empty = first float grid
+  std::string array;           ///< vtk, vti, mesh: array name; empty = the first
+  std::string series;          ///< dicom: SeriesInstanceUID or series number
+  Value value = Value::Raw;    ///< `field.value`: raw values → ρ's values
+  bool denseVdb = false;       ///< vdb: `"storage": "dense"` (default: leaves in place)
   std::optional<ValueRange> range;
   std::optional<WorldFrame> frame;  ///< `field.frame`: overrides the frame the file states
+  /// A slab of the field (fieldray-mpi): holding no finite sample is not an error, and Auto
+  /// reads as Raw: the ranks decide both for the whole field (mpi/finite_agreement).
+  bool slab = false;
+  /// What NaN and −inf (lo) and +inf (hi) become: the whole field's finite extremes, where a
+  /// slab's own are not (fieldray-mpi). None: the loaded samples' own.
+  std::optional<ValueRange> nonFiniteAs;
   /// Knots (v, ρ) of a piecewise-linear transfer function; replaces the range when given.
   std::vector<std::pair<double, double>> transfer;
   // raw

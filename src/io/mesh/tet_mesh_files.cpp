@@ -1,6 +1,10 @@
 #include "fieldray/io/mesh/tet_mesh_files.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "fieldray/io/formats.h"
+#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -21,8 +25,14 @@ TetMesh loadTetMesh(const std::string& file, const std::string& array,
 }
 
 TetMeshField loadMeshField(const FieldDesc& desc) {
-  return TetMeshField::fromMesh(loadTetMesh(desc.file, desc.array, desc.path + ".file"), desc.file,
-                                desc.path);
+  TetMesh mesh = loadTetMesh(desc.file, desc.array, desc.path + ".file");
+  // field.value: the magnitude at the nodes, interpolated linearly in each tet as the values are.
+  const auto [lo, hi] = std::minmax_element(mesh.values.begin(), mesh.values.end());
+  if (lo != mesh.values.end() && magnitudeOf(desc, *lo, *hi, fieldInfoFromName(mesh.arrayName))) {
+    for (double& v : mesh.values) v = std::abs(v);
+    mesh.magnitude = true;
+  }
+  return TetMeshField::fromMesh(std::move(mesh), desc.file, desc.path);
 }
 
 }  // namespace fieldray

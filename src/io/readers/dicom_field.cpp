@@ -248,7 +248,6 @@ GridField loadDicom(const FieldDesc& desc) {
                    " is not supported");
     }
   }
-  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(first.columns - 1.0, first.rows - 1.0, double(depth - 1));
   // i runs along a row (the row direction, column spacing), j down the columns, k along the
   // sorted positions (or the frames' normal).
@@ -269,6 +268,7 @@ GridField loadDicom(const FieldDesc& desc) {
   field.info.units = !first.rescaleType.empty() ? first.rescaleType
                      : first.modality == "CT"   ? "HU"
                                                 : "";
+  normalizeGridSamples(field, desc);  // after the name and units: field.value auto reads them
   return field;
 }
 

@@ -134,12 +134,12 @@ GridField loadNifti(const FieldDesc& desc) {
   const std::size_t total = field.samples.size();
   for (std::size_t i = 0; i < total; ++i)
     out[i] = float(voxelValue(image->data, image->datatype, i) * slope + inter);
-  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(double(n[0] - 1), double(n[1] - 1), double(n[2] - 1));
   field.worldFromIndex = worldFromIndex;
   // Every NIfTI space code (scanner, aligned, Talairach, MNI, template) is RAS+; pixdim alone
   // states no orientation.
   field.info.frame = sform || qform ? WorldFrame::RAS : WorldFrame::Unknown;
+  normalizeGridSamples(field, desc);  // after the name and units: field.value auto reads them
   return field;
 }
 

@@ -154,7 +154,6 @@ GridField loadNrrd(const FieldDesc& desc) {
   float* out = field.samples.data();
   const std::size_t n = field.samples.size();
   for (std::size_t i = 0; i < n; ++i) out[i] = float(nrrdDLookup[nrrd->type](nrrd->data, i));
-  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(nx - 1, ny - 1, nz - 1);
 
   // `content` names the field, `sample units` its values' units.
@@ -191,6 +190,7 @@ GridField loadNrrd(const FieldDesc& desc) {
     }
     field.worldFromIndex = Affine::scaleTranslate(spacing, Vec3d(0, 0, 0));
   }
+  normalizeGridSamples(field, desc);  // after the name and units: field.value auto reads them
   return field;
 }
 

@@ -282,7 +282,7 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
   std::vector<char> raw(static_cast<std::size_t>(bsize));
   std::vector<float> trace(static_cast<std::size_t>(samples));
   std::optional<TraceEnvelope> envelope;
-  if (desc.segyValue == FieldDesc::SegyValue::Envelope) envelope.emplace(samples);
+  if (desc.value == FieldDesc::Value::Envelope) envelope.emplace(samples);
   for (int t = 0; t < traces; ++t) {
     const int il = sorting == SEGY_INLINE_SORTING ? t / crosslines : t % inlines;
     const int xl = sorting == SEGY_INLINE_SORTING ? t % crosslines : t / inlines;
@@ -290,22 +290,17 @@ GridField loadSegy(const FieldDesc& desc, const LatticeWindowFn& window) {
     if (segy_readtrace(fpRaw, t, raw.data(), trace0, bsize) != SEGY_OK)
       throw fail("cannot read trace " + std::to_string(t));
     segy_to_native(format, samples, raw.data());  // byte order (and IBM → IEEE), not the type
-    for (int k = 0; k < samples; ++k) {
-      const float v = sampleAt(format, raw.data(), k);
-      trace[std::size_t(k)] = desc.segyValue == FieldDesc::SegyValue::Abs ? std::abs(v) : v;
-    }
+    for (int k = 0; k < samples; ++k) trace[std::size_t(k)] = sampleAt(format, raw.data(), k);
     if (envelope) envelope->apply(trace.data(), 1);  // of the whole trace, then windowed
     for (int k = 0; k < n[2]; ++k)
       field.samples.at(xl - lo[0], il - lo[1], k) = trace[std::size_t(k + lo[2])];
   }
-  normalizeGridSamples(field, desc);
+  field.info.name = envelope ? "amplitude envelope" : "amplitude";
+  normalizeGridSamples(field, desc);  // |amplitude| for abs
   // A window of the whole cube: its map, extent and sample positions are the whole one's.
   field.samples.setFirstIndex({lo[0], lo[1], lo[2]});
   field.extentMax = Vec3d(crosslines - 1, inlines - 1, samples - 1);
   field.worldFromIndex = worldFromIndex;
-  field.info.name = desc.segyValue == FieldDesc::SegyValue::Abs        ? "|amplitude|"
-                    : desc.segyValue == FieldDesc::SegyValue::Envelope ? "amplitude envelope"
-                                                                       : "amplitude";
   field.info.frame = elevation ? WorldFrame::ZUp : WorldFrame::DepthDown;
   return field;
 }

@@ -3,6 +3,7 @@
 // convert): the grid copied to a dense lattice over its extent. Either way the dilated
 // topology drives HDDA empty-space skipping (vdb_active_spans.cpp) and the extent is the
 // trilinear field's support, the active box grown by one voxel.
+#include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <tbb/blocked_range.h>
@@ -216,9 +217,26 @@ ValueSpan prepareLeaves(openvdb::FloatTree& tree, float background) {
 
 /// Non-finite active values become the finite max (+inf) or min (−inf, NaN), as every
 /// format's are (field_loaders.h).
-void replaceNonFinite(openvdb::FloatTree& tree, double lo, double hi) {
+/// Returns how many there were; with lo > hi (none finite: a slab) they are only counted.
+std::uint64_t replaceNonFinite(openvdb::FloatTree& tree, double lo, double hi) {
+  std::uint64_t count = 0;
   for (auto it = tree.beginValueOn(); it; ++it)
-    if (!std::isfinite(*it)) it.setValue(*it > 0 ? float(hi) : float(lo));  // NaN fails "> 0"
+    if (!std::isfinite(*it)) {
+      ++count;
+      if (lo <= hi) it.setValue(*it > 0 ? float(hi) : float(lo));  // NaN fails "> 0"
+    }
+  return count;
+}
+
+/// Every value |v|, the background's too; returns the active values' new finite range.
+ValueSpan takeMagnitude(openvdb::FloatGrid& grid) {
+  ValueSpan span;
+  for (auto it = grid.tree().beginValueOn(); it; ++it) {
+    it.setValue(std::abs(*it));
+    span.add(*it);
+  }
+  openvdb::tools::changeBackground(grid.tree(), std::abs(grid.background()));
+  return span;
 }
 
 /// A grid read and made ready for either sampler: level sets as fog, inactive values the
@@ -230,7 +248,7 @@ struct PreparedGrid {
   double lo, hi;              ///< finite min and max of the active values
   ValueRange valueRange;      ///< the default normalisation
   Affine worldFromIndex;      ///< of the VDB index space
-  WorldFrame frame = WorldFrame::Unknown;
+  FieldInfo info;             ///< frame, name, magnitude, non-finite count
 };
 
 PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip = nullptr) {
@@ -240,7 +258,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip
     box =
         openvdb::BBoxd(openvdb::Vec3d(clip->worldMin.x(), clip->worldMin.y(), clip->worldMin.z()),
                        openvdb::Vec3d(clip->worldMax.x(), clip->worldMax.y(), clip->worldMax.z()));
-  p.grid = readFloatGrid(desc, clip ? &box : nullptr, false, &p.frame);
+  p.grid = readFloatGrid(desc, clip ? &box : nullptr, false, &p.info.frame);
   openvdb::FloatGrid& grid = *p.grid;
   if (!grid.transform().isLinear())
     throw InputError(desc.file, desc.path + ".grid", "grid has a non-linear (frustum) transform");
@@ -262,9 +280,20 @@ PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip
   const ValueSpan leaves = prepareLeaves(grid.tree(), background);
   p.lo = std::min(tiles.lo, leaves.lo);
   p.hi = std::max(tiles.hi, leaves.hi);
-  if (!(p.lo <= p.hi) && !clip)
+  if (!(p.lo <= p.hi) && !clip && !desc.slab)
     throw InputError(desc.file, desc.path + ".grid", "grid has no finite active value");
-  if (tiles.nonFinite || leaves.nonFinite) replaceNonFinite(grid.tree(), p.lo, p.hi);
+  if (tiles.nonFinite || leaves.nonFinite) {
+    const ValueRange as = desc.nonFiniteAs ? *desc.nonFiniteAs : ValueRange{p.lo, p.hi};
+    p.info.nonFinite = replaceNonFinite(grid.tree(), as.lo, as.hi);
+  }
+  p.info.name = fieldInfoFromName(grid.getName()).name;
+  p.info.finiteLo = p.lo, p.info.finiteHi = p.hi;
+  const bool magnitude = magnitudeOf(desc, p.lo, p.hi, p.info);
+  if (magnitude) {
+    const ValueSpan span = takeMagnitude(grid);
+    p.lo = span.lo, p.hi = span.hi;
+    markMagnitude(p.info);
+  }
 
   p.extent = fieldExtent(grid, desc);
 
@@ -272,7 +301,7 @@ PreparedGrid prepareGrid(const FieldDesc& desc, bool sparse, const VdbClip* clip
   // matches the source's (whose inactive zeros count towards its min).
   p.valueRange = {p.lo, p.hi};
   if (const auto recorded = grid.getMetadata<openvdb::Vec2DMetadata>("fieldray:value_range")) {
-    if (recorded->value()[1] > recorded->value()[0])
+    if (recorded->value()[1] > recorded->value()[0] && !magnitude)  // of the raw values
       p.valueRange = {recorded->value()[0], recorded->value()[1]};
   }
 
@@ -313,8 +342,7 @@ GridField loadDenseField(const FieldDesc& desc) {
     field.worldFromIndex =
         p.worldFromIndex.after(Affine::scaleTranslate(Vec3d(1, 1, 1), toVec3d(extent.min())));
     field.activeSpans = makeActiveSpans(grid, extent.min());
-    field.info.frame = p.frame;
-    field.info.name = fieldInfoFromName(grid.getName()).name;
+    field.info = p.info;
     return field;
   });
 }
@@ -391,8 +419,7 @@ SparseGridField loadSparseField(const FieldDesc& desc, const VdbClip* clip) {
     field.extentMax = toVec3d(p.extent.max());
     field.worldFromIndex = p.worldFromIndex;
     field.activeSpans = makeLeafActiveSpans(p.grid);
-    field.info.frame = p.frame;
-    field.info.name = fieldInfoFromName(grid.getName()).name;
+    field.info = p.info;
     return field;
   });
 }

@@ -40,7 +40,7 @@ GridField gridFieldFromMemory(int nx, int ny, int nz, const float* samples,
   GridField field;
   const bool allFinite =
       std::all_of(samples, samples + n, [](float v) { return std::isfinite(v); });
-  if (allFinite) {
+  if (allFinite && desc.value == FieldDesc::Value::Raw) {  // borrowed as it is
     field.samples = DenseSamples::borrow(nx, ny, nz, samples, std::move(owner));
     double lo, hi;
     finiteMinMax(samples, n, lo, hi);

@@ -91,7 +91,6 @@ GridField loadVtiField(const FieldDesc& desc) {
     covered += double(n[0]) * n[1] * n[2];
   }
   if (covered < count) doc.fail("the pieces do not cover the WholeExtent");
-  normalizeGridSamples(field, desc);
   field.extentMax = Vec3d(double(dims[0] - 1), double(dims[1] - 1), double(dims[2] - 1));
   Mat3d d(direction[0], direction[1], direction[2], direction[3], direction[4], direction[5],
           direction[6], direction[7], direction[8]);
@@ -106,6 +105,7 @@ GridField loadVtiField(const FieldDesc& desc) {
                          !desc.array.empty() ? desc.array : points.attribute("Scalars").as_string())
           .attribute("Name")
           .as_string());
+  normalizeGridSamples(field, desc);  // after the name: field.value auto reads it
   return field;
 }
 

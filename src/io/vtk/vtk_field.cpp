@@ -125,12 +125,12 @@ GridField readStructuredPoints(const FieldDesc& desc, std::vector<VtkGridArray>*
       GridField field;
       field.samples = DenseSamples(int(dims[0]), int(dims[1]), int(dims[2]));
       std::copy(tuples.begin(), tuples.end(), field.samples.data());  // float, as every grid
-      normalizeGridSamples(field, desc);
       field.extentMax = Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1);
       for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0)) throw fail("SPACING must be > 0");
       field.worldFromIndex = Affine::scaleTranslate(spacing, origin);
       field.info = fieldInfoFromName(name);
+      normalizeGridSamples(field, desc);  // after the name: field.value auto reads it
       if (!arrays) return field;
       found = std::move(field);
     } else if (word == "FIELD" || word == "TENSORS" || word == "CELL_DATA") {

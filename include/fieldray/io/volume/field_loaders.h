@@ -179,9 +179,16 @@ bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi
 /// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
 void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
 
-/// The end of every grid loader: non-finite samples replaced by the finite extremes
-/// (InputError naming desc.file when there is none), and the field's valueRange set to the
-/// samples' finite min and max. (desc.range is the view's business: it never changes a load.)
+/// The end of every grid loader: non-finite samples counted (field.info.nonFinite) and
+/// replaced by the finite extremes or desc.nonFiniteAs (InputError naming desc.file when there
+/// is none, unless desc.slab), the magnitude taken where magnitudeOf says, and the field's
+/// valueRange set to the samples' finite min and max. (desc.range is the view's business: it
+/// never changes a load.)
 void normalizeGridSamples(GridField& field, const FieldDesc& desc);
+
+/// Whether desc.value makes ρ from |v| for a field whose finite raw values span [lo, hi].
+bool magnitudeOf(const FieldDesc& desc, double lo, double hi, const FieldInfo& info);
+/// Records in `info` that the values are magnitudes: the caption's name becomes |name|.
+void markMagnitude(FieldInfo& info);
 
 }  // namespace fieldray
