@@ -162,7 +162,7 @@ if(TARGET fieldray-mpi)
   # Fields written by the test: the ranks agree on the substitutes for NaN and ±inf and on
   # field.value auto (mpi/whole_field.h), where each slab alone would choose differently.
   if(Python3_Interpreter_FOUND)
-    foreach(case inf nan-half minus-inf signed)
+    foreach(case inf nan-half minus-inf signed surface)
       foreach(np 2 3)
         add_test(NAME MPI.written-${case}.np${np}
           COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>

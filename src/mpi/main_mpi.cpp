@@ -91,6 +91,14 @@ class PartType {
 /// image's, and every rank gets the result, so every rank frames as the single process does.
 OpacityFn distributedOpacity(const MpiSession& mpi, const SceneData& data, const OwnedSlab& slab) {
   return [&mpi, &data, slab](const View& look) {
+    if (look.mode == Mode::Threshold) {  // hit anywhere: a rank's own crossing, or-ed
+      const RenderedImage hits = renderNearestHitSlab(data, look, slab);
+      std::vector<float> A;
+      for (const auto& [name, values] : hits.channels)
+        if (name == "A") A = values;
+      MPI_Allreduce(MPI_IN_PLACE, A.data(), int(A.size()), MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
+      return A;
+    }
     const PartType<RayPartial> partType;
     std::vector<RayPartial> mine = renderPartials(data, look, slab);
     const std::size_t pixels = mine.size();

@@ -100,7 +100,9 @@ std::vector<float> renderOpacity(const SceneData& data, const View& look,
   const ProgressFn atStart = [&](double) {
     if (progress) progress(0);
   };
-  return renderFilm(data, look, *makeEmitterIntegrator(), atStart).take("A");
+  const auto integrator =
+      look.mode == Mode::Threshold ? makeTileIntegrator(look) : makeEmitterIntegrator();
+  return renderFilm(data, look, *integrator, atStart).take("A");
 }
 
 void visibleBox(const View& view, Vec3d& lo, Vec3d& hi, const OpacityFn& opacity) {
@@ -291,9 +293,11 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
   view.framedHi = fhi;
   if (!request.given) {
     Vec3d &lo = view.framedLo, &hi = view.framedHi;
-    // The emitter's modes frame what they show; a surface or a plane may lie anywhere.
-    const bool framesVisible = !request.boxGiven && !request.frameExtent &&
-                               (desc.mode == Mode::Emitter || desc.mode == Mode::Xray);
+    // The emitter's modes and a threshold surface frame what they show (a surface inside a
+    // fog's extent came out small); slice planes span the extent, which frames them.
+    const bool framesVisible =
+        !request.boxGiven && !request.frameExtent &&
+        (desc.mode == Mode::Emitter || desc.mode == Mode::Xray || desc.mode == Mode::Threshold);
     if (request.boxGiven) {
       lo = request.boxLo;
       hi = request.boxHi;

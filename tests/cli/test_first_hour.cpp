@@ -144,6 +144,35 @@ TEST(QuickLook, ALevelSetShowsItsSurface) {
   EXPECT_FALSE(nlohmann::json::parse(test::readText(dir.file("f.json"))).contains("mode"));
 }
 
+TEST(QuickLook, AThresholdSurfaceIsFramedOnItself) {
+  // A faint fog over 41³ with a ball (radius 5) crossing 0.5 near one corner: framed as the
+  // emitter's extent, the surface was a small disc off-centre; framed on what the surface
+  // shows, it fills the frame about its centre.
+  TempDir dir;
+  writeVtkGrid(dir.file("ball.vtk"), 41, 41, 41, [](int i, int j, int k) {
+    const double r2 = (i - 8.0) * (i - 8.0) + (j - 30.0) * (j - 30.0) + (k - 10.0) * (k - 10.0);
+    return 0.1 + std::exp(-r2 / 36);
+  });
+  ASSERT_EQ(runFieldray("render " + dir.file("ball.vtk") + " -q --size 64x64 -o " +
+                        dir.file("t.exr") + " --set mode=threshold --set threshold.value=0.5"),
+            0);
+  auto in = OIIO::ImageInput::open(dir.file("t.exr"));
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  const int a = spec.channelindex("A"), w = spec.width, h = spec.height;
+  ASSERT_GE(a, 0);
+  std::vector<float> A(std::size_t(w) * h);
+  ASSERT_TRUE(in->read_image(0, 0, a, a + 1, OIIO::TypeDesc::FLOAT, A.data()));
+  double covered = 0, cx = 0, cy = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (A[std::size_t(y) * w + x] > 0) covered += 1, cx += x + 0.5, cy += y + 0.5;
+  ASSERT_GT(covered, 0);
+  EXPECT_GT(covered / (w * h), 0.3) << "the disc fills the frame";
+  EXPECT_NEAR(cx / covered, 32, 3);
+  EXPECT_NEAR(cy / covered, 32, 3);
+}
+
 TEST(QuickLook, ASignedAmplitudeIsSeenByItsMagnitude) {
   // A dipole: +1 lobe at i = 4, −1 lobe at i = 16. The peak of the raw values shows only the
   // positive lobe; the quick look renders |v| (field.value auto), so both lobes peak at 1.

@@ -1,9 +1,10 @@
 """Writes a raw float32 field with non-finite or signed values and a scene for it, for the
 fieldray-mpi tests (tests/mpi/mpi_written_check.cmake): the ranks must agree on what depends
-on the whole field (the substitutes for NaN and ±inf, field.value auto), so the split render
-equals the single process's. Standard library only.
+on the whole field (the substitutes for NaN and ±inf, field.value auto, the framing of a
+threshold surface that lies in some slabs only), so the split render equals the single
+process's. Standard library only.
 
-    python3 write_nonfinite.py OUT CASE   # CASE: inf | nan-half | minus-inf | signed
+    python3 write_nonfinite.py OUT CASE   # CASE: inf | nan-half | minus-inf | signed | surface
 """
 import json
 import math
@@ -30,6 +31,8 @@ def value(case, i, j, k):
         return (k - 10) * 0.1 + blob
     if case == "signed":  # a signed amplitude whose positive lobe lies in the last slab
         return blob * (-1.0 if k < 2 * NZ // 3 else 2.0) * math.cos(0.3 * k)
+    if case == "surface":  # a ball crossing 0.5 near one end, in a faint fog
+        return 0.1 + math.exp(-((x + 0.2) ** 2 + y * y + (z - 0.3) ** 2) * 60)
     raise SystemExit("unknown case " + case)
 
 
@@ -47,6 +50,9 @@ def main():
         field["range"] = [-1, 50]
     scene = {"field": field, "image": {"width": 64, "height": 48},
              "camera": {"view": "auto"}, "model": {"tau": 2, "step": 0.5}}
+    if case == "surface":  # framed on the surface, which the ranks see in parts
+        scene["mode"] = "threshold"
+        scene["threshold"] = {"value": 0.5}
     with open(os.path.join(out, case + ".json"), "w") as f:
         json.dump(scene, f, indent=1)
 

@@ -16,7 +16,8 @@ namespace fieldray {
 
 /// The opacity A of every pixel of a look at the data (row-major), as the caller renders it:
 /// renderOpacity for a caller that holds all the data, a composite of its ranks' parts for
-/// fieldray-mpi (every rank gets the same values, so every rank frames alike).
+/// fieldray-mpi (every rank gets the same values, so every rank frames alike). A look in
+/// threshold mode sees the surface: A is 1 where a ray hits it, else 0.
 using OpacityFn = std::function<std::vector<float>(const View& look)>;
 
 /// The opacity of `look` traced over `data`; `progress` is called with 0 per tile (so an
@@ -25,8 +26,8 @@ std::vector<float> renderOpacity(const SceneData& data, const View& look,
                                  const ProgressFn& progress = {});
 
 /// The view keys of desc resolved against data (which must be loaded from desc's data keys).
-/// A framing camera of the emitter's modes frames where the emitter is visible (visibleBox),
-/// then fits its silhouette (fitSilhouette), unless `camera.frame` is "extent" or a
+/// A framing camera of the emitter's modes and of threshold mode frames what is visible, the
+/// emitter or the surface (visibleBox), then fits its silhouette (fitSilhouette), unless `camera.frame` is "extent" or a
 /// `camera.box` is given. `opacity` renders the looks both take (renderOpacity by default).
 View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& opacity = {});
 
