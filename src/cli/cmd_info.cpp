@@ -57,6 +57,7 @@ void printGrid(const std::string& path, const std::string& kind, const GridField
             << m.applyLinear(Vec3d(0, 1, 0)).unitSafe() << ", k "
             << m.applyLinear(Vec3d(0, 0, 1)).unitSafe() << "\n"
             << "  frame         " << frameDescription(grid.info.frame) << "\n"
+            << (grid.info.spaceNote.empty() ? "" : "  space         " + grid.info.spaceNote + "\n")
             << "  value range   " << grid.valueRange.lo << " " << grid.valueRange.hi << "\n"
             << "  memory        " << grid.samples.size() * sizeof(float) / (1024.0 * 1024.0)
             << " MiB as float32\n";

@@ -331,6 +331,9 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
     view.sceneJson = scene.dump();
   }
 
+  // A left-handed world is drawn mirrored back (framing is symmetric about the view's centre
+  // line, so its previews need not be).
+  view.camera.mirrored = data.info.leftHanded;
   checkTraceable(view.camera, flo, fhi, desc.file);
 
   if (desc.mode == Mode::Slice) {

@@ -15,6 +15,7 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   right_ = forward_.cross(desc.up);
   right_ /= right_.length();
   up_ = right_.cross(forward_);
+  if (desc.mirrored) right_ = -right_;  // after up: only the image's x turns
   const double aspect = double(width) / height;
   halfHeight_ =
       (orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fovDegrees * M_PI / 180.0)) /

@@ -173,6 +173,47 @@ TEST(QuickLook, AThresholdSurfaceIsFramedOnItself) {
   EXPECT_NEAR(cy / covered, 32, 3);
 }
 
+TEST(QuickLook, ALeftHandedSpaceIsNotDrawnAsItsMirrorImage) {
+  // One raw block under two NRRD headers: a 3D-right-handed space and a 3D-left-handed one.
+  // The same coordinates in a left-handed frame are the mirror image of the right-handed
+  // world, so the left-handed picture is the right-handed one mirrored across the image's x
+  // (and its coordinates stay as written: a mesh or clip in them still lines up).
+  TempDir dir;
+  test::writeRawFloat(dir.file("v.raw"), 12, 10, 8, [](int i, int j, int k) {
+    return float(std::exp(-((i - 3) * (i - 3) + (j - 6) * (j - 6) + (k - 4) * (k - 4)) / 3.0) +
+                 0.5 * std::exp(-((i - 9) * (i - 9) + (j - 3) * (j - 3)) / 2.0));
+  });
+  PropertyImage images[2];
+  const char* spaces[2] = {"3D-right-handed", "3D-left-handed"};
+  for (int s = 0; s < 2; ++s) {
+    test::writeText(dir.file("v.nhdr"),
+                    std::string("NRRD0004\ntype: float\ndimension: 3\nsizes: 12 10 8\n"
+                                "endian: little\nencoding: raw\nspace: ") +
+                        spaces[s] +
+                        "\nspace directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (0,0,0)\n"
+                        "data file: v.raw\n");
+    test::writeText(dir.file("s.json"),
+                    R"({"field": {"type": "nrrd", "file": "v.nhdr"},
+                        "camera": {"eye": [0.3, 0.2, 2], "target": [0, 0, 0], "fov": 40},
+                        "image": {"width": 40, "height": 30}})");
+    ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("m.exr")), 0);
+    ImageMetadata meta;
+    images[s] = readPropertyImage(dir.file("m.exr"), meta);
+  }
+  const PropertyImage &right = images[0], &left = images[1];
+  double mirroredDiff = 0, asIsDiff = 0;
+  for (int y = 0; y < right.height; ++y)
+    for (int x = 0; x < right.width; ++x) {
+      const std::size_t at = std::size_t(y) * right.width;
+      mirroredDiff = std::max(mirroredDiff,
+                              double(std::abs(left.M[at + x] - right.M[at + right.width - 1 - x])));
+      asIsDiff = std::max(asIsDiff, double(std::abs(left.M[at + x] - right.M[at + x])));
+    }
+  EXPECT_LT(mirroredDiff, 1e-4);
+  EXPECT_GT(asIsDiff, 0.1) << "the field is not symmetric: the mirror shows";
+  EXPECT_NE(test::infoOf(dir, dir.file("v.nhdr")).find("3D-left-handed"), std::string::npos);
+}
+
 TEST(QuickLook, ASignedAmplitudeIsSeenByItsMagnitude) {
   // A dipole: +1 lobe at i = 4, −1 lobe at i = 16. The peak of the raw values shows only the
   // positive lobe; the quick look renders |v| (field.value auto), so both lobes peak at 1.

@@ -55,8 +55,12 @@ inline bool isAnatomical(WorldFrame frame) {
 
 struct FieldInfo {
   WorldFrame frame = WorldFrame::Unknown;
-  std::string name;             ///< the grid's or array's name, or the file's label ("" when none)
-  std::string units;            ///< of the values, where the file gives them ("HU", "psi")
+  std::string name;   ///< the grid's or array's name, or the file's label ("" when none)
+  std::string units;  ///< of the values, where the file gives them ("HU", "psi")
+  /// The file's space is left-handed (NRRD 3D-left-handed): drawn as it is by a right-handed
+  /// camera it is its mirror image, so views of it mirror their x (CameraDesc::mirrored).
+  bool leftHanded = false;
+  std::string spaceNote;        ///< what info says of the file's space beside the frame
   bool magnitude = false;       ///< the values are |raw| (field.value abs, or auto on an amplitude)
   std::uint64_t nonFinite = 0;  ///< samples read as NaN or ±inf (replaced by finite extremes)
   /// The finite min and max of the values as read, before field.value (lo > hi: none).

@@ -51,6 +51,10 @@ struct CameraDesc {
   /// animation's, found once over its frames (session/animation_look.h), so it holds still.
   bool boxGiven = false;
   Vec3d boxLo{0, 0, 0}, boxHi{0, 0, 0};
+  /// The world is left-handed (FieldInfo::leftHanded): the image's x runs along up × forward,
+  /// not forward × up, so the picture is not the mirror image. Set by makeView from the data;
+  /// never parsed or written.
+  bool mirrored = false;
 };
 
 struct ImageDesc {

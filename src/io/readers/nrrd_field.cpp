@@ -178,6 +178,7 @@ GridField loadNrrd(const FieldDesc& desc) {
       for (int a = 0; a < 3; ++a) field.worldFromIndex.linear(0, a) *= -1;
       field.worldFromIndex.offset[0] *= -1;
       field.info.frame = WorldFrame::RAS;
+      field.info.spaceNote = "left-anterior-superior, read as RAS with x negated";
     }
     if (std::abs(field.worldFromIndex.linear.det()) < 1e-300 ||
         !std::isfinite(field.worldFromIndex.linear.det()))
@@ -189,6 +190,14 @@ GridField loadNrrd(const FieldDesc& desc) {
       if (std::isfinite(s) && s != 0) spacing[a] = std::abs(s);
     }
     field.worldFromIndex = Affine::scaleTranslate(spacing, Vec3d(0, 0, 0));
+  }
+  // A left-handed space drawn as it is by a right-handed renderer is its mirror image (VTK's
+  // head scan, whose header says so). Its coordinates stay as written (a mesh or clip given in
+  // them still lines up); the cameras mirror the picture instead (CameraDesc::mirrored). No
+  // anatomy is implied, so the frame stays unknown.
+  if (nrrd->space == nrrdSpace3DLeftHanded) {
+    field.info.leftHanded = true;
+    field.info.spaceNote = "3D-left-handed: pictures are mirrored back (x runs along up x forward)";
   }
   normalizeGridSamples(field, desc);  // after the name and units: field.value auto reads them
   return field;
