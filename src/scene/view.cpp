@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "fieldray/color/colorize.h"
 #include "fieldray/scene/scene_parse.h"
@@ -216,6 +218,43 @@ ImageDesc imageShapedTo(const Vec3d& lo, const Vec3d& hi, const CameraDesc& requ
 
 }  // namespace
 
+namespace {
+
+/// A ray across the extent takes up to its diagonal over the step in samples. Spacings far
+/// apart (1e-5 along one axis, 1e4 along another: a damaged header, or a `--spacing` typo)
+/// make the step, a fraction of the smallest, so fine beside the extent that a 24² render
+/// ran for minutes: refused, with the reason, rather than bounded by changing the step,
+/// which the scene format defines (docs/design.md §1).
+void checkSamplesPerRay(const SceneData& data, double step, const SceneDesc& desc) {
+  const double diagonal = (data.extentMax - data.extentMin).length();
+  const double samples = diagonal / step;
+  if (samples <= kMaxSamplesPerRay) return;
+  std::ostringstream why;
+  why << "a ray across the field would take " << std::setprecision(3) << samples
+      << " samples (the most is " << std::setprecision(8) << kMaxSamplesPerRay
+      << std::setprecision(3) << "): the step, model.step " << desc.model.step
+      << " of the smallest voxel side, is " << step / diagonal << " of the extent's diagonal";
+  std::visit(
+      [&](const auto& field) {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<F, GridField> || std::is_same_v<F, SparseGridField>) {
+          double lo = HUGE_VAL, hi = 0;
+          for (int a = 0; a < 3; ++a) {
+            Vec3d axis(0, 0, 0);
+            axis[a] = 1;
+            const double side = field.worldFromIndex.applyLinear(axis).length();
+            lo = std::min(lo, side), hi = std::max(hi, side);
+          }
+          why << ", as the voxel's longest side is " << hi / lo << " times its shortest";
+        }
+      },
+      data.field);
+  why << " (raise model.step, or give field.spacing)";
+  throw InputError(desc.file, "model.step", why.str());
+}
+
+}  // namespace
+
 View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& givenOpacity) {
   const OpacityFn opacity =
       givenOpacity ? givenOpacity : [&data](const View& look) { return renderOpacity(data, look); };
@@ -223,6 +262,7 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
   view.image = desc.image;
   view.model = desc.model;
   view.step = std::visit([&](const auto& f) { return f.latticeStep(desc.model.step); }, data.field);
+  checkSamplesPerRay(data, view.step, desc);
   view.normalization =
       !desc.field.transfer.empty()
           ? Normalization::transfer(desc.field.transfer)

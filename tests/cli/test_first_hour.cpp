@@ -6,6 +6,7 @@
 #include <openvdb/tools/LevelSetSphere.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -212,6 +213,36 @@ TEST(QuickLook, ALeftHandedSpaceIsNotDrawnAsItsMirrorImage) {
   EXPECT_LT(mirroredDiff, 1e-4);
   EXPECT_GT(asIsDiff, 0.1) << "the field is not symmetric: the mirror shows";
   EXPECT_NE(test::infoOf(dir, dir.file("v.nhdr")).find("3D-left-handed"), std::string::npos);
+}
+
+TEST(QuickLook, SpacingsFarApartAreRefusedWithTheReasonNotRenderedForMinutes) {
+  // [1e-5, 1, 1e4]: the step (half the smallest side) is 3e-11 of the diagonal, so a 24² render
+  // and `info` on the scene ran past a minute. Refused at once, naming model.step and why.
+  TempDir dir;
+  test::writeRawFloat(dir.file("a.raw"), 16, 16, 16,
+                      [](int i, int j, int k) { return float(1 + 0.1 * (i + j + k)); });
+  const std::string field =
+      R"("field": {"type": "raw", "file": "a.raw", "dims": [16, 16, 16], "dtype": "float32", )";
+  test::writeText(
+      dir.file("far.json"),
+      "{" + field + R"("spacing": [1e-5, 1, 1e4]}, "image": {"width": 24, "height": 24}})");
+  for (const char* command : {"render", "info"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string err;
+    EXPECT_EQ(runFieldray(std::string(command) + " " + dir.file("far.json") +
+                              (std::string(command) == "render" ? " -o " + dir.file("f.png") : ""),
+                          &err),
+              2)
+        << command;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5);
+    EXPECT_NE(err.find("model.step"), std::string::npos) << err;
+    EXPECT_NE(err.find("1e+09 times"), std::string::npos) << err;
+  }
+  // Spacings 100 apart render as before.
+  test::writeText(
+      dir.file("near.json"),
+      "{" + field + R"("spacing": [0.1, 1, 10]}, "image": {"width": 24, "height": 24}})");
+  EXPECT_EQ(runFieldray("render " + dir.file("near.json") + " -q -o " + dir.file("n.png")), 0);
 }
 
 TEST(QuickLook, ASignedAmplitudeIsSeenByItsMagnitude) {

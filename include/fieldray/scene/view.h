@@ -40,6 +40,9 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& opa
 /// faint floor are not. [lo, hi] is unchanged when nothing is visible.
 void visibleBox(const View& view, Vec3d& lo, Vec3d& hi, const OpacityFn& opacity);
 inline constexpr int kVisibilityLookSize = 64;
+/// The most samples a ray across the extent's diagonal may take (makeView refuses more): a
+/// 2048³ grid at step 0.001 takes 3.5 million.
+inline constexpr double kMaxSamplesPerRay = 1 << 23;
 /// What framing counts as visible: a pixel whose A reaches this share of the look's largest A
 /// (the visibility looks and the silhouette previews alike).
 inline constexpr double kVisibleShare = kShownShare;  // color/color_map.h: one share
