@@ -292,18 +292,10 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
   json names = json::array();
   if (propertiesOnly()) {
     const PropertyImage& p = saved_->properties;
-    const auto channels = p.properties();
-    for (int c = 0; c < 5; ++c) {
-      names.push_back(kPropertyChannels[c]);
-      frame.channels.push_back(channels[c]);
-    }
-    if (p.hasSurfaces()) {
-      const std::vector<float>* surface[] = {&p.surfaceW, &p.surfaceT, &p.surfaceR, &p.surfaceG,
-                                             &p.surfaceB};
-      for (int c = 0; c < 5; ++c) {
-        names.push_back(kSurfaceChannels[c]);
-        frame.channels.push_back(surface[c]);
-      }
+    // Every channel the file holds, its attributes' too: a colour block may name T.peak.
+    for (const NamedChannel& c : propertyChannels(p)) {
+      names.push_back(c.name);
+      frame.channels.push_back(c.values);
     }
     const LegendUnits units = legendUnitsOf(saved_->kept, desc);
     frame.header = {{"width", p.width},

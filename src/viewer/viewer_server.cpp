@@ -34,8 +34,9 @@ using Clock = std::chrono::steady_clock;
 /// pace, so it holds its own connection thread only that long and never blocks the others.
 constexpr auto kRequestDeadline = std::chrono::seconds(10);
 constexpr auto kResponseDeadline = std::chrono::seconds(60);
-/// Connections served at once (one thread each); more are refused at accept.
-constexpr unsigned kMaxConnections = 128;
+/// Connections served at once (one thread each); more are refused at accept. A page uses a
+/// handful (a browser opens at most six to a host); 32 leaves room for tabs and slow clients.
+constexpr unsigned kMaxConnections = 32;
 
 /// What a request is answered with.
 struct Reply {
@@ -203,6 +204,18 @@ class Routes {
       reply = json_(session_.exportScene(patch));
       reply.body += "\n";
     } else {
+      // One image export at a time: each may be a 4096² render (and its encoded file) within
+      // the work bound, and six at once of a small field took 2 GB. The next waits for 429's
+      // Retry-After; a render (the page's own view) never waits for an export.
+      if (exporting_.exchange(true)) {
+        Reply busy = errorReply(429, "an export is running: one at a time, try again when it ends");
+        busy.headers.emplace_back("Retry-After", "1");
+        return busy;
+      }
+      struct Release {
+        std::atomic<bool>& flag;
+        ~Release() { flag = false; }
+      } release{exporting_};
       reply.body = session_.exportImage(patch, format, [&] { return stop_ || clientGone(fd); });
       reply.contentType = format == "png" ? "image/png" : "image/x-exr";
     }
@@ -215,6 +228,7 @@ class Routes {
   const std::atomic<bool>& stop_;
   std::vector<Asset> assets_;
   std::atomic<unsigned long long> generation_{0};
+  std::atomic<bool> exporting_{false};  ///< an image export is in flight
 };
 
 /// Everything MHD's callbacks reach through their closure pointer.

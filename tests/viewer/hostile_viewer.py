@@ -171,6 +171,28 @@ try:
     status, _ = request(v, "POST", "/api/render", patch_body('{"field":{"transfer":[' + knots + "]}}"))
     check(status == 400, f"40,000 transfer knots are refused ({status})")
 
+    # Exports in parallel: one at a time, the others told to come back (429, Retry-After).
+    import threading
+    results = []
+    medium = patch_body('{"image":{"width":700,"height":700},"model":{"step":0.1}}')
+
+    def export_one():
+        results.append(request(v, "POST", "/api/export?format=exr", medium, timeout=60)[0])
+
+    threads = [threading.Thread(target=export_one) for _ in range(6)]
+    for t in threads:
+        t.start()
+        time.sleep(0.05)
+    for t in threads:
+        t.join()
+    check(results.count(200) >= 1 and results.count(429) >= 1 and
+          results.count(200) + results.count(429) == 6,
+          f"six exports at once: one runs, the others get 429 ({sorted(results)})")
+    status, _ = request(v, "POST", "/api/export?format=png", patch_body('{"image":{"width":32,"height":32}}'))
+    check(status == 200, f"after them an export is served again ({status})")
+    status, _ = request(v, "POST", "/api/render", patch_body('{"image":{"width":32,"height":32}}'))
+    check(status == 200, f"a render is served beside exports ({status})")
+
     # A client that leaves: its render stops.
     big = patch_body('{"image":{"width":1400,"height":1400},"model":{"step":0.05}}')
     s = socket.create_connection(("127.0.0.1", v.port))

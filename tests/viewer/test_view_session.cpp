@@ -290,5 +290,30 @@ TEST(ViewSession, APropertyImageChangesColourOnly) {
   for (const char* c : {"M", "D", "I", "C", "A"}) EXPECT_EQ(saved[c], traced[c]) << c;
 }
 
+TEST(ViewSession, APropertyImageWithAttributesSendsTheirChannels) {
+  // `fieldray view PROPS.exr` whose colour reads T.peak showed a black canvas: its frames held
+  // M … A only, so the page coloured from zeros.
+  TempDir dir;
+  json scene = gridScene(dir);
+  scene["field"]["attributes"] = {{"T", {{"type", "raw"}, {"file", "v.raw"}, {"dims", {8, 6, 5}},
+                                         {"dtype", "float32"}}}};
+  scene["color"] = {{"hue", "T.peak"}, {"saturation", 1}, {"value", "I"}};
+  const auto session = ViewSession::openScene(scene, dir.file("scene.json"));
+  const std::string exr = dir.file("props.exr");
+  {
+    std::ofstream out(exr, std::ios::binary);
+    out << session->exportImage(json::object(), "exr");
+  }
+  const auto properties = ViewSession::openProperties(exr);
+  json header;
+  auto frame = decode(properties->render(json::object()).encode(), header);
+  ASSERT_TRUE(frame.count("T.peak")) << header.dump();
+  ASSERT_TRUE(frame.count("T.mean")) << header.dump();
+  json tracedHeader;
+  auto traced = decode(session->render(json::object()).encode(), tracedHeader);
+  EXPECT_EQ(frame["T.peak"], traced["T.peak"]);
+  EXPECT_GT(*std::max_element(frame["T.peak"].begin(), frame["T.peak"].end()), 10);
+}
+
 }  // namespace
 }  // namespace fieldray
