@@ -78,9 +78,8 @@ VdbWritten fromMesh(const FieldDesc& desc, const ConvertOptions& options, VdbWri
   const Vec3d cells = (hi - lo) / options.voxelSize;
   if ((cells.x() + 1) * (cells.y() + 1) * (cells.z() + 1) > kMaxGridSamples)
     throw InputError(options.input, "",
-                     "--voxel-size " + std::to_string(options.voxelSize) +
-                         " would make more than " + std::to_string(std::uint64_t(kMaxGridSamples)) +
-                         " voxels");
+                     "--voxel-size " + numberText(options.voxelSize) + " would make more than " +
+                         std::to_string(std::uint64_t(kMaxGridSamples)) + " voxels");
   write.range = options.range ? *options.range : desc.range ? *desc.range : field.valueRange;
   VdbWritten written;
   throwIfFailed(vdbModule().convertMesh(field, write, written));

@@ -70,13 +70,6 @@ std::string tickLabel(double v) {
   return text;
 }
 
-std::string numberText(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
 std::string rangeText(double lo, double hi) { return numberText(lo) + " " + numberText(hi); }
 
 std::vector<float> colorize(const ColorDesc& given, Mode mode, const XrayDesc& xray,

@@ -154,7 +154,9 @@ CameraDesc parseCamera(const JsonNode& node) {
         u->fail("up must be a nonzero vector");
       c.upGiven = true;
     }
-    obj.get("height");  // orthographic framing sets the height from the extent
+    // An orthographic framing camera fits its height to the box, unless one is given: then
+    // that world height, centred where the fit puts the box (it was silently ignored).
+    if (auto h = obj.get("height")) c.height = h->positive(), c.heightGiven = true;
     obj.finish();
     return c;
   }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "fieldray/util/error.h"
+#include "fieldray/util/number_text.h"
 
 namespace fieldray {
 namespace {
@@ -20,8 +21,8 @@ void checkSceneDesc(const SceneDesc& desc) {
   };
   auto within = [&](double v, double lo, double hi, const std::string& path) {
     if (!(v >= lo && v <= hi))
-      fail(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     std::to_string(v));
+      fail(path,
+           "must be in [" + numberText(lo) + ", " + numberText(hi) + "], got " + numberText(v));
   };
   const ImageDesc& im = desc.image;
   within(im.width, 1, 16384, "image.width");

@@ -8,6 +8,7 @@
 #include "fieldray/io/mesh/tet_mesh_files.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
+#include "fieldray/util/number_text.h"
 
 namespace fieldray {
 
@@ -71,7 +72,7 @@ void checkIndexMap(const Field& field, const FieldDesc& desc) {
     if (!(longest <= 1e9 * shortest))
       throw InputError(desc.file, desc.path + ".spacing",
                        "voxel spacings that differ by more than 1e9 times (" +
-                           std::to_string(shortest) + " to " + std::to_string(longest) +
+                           numberText(shortest) + " to " + numberText(longest) +
                            ") cannot share one fitted world");
   };
   if (const auto* grid = std::get_if<GridField>(&field)) check(grid->worldFromIndex);
@@ -109,7 +110,7 @@ void checkAttributeCovers(const Field& attribute, const AttributeDesc& desc,
     if (lo[a] > data.extentMin[a] + tolerance || hi[a] < data.extentMax[a] - tolerance) {
       const double s = 1 / data.fitScale;
       auto world = [&](double fitted, int axis) {
-        return std::to_string(fitted * s + data.fitCentre[axis]);
+        return numberText(fitted * s + data.fitCentre[axis]);
       };
       throw InputError(desc.field.file, desc.field.path,
                        "the attribute's extent does not cover the field's: on axis " +
@@ -153,8 +154,8 @@ std::shared_ptr<const SceneData> buildSceneData(const SceneDesc& desc, Field fie
         !(hi[a] == lo[a] && hi[a] == 0))
       throw InputError(desc.field.file, desc.field.path + ".origin",
                        "the field's extent is too small for its distance from the origin (axis " +
-                           std::to_string(a) + " spans [" + std::to_string(lo[a]) + ", " +
-                           std::to_string(hi[a]) + "]): shift its origin");
+                           std::to_string(a) + " spans [" + numberText(lo[a]) + ", " +
+                           numberText(hi[a]) + "]): shift its origin");
   if (desc.fit == Fit::Unit) {
     const Vec3d size = hi - lo;
     const double longest = std::max({size.x(), size.y(), size.z()});

@@ -29,11 +29,11 @@ void checkTraceable(const CameraDesc& camera, const Vec3d& lo, const Vec3d& hi,
   const double reach = kMaxCameraReach * diagonal;
   if (!((camera.eye - 0.5 * (lo + hi)).length() <= reach))
     throw InputError(file, "camera.eye",
-                     "the eye is more than 1e6 extent diagonals (" + std::to_string(reach) +
+                     "the eye is more than 1e6 extent diagonals (" + numberText(reach) +
                          " fitted units) from the data: nothing of it could be resolved");
   if (camera.projection == Projection::Orthographic && !(camera.height <= reach))
     throw InputError(file, "camera.height",
-                     "an orthographic height over 1e6 extent diagonals (" + std::to_string(reach) +
+                     "an orthographic height over 1e6 extent diagonals (" + numberText(reach) +
                          " fitted units) resolves nothing of the data");
 }
 
@@ -354,6 +354,8 @@ View makeView(const SceneData& data, const SceneDesc& desc, const OpacityFn& giv
       view.camera = fitSilhouette(view, unzoomed, opacity);
       view.camera.zoom = request.zoom;
     }
+    if (request.heightGiven && view.camera.projection == Projection::Orthographic)
+      view.camera.height = request.height;
   } else {
     view.camera = request;
   }

@@ -124,6 +124,22 @@ TEST_F(CliTest, BadSceneValuesNameTheirPath) {
   // A key `--set` gave is named as the user typed it, with the assignment.
   expectRejected("render " + dir.file("s.json") + " --set model.tau=-1",
                  {"s.json", "model.tau", "(from --set model.tau=-1)"});
+  // The assignment at fault, not the first: the exact key (the last if given twice), else the
+  // deepest one holding the path.
+  {
+    std::string err;
+    EXPECT_EQ(test::runFieldray("render " + dir.file("s.json") +
+                                    " --set model.tau=2 --set model=5",
+                                &err),
+              2);
+    EXPECT_NE(err.find("(from --set model=5)"), std::string::npos) << err;
+    EXPECT_EQ(test::runFieldray("render " + dir.file("s.json") +
+                                    " --set model.tau=2 --set model.gamma=1 --set model.gamma=-1",
+                                &err),
+              2);
+    EXPECT_NE(err.find("(from --set model.gamma=-1)"), std::string::npos) << err;
+    EXPECT_EQ(err.find("tau"), std::string::npos) << err;
+  }
   // A typo gets the key it was likely meant to be; a key like no other gets none.
   expectRejected("render " + dir.file("s.json") + " --set model.tua=2",
                  {"model.tua", "unknown key (did you mean \"tau\"?) (from --set model.tua=2)"});

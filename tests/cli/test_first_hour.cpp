@@ -245,6 +245,21 @@ TEST(QuickLook, SpacingsFarApartAreRefusedWithTheReasonNotRenderedForMinutes) {
   EXPECT_EQ(runFieldray("render " + dir.file("near.json") + " -q -o " + dir.file("n.png")), 0);
 }
 
+TEST(QuickLook, AnOrthographicFramingCameraKeepsAGivenHeight) {
+  // camera.height with a view was read and silently dropped: the fit's height won.
+  TempDir dir;
+  writeVtkGrid(dir.file("g.vtk"), 9, 9, 9, [](int i, int j, int k) { return 1.0 + i + j + k; });
+  for (double height : {0.5, 3.0}) {
+    ASSERT_EQ(runFieldray("render " + dir.file("g.vtk") + " -q --size 32x32 -o " +
+                          dir.file("g.png") + " --set 'camera={\"view\":\"front\",\"projection\":" +
+                          "\"orthographic\",\"height\":" + std::to_string(height) +
+                          "}' --save-scene " + dir.file("g.json")),
+              0);
+    const nlohmann::json saved = nlohmann::json::parse(test::readText(dir.file("g.json")));
+    EXPECT_EQ(saved["camera"]["height"].get<double>(), height);
+  }
+}
+
 TEST(QuickLook, ASignedAmplitudeIsSeenByItsMagnitude) {
   // A dipole: +1 lobe at i = 4, −1 lobe at i = 16. The peak of the raw values shows only the
   // positive lobe; the quick look renders |v| (field.value auto), so both lobes peak at 1.

@@ -11,6 +11,8 @@
 #include <iterator>
 
 #include "fieldray/io/image/exr_file.h"
+#include "fieldray/io/image/image_io.h"
+#include "fieldray/util/error.h"
 #include "test_util.h"
 
 namespace fieldray {
@@ -61,6 +63,28 @@ TEST(ExrFile, CompressedOnTheGivenThreadsTheFileIsTheSameAndReadsBackExactly) {
     ASSERT_EQ(back[4 * p + 3], plane[p]) << p;
   }
   Imf::setGlobalThreadCount(0);  // as the process found it
+}
+
+TEST(ExrFile, AnAttributeHalfWithoutItsPairIsRefusedByName) {
+  // An edited property image holding T.mean alone was read as having no attribute at all, so
+  // a colour on T.mean said "attribute channels: none".
+  test::TempDir dir;
+  const int w = 4, h = 3;
+  const std::vector<float> rgb(3 * w * h, 0.5f), ones(w * h, 1.0f);
+  for (const char* lone : {"T.mean", "T.peak"}) {
+    std::vector<NamedChannel> channels;
+    for (const char* c : kPropertyChannels) channels.push_back({c, &ones});
+    channels.push_back({lone, &ones});
+    writeImages({dir.file("p.exr")}, w, h, rgb, channels, {});
+    ImageMetadata meta;
+    try {
+      readPropertyImage(dir.file("p.exr"), meta);
+      ADD_FAILURE() << lone << " alone was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(lone), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("pairs"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

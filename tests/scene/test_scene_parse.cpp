@@ -131,6 +131,18 @@ TEST(SceneParse, ADescriptionEditedAfterParseIsCheckedAsTheParserChecksIt) {
     }
   }
   EXPECT_NO_THROW(session->render(good));
+  // Numbers in the message keep their digits: 1e-300 was "0.000000".
+  {
+    SceneDesc d = good;
+    d.model.step = 1e-300;
+    try {
+      session->render(d);
+      ADD_FAILURE() << "step 1e-300: no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("got 1e-300"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[0.0001, 10000]"), std::string::npos) << e.what();
+    }
+  }
   // A patch that is not an object is refused as input, not a nlohmann::type_error.
   EXPECT_THROW(session->withOverrides(json::array({1, 2})), InputError);
   // writeRendered checks the image it is given (a wrong width read past the buffer).

@@ -12,6 +12,7 @@
 #include "fieldray/color/color_map.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/model/mode_desc.h"
+#include "fieldray/util/number_text.h"
 
 namespace fieldray {
 
@@ -70,8 +71,7 @@ std::string labelFont();
 /// plain from 0.001 to 10⁴ (2000, 0.0125), else mantissa and exponent (1.23e5, -4e-7).
 std::string tickLabel(double v);
 
-/// A number with 9 significant digits, and "lo hi", for image metadata.
-std::string numberText(double v);
+/// "lo hi" with numberText's digits (util/number_text.h), for image metadata.
 std::string rangeText(double lo, double hi);
 
 /// Round tick values inside [lo, hi]: about `count` steps of 1, 2 or 5 times a power of ten

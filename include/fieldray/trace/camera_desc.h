@@ -45,6 +45,7 @@ struct CameraDesc {
   /// (orthographic) divided by it, the eye kept.
   double zoom = 1;
   bool upGiven = false;  ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
+  bool heightGiven = false;  ///< an orthographic framing camera keeps this height
   /// A framing camera frames where the emitter is visible (scene/view.cpp), or the extent.
   bool frameExtent = false;
   /// A framing camera frames this box of the fitted world instead of finding one: an

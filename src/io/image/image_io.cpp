@@ -343,13 +343,25 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
       image.surfaceB[i] = px[surface[4]];
     }
   }
-  // Attributes (docs/design.md §1b): every name.peak that has its name.mean.
+  // Attributes (docs/design.md §1b): name.peak and name.mean come in pairs. A lone half (an
+  // edited file) is refused by name, not read as no attribute at all.
   for (const std::string& name : spec.channelNames) {
+    const bool isMean = name.size() > 5 && name.compare(name.size() - 5, 5, ".mean") == 0;
+    if (isMean &&
+        channelIndex(attributeChannel(name.substr(0, name.size() - 5), false).c_str()) < 0)
+      throw InputError(path, "",
+                       "has channel \"" + name + "\" without \"" +
+                           attributeChannel(name.substr(0, name.size() - 5), false) +
+                           "\": an attribute's properties come in pairs");
     const std::string attribute = attributeOfPeakChannel(name);
     if (attribute.empty()) continue;
     const int peak = channelIndex(name.c_str()),
               mean = channelIndex(attributeChannel(attribute, true).c_str());
-    if (mean < 0) continue;
+    if (mean < 0)
+      throw InputError(path, "",
+                       "has channel \"" + name + "\" without \"" +
+                           attributeChannel(attribute, true) +
+                           "\": an attribute's properties come in pairs");
     AttributeChannels a{attribute, std::vector<float>(image.pixelCount()),
                         std::vector<float>(image.pixelCount())};
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {
