@@ -191,6 +191,11 @@ std::vector<double> niceTicks(double lo, double hi, int count, bool logScale) {
   std::vector<double> ticks;
   if (!std::isfinite(lo) || !std::isfinite(hi)) return ticks;
   if (!(hi > lo)) return {lo};
+  if (!std::isfinite(hi - lo)) {  // ±1e308: the width overflows; halve, tick, double
+    ticks = niceTicks(lo / 2, hi / 2, count, logScale);
+    for (double& v : ticks) v *= 2;
+    return ticks;
+  }
   if (logScale && lo > 0 && hi / lo >= 10) {
     // Decades; with 2 and 5 times them when the decades alone are fewer than `count`; every
     // other decade while they are far more.
@@ -217,8 +222,13 @@ std::vector<double> niceTicks(double lo, double hi, int count, bool logScale) {
   for (int k = 0; k < 12; ++k) {
     const double step = (k % 3 == 0 ? 5 : k % 3 == 1 ? 2 : 1) * std::pow(10.0, e - k / 3);
     ticks.clear();
-    for (long i = long(std::ceil(lo / step - 1e-9)); i * step <= hi + 1e-9 * step; ++i)
-      ticks.push_back(double(i) * step);  // i · step: 0.3, not 0.30000000000000004 summed
+    // i · step: 0.3, not 0.30000000000000004 summed. Far from 0 a narrow range's multiples
+    // may round together (1e300 … 1e300·(1 + 1e-14)): kept once each, in order.
+    for (long i = long(std::ceil(lo / step - 1e-9)); i * step <= hi + 1e-9 * step; ++i) {
+      const double v = double(i) * step;
+      if (ticks.empty() || v > ticks.back()) ticks.push_back(v);
+      if (ticks.size() > 64) break;  // the next, larger step is used instead
+    }
     if (int(ticks.size()) >= count) break;
   }
   return ticks;

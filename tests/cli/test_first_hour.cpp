@@ -349,13 +349,21 @@ TEST(QuickLook, BadShorthandsAreOneLineErrors) {
       2);
   EXPECT_NE(err.find("camera.view"), std::string::npos) << err;
   // A hexadecimal zoom (strtod reads 0x10 as 16) is no magnification a user types.
-  for (const char* zoom : {"0x10", "inf", "nan", "2x"}) {
+  for (const char* zoom : {"0x10", "inf", "nan", "2x", "''"}) {
     EXPECT_EQ(
         runFieldray("render " + dir.file("g.vtk") + " -o " + dir.file("x.png") + " --zoom " + zoom,
                     &err),
         2)
         << zoom;
     EXPECT_NE(err.find("--zoom"), std::string::npos) << err;
+  }
+  for (const char* option : {"--size", "--view"}) {  // given empty: an error, not left out
+    EXPECT_EQ(runFieldray(
+                  "render " + dir.file("g.vtk") + " -o " + dir.file("x.png") + " " + option + " ''",
+                  &err),
+              2)
+        << option;
+    EXPECT_NE(err.find(std::string(option) + ": an empty value"), std::string::npos) << err;
   }
   EXPECT_EQ(runFieldray("render " + dir.file("") + " -o " + dir.file("x.png"), &err), 2);
   EXPECT_FALSE(test::fs::exists(dir.file("x.png")));

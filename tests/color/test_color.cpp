@@ -149,6 +149,37 @@ TEST(Legend, LabelsAreShortAndNeverTouch) {
   EXPECT_EQ(ticks(100), "[2000, 6000]");
 }
 
+TEST(Legend, DegenerateRangesStillGetDistinctOrderedTicks) {
+  // ±1e308 (whose width overflows), 1e-300 … 1e300 on a log scale, a range a few ulps wide
+  // far from 0: no tick, one, or duplicates before.
+  const struct {
+    double lo, hi;
+    bool log;
+  } cases[] = {{-1e308, 1e308, false},
+               {-1.7e308, 1.7e308, false},
+               {1e-300, 1e300, true},
+               {1e-300, 1e300, false},
+               {1e300, 1e300 * (1 + 1e-14), false},
+               {-3e-320, 3e-320, false},
+               {0, 1e-310, false},
+               {5e-324, 1e308, true}};
+  for (const auto& c : cases) {
+    const std::vector<double> t = niceTicks(c.lo, c.hi, 4, c.log);
+    if (t.size() < 2) {
+      ADD_FAILURE() << c.lo << " … " << c.hi << ": " << t.size() << " ticks";
+      continue;
+    }
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      EXPECT_TRUE(std::isfinite(t[k])) << c.lo << " … " << c.hi;
+      const double slack = 1e-9 * (c.hi / 2 - c.lo / 2) * 2;  // a tick on an end may round past it
+      EXPECT_GE(t[k], c.lo - slack) << c.lo << " … " << c.hi;
+      EXPECT_LE(t[k], c.hi + slack) << c.lo << " … " << c.hi;
+      if (k) EXPECT_GT(t[k], t[k - 1]) << c.lo << " … " << c.hi << ": in order, no duplicates";
+    }
+    EXPECT_LE(t.size(), 12u) << c.lo << " … " << c.hi;
+  }
+}
+
 TEST(Legend, TicksAreInDataUnits) {
   ColorRanges ranges;
   ranges.hue = {0.2, 0.8};     // M: normalised peak density

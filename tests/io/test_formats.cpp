@@ -3,6 +3,8 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <fstream>
+#include <limits>
 
 #include "fem_util.h"
 #include "fieldray/io/volume/field_loaders.h"
@@ -64,6 +66,24 @@ TEST(Nrrd, AttachedBigEndianInt16WithSpacings) {
   EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(0, 0), 0.5);
   EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(1, 1), 2);
   EXPECT_DOUBLE_EQ(nrrd.worldFromIndex.linear(2, 2), 1.25);
+}
+
+TEST(Raw, Float64BeyondFloat32SaturatesRatherThanReadingAsNonFinite) {
+  // A finite float64 1e300 was cast to +inf and then read as "no finite sample".
+  TempDir dir;
+  std::vector<double> values(8, 1e300);
+  values[0] = 1, values[1] = -1e300, values[2] = INFINITY;
+  {
+    std::ofstream out(dir.file("d.raw"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(values.data()), std::streamsize(8 * sizeof(double)));
+  }
+  FieldDesc d = rawDesc(dir.file("d.raw"), 2, 2, 2);
+  d.sampleType = SampleType::Float64;
+  const GridField f = loadRawField(d);
+  EXPECT_EQ(f.valueRange.lo, -std::numeric_limits<float>::max());
+  EXPECT_EQ(f.valueRange.hi, std::numeric_limits<float>::max());
+  EXPECT_EQ(f.info.nonFinite, 1u) << "only the file's own inf";
+  EXPECT_EQ(f.samples.data()[3], std::numeric_limits<float>::max());
 }
 
 TEST(Nrrd, DetachedMultiFileAndGzipWithSpaceDirections) {

@@ -211,6 +211,16 @@ def test_bad_input_raises_the_cli_message_and_writes_nothing(tmp_path):
         fieldray.Scene.from_array(np.zeros((4, 4, 4), complex))
     with pytest.raises(ValueError, match="only field.range and field.transfer"):
         scene.render(field={"type": "vdb"})
+    # Arguments of the wrong shape or kind say which, not pybind11's signature and the array.
+    with pytest.raises(ValueError, match=r"^spacing: one number or three, not 2$"):
+        fieldray.Scene.from_array(a, spacing=(1, 1))
+    with pytest.raises(ValueError, match=r"^origin: one number or three, not 4$"):
+        fieldray.Scene.from_array(a, origin=(0, 0, 0, 0))
+    with pytest.raises(TypeError, match=r"^attributes: a dict of name to array"):
+        fieldray.Scene.from_array(a, attributes=[a])
+    with pytest.raises(TypeError, match=r"^attributes: a dict"):
+        fieldray.Scene.from_mesh(np.zeros((4, 3)), np.array([[0, 1, 2, 3]]), np.zeros(4),
+                                 attributes=[np.zeros(4)])
     props = scene.render()
     good = tmp_path / "good.png"
     with pytest.raises(OSError, match="does not exist"):
@@ -390,3 +400,14 @@ def test_bad_attributes_raise_value_error_naming_their_path():
     scene = fieldray.Scene.from_array(a, attributes={"T": a})
     with pytest.raises(ValueError, match=r"color\.hue.*U\.peak"):
         scene.render(color={"hue": "U.peak"})
+
+
+def test_the_module_helpers_doctests_run():
+    import doctest
+    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(verbose=False)
+    tested = 0
+    for helper in (fieldray._attributes, fieldray._three):
+        for test in finder.find(helper, globs=vars(fieldray)):
+            runner.run(test)
+            tested += len(test.examples)
+    assert tested >= 3 and runner.failures == 0

@@ -216,7 +216,7 @@ GridField loadDicom(const FieldDesc& desc) {
     auto convert = [&](auto tag) {
       using T = decltype(tag);
       const T* in = reinterpret_cast<const T*>(buffer.data());
-      for (std::size_t i = 0; i < n; ++i) out[i] = float(double(in[i]) * slope + intercept);
+      for (std::size_t i = 0; i < n; ++i) out[i] = toSample(double(in[i]) * slope + intercept);
     };
     switch (format.GetScalarType()) {
       case gdcm::PixelFormat::UINT8:

@@ -133,7 +133,7 @@ GridField loadNifti(const FieldDesc& desc) {
   float* out = field.samples.data();
   const std::size_t total = field.samples.size();
   for (std::size_t i = 0; i < total; ++i)
-    out[i] = float(voxelValue(image->data, image->datatype, i) * slope + inter);
+    out[i] = toSample(voxelValue(image->data, image->datatype, i) * slope + inter);
   field.extentMax = Vec3d(double(n[0] - 1), double(n[1] - 1), double(n[2] - 1));
   field.worldFromIndex = worldFromIndex;
   // Every NIfTI space code (scanner, aligned, Talairach, MNI, template) is RAS+; pixdim alone

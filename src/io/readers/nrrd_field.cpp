@@ -153,7 +153,7 @@ GridField loadNrrd(const FieldDesc& desc) {
   field.samples = DenseSamples(nx, ny, nz);
   float* out = field.samples.data();
   const std::size_t n = field.samples.size();
-  for (std::size_t i = 0; i < n; ++i) out[i] = float(nrrdDLookup[nrrd->type](nrrd->data, i));
+  for (std::size_t i = 0; i < n; ++i) out[i] = toSample(nrrdDLookup[nrrd->type](nrrd->data, i));
   field.extentMax = Vec3d(nx - 1, ny - 1, nz - 1);
 
   // `content` names the field, `sample units` its values' units.

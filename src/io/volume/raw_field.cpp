@@ -27,13 +27,13 @@ std::size_t sampleBytes(SampleType t) {
 }
 
 template <class T>
-float decode(const unsigned char* p, bool swap) {
+T decode(const unsigned char* p, bool swap) {
   unsigned char bytes[sizeof(T)];
   std::memcpy(bytes, p, sizeof(T));
   if (swap) std::reverse(bytes, bytes + sizeof(T));
   T v;
   std::memcpy(&v, bytes, sizeof(T));
-  return static_cast<float>(v);
+  return v;
 }
 
 float decodeSample(SampleType t, const unsigned char* p, bool swap) {
@@ -41,15 +41,15 @@ float decodeSample(SampleType t, const unsigned char* p, bool swap) {
     case SampleType::UInt8:
       return p[0];
     case SampleType::Int16:
-      return decode<std::int16_t>(p, swap);
+      return float(decode<std::int16_t>(p, swap));
     case SampleType::UInt16:
-      return decode<std::uint16_t>(p, swap);
+      return float(decode<std::uint16_t>(p, swap));
     case SampleType::Int32:
-      return decode<std::int32_t>(p, swap);
+      return float(decode<std::int32_t>(p, swap));
     case SampleType::Float32:
       return decode<float>(p, swap);
     case SampleType::Float64:
-      return decode<double>(p, swap);
+      return toSample(decode<double>(p, swap));
   }
   return 0;
 }

@@ -87,7 +87,7 @@ GridField loadVtiField(const FieldDesc& desc) {
     for (long long z = 0; z < n[2]; ++z)
       for (long long y = 0; y < n[1]; ++y)
         for (long long x = 0; x < n[0]; ++x)
-          out[((at[2] + z) * dims[1] + at[1] + y) * dims[0] + at[0] + x] = float(values[i++]);
+          out[((at[2] + z) * dims[1] + at[1] + y) * dims[0] + at[0] + x] = toSample(values[i++]);
     covered += double(n[0]) * n[1] * n[2];
   }
   if (covered < count) doc.fail("the pieces do not cover the WholeExtent");

@@ -124,7 +124,7 @@ GridField readStructuredPoints(const FieldDesc& desc, std::vector<VtkGridArray>*
       if (!wanted) continue;
       GridField field;
       field.samples = DenseSamples(int(dims[0]), int(dims[1]), int(dims[2]));
-      std::copy(tuples.begin(), tuples.end(), field.samples.data());  // float, as every grid
+      std::transform(tuples.begin(), tuples.end(), field.samples.data(), toSample);
       field.extentMax = Vec3d(dims[0] - 1, dims[1] - 1, dims[2] - 1);
       for (int a = 0; a < 3; ++a)
         if (!(spacing[a] > 0)) throw fail("SPACING must be > 0");

@@ -23,7 +23,7 @@ from __future__ import annotations
 import json
 import os
 import warnings
-from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _core
 
@@ -47,8 +47,38 @@ def _to_json(value: Any) -> str:
 
 
 def _attributes(attributes: Optional[Dict[str, Any]]) -> Dict[str, Any]:
-    """Attribute arrays by name, in name order (the order a scene's JSON object keeps)."""
-    return {str(k): attributes[k] for k in sorted(attributes, key=str)} if attributes else {}
+    """Attribute arrays by name, in name order (the order a scene's JSON object keeps).
+
+    >>> _attributes([1, 2])
+    Traceback (most recent call last):
+    TypeError: attributes: a dict of name to array ({"T": t}), not list
+    """
+    if attributes is None:
+        return {}
+    if not isinstance(attributes, Mapping):
+        raise TypeError('attributes: a dict of name to array ({"T": t}), not '
+                        + type(attributes).__name__)
+    return {str(k): attributes[k] for k in sorted(attributes, key=str)}
+
+
+def _three(name: str, value: Any) -> List[float]:
+    """One number for all three axes, or three.
+
+    >>> _three("spacing", 2)
+    [2.0, 2.0, 2.0]
+    >>> _three("spacing", (1, 1))
+    Traceback (most recent call last):
+    ValueError: spacing: one number or three, not 2
+    """
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return [float(value)] * 3
+    try:
+        values = [float(v) for v in value]
+    except TypeError:
+        raise TypeError(f"{name}: one number or three, not {type(value).__name__}") from None
+    if len(values) != 3:
+        raise ValueError(f"{name}: one number or three, not {len(values)}")
+    return values
 
 
 def _folder(folder: Optional[PathLike]) -> str:
@@ -201,9 +231,8 @@ class Scene:
         and can drive a colour channel, ``color={"hue": "T.peak"}``). Other keyword arguments
         are scene blocks (``image=``, ``camera=``, ``model=``, ``field={"range": [lo, hi]}`` …).
         """
-        h = (spacing,) * 3 if isinstance(spacing, (int, float)) else tuple(spacing)
         return cls._wrap(_core.SceneHandle.from_array(
-            array, axes, [float(v) for v in h], [float(v) for v in origin], _to_json(scene),
+            array, axes, _three("spacing", spacing), _three("origin", origin), _to_json(scene),
             _folder(folder), _attributes(attributes)))
 
     @classmethod

@@ -4,8 +4,10 @@
 // finite min and max.
 #pragma once
 
+#include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -172,6 +174,14 @@ std::optional<VdbTopology> readVdbTopology(const FieldDesc& desc);
 /// The analytic point-charge potential in its box. Default range: the finite min and max of
 /// the potential on a 65³ lattice over the box.
 ChargesField makeChargesField(const FieldDesc& desc);
+
+/// A value as a float32 sample, as every grid holds them: a finite value beyond float32's
+/// range saturates to ±FLT_MAX (a cast made a float64 1e300 +inf, which then read as "no
+/// finite sample"); ±inf and NaN stay as they are, for normalizeGridSamples.
+inline float toSample(double v) {
+  constexpr double top = std::numeric_limits<float>::max();
+  return v > top && v < HUGE_VAL ? float(top) : v < -top && v > -HUGE_VAL ? -float(top) : float(v);
+}
 
 /// The data's finite min and max over `values` (count values); false if none is finite.
 bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi);
