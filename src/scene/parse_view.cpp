@@ -146,6 +146,8 @@ CameraDesc parseCamera(const JsonNode& node) {
       for (int a = 0; a < 3; ++a)
         if (!(c.boxHi[a] >= c.boxLo[a]) || !std::isfinite(c.boxHi[a] - c.boxLo[a]))
           b->fail("box max must be at least min on every axis, both finite");
+      if (!boxHasSize(c.boxLo, c.boxHi))
+        b->fail("the box is a point: a framing camera needs some size to frame");
       c.boxGiven = true;
     }
     if (auto u = obj.get("up")) {

@@ -220,35 +220,49 @@ ImageDesc imageShapedTo(const Vec3d& lo, const Vec3d& hi, const CameraDesc& requ
 
 namespace {
 
-/// A ray across the extent takes up to its diagonal over the step in samples. Spacings far
-/// apart (1e-5 along one axis, 1e4 along another: a damaged header, or a `--spacing` typo)
-/// make the step, a fraction of the smallest, so fine beside the extent that a 24² render
-/// ran for minutes: refused, with the reason, rather than bounded by changing the step,
-/// which the scene format defines (docs/design.md §1).
+/// A ray across the extent takes up to its diagonal over the step in samples; with empty
+/// space skipped (a VDB's active spans), up to the voxels it crosses times the samples in
+/// each, the voxel's longest side over the step. Spacings far apart (1e-5 along one axis, 1e4
+/// along another: a damaged header, or a `--spacing` typo) make the step, a fraction of the
+/// smallest side, so fine that a 24² render ran for minutes: refused, with the reason, rather
+/// than bounded by changing the step, which the scene format defines (docs/design.md §1).
 void checkSamplesPerRay(const SceneData& data, double step, const SceneDesc& desc) {
   const double diagonal = (data.extentMax - data.extentMin).length();
-  const double samples = diagonal / step;
-  if (samples <= kMaxSamplesPerRay) return;
-  std::ostringstream why;
-  why << "a ray across the field would take " << std::setprecision(3) << samples
-      << " samples (the most is " << std::setprecision(8) << kMaxSamplesPerRay
-      << std::setprecision(3) << "): the step, model.step " << desc.model.step
-      << " of the smallest voxel side, is " << step / diagonal << " of the extent's diagonal";
+  double shortest = 0, longest = 0;  // the voxel's sides, for a lattice
+  bool skipsEmpty = false;
   std::visit(
       [&](const auto& field) {
         using F = std::decay_t<decltype(field)>;
         if constexpr (std::is_same_v<F, GridField> || std::is_same_v<F, SparseGridField>) {
-          double lo = HUGE_VAL, hi = 0;
+          shortest = HUGE_VAL;
           for (int a = 0; a < 3; ++a) {
             Vec3d axis(0, 0, 0);
             axis[a] = 1;
             const double side = field.worldFromIndex.applyLinear(axis).length();
-            lo = std::min(lo, side), hi = std::max(hi, side);
+            shortest = std::min(shortest, side), longest = std::max(longest, side);
           }
-          why << ", as the voxel's longest side is " << hi / lo << " times its shortest";
+          skipsEmpty = field.activeSpans != nullptr;
         }
       },
       data.field);
+  std::ostringstream why;
+  why << std::setprecision(3);
+  if (skipsEmpty) {
+    const double perVoxel = longest / step;
+    if (perVoxel <= kMaxSamplesPerVoxel) return;
+    why << "a ray through one voxel would take up to " << perVoxel << " samples (the most is "
+        << kMaxSamplesPerVoxel << "): the step, model.step " << desc.model.step
+        << " of the voxel's shortest side, is " << step / longest << " of its longest";
+  } else {
+    const double samples = diagonal / step;
+    if (samples <= kMaxSamplesPerRay) return;
+    why << "a ray across the field would take " << samples << " samples (the most is "
+        << std::setprecision(8) << kMaxSamplesPerRay << std::setprecision(3)
+        << "): the step, model.step " << desc.model.step << " of the smallest voxel side, is "
+        << step / diagonal << " of the extent's diagonal";
+  }
+  if (longest > 0)
+    why << ", as the voxel's longest side is " << longest / shortest << " times its shortest";
   why << " (raise model.step, or give field.spacing)";
   throw InputError(desc.file, "model.step", why.str());
 }

@@ -238,6 +238,15 @@ TEST(QuickLook, SpacingsFarApartAreRefusedWithTheReasonNotRenderedForMinutes) {
     EXPECT_NE(err.find("model.step"), std::string::npos) << err;
     EXPECT_NE(err.find("1e+09 times"), std::string::npos) << err;
   }
+  // A sparse VDB skips its empty space, so the bound is per voxel: converted with
+  // --spacing 1,1,1e6, one voxel would take 2e6 samples.
+  test::writeText(dir.file("plain.json"), "{" + field + R"("spacing": 1}})");
+  ASSERT_EQ(runFieldray("convert " + dir.file("plain.json") + " " + dir.file("long.vdb") +
+                        " --spacing 1,1,1e6"),
+            0);
+  std::string err;
+  EXPECT_EQ(runFieldray("render " + dir.file("long.vdb") + " -o " + dir.file("l.png"), &err), 2);
+  EXPECT_NE(err.find("one voxel"), std::string::npos) << err;
   // Spacings 100 apart render as before.
   test::writeText(
       dir.file("near.json"),

@@ -33,6 +33,7 @@ foreach(entry ${FUZZ_READERS})
 endforeach()
 fieldray_fuzz_target(exr fuzz_exr.cpp)
 fieldray_fuzz_target(scene fuzz_scene.cpp)
+fieldray_fuzz_target(desc fuzz_desc.cpp)
 fieldray_fuzz_target(viewer fuzz_viewer.cpp)
 target_link_libraries(fuzz_viewer PRIVATE fieldray_viewer)
 

@@ -156,6 +156,17 @@ for i, (path, body) in enumerate([
     put("viewer", f"request{i}.txt", f"127.0.0.1:8765\n-\n{token}\nPOST {path}\n{body}".encode())
 put("viewer", "info.txt", f"localhost:8765\nhttp://localhost:8765\n{token}\nGET /api/info\n".encode())
 
+# Edits of a parsed scene (fuzz_desc.cpp): an operation byte, then its numbers, each a flag
+# byte (even: a small number (b − 128)/16 follows; odd: 8 bytes of a double).
+def small(v):
+    return bytes([0, int(round(v * 16)) + 128])
+put("desc", "base.bin", b"")
+put("desc", "threshold.bin", bytes([15, 1, 16, 0]) + small(0.5) + small(0) + small(1))
+put("desc", "light.bin", bytes([13]) + small(0.6) + small(0) + small(0.8) + small(1))
+put("desc", "orthographic.bin", bytes([8, 1]) + small(2) + bytes([7]) + small(2))
+put("desc", "slice.bin", bytes([15, 2, 17, 3]) + small(0.5) + small(0) * 3 + small(1) * 3 + small(1))
+put("desc", "colour.bin", bytes([20, 0, 1]) + small(0.1) + small(0.9) + bytes([0, 21, 2]) + small(0.5) + small(0) + small(1))
+
 # Real VDBs, a small one from `fieldray convert`, and property images from `fieldray render`.
 real("vdb", "vdb/sphere.vdb")
 real("vdb", "vdb/smoke.vdb")

@@ -43,6 +43,9 @@ inline constexpr int kVisibilityLookSize = 64;
 /// The most samples a ray across the extent's diagonal may take (makeView refuses more): a
 /// 2048³ grid at step 0.001 takes 3.5 million.
 inline constexpr double kMaxSamplesPerRay = 1 << 23;
+/// Where empty space is skipped (a VDB's active spans), the most samples inside one voxel
+/// instead: step 0.5 in a voxel 32768 times as long as it is thin.
+inline constexpr double kMaxSamplesPerVoxel = 1 << 16;
 /// What framing counts as visible: a pixel whose A reaches this share of the look's largest A
 /// (the visibility looks and the silhouette previews alike).
 inline constexpr double kVisibleShare = kShownShare;  // color/color_map.h: one share

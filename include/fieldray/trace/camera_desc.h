@@ -44,7 +44,7 @@ struct CameraDesc {
   /// Magnification about the target: the field of view's tangent (perspective) or the height
   /// (orthographic) divided by it, the eye kept.
   double zoom = 1;
-  bool upGiven = false;  ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
+  bool upGiven = false;      ///< a framing camera keeps this up (e.g. [0, 0, -1]: time down)
   bool heightGiven = false;  ///< an orthographic framing camera keeps this height
   /// A framing camera frames where the emitter is visible (scene/view.cpp), or the extent.
   bool frameExtent = false;
@@ -57,6 +57,12 @@ struct CameraDesc {
   /// never parsed or written.
   bool mirrored = false;
 };
+
+/// Whether a framing box has a size a camera can stand back from: its diagonal beyond float
+/// rounding of its position (a point box put the eye on the target).
+inline bool boxHasSize(const Vec3d& lo, const Vec3d& hi) {
+  return (hi - lo).length() > 1e-9 * (1 + 0.5 * (lo + hi).length());
+}
 
 struct ImageDesc {
   int width = 512, height = 512;
