@@ -14,8 +14,10 @@ namespace {
 
 /// nearestRankPercentile (color_map.h) of `values` as if sorted, found by selection, which
 /// is linear where a sort is not: the three sorts of a 512² look were ~10 ms of one core.
-/// Reorders `values`; not empty.
+/// Reorders `values`; 0 when empty. (Empty although A showed coverage: a denormal A is > 0 on
+/// one thread and 0 on a TBB worker that flushes denormals, as Embree's threads do.)
 double selectedPercentile(std::vector<float>& values, double pct) {
+  if (values.empty()) return 0;
   const auto rank = values.begin() + std::lround(pct / 100 * double(values.size() - 1));
   std::nth_element(values.begin(), rank, values.end());
   return *rank;

@@ -165,6 +165,10 @@ put("desc", "threshold.bin", bytes([15, 1, 16, 0]) + small(0.5) + small(0) + sma
 put("desc", "light.bin", bytes([13]) + small(0.6) + small(0) + small(0.8) + small(1))
 put("desc", "orthographic.bin", bytes([8, 1]) + small(2) + bytes([7]) + small(2))
 put("desc", "slice.bin", bytes([15, 2, 17, 3]) + small(0.5) + small(0) * 3 + small(1) * 3 + small(1))
+# Found by fuzz_desc: field.range [-0.9375, 4.46e43] leaves a denormal A, covered on one
+# thread and empty on a worker that flushes denormals (the automatic look took a percentile of
+# nothing).
+put("desc", "denormal-coverage.bin", base64.b64decode("csFycnJyP3JycnJycnJxJ0k="))
 put("desc", "colour.bin", bytes([20, 0, 1]) + small(0.1) + small(0.9) + bytes([0, 21, 2]) + small(0.5) + small(0) + small(1))
 
 # Real VDBs, a small one from `fieldray convert`, and property images from `fieldray render`.
