@@ -175,6 +175,15 @@ if(TARGET fieldray-mpi)
       endforeach()
     endforeach()
   endif()
+  # The command line's shorthands, taken by both doors from one table (cli/shorthand_options.h).
+  add_test(NAME MPI.shorthands.np2
+    COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
+            -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=2
+            -DSCENE=${PROJECT_SOURCE_DIR}/scenes/two-charges.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/shorthands
+            "-DARGS=--size;40x30;--view;iso;--zoom;1.5" -DDATA=${PROJECT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_check.cmake)
+  set_tests_properties(MPI.shorthands.np2 PROPERTIES TIMEOUT 300
+    ENVIRONMENT "OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1${mpi_asan}")
   add_test(NAME MPI.ErrorsStopEveryRank
     COMMAND ${CMAKE_COMMAND} -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
             -DSCENE=${PROJECT_SOURCE_DIR}/scenes/two-charges.json -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi

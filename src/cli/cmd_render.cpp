@@ -127,7 +127,7 @@ namespace {
 int renderScene(const RenderOptions& options) {
   const std::unique_ptr<Session> session = Session::open(options.scene);
   const nlohmann::json json =
-      session->withOverrides({}, options.overrides, {options.size, options.view, options.zoom});
+      session->withOverrides({}, options.overrides, options.shorthands);
   const SceneDesc desc = parseScene(json, options.scene);
   std::vector<std::string> outputs = options.outputs;
   if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);

@@ -73,7 +73,7 @@ int sweepScenes(const SweepOptions& options) {
 
   const std::unique_ptr<Session> session = Session::open(options.scene);
   const nlohmann::json base =
-      session->withOverrides({}, options.overrides, {options.size, options.view, options.zoom});
+      session->withOverrides({}, options.overrides, options.shorthands);
   const std::size_t columns = axes.back().values.size(), rows = count / columns;
   const int pad = 4;
   std::vector<float> sheet;  // RGB, sheetW × sheetH, black between the tiles

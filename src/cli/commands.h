@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fieldray/scene/scene_desc.h"
+#include "fieldray/session/session.h"
 
 namespace fieldray::cli {
 
@@ -17,9 +18,7 @@ struct RenderOptions {
   bool quiet = false;
   bool stats = false;     ///< print phase timings and throughput on stderr
   std::string frames;     ///< animation sub-range "A:B" or "A" (inclusive); empty: all
-  std::string size;       ///< "WxH": image.width and image.height
-  std::string view;       ///< camera.view of a framing camera
-  std::string zoom;       ///< camera.zoom
+  Shorthands shorthands;  ///< --size, --view, --zoom (shorthand_options.h)
   std::string saveScene;  ///< write the scene as rendered here
   bool saveSceneGiven = false;
 };
@@ -35,7 +34,7 @@ struct SweepOptions {
   std::vector<std::string> outputs;
   std::vector<std::string> overrides;
   std::vector<std::string> grid;  ///< KEY=V1,V2,... each
-  std::string size, view, zoom;   ///< as render's shorthands, for every tile
+  Shorthands shorthands;          ///< as render's, for every tile
   bool quiet = false;
 };
 

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/temp_files.h"
+#include "shorthand_options.h"
 
 namespace {
 
@@ -65,24 +66,7 @@ int main(int argc, char** argv) {
   renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
   renderCmd->add_option("--frames", render.frames,
                         "animation frames to render: A:B (inclusive) or A");
-  // A shorthand given empty (`--zoom ''`) is an error, not the shorthand left out.
-  const CLI::Validator nonEmpty(
-      [](std::string& value) {
-        return value.empty() ? std::string("an empty value") : std::string();
-      },
-      "", "non-empty");
-  renderCmd->add_option("--size", render.size, "image size WxH (sets image.width, image.height)")
-      ->check(nonEmpty);
-  renderCmd
-      ->add_option("--zoom", render.zoom,
-                   "magnify the view about its target by Z (sets camera.zoom)")
-      ->check(nonEmpty);
-  renderCmd
-      ->add_option("--view", render.view,
-                   "frame the field from front, back, left, right, top, bottom, iso or "
-                   "auto, or for scans anterior, posterior, superior, inferior (sets "
-                   "camera.view)")
-      ->check(nonEmpty);
+  cli::addShorthandOptions(*renderCmd, render.shorthands);
   CLI::Option* saveScene = renderCmd->add_option(
       "--save-scene", render.saveScene,
       "also write the scene as rendered (overrides applied) to this JSON file");
@@ -110,13 +94,7 @@ int main(int argc, char** argv) {
       ->add_option("-o,--output", sweep.outputs, "the contact sheet (.png, .exr, ...); repeatable")
       ->required()
       ->allow_extra_args(false);
-  sweepCmd
-      ->add_option("--size", sweep.size, "every tile's size WxH (sets image.width, image.height)")
-      ->check(nonEmpty);
-  sweepCmd->add_option("--view", sweep.view, "frame every tile from this side (sets camera.view)")
-      ->check(nonEmpty);
-  sweepCmd->add_option("--zoom", sweep.zoom, "magnify every tile's view (sets camera.zoom)")
-      ->check(nonEmpty);
+  cli::addShorthandOptions(*sweepCmd, sweep.shorthands, "every tile");
   sweepCmd->add_flag("-q,--quiet", sweep.quiet, "do not say what was written");
   sweepCmd->add_option("--threads", threads, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));

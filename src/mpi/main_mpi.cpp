@@ -19,6 +19,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../cli/shorthand_options.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/animation.h"
@@ -58,6 +59,7 @@ struct Options {
   std::vector<std::string> outputs, overrides;
   int threads = 0;
   bool quiet = false, stats = false;
+  Shorthands shorthands;  ///< --size, --view, --zoom (cli/shorthand_options.h)
 };
 
 /// Peak resident memory of this process, MiB.
@@ -382,7 +384,7 @@ int run(const MpiSession& mpi, Stages& stages, const Options& options) {
   std::vector<std::string> outputs = options.outputs;
   int status = stages.run([&] {
     session = Session::open(options.scene);
-    json = session->withOverrides({}, options.overrides);
+    json = session->withOverrides({}, options.overrides, options.shorthands);
     desc = session->parse(json);
     if (outputs.empty() && !desc.output.empty()) outputs.push_back(desc.output);
     if (outputs.empty())
@@ -467,6 +469,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   render->add_flag("-q,--quiet", options.quiet, "no messages but errors");
   render->add_flag("--stats", options.stats, "times and peak memory per rank on stderr");
+  cli::addShorthandOptions(*render, options.shorthands);  // as `fieldray render` takes them
   // Every rank parses, then all agree before anything else: a rank whose command line fails
   // (an MPMD launch, a typo in one app context) must not leave the others waiting.
   mpi::Stages stages(session);

@@ -2,7 +2,8 @@
 # channel to 1e-6 relative (compare_images says whether bit-identical). Arguments: FIELDRAY,
 # FIELDRAY_MPI, MPIEXEC, COMPARE, NP, SCENE, OUT (a folder of this test's own: entries may share
 # a scene, and ctest -j runs them side by side), SETS (a ;-list of --set values), FRAMES (an
-# animation's frame count, or none).
+# animation's frame count, or none), ARGS (further arguments for both commands, e.g. the
+# shorthands --size, --view, --zoom).
 # Skips (ctest's SKIP_REGULAR_EXPRESSION "skipped: ") when a data file the scene names is
 # absent: DATA is ../shared/data, which a clone of the repository alone does not have.
 set(sets "")
@@ -13,7 +14,7 @@ file(MAKE_DIRECTORY ${OUT})
 get_filename_component(name ${SCENE} NAME_WE)
 set(single ${OUT}/${name}-single.exr)
 set(split ${OUT}/${name}-np${NP}.exr)
-execute_process(COMMAND ${FIELDRAY} render ${SCENE} ${sets} -q -o ${single}
+execute_process(COMMAND ${FIELDRAY} render ${SCENE} ${sets} ${ARGS} -q -o ${single}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 AND (err MATCHES "No such file|does not exist|cannot open|cannot read" OR
                        NOT EXISTS "${DATA}"))
@@ -24,7 +25,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fieldray render failed (${rc}): ${err}")
 endif()
 execute_process(COMMAND ${MPIEXEC} --oversubscribe --allow-run-as-root -np ${NP}
-                        ${FIELDRAY_MPI} render ${SCENE} ${sets} -q -o ${split} --threads 1
+                        ${FIELDRAY_MPI} render ${SCENE} ${sets} ${ARGS} -q -o ${split} --threads 1
                 RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 600)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fieldray-mpi failed (${rc}): ${err}")
