@@ -2,7 +2,6 @@
 
 #include <mpi.h>
 
-#include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray::mpi {
@@ -31,10 +30,8 @@ std::optional<FieldDesc> slabReload(const FieldDesc& slabDesc, const FieldInfo& 
     differs = slab.finiteLo != whole.finite.lo || slab.finiteHi != whole.finite.hi;
   }
   if (slabDesc.value == FieldDesc::Value::Auto) {
-    // What the single process decides from the whole field's values (magnitudeOf).
-    FieldDesc whole1 = slabDesc;
-    whole1.slab = false;
-    const bool magnitude = magnitudeOf(whole1, whole.finite.lo, whole.finite.hi, slab);
+    // What the single process decides from the whole field's values (magnitudeOf's auto).
+    const bool magnitude = signedAmplitude(whole.finite.lo, whole.finite.hi, slab);
     again.value = magnitude ? FieldDesc::Value::Abs : FieldDesc::Value::Raw;
     differs |= magnitude;  // the first load read auto as raw
   }

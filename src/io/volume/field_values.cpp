@@ -6,16 +6,22 @@
 
 namespace fieldray {
 
-bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi) {
+bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi,
+                  std::uint64_t* nonFinite) {
   float mn = INFINITY, mx = -INFINITY;
+  std::uint64_t skipped = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const float v = values[i];
-    if (!std::isfinite(v)) continue;
+    if (!std::isfinite(v)) {
+      ++skipped;
+      continue;
+    }
     mn = std::min(mn, v);
     mx = std::max(mx, v);
   }
   lo = mn;
   hi = mx;
+  if (nonFinite) *nonFinite = skipped;
   return mn <= mx;
 }
 
@@ -41,19 +47,9 @@ bool magnitudeOf(const FieldDesc& desc, double lo, double hi, const FieldInfo& i
 void normalizeGridSamples(GridField& field, const FieldDesc& desc) {
   float* values = field.samples.data();
   const std::size_t count = field.samples.size();
-  // One pass for the finite extremes and the non-finite count (a 256³ scan is ~15 ms a pass).
-  float mn = INFINITY, mx = -INFINITY;
+  double lo, hi;
   std::uint64_t nonFinite = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const float v = values[i];
-    if (!std::isfinite(v)) {
-      ++nonFinite;
-      continue;
-    }
-    mn = std::min(mn, v);
-    mx = std::max(mx, v);
-  }
-  double lo = mn, hi = mx;
+  finiteMinMax(values, count, lo, hi, &nonFinite);  // one pass: a 256³ scan is ~15 ms
   if (!(lo <= hi) && !desc.slab)
     throw InputError(desc.file, desc.path + ".file", "no finite sample in the data");
   field.info.finiteLo = lo, field.info.finiteHi = hi;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -184,7 +185,9 @@ inline float toSample(double v) {
 }
 
 /// The data's finite min and max over `values` (count values); false if none is finite.
-bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi);
+/// With `nonFinite`, also counts the values that are not finite, in the same pass.
+bool finiteMinMax(const float* values, std::size_t count, double& lo, double& hi,
+                  std::uint64_t* nonFinite = nullptr);
 
 /// Replaces NaN and −Inf by lo, +Inf by hi (the data's finite extremes).
 void replaceNonFinite(float* values, std::size_t count, double lo, double hi);
