@@ -213,11 +213,14 @@ int renderFrame(const MpiSession& mpi, Stages& stages, Session& session, const S
         if (!mhd.compressed && mhd.axisAligned) samples.field = mhd.raw;
       }
       if (const auto planes = decomposeRawField(samples, mpi.size())) {
-        const auto [k0, k1] = rawSlabSlices(samples, *planes, mpi.rank());
+        // A named pair, not a structured binding: clang 14 cannot capture bindings in a lambda.
+        const auto slices = rawSlabSlices(samples, *planes, mpi.rank());
         part = buildSceneData(
             desc,
             Field(loadSlab(stages, samples.field,
-                           [&](const FieldDesc& d) { return loadRawFieldSlices(d, k0, k1); })),
+                           [&](const FieldDesc& d) {
+                             return loadRawFieldSlices(d, slices.first, slices.second);
+                           })),
             attributes());
         decomposition = *planes;
       } else if (const auto topology =
