@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -37,12 +38,16 @@ class ProgressReporter {
       std::fprintf(stderr, "\rfieldray: rendering 100%%, %.1f s%30s\n",
                    seconds(Clock::now() - loadStart_), "");
   }
+  /// Called after every ray on every thread: a clock read and a relaxed load unless the line
+  /// is due (every 100 ms from 0.5 s on).
   void operator()(double fraction) {
     if (!enabled_) return;
+    const auto now = Clock::now();
+    if (now.time_since_epoch().count() < nextLine_.load(std::memory_order_relaxed)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const int percent = int(fraction * 100);
-    const auto now = Clock::now();
     if (percent == lastPercent_ || now - start_ < std::chrono::milliseconds(500)) return;
+    nextLine_ = (now + std::chrono::milliseconds(100)).time_since_epoch().count();
     lastPercent_ = percent;
     shown_ = true;
     const double rendering = seconds(now - start_);
@@ -55,6 +60,7 @@ class ProgressReporter {
   bool enabled_, shown_ = false;
   int lastPercent_ = -1;
   Clock::time_point loadStart_, start_;
+  std::atomic<Clock::rep> nextLine_{0};
   std::mutex mutex_;
 };
 

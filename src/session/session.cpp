@@ -9,10 +9,14 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "fieldray/color/auto_look.h"
 #include "fieldray/io/formats.h"
+#include "fieldray/io/image/image_io.h"
 #include "fieldray/io/vdb/vdb_module.h"
 #include "fieldray/scene/scene_check.h"
 #include "fieldray/scene/view.h"
+#include "fieldray/trace/film.h"
+#include "fieldray/trace/tile_integrator.h"
 #include "fieldray/util/error.h"
 
 namespace fieldray {
@@ -188,19 +192,37 @@ std::shared_ptr<const SceneData> Session::data(const SceneDesc& desc,
   return data_;
 }
 
-Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress) {
+View Session::view(const SceneDesc& desc, const ProgressFn& progress,
+                   std::vector<std::string>* warnings, bool* loaded) {
   checkSceneDesc(desc);  // a description edited after parse() meets the parser's limits
+  const std::shared_ptr<const SceneData> data = this->data(desc, warnings, loaded);
+  // The framing looks report progress too: an interrupt stops them as it stops the render.
+  return makeView(*data, desc,
+                  [&](const View& look) { return renderOpacity(*data, look, progress); });
+}
+
+Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress, RenderOutput output,
+                          const ViewCheck& check) {
   Rendering out;
   const auto t0 = Clock::now();
-  const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);
-  // The framing looks report progress too: an interrupt stops them as it stops the render.
-  const View view = makeView(
-      *loaded, desc, [&](const View& look) { return renderOpacity(*loaded, look, progress); });
-  out.warnings.insert(out.warnings.end(), view.warnings.begin(), view.warnings.end());
-  out.mode = view.mode;
+  out.view = view(desc, progress, &out.warnings, &out.loaded);
+  const std::shared_ptr<const SceneData> loaded = data(desc);  // the load view() made or reused
+  const View& v = out.view;
+  if (check) check(*loaded, v);
+  out.warnings.insert(out.warnings.end(), v.warnings.begin(), v.warnings.end());
+  out.mode = v.mode;
   const auto t1 = Clock::now();
-  out.image = renderImage(*loaded, view, progress, &out.stats);
-  out.view = view;
+  if (output == RenderOutput::Properties && (v.mode == Mode::Emitter || v.mode == Mode::Xray)) {
+    Film film = renderFilm(*loaded, v, *makeEmitterIntegrator(), progress, &out.stats);
+    const PropertyImage p = propertiesFromFilm(film);
+    if (v.color.look == ColorDesc::Look::Auto)
+      out.look = resolveLook(v.color, p, legendUnitsOf(*loaded, v));
+    out.image.width = p.width;
+    out.image.height = p.height;
+    for (const NamedChannel& c : propertyChannels(p)) out.image.channels.emplace_back(c.name, *c.values);
+  } else {
+    out.image = renderImage(*loaded, v, progress, &out.stats);
+  }
   out.loadSeconds = seconds(t1 - t0);
   out.renderSeconds = seconds(Clock::now() - t1);
   if (std::string empty = emptyImageWarning(desc, out.image); !empty.empty())

@@ -30,8 +30,10 @@ void forEachTile(const RenderContext& context, const std::function<void(const Pi
 
 namespace {
 
-/// The one tile loop: every tile of the context's image through the integrator.
-Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
+/// The one tile loop: every tile of the context's image through the integrator. `progress`
+/// hears of every finished tile and, so that it can stop a render within a ray, after every
+/// ray too (a ProgressFn is cheap to call: each one throttles itself).
+Film traceTiles(RenderContext context, const TileIntegrator& integrator,
                 const ProgressFn& progress, RenderStats* stats) {
   const int width = context.view.image.width, height = context.view.image.height;
   Film film(width, height);
@@ -39,6 +41,7 @@ Film traceTiles(const RenderContext& context, const TileIntegrator& integrator,
   std::atomic<std::size_t> done{0};
   std::atomic<unsigned long long> samples{0};
   const double total = double(width) * height;
+  if (progress) context.afterRay = [&] { progress(done.load(std::memory_order_relaxed) / total); };
   // 16×16 tiles; pixels are independent, so any schedule gives the same film.
   forEachTile(context, [&](const PixelTile& tile) {
     samples += integrator.renderTile(context, tile, film);

@@ -16,8 +16,10 @@ template <class PixelFn>
 void forEachPixel(const RenderContext& context, const PixelTile& tile, PixelFn&& fn) {
   const std::size_t width = std::size_t(context.view.image.width);
   for (int y = tile.y0; y < tile.y1; ++y)
-    for (int x = tile.x0; x < tile.x1; ++x)
+    for (int x = tile.x0; x < tile.x1; ++x) {
       fn(std::size_t(y) * width + x, context.camera.pixelRay(x, y));
+      if (context.afterRay) context.afterRay();
+    }
 }
 
 /// Calls fn(tile) for every 16×16 tile of the image on TBB's threads, under the default

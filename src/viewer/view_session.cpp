@@ -15,7 +15,6 @@
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/scene/view.h"
 #include "fieldray/trace/render.h"
-#include "fieldray/trace/tile_integrator.h"
 #include "fieldray/util/error.h"
 #include "value_histogram.h"
 
@@ -132,6 +131,11 @@ void checkRequestWork(const SceneData& data, const View& view, const std::string
   }
 }
 
+/// The bound above as the session's check of a view before it renders.
+ViewCheck checkRequestWork(const std::string& file) {
+  return [file](const SceneData& data, const View& view) { checkRequestWork(data, view, file); };
+}
+
 /// Polls `cancelled` once per tile; the render stops with RenderCancelled when it answers true.
 ProgressFn cancellation(const std::function<bool()>& cancelled) {
   if (!cancelled) return {};
@@ -199,7 +203,8 @@ std::unique_ptr<ViewSession> ViewSession::open(std::unique_ptr<Session> session)
   s->file_ = session->file();
   const SceneDesc desc = session->parse(s->scene_);
   checkImageSize(desc, s->file_);
-  s->data_ = session->data(desc, &s->loadWarnings_);  // views never change a data key
+  session->data(desc, &s->loadWarnings_);  // loaded now; views never change a data key
+  s->session_ = std::move(session);
   return s;
 }
 
@@ -217,14 +222,24 @@ std::unique_ptr<ViewSession> ViewSession::openProperties(const std::string& exrF
 
 json ViewSession::patchedScene(const json& patch) const {
   checkPatch(patch, file_, propertiesOnly());
-  json scene = scene_;
-  scene.merge_patch(patch);
-  if (!propertiesOnly()) {
-    const SceneDesc desc = parseScene(scene, file_);
-    checkImageSize(desc, file_);
+  // The page sends its whole colour block, every key spelled out: it replaces the scene's. A
+  // merge would keep a key the page dropped (a channel's percentile after "image min–max").
+  json rest = patch;
+  const json block = rest.value("color", json());
+  rest.erase("color");
+  json scene;
+  if (propertiesOnly()) {
+    scene = scene_;
+    scene.merge_patch(rest);
   } else {
-    recolor(saved_->properties, scene, file_, {});  // parses the colour block
+    // The session's own override merge: the same scene `fieldray render --set` would make.
+    scene = session_->withOverrides(rest);
   }
+  if (!block.is_null()) scene["color"] = block;
+  if (propertiesOnly())
+    recolor(saved_->properties, scene, file_, {});  // parses the colour block
+  else
+    checkImageSize(session_->parse(scene), file_);
   return scene;
 }
 
@@ -264,24 +279,25 @@ json ViewSession::info() const {
     out["height"] = saved_->properties.height;
     return out;
   }
-  const View view = makeView(*data_, desc);
+  const std::shared_ptr<const SceneData> data = session_->data(desc);
+  const View view = session_->view(desc);  // framed as `fieldray render` frames it
   out["camera"] = placedCameraJson(view.camera);
   out["color"] = pageColor(view.color);
   out["width"] = view.image.width;
   out["height"] = view.image.height;
   out["range"] = {view.normalization.lo, view.normalization.hi()};
   // The page's range and transfer editor draws the data's distribution (value_histogram.h).
-  const ValueHistogram histogram = valueHistogram(*data_);
+  const ValueHistogram histogram = valueHistogram(*data);
   out["histogram"] = {{"lo", histogram.lo}, {"hi", histogram.hi}, {"counts", histogram.counts}};
   if (!desc.field.transfer.empty()) {
     out["transfer"] = json::array();
     for (const auto& [v, rho] : desc.field.transfer) out["transfer"].push_back({v, rho});
   }
-  const double s = data_->fitScale;
-  out["extent"] = {{"fitted", {vec3Json(data_->extentMin), vec3Json(data_->extentMax)}},
+  const double s = data->fitScale;
+  out["extent"] = {{"fitted", {vec3Json(data->extentMin), vec3Json(data->extentMax)}},
                    {"data",
-                    {vec3Json(data_->extentMin / s + data_->fitCentre),
-                     vec3Json(data_->extentMax / s + data_->fitCentre)}}};
+                    {vec3Json(data->extentMin / s + data->fitCentre),
+                     vec3Json(data->extentMax / s + data->fitCentre)}}};
   return out;
 }
 
@@ -305,51 +321,35 @@ ViewFrame ViewSession::render(const json& patch, const std::function<bool()>& ca
     if (desc.color.look == ColorDesc::Look::Auto)
       frame.header["color"] = colorToJson(resolveLook(desc.color, p, units));
   } else {
-    View view = makeView(*data_, desc);
-    checkRequestWork(*data_, view, file_);
-    view.color.legend = false;  // the page draws its own legend beside the canvas
-    const ProgressFn progress = cancellation(cancelled);
     // Threshold and slice images are shaded by the server; the page shows their RGB as is.
-    // The emitter's and the x-ray's colour is the page's: their film is all it needs.
-    const bool serverColour = view.mode == Mode::Threshold || view.mode == Mode::Slice;
-    const LegendUnits units = legendUnitsOf(*data_, view);
-    RenderedImage image;
-    json lookColor;  // an automatic look, as chosen for this frame
-    if (serverColour) {
-      image = fieldray::renderImage(*data_, view, progress);
-    } else {
-      Film film = renderFilm(*data_, view, *makeEmitterIntegrator(), progress);
-      const PropertyImage p = propertiesFromFilm(film);
-      if (view.color.look == ColorDesc::Look::Auto)
-        lookColor = colorToJson(resolveLook(view.color, p, units));
-      image.width = p.width;
-      image.height = p.height;
-      for (const NamedChannel& c : propertyChannels(p))
-        image.channels.emplace_back(c.name, *c.values);
-    }
-    const std::string empty = emptyImageWarning(desc, image);
-    for (auto& [name, values] : image.channels) {
+    // The emitter's and the x-ray's colour is the page's: their properties are all it needs.
+    SceneDesc pageDesc = desc;
+    pageDesc.color.legend = false;  // the page draws its own legend beside the canvas
+    Rendering r = session_->render(pageDesc, cancellation(cancelled), RenderOutput::Properties,
+                                   checkRequestWork(file_));
+    const LegendUnits units = legendUnitsOf(*session_->data(desc), r.view);
+    for (auto& [name, values] : r.image.channels) {
       names.push_back(name);
       frame.owned.push_back(std::move(values));
     }
-    if (serverColour) {
-      const std::size_t n = std::size_t(image.width) * image.height;
+    if (!r.image.rgb.empty()) {  // shaded by the server
+      const std::size_t n = std::size_t(r.image.width) * r.image.height;
       for (int c = 0; c < 3; ++c) {
         std::vector<float> plane(n);
-        for (std::size_t i = 0; i < n; ++i) plane[i] = image.rgb[3 * i + c];
+        for (std::size_t i = 0; i < n; ++i) plane[i] = r.image.rgb[3 * i + c];
         names.push_back(std::string(1, "RGB"[c]));
         frame.owned.push_back(std::move(plane));
       }
     }
-    // What the command line would print for this view: the load's, the view's, an empty image.
-    std::vector<std::string> frameWarnings = loadWarnings_;
-    frameWarnings.insert(frameWarnings.end(), view.warnings.begin(), view.warnings.end());
-    if (!empty.empty()) frameWarnings.push_back(empty);
     for (const auto& values : frame.owned) frame.channels.push_back(&values);
-    frame.header = {{"width", image.width},        {"height", image.height},
-                    {"mode", modeName(view.mode)}, {"camera", placedCameraJson(view.camera)},
-                    {"units", unitsJson(units)},   {"warnings", frameWarnings}};
-    if (!lookColor.is_null()) frame.header["color"] = lookColor;
+    // What the command line would print for this view: the load's (once, when the viewer
+    // opened), the view's, an empty image's and the colour phase's.
+    std::vector<std::string> frameWarnings = loadWarnings_;
+    frameWarnings.insert(frameWarnings.end(), r.warnings.begin(), r.warnings.end());
+    frame.header = {{"width", r.image.width},   {"height", r.image.height},
+                    {"mode", modeName(r.mode)}, {"camera", placedCameraJson(r.view.camera)},
+                    {"units", unitsJson(units)}, {"warnings", frameWarnings}};
+    if (r.look) frame.header["color"] = colorToJson(*r.look);
   }
   frame.header["channels"] = names;
   return frame;
@@ -369,10 +369,11 @@ std::string ViewSession::exportImage(const json& patch, const std::string& forma
     writeImages({out.string()}, p.width, p.height, colored.rgb, propertyChannels(p),
                 colored.metadata);
   } else {
-    const SceneDesc desc = parseScene(exportScene(patch), file_);
-    const View view = makeView(*data_, desc);
-    checkRequestWork(*data_, view, file_);
-    writeRendered(fieldray::renderImage(*data_, view, cancellation(cancelled)), {out.string()});
+    const SceneDesc desc = session_->parse(exportScene(patch));
+    writeRendered(session_->render(desc, cancellation(cancelled), RenderOutput::Image,
+                                   checkRequestWork(file_))
+                      .image,
+                  {out.string()});
   }
   std::string bytes = readWholeFile(out);
   std::error_code ec;

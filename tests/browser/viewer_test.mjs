@@ -255,6 +255,83 @@ try {
   await setControl(page, '#size', '256x256');
   await settle(page);
 
+  // 5c. Every mode and every control, as a user touches them: each changes the canvas (a
+  // re-trace where the server must, a GPU re-map where it need not) and the page shows no error.
+  const statusText = () => page.evaluate(() => [document.querySelector('#status').textContent,
+                                                document.querySelector('#status').classList.contains('error')]);
+  const touch = async (what, act, { retrace = null, least = 100 } = {}) => {
+    await settle(page);
+    const was = await canvasRgb(page), n = renders.length;
+    const colourWas = JSON.stringify(await page.evaluate(() => window.fieldrayViewer.patch().color));
+    await act();
+    await settle(page);
+    const now = await canvasRgb(page);
+    const changed = changedPixels(now, was);
+    assert.ok(changed >= least, `${what}: ${changed} channel values changed (colour ${colourWas} → ` +
+              JSON.stringify(await page.evaluate(() => window.fieldrayViewer.patch().color)) + ')');
+    if (retrace !== null) assert.equal(renders.length > n, retrace, `${what}: re-traced ${renders.length > n}`);
+    assert.deepEqual(pageErrors, [], what);
+    const [text, error] = await statusText();
+    assert.ok(!error, `${what}: the status line shows an error: ${text}`);
+    figures.controls = (figures.controls || 0) + 1;
+    return now;
+  };
+  const set = (selector, value, options) => touch(`${selector}=${value}`, () => setControl(page, selector, value), options);
+  const click = (selector, options) => touch(`click ${selector}`, () => page.click(selector), options);
+  // the density editor's Reset above brought back the range mode, and its menu says so
+  assert.equal(await page.locator('#density-mode').inputValue(), 'range');
+  const sizeValues = await page.evaluate(() => [...document.querySelectorAll('#size option')].map((o) => o.value));
+  assert.equal(new Set(sizeValues).size, sizeValues.length, 'the size menu lists each size once: ' + sizeValues);
+  await set('#mode', 'threshold', { retrace: true });
+  const thresholdScene = await clickDownload(page, '#save-json', 'threshold-mode.json');
+  fieldray('render', thresholdScene, '-q', '-o', 'threshold-mode.png');  // shaded as traced: no `color`
+  figures.thresholdMaxDifference = maxDifference(await canvasRgb(page), readRgb(path.join(outDir, 'threshold-mode.png')));
+  assert.ok(figures.thresholdMaxDifference <= 1, `threshold canvas vs render: ${figures.thresholdMaxDifference}/255`);
+  await set('#threshold', String(await page.evaluate(() => {
+    const t = document.querySelector('#threshold');
+    return Number(t.min) + 0.25 * (Number(t.max) - Number(t.min));
+  })), { retrace: true });
+  await set('#mode', 'slice', { retrace: true });
+  await set('#slice-axis', 'x', { retrace: true });
+  await set('#slice-at', '0.3', { retrace: true });
+  await set('#mode', 'xray', { retrace: true });
+  await set('#mode', 'emitter', { retrace: true });
+  await set('#clip-axis', 'x', { retrace: true });
+  await set('#clip-at', '0.35', { retrace: true });
+  await set('#clip-axis', 'none', { retrace: true });
+  await click('#lights', { retrace: true });
+  await click('#lights', { retrace: true });
+  await set('#tau', '-1', { retrace: true, least: 1 });  // percentile colour ranges absorb much of τ
+  await set('#gamma', '-0.3', { retrace: true, least: 1 });
+  await set('#step', '1.5', { retrace: true, least: 1 });
+  await set('#map', 'hsv', { retrace: false });
+  assert.ok(await page.locator('#hue-range').isVisible(), 'the hue degrees show for the hsv ramp');
+  await set('#hue-low', '120', { retrace: false });
+  await set('#map', 'viridis', { retrace: false });
+  assert.ok(await page.locator('#hue-range').isHidden(), 'a named map hides the hue degrees');
+  await set('#channel-value .range-mode', 'percentile', { retrace: false });
+  await set('#channel-value .pct-lo', '20', { retrace: false });
+  const readout = await page.locator('#channel-value .pct-lo-out').textContent();
+  assert.match(readout, /^20 % = \S+/, 'the percentile slider reads out its rank and value');
+  await set('#channel-hue .range-mode', 'fixed', { retrace: false, least: 0 });  // fixed at the range it had
+  // a fixed range of M is typed in the field's units, as the legend labels them
+  const units = await page.evaluate(() => window.fieldrayViewer.units());
+  const hueRange = await page.evaluate(() => window.fieldrayViewer.patch().color.hue.range);
+  const typedLo = Number(await page.locator('#channel-hue .fixed-lo').inputValue());
+  assert.ok(Math.abs(typedLo - (units.fieldLo + hueRange[0] * (units.fieldHi - units.fieldLo))) <=
+            1e-5 * Math.max(1, Math.abs(typedLo)), `lo ${typedLo} in field units`);
+  await set('#channel-hue .fixed-hi', String(units.fieldLo + 0.5 * (units.fieldHi - units.fieldLo)), { retrace: false });
+  assert.ok(Math.abs((await page.evaluate(() => window.fieldrayViewer.patch().color.hue.range))[1] - 0.5) < 1e-6,
+            'the typed field value is kept as the property M');
+  await click('#channel-hue .invert', { retrace: false });
+  await click('#channel-hue .log', { retrace: false });
+  await set('#channel-saturation .source', 'constant', { retrace: false });
+  await set('#channel-saturation .constant', '0.3', { retrace: false });
+  await set('#channel-value .source', 'D', { retrace: false });
+  await click('#reset', { retrace: true });
+  figures.everyControlMaxDifference = await checkSaved('every-control');
+  assert.ok(figures.everyControlMaxDifference <= 1, `after every control, canvas vs render: ${figures.everyControlMaxDifference}/255`);
+
   // 6. Refusals: malformed body, a data-bearing key, paths outside the assets; the server lives.
   const post = (body) => fetch(viewer.url + 'api/render', { method: 'POST', body, headers: { 'X-Fieldray-Token': viewer.token } }).then((r) => r.status);
   assert.equal(await post('{"patch":'), 400);

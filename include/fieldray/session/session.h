@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,21 @@ struct Rendering {
   /// A new load's warnings (none when the data was reused), the view's, and an empty image's.
   std::vector<std::string> warnings;
   bool loaded = false;  ///< this render opened the data files
+  /// RenderOutput::Properties of an automatic look: the look chosen from the properties
+  /// (otherwise the image's fieldray:color metadata carries it).
+  std::optional<ColorDesc> look;
   double loadSeconds = 0, renderSeconds = 0;
   RenderStats stats;
 };
+
+/// What Session::render makes. `Image`: the finished image, as `fieldray render` writes it.
+/// `Properties`: for a front end that colours on its own (the viewer's page, on its GPU), an
+/// emitter's or x-ray's property channels only (M … A, surfaces, attributes; no colour phase);
+/// threshold and slice images are shaded as they are traced and come whole either way.
+enum class RenderOutput { Image, Properties };
+
+/// Called with the view about to be rendered; throws to refuse it (the viewer's work bound).
+using ViewCheck = std::function<void(const SceneData&, const View&)>;
 
 class Session {
  public:
@@ -78,9 +91,15 @@ class Session {
                                         std::vector<std::string>* warnings = nullptr,
                                         bool* loaded = nullptr, const Loader& load = {});
 
-  /// One image of `desc`: its data loaded or reused, its view made, rendered. `progress` is
-  /// called per tile (it may throw to stop the render).
-  Rendering render(const SceneDesc& desc, const ProgressFn& progress = {});
+  /// The view of `desc` as render() makes it: data loaded or reused, the camera framed (by
+  /// opacity looks that report to `progress` too). A new load's warnings go to `warnings`.
+  View view(const SceneDesc& desc, const ProgressFn& progress = {},
+            std::vector<std::string>* warnings = nullptr, bool* loaded = nullptr);
+
+  /// One image of `desc`: its data loaded or reused, its view made (and shown to `check`),
+  /// rendered. `progress` is called per tile (it may throw to stop the render).
+  Rendering render(const SceneDesc& desc, const ProgressFn& progress = {},
+                   RenderOutput output = RenderOutput::Image, const ViewCheck& check = {});
 
  private:
   Session() = default;

@@ -20,6 +20,10 @@ struct RenderContext {
   const SceneData& data;
   const View& view;
   Camera camera;
+  /// Called after each ray (forEachPixel): the render's progress, which may throw to stop it.
+  /// Per ray, not per tile, because one tile at a fine step can take half a minute and a
+  /// Ctrl-C or a superseded request must stop within a second.
+  std::function<void()> afterRay = {};
 };
 
 /// A rectangle of pixels [x0, x1) × [y0, y1).

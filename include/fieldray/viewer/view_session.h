@@ -76,7 +76,9 @@ class ViewSession {
   ViewSession() = default;
   nlohmann::json scene_;  ///< as opened
   std::string file_;
-  std::shared_ptr<const SceneData> data_;   ///< its data (a patch never changes a data key)
+  /// Scenes: the one door every front end goes through (docs/design.md §5b): the override
+  /// merge, the data (loaded once: a patch never changes a data key), the renders, warnings.
+  std::unique_ptr<Session> session_;
   std::vector<std::string> loadWarnings_;   ///< the load's, sent with every frame
   std::unique_ptr<SavedProperties> saved_;  ///< property sessions
   PrivateFolder exportFolder_;              ///< mode 0700, removed with the session

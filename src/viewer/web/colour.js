@@ -85,6 +85,22 @@
     return base.map((b) => v * (grey + s * (b - grey)));
   }
 
+  /// A property's value in the units the legend shows: M in the field's units (unless a
+  /// transfer function made it ρ), D and C in data world units; fromUnits is the inverse.
+  function toUnits(property, v, units) {
+    if (!units) return v;
+    if (property === 'M' && !units.transfer) return units.fieldLo + v * (units.fieldHi - units.fieldLo);
+    if (property === 'D' || property === 'C') return v * units.worldPerFitted;
+    return v;
+  }
+  function fromUnits(property, v, units) {
+    if (!units) return v;
+    if (property === 'M' && !units.transfer)
+      return units.fieldHi > units.fieldLo ? (v - units.fieldLo) / (units.fieldHi - units.fieldLo) : 0;
+    if ((property === 'D' || property === 'C') && units.worldPerFitted > 0) return v / units.worldPerFitted;
+    return v;
+  }
+
   /// What the legend explains: the first of hue, value, saturation that a property drives.
   function legendScale(color, ranges, units, table) {
     const roles = [['hue', color.hue], ['value', color.value], ['saturation', color.saturation]];
@@ -97,11 +113,7 @@
       const x = ch.invert ? 1 - f : f;
       return log ? r[0] * Math.pow(r[1] / r[0], x) : r[0] + x * (r[1] - r[0]);
     };
-    const inUnits = (v) => {
-      if (ch.property === 'M' && !units.transfer) return units.fieldLo + v * (units.fieldHi - units.fieldLo);
-      if (ch.property === 'D' || ch.property === 'C') return v * units.worldPerFitted;
-      return v;
-    };
+    const inUnits = (v) => toUnits(ch.property, v, units);
     const captions = {
       M: units.transfer ? 'peak density ρ (M)'
         : `peak ${units.fieldName || 'value'} M (${units.fieldUnits || 'field units'})`,
@@ -173,5 +185,6 @@
     return Number(v.toPrecision(3)).toString();
   }
 
-  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, shaped, hsvToRgb, mapColour, legendScale, tickLabel };
+  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, shaped, hsvToRgb, mapColour, legendScale,
+                            tickLabel, niceTicks, toUnits, fromUnits };
 })();

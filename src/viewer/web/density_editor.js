@@ -24,11 +24,12 @@ window.FieldrayDensityEditor = (function () {
     let axisHi = Math.max(h.hi, state.range[1], state.knots[state.knots.length - 1][0]);
     if (!(axisHi > axisLo)) axisHi = axisLo + 1;
     const g = canvas.getContext('2d');
-    const pad = 6;
+    const pad = 6, axisPx = 16;  // the value axis's labels below the plot
+    const bottom = () => canvas.height - axisPx;  // ρ = 0 and the bars' feet
     const xOf = (v) => pad + (v - axisLo) / (axisHi - axisLo) * (canvas.width - 2 * pad);
     const vOf = (x) => axisLo + (x - pad) / (canvas.width - 2 * pad) * (axisHi - axisLo);
-    const yOf = (rho) => canvas.height - pad - rho * (canvas.height - 2 * pad);
-    const rhoOf = (y) => Math.min(1, Math.max(0, (canvas.height - pad - y) / (canvas.height - 2 * pad)));
+    const yOf = (rho) => bottom() - rho * (bottom() - pad);
+    const rhoOf = (y) => Math.min(1, Math.max(0, (bottom() - y) / (bottom() - pad)));
     const clampV = (v) => Math.min(axisHi, Math.max(axisLo, v));
     const gap = () => (axisHi - axisLo) * 1e-4;  // knots stay this far apart
 
@@ -44,9 +45,19 @@ window.FieldrayDensityEditor = (function () {
       h.counts.forEach((c, i) => {
         if (!c) return;
         const x0 = xOf(h.lo + i * bin), x1 = xOf(h.lo + (i + 1) * bin);
-        const bar = Math.log1p(c) / top * (ht - 2 * pad);
-        g.fillRect(x0, ht - pad - bar, Math.max(1, x1 - x0 - 0.5), bar);
+        const bar = Math.log1p(c) / top * (bottom() - pad);
+        g.fillRect(x0, bottom() - bar, Math.max(1, x1 - x0 - 0.5), bar);
       });
+      // The value axis, in the field's units, with the legend's round ticks.
+      const C = window.FieldrayColour;
+      g.fillStyle = '#b9c2cf';
+      g.font = '10px system-ui, sans-serif';
+      g.textAlign = 'center';
+      for (const v of C.niceTicks(axisLo, axisHi, 4, false)) {
+        const x = xOf(v), label = C.tickLabel(v), half = g.measureText(label).width / 2 + 1;
+        g.fillRect(x, bottom(), 1, 3);
+        g.fillText(label, Math.min(w - half, Math.max(half, x)), ht - 3);
+      }
       g.strokeStyle = '#ffb74d';
       g.fillStyle = '#ffb74d';
       g.lineWidth = 2;
@@ -54,13 +65,13 @@ window.FieldrayDensityEditor = (function () {
         // Outside the range the density is clamped: shade it; the ramp ρ rises across it.
         const [lo, hi] = state.range;
         g.fillStyle = 'rgba(0, 0, 0, 0.45)';
-        g.fillRect(0, 0, xOf(lo), ht);
-        g.fillRect(xOf(hi), 0, w - xOf(hi), ht);
+        g.fillRect(0, 0, xOf(lo), bottom());
+        g.fillRect(xOf(hi), 0, w - xOf(hi), bottom());
         g.beginPath();
         g.moveTo(0, yOf(0)); g.lineTo(xOf(lo), yOf(0)); g.lineTo(xOf(hi), yOf(1)); g.lineTo(w, yOf(1));
         g.stroke();
         g.fillStyle = '#ffb74d';
-        for (const v of state.range) g.fillRect(xOf(v) - 2, 0, 4, ht);
+        for (const v of state.range) g.fillRect(xOf(v) - 2, 0, 4, bottom());
       } else {
         g.beginPath();
         state.knots.forEach(([v, rho], i) => (i ? g.lineTo(xOf(v), yOf(rho)) : g.moveTo(xOf(v), yOf(rho))));

@@ -29,6 +29,9 @@
                  threshold: null, sliceAxis: 'z', sliceAt: 0.5, clip: 'scene', clipAt: 0.5,
                  lights: null };
   const stats = { renderRequests: 0, frames: 0, fullFrames: 0, roundTrips: [], remaps: [], errors: 0 };
+  /// A preview keeps at least 160 pixels on its long side: coarser ones blown up to the
+  /// canvas show blocks, not the field.
+  const minPreviewScale = () => Math.min(1, Math.max(0.125, 160 / Math.max(view.width, view.height, 1)));
   let previewScale = 0.5, refineTimer = 0, refineDue = 0, inflight = null, queued = null;
 
   // ---- the scene patch: view keys only ----------------------------------------------------
@@ -191,7 +194,7 @@
                                 serverMs: Number(response.headers.get('X-Render-Ms')), receivedMs: received - sent,
                                 decodeMs: unpacked - received, showMs: performance.now() - unpacked,
                                 colourMs: stats.remaps[stats.remaps.length - 1] });
-        if (!want.full) previewScale = Math.min(1, Math.max(0.125, previewScale * (roundTrip > 80 ? 0.8 : roundTrip < 40 ? 1.15 : 1)));
+        if (!want.full) previewScale = Math.min(1, Math.max(minPreviewScale(), previewScale * (roundTrip > 80 ? 0.8 : roundTrip < 40 ? 1.15 : 1)));
         status(`${decoded.width}×${decoded.height} in ${roundTrip.toFixed(0)} ms` + (decoded.header.warnings || []).map((w) => ' · ' + w).join(''));
       }
     } catch (e) {
@@ -232,7 +235,7 @@
   in vec2 corner; void main() { gl_Position = vec4(corner, 0.0, 1.0); }`;
   const FRAGMENT = `#version 300 es
   precision highp float; precision highp int; precision highp sampler2D;
-  uniform sampler2D M, D, I, C, A, surfaceW, surfaceT, R, G, B, mapTable, Hsrc, Ssrc, Vsrc;
+  uniform sampler2D A, surfaceW, surfaceT, R, G, B, mapTable, Hsrc, Ssrc, Vsrc;
   uniform int mapCount, mode; uniform bool xrayInvert, hasSurfaces;
   uniform vec2 canvasSize;
   uniform ivec4 source;    // per H, S, V: its own source texture (0, 1, 2), or -1 for a constant
@@ -313,8 +316,9 @@
   gl.enableVertexAttribArray(corner);
   gl.vertexAttribPointer(corner, 2, gl.FLOAT, false, 0, 0);
   const u = (name) => gl.getUniformLocation(program, name);
-  // One R32F texture per channel (uploaded straight from the frame's arrays), and the map's.
-  const TEXTURES = ['M', 'D', 'I', 'C', 'A', 'surfaceW', 'surfaceT', 'R', 'G', 'B', 'mapTable', 'Hsrc', 'Ssrc', 'Vsrc'];
+  // R32F textures: A, the surfaces', the shaded RGB and the property each of H, S, V reads
+  // (uploaded straight from the frame's arrays), and the map's table.
+  const TEXTURES = ['A', 'surfaceW', 'surfaceT', 'R', 'G', 'B', 'mapTable', 'Hsrc', 'Ssrc', 'Vsrc'];
   const textures = TEXTURES.map((name, unit) => {
     const t = gl.createTexture();
     gl.activeTexture(gl.TEXTURE0 + unit);
@@ -365,7 +369,7 @@
     stats.frames++;
     if (full) stats.fullFrames++;
     const ch = f.channel, zero = new Float32Array(f.width * f.height);
-    const sources = { M: ch.M, D: ch.D, I: ch.I, C: ch.C, A: ch.A, surfaceW: ch['surface.W'], surfaceT: ch['surface.T'],
+    const sources = { A: ch.A, surfaceW: ch['surface.W'], surfaceT: ch['surface.T'],
                       R: ch.R || ch['surface.R'], G: ch.G || ch['surface.G'], B: ch.B || ch['surface.B'] };
     for (const [name, values] of Object.entries(sources)) upload(name, f.width, f.height, values || zero);
     uploadedSources = ['', '', ''];
@@ -377,10 +381,12 @@
     if (!frame) return;
     const started = performance.now();
     uploadMap();
-    const ranges = { hue: C.resolveRange(color.hue, frame), saturation: C.resolveRange(color.saturation, frame),
-                     value: C.resolveRange(color.value, frame) };
-    const chans = [color.hue, color.saturation, color.value], rs = [ranges.hue, ranges.saturation, ranges.value];
     const mode = frame.header.channels.includes('R') ? 2 : frame.header.mode === 'xray' ? 1 : 0;
+    // Threshold and slice frames come shaded (R, G, B) and x-ray frames grey from A: no
+    // property channel to range (those frames have none of M … C).
+    const range = (ch) => (mode === 0 ? C.resolveRange(ch, frame) : [0, 1]);
+    const ranges = { hue: range(color.hue), saturation: range(color.saturation), value: range(color.value) };
+    const chans = [color.hue, color.saturation, color.value], rs = [ranges.hue, ranges.saturation, ranges.value];
     gl.uniform1i(u('mode'), mode);
     gl.uniform1i(u('xrayInvert'), !!(info.scene.xray && info.scene.xray.invert));
     gl.uniform1i(u('hasSurfaces'), !!frame.channel['surface.W']);
@@ -402,6 +408,7 @@
     gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
     gl.finish();
     stats.remaps.push(performance.now() - started);
+    readouts.forEach((r) => r());
     drawLegend(mode === 0 ? C.legendScale(color, ranges, frame.header.units, info.maps[color.map]) : null);
   }
 
@@ -465,7 +472,8 @@
     lights.checked = Array.isArray(info.scene.lights) && info.scene.lights.length > 0;
     lights.addEventListener('change', () => { view.lights = lights.checked; refresh(); });
     const size = $('size');
-    const sizes = [[info.width, info.height], [128, 128], [256, 256], [512, 512], [1024, 1024]];
+    const sizes = [[info.width, info.height], ...[[128, 128], [256, 256], [512, 512], [1024, 1024]]
+      .filter(([w, h]) => w !== info.width || h !== info.height)];  // the scene's size once
     sizes.forEach(([w, h], k) => { const o = document.createElement('option'); o.value = `${w}x${h}`; o.textContent = k ? `${w}×${h}` : `${w}×${h} (scene)`; size.append(o); });
     size.value = `${view.width}x${view.height}`;
     size.addEventListener('change', () => { [view.width, view.height] = size.value.split('x').map(Number); resizeCanvas(); refresh(); });
@@ -473,11 +481,12 @@
     const map = $('map');
     Object.keys(info.maps).forEach((name) => { const o = document.createElement('option'); o.textContent = name; map.append(o); });
     map.value = color.map;
-    map.addEventListener('change', () => { color.map = map.value; recolour(); });
+    map.addEventListener('change', () => { color.map = map.value; showHue(); recolour(); });
     const hueLow = $('hue-low'), hueHigh = $('hue-high');
     hueLow.value = color.hue_degrees[0]; hueHigh.value = color.hue_degrees[1];
     const hue = () => { color.hue_degrees = [Number(hueLow.value), Number(hueHigh.value)]; recolour(); };
     hueLow.addEventListener('input', hue); hueHigh.addEventListener('input', hue);
+    showHue();
     for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
   }
   function buildDataControls() {
@@ -496,6 +505,7 @@
   }
   function showDensity() {
     const s = density.state();
+    $('density-mode').value = s.mode;  // Reset may bring the other mode back
     $('range-lo').value = Number(s.range[0].toPrecision(6));
     $('range-hi').value = Number(s.range[1].toPrecision(6));
     document.querySelectorAll('.range-only').forEach((e) => e.classList.toggle('hidden', s.mode !== 'range'));
@@ -503,11 +513,17 @@
       ? 'drag a handle: ρ rises from 0 at lo to 1 at hi'
       : `${s.knots.length} knots: press to add, drag to move, double-click to remove`;
   }
+  /// The hue's degrees apply to the hsv ramp only: a named map has its own colours.
+  function showHue() { $('hue-range').classList.toggle('hidden', !!info.maps[color.map]); }
+  /// The units the legend shows (colour.js toUnits): the last frame's, or the saved image's.
+  const legendUnits = () => (frame ? frame.header.units : info.units);
   function rebuildColourControls() {
     $('channels').replaceChildren();
+    readouts.length = 0;
     for (const role of ['hue', 'saturation', 'value']) buildChannel(role);
     $('map').value = color.map;
     $('hue-low').value = color.hue_degrees[0]; $('hue-high').value = color.hue_degrees[1];
+    showHue();
   }
   function buildChannel(role) {
     const node = $('channel-template').content.firstElementChild.cloneNode(true);
@@ -532,7 +548,10 @@
       node.querySelectorAll('.percentile-only').forEach((e) => e.classList.toggle('hidden', mode !== 'percentile'));
       node.querySelectorAll('.fixed-only').forEach((e) => e.classList.toggle('hidden', mode !== 'fixed'));
       if (mode === 'percentile') { q('pct-lo').value = c.percentile[0]; q('pct-hi').value = c.percentile[1]; }
-      if (mode === 'fixed') { q('fixed-lo').value = c.range[0]; q('fixed-hi').value = c.range[1]; }
+      // A fixed range is typed in the legend's units (the field's for M), kept as the property's.
+      const shown = (v) => Number(C.toUnits(c.property, v, legendUnits()).toPrecision(6));
+      if (mode === 'fixed') { q('fixed-lo').value = shown(c.range[0]); q('fixed-hi').value = shown(c.range[1]); }
+      readout();
       if (!isConstant) { q('invert').checked = !!c.invert; q('log').checked = c.scale === 'log'; }
     };
     const property = () => { const c = ch(); return { property: c.property || 'M', invert: !!c.invert, scale: c.scale || 'linear' }; };
@@ -552,11 +571,25 @@
       let lo = Number(q('pct-lo').value), hi = Number(q('pct-hi').value);
       if (!(hi > lo)) hi = Math.min(100, lo + 0.5), lo = hi - 0.5;
       color[role] = Object.assign(property(), { percentile: [lo, hi] });
+      readout();
       recolour();
     };
     q('pct-lo').addEventListener('input', pct); q('pct-hi').addEventListener('input', pct);
+    /// The percentiles' readouts: the rank and the value it picks, in the legend's units.
+    function readout() {
+      const c = ch();
+      if (!c.percentile) return;
+      const r = frame && !frame.header.channels.includes('R') ? C.resolveRange(c, frame) : null;
+      const text = (k) => `${c.percentile[k]} %` +
+        (r ? ' = ' + C.tickLabel(C.toUnits(c.property, r[k], legendUnits())) : '');
+      q('pct-lo-out').textContent = text(0);
+      q('pct-hi-out').textContent = text(1);
+    }
+    readouts.push(readout);
     const fixed = () => {
-      const lo = Number(q('fixed-lo').value), hi = Number(q('fixed-hi').value);
+      const name = ch().property, units = legendUnits();
+      const lo = C.fromUnits(name, Number(q('fixed-lo').value), units);
+      const hi = C.fromUnits(name, Number(q('fixed-hi').value), units);
       if (hi > lo) { color[role] = Object.assign(property(), { range: [lo, hi] }); recolour(); }
     };
     q('fixed-lo').addEventListener('change', fixed); q('fixed-hi').addEventListener('change', fixed);
@@ -565,6 +598,7 @@
     $('channels').append(node);
     show();
   }
+  const readouts = [];  // the channels' percentile readouts, refreshed with every frame
   /// A colour change: the GPU again, no request; only modes the server shades re-render.
   function recolour() {
     if (frame && frame.header.channels.includes('R')) refresh();
@@ -619,6 +653,7 @@
     },
     patch: () => viewPatch(1),
     density: () => (density ? density.state() : null),
+    units: () => legendUnits(),
     frameSize: () => (frame ? [frame.width, frame.height] : null),
     covered: () => (frame ? frame.header.covered / (frame.width * frame.height) : 0),
   };
