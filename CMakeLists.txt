@@ -240,11 +240,17 @@ if(FIELDRAY_PYTHON)
   fieldray_target_options(fieldray_python)
   fieldray_needs_modules(fieldray_python)
   set(FIELDRAY_PYTHON_FILES __init__.py _core.pyi py.typed)
+  # Copied whenever they change (a POST_BUILD step would run only when the module relinks).
+  set(copied)
   foreach(f ${FIELDRAY_PYTHON_FILES})
-    add_custom_command(TARGET fieldray_python POST_BUILD
-      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/src/python/fieldray/${f}
-              ${FIELDRAY_PYTHON_PACKAGE}/${f})
+    add_custom_command(OUTPUT ${FIELDRAY_PYTHON_PACKAGE}/${f}
+      COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/src/python/fieldray/${f}
+              ${FIELDRAY_PYTHON_PACKAGE}/${f}
+      DEPENDS ${PROJECT_SOURCE_DIR}/src/python/fieldray/${f})
+    list(APPEND copied ${FIELDRAY_PYTHON_PACKAGE}/${f})
   endforeach()
+  add_custom_target(fieldray_python_package ALL DEPENDS ${copied})
+  add_dependencies(fieldray_python fieldray_python_package)
   # Into the interpreter's own search path under the prefix (Debian: PREFIX/lib/python3.X/
   # dist-packages, which /usr/bin/python3 reads for PREFIX=/usr/local).
   execute_process(COMMAND ${Python_EXECUTABLE} -c

@@ -175,7 +175,7 @@ if(TARGET fieldray-mpi)
       endforeach()
     endforeach()
   endif()
-  # The command line's shorthands, taken by both doors from one table (cli/shorthand_options.h).
+  # The command line's shorthands, taken by both doors from one table (cli/render_options.h).
   add_test(NAME MPI.shorthands.np2
     COMMAND ${CMAKE_COMMAND} -DFIELDRAY=$<TARGET_FILE:fieldray> -DFIELDRAY_MPI=$<TARGET_FILE:fieldray-mpi>
             -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DCOMPARE=$<TARGET_FILE:compare_images> -DNP=2

@@ -20,17 +20,20 @@ int runColor(const ColorOptions& options) {
   }
   SavedProperties saved = readSavedProperties(options.input);
   for (const std::string& assignment : options.overrides) {
-    if (assignment.rfind("color.", 0) != 0)
-      throw InputError(
-          "", "", "--set: fieldray color only changes color.* keys, got \"" + assignment + "\"");
+    // color.KEY=VALUE, or color=LOOK (a named look, "paper" or "auto") or a whole block
+    if (assignment.rfind("color.", 0) != 0 && assignment.rfind("color=", 0) != 0)
+      throw InputError("", "",
+                       "--set: fieldray color only changes color.* keys (or color=LOOK), got \"" +
+                           assignment + "\"");
     applyOverride(saved.scene, assignment);
   }
   const ColoredImage colored =
       recolor(saved.properties, saved.scene, options.input, std::move(saved.kept));
   writeImages(options.outputs, saved.properties.width, saved.properties.height, colored.rgb,
               propertyChannels(saved.properties), colored.metadata);
-  for (const std::string& out : options.outputs)
-    std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
+  if (!options.quiet)
+    for (const std::string& out : options.outputs)
+      std::fprintf(stderr, "fieldray: wrote %s\n", out.c_str());
   return 0;
 }
 

@@ -8,17 +8,13 @@
 
 #include "fieldray/scene/scene_desc.h"
 #include "fieldray/session/session.h"
+#include "render_options.h"
 
 namespace fieldray::cli {
 
-struct RenderOptions {
-  std::string scene;
-  std::vector<std::string> outputs;
-  std::vector<std::string> overrides;
-  bool quiet = false;
-  bool stats = false;     ///< print phase timings and throughput on stderr
+/// `fieldray render`: the options it shares with fieldray-mpi (render_options.h) and its own.
+struct RenderOptions : CommonRenderOptions {
   std::string frames;     ///< animation sub-range "A:B" or "A" (inclusive); empty: all
-  Shorthands shorthands;  ///< --size, --view, --zoom (shorthand_options.h)
   std::string saveScene;  ///< write the scene as rendered here
   bool saveSceneGiven = false;
 };
@@ -27,6 +23,7 @@ struct ColorOptions {
   std::string input;
   std::vector<std::string> outputs;
   std::vector<std::string> overrides;
+  bool quiet = false;
 };
 
 struct SweepOptions {

@@ -13,7 +13,7 @@
 #include "commands.h"
 #include "fieldray/util/error.h"
 #include "fieldray/util/temp_files.h"
-#include "shorthand_options.h"
+#include "render_options.h"
 
 namespace {
 
@@ -51,22 +51,9 @@ int main(int argc, char** argv) {
   cli::RenderOptions render;
   auto* renderCmd = app.add_subcommand(
       "render", "render a scene file, or take a quick look at a field file (.vdb, .nrrd, …)");
-  renderCmd->add_option("scene", render.scene, "scene JSON file, or a field file")->required();
-  renderCmd
-      ->add_option("-o,--output", render.outputs,
-                   "output image (.exr, .png, .tif, .jpg); repeatable")
-      ->allow_extra_args(false);
-  renderCmd
-      ->add_option("--set", render.overrides,
-                   "override a scene value: KEY=VALUE (dotted KEY, JSON VALUE)")
-      ->allow_extra_args(false);
-  renderCmd->add_option("--threads", threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  renderCmd->add_flag("-q,--quiet", render.quiet, "no progress on stderr");
-  renderCmd->add_flag("--stats", render.stats, "print phase timings and throughput on stderr");
+  cli::addRenderOptions(*renderCmd, render);  // as fieldray-mpi render takes them
   renderCmd->add_option("--frames", render.frames,
                         "animation frames to render: A:B (inclusive) or A");
-  cli::addShorthandOptions(*renderCmd, render.shorthands);
   CLI::Option* saveScene = renderCmd->add_option(
       "--save-scene", render.saveScene,
       "also write the scene as rendered (overrides applied) to this JSON file");
@@ -77,8 +64,11 @@ int main(int argc, char** argv) {
   colorCmd->add_option("-o,--output", color.outputs, "output image; repeatable")
       ->required()
       ->allow_extra_args(false);
-  colorCmd->add_option("--set", color.overrides, "override a colour value: color.KEY=VALUE")
+  colorCmd
+      ->add_option("--set", color.overrides,
+                   "override a colour value: color.KEY=VALUE, or color=LOOK (paper, auto)")
       ->allow_extra_args(false);
+  colorCmd->add_flag("-q,--quiet", color.quiet, "print nothing but errors and warnings");
 
   cli::SweepOptions sweep;
   auto* sweepCmd =
@@ -168,6 +158,7 @@ int main(int argc, char** argv) {
     }
     app.parse(argc, argv);
     std::unique_ptr<tbb::global_control> parallelism;
+    if (*renderCmd) threads = render.threads;
     if (threads > 0)
       parallelism = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, threads);

@@ -19,7 +19,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "../cli/shorthand_options.h"
+#include "../cli/render_options.h"
 #include "fieldray/io/image/image_io.h"
 #include "fieldray/io/volume/field_loaders.h"
 #include "fieldray/scene/animation.h"
@@ -54,13 +54,8 @@ std::uint64_t allReduce(std::uint64_t value, MPI_Op op) {
   return out;
 }
 
-struct Options {
-  std::string scene;
-  std::vector<std::string> outputs, overrides;
-  int threads = 0;
-  bool quiet = false, stats = false;
-  Shorthands shorthands;  ///< --size, --view, --zoom (cli/shorthand_options.h)
-};
+/// The command line of `fieldray render`, as cli/render_options.h gives it to both.
+using Options = cli::CommonRenderOptions;
 
 /// Peak resident memory of this process, MiB.
 double peakMiB() {
@@ -462,17 +457,7 @@ int main(int argc, char** argv) {
   mpi::Options options;
   auto* render = app.add_subcommand(
       "render", "render a scene (emitter, x-ray, threshold or slices) split across the ranks");
-  render->add_option("scene", options.scene, "scene JSON file, or a data file (a quick look)")
-      ->required();
-  render->add_option("-o,--output", options.outputs, "output image; repeatable")
-      ->allow_extra_args(false);
-  render->add_option("--set", options.overrides, "override a scene value: KEY=VALUE")
-      ->allow_extra_args(false);
-  render->add_option("--threads", options.threads, "worker threads per rank (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  render->add_flag("-q,--quiet", options.quiet, "no messages but errors");
-  render->add_flag("--stats", options.stats, "times and peak memory per rank on stderr");
-  cli::addShorthandOptions(*render, options.shorthands);  // as `fieldray render` takes them
+  cli::addRenderOptions(*render, options, " per rank");  // as `fieldray render` takes them
   // Every rank parses, then all agree before anything else: a rank whose command line fails
   // (an MPMD launch, a typo in one app context) must not leave the others waiting.
   mpi::Stages stages(session);

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 #include <variant>
@@ -76,6 +77,50 @@ class SceneHandle {
  public:
   explicit SceneHandle(std::unique_ptr<Session> session) : session_(std::move(session)) {
     session_->parse(session_->scene());  // validate now: errors belong to the constructor
+  }
+
+  /// Loads the scene's data now (its errors belong to the constructor, a missing file
+  /// included) and returns the load's warnings; renders reuse it.
+  std::vector<std::string> load() {
+    std::vector<std::string> warnings;
+    session_->data(session_->parse(session_->scene()), &warnings);
+    return warnings;
+  }
+
+  /// What the Scene's repr says of the loaded field.
+  struct Description {
+    std::string kind, size, name, units;
+    double lo = 0, hi = 0;
+  };
+  Description describe() {
+    const auto data = session_->data(session_->parse(session_->scene()));
+    Description d;
+    const auto box = [](const auto& lattice) {
+      const Vec3d n = lattice.extentMax - lattice.extentMin;
+      return std::to_string(long(std::lround(n.x()))) + "x" +
+             std::to_string(long(std::lround(n.y()))) + "x" +
+             std::to_string(long(std::lround(n.z())));
+    };
+    if (const auto* grid = std::get_if<GridField>(&data->field)) {
+      d.kind = "grid";
+      d.size = std::to_string(grid->samples.nx()) + "x" + std::to_string(grid->samples.ny()) +
+               "x" + std::to_string(grid->samples.nz());
+    } else if (const auto* sparse = std::get_if<SparseGridField>(&data->field)) {
+      d.kind = "sparse grid";
+      d.size = box(*sparse) + " voxels";
+    } else if (const auto* mesh = std::get_if<TetMeshField>(&data->field)) {
+      d.kind = "tet mesh";
+      d.size = std::to_string(mesh->mesh.nodes.size()) + " nodes, " +
+               std::to_string(mesh->mesh.tets.size()) + " tets";
+    } else if (const auto* charges = std::get_if<ChargesField>(&data->field)) {
+      d.kind = "charges";
+      d.size = std::to_string(charges->charges.size()) + " charges";
+    }
+    d.name = data->info.name;
+    d.units = data->info.units;
+    const ValueRange r = data->valueRange();
+    d.lo = r.lo, d.hi = r.hi;
+    return d;
   }
 
   const nlohmann::json& scene() const { return session_->scene(); }
@@ -346,6 +391,15 @@ PYBIND11_MODULE(_core, m) {
                throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals set
              }
              return py::make_tuple(out, warnings);
+           })
+      .def("load", &SceneHandle::load, py::call_guard<py::gil_scoped_release>())
+      .def("describe",
+           [](SceneHandle& s) {
+             const SceneHandle::Description d = s.describe();
+             py::dict out;
+             out["kind"] = d.kind, out["size"] = d.size, out["name"] = d.name;
+             out["units"] = d.units, out["lo"] = d.lo, out["hi"] = d.hi;
+             return out;
            })
       .def("samples_address", &SceneHandle::samplesAddress)
       .def("samples_borrowed", &SceneHandle::samplesBorrowed);

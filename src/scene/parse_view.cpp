@@ -37,7 +37,11 @@ void parseProperty(const JsonNode& node, ChannelDesc& ch) {
     ch.attribute = s;
     return;
   }
-  const std::string p = node.choice({"M", "D", "I", "C", "A"});
+  static constexpr const char* kNames[] = {"M", "D", "I", "C", "A"};
+  if (std::find(std::begin(kNames), std::end(kNames), s) == std::end(kNames))
+    node.fail("expected one of M, D, I, C, A or an attribute's \"name.peak\" or \"name.mean\", got " +
+              node.json().dump());
+  const std::string& p = s;
   ch.attribute.clear();
   ch.property = p == "M"   ? Property::M
                 : p == "D" ? Property::D

@@ -60,9 +60,21 @@ SavedProperties readSavedProperties(const std::string& path) {
 ColoredImage recolor(const PropertyImage& properties, const nlohmann::json& scene,
                      const std::string& file, ImageMetadata kept) {
   const DefaultFloatEnvironment environment;
-  const SceneDesc desc = parseScene(scene, file);
   std::vector<std::string> attributes;
   for (const AttributeChannels& a : properties.attributes) attributes.push_back(a.name);
+  const SceneDesc desc = [&] {
+    try {
+      return parseScene(scene, file);
+    } catch (const InputError& e) {
+      // A colour channel's property: say which attribute channels this image has.
+      if (attributes.empty() || e.jsonPath().rfind("color.", 0) != 0) throw;
+      std::string names;
+      for (const std::string& a : attributes)
+        names += (names.empty() ? "" : ", ") + a + ".peak, " + a + ".mean";
+      throw InputError(e.file(), e.jsonPath(),
+                       e.message() + " (this image's attribute channels: " + names + ")");
+    }
+  }();
   checkAttributeChannels(desc.color, attributes, file, "this image's attribute channels");
   ColoredImage out;
   ColorRanges ranges;

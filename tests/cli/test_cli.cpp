@@ -74,6 +74,14 @@ TEST_F(CliTest, OutputFromSceneAndSetOverrides) {
   EXPECT_NEAR(img.A[3 * 8 + 3], 1 - std::exp(-4 * 0.6 * 3), 1e-6);
 }
 
+/// Every channel of an image, through OpenImageIO (an outside reader, not the renderer's).
+std::vector<float> rgb(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  std::vector<float> px(in->spec().image_pixels() * in->spec().nchannels);
+  in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data());
+  return px;
+}
+
 TEST_F(CliTest, ColorRemapsWithoutTracingAndMatchesRender) {
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
   ASSERT_EQ(runFieldray("render " + dir.file("s.json") +
@@ -88,14 +96,26 @@ TEST_F(CliTest, ColorRemapsWithoutTracingAndMatchesRender) {
             0);
 
   // Compare the colour channels through the same reader.
-  auto rgb = [](const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    std::vector<float> px(in->spec().image_pixels() * in->spec().nchannels);
-    in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data());
-    return px;
-  };
   EXPECT_EQ(rgb(dir.file("direct.exr")), rgb(dir.file("remap.exr")));
   EXPECT_NE(rgb(dir.file("p.exr")), rgb(dir.file("remap.exr")));
+}
+
+TEST_F(CliTest, ColorTakesALookByNameAndIsQuietOnRequest) {
+  // `--set color=paper` is the paper's look, as `render --set color=paper` renders it; `-q`
+  // leaves stderr empty; a missing input says so, not "shorter than its header".
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q -o " + dir.file("p.exr")), 0);
+  ASSERT_EQ(runFieldray("render " + dir.file("s.json") + " -q --set color=paper -o " +
+                        dir.file("paper-direct.exr")),
+            0);
+  std::string err = "unset";
+  ASSERT_EQ(runFieldray("color " + dir.file("p.exr") + " --set color=paper -q -o " +
+                            dir.file("paper-remap.exr"),
+                        &err),
+            0);
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(rgb(dir.file("paper-direct.exr")), rgb(dir.file("paper-remap.exr")));
+  EXPECT_EQ(runFieldray("color " + dir.file("none.exr") + " -o " + dir.file("q.png"), &err), 2);
+  EXPECT_NE(err.find("none.exr: no such file"), std::string::npos) << err;
 }
 
 TEST_F(CliTest, UsageErrors) {

@@ -756,8 +756,8 @@ TEST(StartUp, OnlyTheCommandsThatNeedThemLoadAssimpTeemSegyioOrMicrohttpd) {
 
 TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {
   // Item 7: the image module (OpenImageIO, ~250 libraries) stays unloaded unless a command
-  // writes TIFF or JPEG or reads an image (PNG and EXR are written by the core, through libpng
-  // and OpenEXR); the PNG holds exactly round(255 · clamp(R, G, B)) of the same render's EXR.
+  // writes TIFF or JPEG or reads an image other than EXR (PNG and EXR are written, and EXR read,
+  // by the core, through libpng and OpenEXR); the PNG holds exactly round(255 · clamp(R, G, B)) of the same render's EXR.
   TempDir dir;
   const std::string scene = std::string(FIELDRAY_SOURCE_DIR) + "/scenes/two-charges.json";
   const std::string small = " -q --set image.width=40 --set image.height=30";
@@ -766,7 +766,9 @@ TEST(StartUp, OnlyFormatsThatNeedOpenImageIoLoadItAndPngsAreExact) {
   EXPECT_FALSE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.png")));
   EXPECT_FALSE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.exr")));
   EXPECT_TRUE(loadsOpenImageIo("render " + scene + small + " -o " + dir.file("a.tif")));
-  EXPECT_TRUE(loadsOpenImageIo("color " + dir.file("a.exr") + " -o " + dir.file("c.png")));
+  // a property image is read through OpenEXR too: a re-map to PNG or EXR loads none of it
+  EXPECT_FALSE(loadsOpenImageIo("color " + dir.file("a.exr") + " -o " + dir.file("c.png")));
+  EXPECT_TRUE(loadsOpenImageIo("color " + dir.file("a.exr") + " -o " + dir.file("c.tif")));
 
   auto read = [](const std::string& path, int& channels) {
     auto in = OIIO::ImageInput::open(path);

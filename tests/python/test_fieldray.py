@@ -7,6 +7,9 @@ CLI, FIELDRAY_SOURCE_DIR the repository (for ../shared/data and scenes/).
 
 import json
 import os
+import tempfile
+import sys
+import re
 import subprocess
 import threading
 from pathlib import Path
@@ -354,6 +357,24 @@ def test_ctrl_c_interrupts_a_render_promptly():
     scene.render(image={"width": 8, "height": 8})  # and the scene still renders
 
 
+def test_ctrl_c_stops_a_render_within_a_tile_at_a_fine_step():
+    # One 16×16 tile at step 0.001 takes about 3 s on one thread (here): the stop is checked
+    # between a tile's rays, so it comes within one ray's time, not the tile's.
+    import _thread
+    import time
+    x, y, z = np.mgrid[-1:1:128j, -1:1:128j, -1:1:128j]
+    scene = fieldray.Scene.from_array(np.exp(-4 * (x * x + y * y + z * z)).astype(np.float32),
+                                      image={"width": 16, "height": 16}, model={"step": 0.001})
+    fired = []
+    timer = threading.Timer(0.3, lambda: (fired.append(time.monotonic()), _thread.interrupt_main()))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scene.render()
+    stopped = time.monotonic()
+    timer.join()
+    assert stopped - fired[0] < 1.0, f"the render stopped {stopped - fired[0]:.2f} s after Ctrl-C"
+
+
 def test_attributes_from_arrays_equal_the_cli_and_leave_the_density_alone(tmp_path):
     # A density and a temperature on the same lattice; the temperature linear in x, so
     # T.peak is exactly 300 + 50·x at the density's peak (o + D·d, orthographic rays along z).
@@ -402,12 +423,62 @@ def test_bad_attributes_raise_value_error_naming_their_path():
         scene.render(color={"hue": "U.peak"})
 
 
-def test_the_module_helpers_doctests_run():
+def test_every_docstring_example_runs():
+    """Every example in the package's docstrings is a doctest, run here (so CI runs them)."""
     import doctest
-    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(verbose=False)
-    tested = 0
-    for helper in (fieldray._attributes, fieldray._three):
-        for test in finder.find(helper, globs=vars(fieldray)):
-            runner.run(test)
-            tested += len(test.examples)
-    assert tested >= 3 and runner.failures == 0
+    old = os.getcwd()
+    try:
+        os.chdir(tempfile.mkdtemp())  # examples that write files write them here
+        failures, tested = doctest.testmod(fieldray, optionflags=doctest.ELLIPSIS)
+    finally:
+        os.chdir(old)
+    assert tested >= 12 and failures == 0
+
+
+def test_the_readmes_python_examples_run(tmp_path):
+    """The README's ```python blocks run as written, with the bootstrap's packages only."""
+    readme = (Path(os.environ["FIELDRAY_SOURCE_DIR"]) / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    assert blocks, "the README has Python examples"
+    for block in blocks:
+        subprocess.run([sys.executable, "-c", block], cwd=tmp_path, check=True, timeout=120,
+                       env={**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(fieldray.__file__))})
+
+
+def _stub_signatures():
+    """(class, method) → the argument names the stub file gives (self excluded)."""
+    import ast
+    tree = ast.parse(Path(fieldray.__file__).with_name("_core.pyi").read_text())
+    out = {}
+    for cls in (n for n in tree.body if isinstance(n, ast.ClassDef)):
+        for f in (n for n in cls.body if isinstance(n, ast.FunctionDef)):
+            names = [a.arg for a in f.args.args]
+            out[(cls.name, f.name)] = names[1:] if names[:1] == ["self"] else names
+    return out
+
+
+def test_the_stub_file_matches_the_module():
+    """_core.pyi names every method of the compiled module with its number of arguments."""
+    stubs = _stub_signatures()
+    for cls_name in ("Rendered", "SceneHandle"):
+        cls = getattr(fieldray._core, cls_name)
+        for name, member in vars(cls).items():
+            if name.startswith("_"):
+                continue
+            assert (cls_name, name) in stubs, f"_core.pyi lacks {cls_name}.{name}"
+            if isinstance(member, property):
+                continue
+            function = getattr(cls, name)
+            signature = (function.__doc__ or "").splitlines()[0]
+            inside = signature[signature.index("(") + 1:signature.rindex(") ->")]
+            depth, count = 0, 0 if not inside.strip() else 1
+            for ch in inside:
+                depth += ch in "[("
+                depth -= ch in "])"
+                count += ch == "," and depth == 0
+            is_static = isinstance(member, staticmethod) or not inside.startswith("self")
+            expected = count - (0 if is_static else 1)
+            assert len(stubs[(cls_name, name)]) == expected, \
+                f"{cls_name}.{name}: the stub has {stubs[(cls_name, name)]}, the module {signature}"
+    for (cls_name, name) in stubs:
+        assert hasattr(getattr(fieldray._core, cls_name), name), f"_core.pyi names {cls_name}.{name}"

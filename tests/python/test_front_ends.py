@@ -151,3 +151,44 @@ def test_every_front_end_gives_the_same_warnings(tmp_path):
 
     stderr = mpi_render(data, tmp_path / "mpi.exr", "--set", "clip=" + json.dumps(clip))
     assert warnings_of(stderr) == expected
+
+
+def write_inward_box(path, lo, hi):
+    """An OBJ box whose faces all point inward (each triangle wound clockwise from outside)."""
+    corners = [(x, y, z) for z in (lo[2], hi[2]) for y in (lo[1], hi[1]) for x in (lo[0], hi[0])]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    lines = [f"v {x} {y} {z}" for x, y, z in corners]
+    for a, b, c, d in quads:  # outward would be a, b, c; this is c, b, a
+        lines += [f"f {c + 1} {b + 1} {a + 1}", f"f {d + 1} {c + 1} {a + 1}"]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_every_front_end_gives_a_loads_warnings_the_same_way(tmp_path):
+    # A load's warning (a bounding mesh that faces inward, flipped) and a view's (a clip plane
+    # that removes everything, so no pixel sees density): the CLI prints both, Python warns
+    # the load's when the scene is opened and the view's at render, the viewer sends the
+    # load's with every frame, fieldray-mpi prints them once.
+    data = write_mha(tmp_path / "blobs.mha")
+    write_inward_box(tmp_path / "box.obj", (2, 2, 2), (17, 13, 14))
+    scene_file = tmp_path / "bounded.json"
+    scene_file.write_text(json.dumps({"field": {"type": "auto", "file": "blobs.mha"}, "bounds": [{"mesh": "box.obj"}],
+                                      "image": {"width": 64, "height": 48}}))
+    clip = [{"point": [100, 0, 0], "normal": [-1, 0, 0]}]
+    stderr = cli("render", scene_file, "-o", tmp_path / "cli.png", "--set", "clip=" + json.dumps(clip))
+    expected = warnings_of(stderr)
+    assert len(expected) == 3 and "faces inward" in expected[0] and EMPTY in expected[2], stderr
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scene = fieldray.Scene(scene_file)
+        opened = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+        scene.render(clip=clip)
+    said = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert opened == expected[:1] and said == expected
+
+    _, frame_warnings = viewer_frame(scene_file, {"clip": clip})
+    assert frame_warnings == expected
+
+    stderr = mpi_render(scene_file, tmp_path / "mpi.exr", "--set", "clip=" + json.dumps(clip))
+    assert warnings_of(stderr) == expected

@@ -212,6 +212,14 @@ namespace {
 /// Written by hand: neither library offers a validating header read. Layout (OpenEXR file
 /// format): magic, version, then (name\0 type\0 int32 size, value)… ending in an empty name;
 /// a multi-part file repeats headers until an empty one.
+/// The file starts with OpenEXR's magic number.
+bool isExrFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::int32_t magic = 0;
+  in.read(reinterpret_cast<char*>(&magic), 4);
+  return in && magic == 20000630;
+}
+
 void checkExrHeader(const std::string& path, std::size_t maxPixels) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
@@ -228,7 +236,8 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
     out.resize(std::size_t(in.gcount()));
     return out;
   };
-  if (ec || fileSize < 8) fail("shorter than its header");
+  if (ec) throw InputError(path, "", fs::exists(path) ? "cannot read the file" : "no such file");
+  if (fileSize < 8) fail("shorter than its header");
   const std::string start = readAt(0, 8);
   std::int32_t magic = 0, version = 0;
   if (start.size() < 8) fail("shorter than its header");
@@ -305,70 +314,84 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
 
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
   checkExrHeader(path, kMaxPropertyImagePixels);
+  // An EXR through the core's OpenEXR (exr_file.h): its header first, then only the channels
+  // kept, each straight into its plane. Another format through OpenImageIO, which reads it
+  // whole and interleaved, and says what it is.
+  const bool exr = isExrFile(path);
   CodecImage spec;
-  std::vector<float> pixels;
-  const std::string error = imageCodec().read(path, kMaxPropertyImagePixels, spec, pixels);
-  if (!error.empty()) throw InputError(path, "", oneLine(error));
-  auto channelIndex = [&](const char* name) {
+  std::vector<float> pixels;  // OpenImageIO's
+  if (exr) {
+    ExrImage header;
+    const std::string error = readExrHeader(path, kMaxPropertyImagePixels, header);
+    if (!error.empty()) throw InputError(path, "", oneLine(error));
+    spec.width = header.width, spec.height = header.height;
+    spec.channels = int(header.channelNames.size());
+    spec.channelNames = std::move(header.channelNames);
+    spec.strings = std::move(header.strings);
+    spec.ints = std::move(header.ints);
+  } else if (const std::string error =
+                 imageCodec().read(path, kMaxPropertyImagePixels, spec, pixels);
+             !error.empty()) {
+    throw InputError(path, "", oneLine(error));
+  }
+  auto channelIndex = [&](const std::string& name) {
     const auto it = std::find(spec.channelNames.begin(), spec.channelNames.end(), name);
     return it == spec.channelNames.end() ? -1 : int(it - spec.channelNames.begin());
   };
-  int index[5];
-  for (int c = 0; c < 5; ++c) {
-    index[c] = channelIndex(kPropertyChannels[c]);
-    if (index[c] < 0)
-      throw InputError(path, "",
-                       std::string("not a property image: no channel ") + kPropertyChannels[c]);
-  }
+  for (const char* name : kPropertyChannels)
+    if (channelIndex(name) < 0)
+      throw InputError(path, "", std::string("not a property image: no channel ") + name);
   int legendRows = 0;
   for (const auto& [key, value] : spec.ints)
     if (key == kLegendRowsKey) legendRows = value;
   if (legendRows < 0 || legendRows >= spec.height)
     throw InputError(path, "", std::string(kLegendRowsKey) + " out of range");
   PropertyImage image(spec.width, spec.height - legendRows);  // the legend's rows hold no data
-  const auto channels = image.properties();
-  for (std::size_t i = 0; i < image.pixelCount(); ++i)
-    for (int c = 0; c < 5; ++c) (*channels[c])[i] = pixels[i * spec.channels + index[c]];
-  int surface[5];
+  // Where each kept channel goes: its name and plane (width × the data's rows).
+  std::vector<std::pair<std::string, float*>> planes;
+  const auto properties = image.properties();
+  for (std::size_t c = 0; c < properties.size(); ++c)
+    planes.emplace_back(kPropertyChannels[c], properties[c]->data());
   bool haveSurfaces = true;
-  for (int c = 0; c < 5; ++c) haveSurfaces &= (surface[c] = channelIndex(kSurfaceChannels[c])) >= 0;
+  for (const char* name : kSurfaceChannels) haveSurfaces &= channelIndex(name) >= 0;
   if (haveSurfaces) {
     image.addSurfaceChannels();
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-      const float* px = &pixels[i * spec.channels];
-      image.surfaceW[i] = px[surface[0]];
-      image.surfaceT[i] = px[surface[1]];
-      image.surfaceR[i] = px[surface[2]];
-      image.surfaceG[i] = px[surface[3]];
-      image.surfaceB[i] = px[surface[4]];
-    }
+    std::vector<float>* surfaces[] = {&image.surfaceW, &image.surfaceT, &image.surfaceR,
+                                      &image.surfaceG, &image.surfaceB};
+    for (std::size_t c = 0; c < std::size(surfaces); ++c)
+      planes.emplace_back(kSurfaceChannels[c], surfaces[c]->data());
   }
   // Attributes (docs/design.md §1b): name.peak and name.mean come in pairs. A lone half (an
   // edited file) is refused by name, not read as no attribute at all.
   for (const std::string& name : spec.channelNames) {
     const bool isMean = name.size() > 5 && name.compare(name.size() - 5, 5, ".mean") == 0;
-    if (isMean &&
-        channelIndex(attributeChannel(name.substr(0, name.size() - 5), false).c_str()) < 0)
+    if (isMean && channelIndex(attributeChannel(name.substr(0, name.size() - 5), false)) < 0)
       throw InputError(path, "",
                        "has channel \"" + name + "\" without \"" +
                            attributeChannel(name.substr(0, name.size() - 5), false) +
                            "\": an attribute's properties come in pairs");
     const std::string attribute = attributeOfPeakChannel(name);
     if (attribute.empty()) continue;
-    const int peak = channelIndex(name.c_str()),
-              mean = channelIndex(attributeChannel(attribute, true).c_str());
-    if (mean < 0)
+    if (channelIndex(attributeChannel(attribute, true)) < 0)
       throw InputError(path, "",
                        "has channel \"" + name + "\" without \"" +
                            attributeChannel(attribute, true) +
                            "\": an attribute's properties come in pairs");
-    AttributeChannels a{attribute, std::vector<float>(image.pixelCount()),
-                        std::vector<float>(image.pixelCount())};
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-      a.peak[i] = pixels[i * spec.channels + peak];
-      a.mean[i] = pixels[i * spec.channels + mean];
+    image.attributes.push_back({attribute, std::vector<float>(image.pixelCount()),
+                                std::vector<float>(image.pixelCount())});
+  }
+  for (AttributeChannels& a : image.attributes) {  // pointers taken once the list is whole
+    planes.emplace_back(attributeChannel(a.name, false), a.peak.data());
+    planes.emplace_back(attributeChannel(a.name, true), a.mean.data());
+  }
+  if (exr) {
+    if (const std::string error = readExrChannels(path, image.height, planes); !error.empty())
+      throw InputError(path, "", oneLine(error));
+  } else {
+    for (const auto& [name, plane] : planes) {
+      const std::size_t k = std::size_t(channelIndex(name));
+      for (std::size_t i = 0; i < image.pixelCount(); ++i) plane[i] = pixels[i * spec.channels + k];
     }
-    image.attributes.push_back(std::move(a));
   }
   metadata = std::move(spec.strings);
   return image;

@@ -5,12 +5,13 @@ A :class:`Scene` is loaded once and rendered any number of times; each render re
 centroid C, opacity A, or the channels of the threshold and slice modes) as numpy arrays,
 with the colour image the scene's ``color`` block maps them to.
 
-    import numpy as np, fieldray
-    x, y, z = np.mgrid[-1:1:64j, -1:1:64j, -1:1:64j]
-    scene = fieldray.Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), axes="xyz",
-                                      image={"width": 256, "height": 256})
-    props = scene.render(model={"tau": 2})
-    props.M.max(), props.colorize(hue={"property": "D"})
+    >>> import numpy as np, fieldray
+    >>> x, y, z = np.mgrid[-1:1:32j, -1:1:32j, -1:1:32j]
+    >>> scene = fieldray.Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), axes="xyz",
+    ...                                   image={"width": 64, "height": 64})
+    >>> props = scene.render(model={"tau": 2})
+    >>> round(float(props.M.max()), 2), props.colorize(hue={"property": "D"}).shape
+    (1.0, (64, 64, 3))
 
 Scenes use the JSON format of ``fieldray render`` (see the README), as a dict or a file, and
 raise ``ValueError`` (``FileNotFoundError`` for a missing file) with the command line's
@@ -79,6 +80,26 @@ def _three(name: str, value: Any) -> List[float]:
     if len(values) != 3:
         raise ValueError(f"{name}: one number or three, not {len(values)}")
     return values
+
+
+def _real_array(name: str, value: Any):
+    """``value`` as a numpy array of real numbers (the same object when it is one already, so
+    that an array can be borrowed without a copy); a TypeError naming the argument otherwise.
+
+    >>> _real_array("array", "x")
+    Traceback (most recent call last):
+    ...
+    TypeError: array: expected an array of real numbers, got str
+    """
+    import numpy as np
+    try:
+        array = np.asarray(value)
+    except Exception:  # a ragged list and the like
+        raise TypeError(f"{name}: expected an array of real numbers, got {type(value).__name__}") from None
+    if array.dtype.kind not in "biufc":  # complex: the core says "a real dtype"
+        raise TypeError(f"{name}: expected an array of real numbers, got "
+                        + (type(value).__name__ if array.ndim == 0 else f"dtype {array.dtype}"))
+    return array
 
 
 def _folder(folder: Optional[PathLike]) -> str:
@@ -158,9 +179,17 @@ class Properties:
         """The same properties under a changed ``color`` block, without re-tracing.
 
         Keyword arguments are merged into the block (``hue={"property": "D"}``,
-        ``value={"range": "percentile", "percentiles": [1, 99]}``, ``legend=True``; a value of
-        None removes a key), exactly as ``fieldray color --set color.KEY=...`` does.
-        Emitter and x-ray images only.
+        ``value={"property": "I", "percentile": [1, 99]}``, ``legend=True``; a value of None
+        removes a key), exactly as ``fieldray color --set color.KEY=...`` does. Emitter and
+        x-ray images only.
+
+        >>> import numpy as np
+        >>> x, y, z = np.mgrid[-1:1:8j, -1:1:8j, -1:1:8j]
+        >>> blob = Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), image={"width": 16, "height": 16})
+        >>> props = blob.render()
+        >>> again = props.recolor(hue={"property": "D"}, value={"property": "I", "percentile": [1, 99]})
+        >>> again.scene["color"]["value"]["percentile"]
+        [1, 99]
         """
         return Properties(self._r.recolor(_to_json(color)))
 
@@ -182,8 +211,19 @@ class Properties:
         return self._r.png()
 
     def __repr__(self) -> str:
-        return (f"<fieldray.Properties {self.mode} {self.width}x{self.height} "
-                f"channels={','.join(self.channels)}>")
+        """The mode, the size and every channel's range:
+
+        >>> import numpy as np
+        >>> x, y, z = np.mgrid[-1:1:8j, -1:1:8j, -1:1:8j]
+        >>> blob = Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), image={"width": 16, "height": 16})
+        >>> blob.render()  # doctest: +ELLIPSIS
+        <fieldray.Properties emitter 16x16: M ...…1, D ..., I ..., C ..., A ...>
+        """
+        def span(name: str) -> str:
+            values = self[name]
+            return f"{name} {float(values.min()):.3g}…{float(values.max()):.3g}"
+        return (f"<fieldray.Properties {self.mode} {self.width}x{self.height}: "
+                + ", ".join(span(c) for c in self.channels) + ">")
 
 
 class Scene:
@@ -191,7 +231,13 @@ class Scene:
 
     ``Scene("scenes/smoke.json")`` reads a scene file; ``Scene({...})`` takes the same format
     as a dict, whose relative paths resolve against ``folder`` (default: the current
-    directory at load). Errors are raised here, as ``fieldray render`` would report them.
+    directory at load). The data is loaded here, once, and errors are raised here, as
+    ``fieldray render`` would report them (a missing file as ``FileNotFoundError``):
+
+    >>> Scene("no-such-scene.json")
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: no-such-scene.json: cannot open file
     """
 
     def __init__(self, scene: Union[PathLike, Dict[str, Any]], *,
@@ -203,12 +249,19 @@ class Scene:
                 raise TypeError("folder applies to dict scenes only")
             self._h = _core.SceneHandle.from_file(os.fspath(scene))
         else:
-            raise TypeError("a scene is a dict or the path of a scene file")
+            raise TypeError("a scene is a dict or the path of a scene file, not "
+                            + type(scene).__name__)
+        self._load()
+
+    def _load(self) -> None:
+        for w in self._h.load():
+            warnings.warn(w, RuntimeWarning, stacklevel=3)
 
     @classmethod
     def _wrap(cls, handle: "_core.SceneHandle") -> "Scene":
         scene = cls.__new__(cls)
         scene._h = handle
+        scene._load()
         return scene
 
     @classmethod
@@ -231,6 +284,7 @@ class Scene:
         and can drive a colour channel, ``color={"hue": "T.peak"}``). Other keyword arguments
         are scene blocks (``image=``, ``camera=``, ``model=``, ``field={"range": [lo, hi]}`` …).
         """
+        array = _real_array("array", array)
         return cls._wrap(_core.SceneHandle.from_array(
             array, axes, _three("spacing", spacing), _three("origin", origin), _to_json(scene),
             _folder(folder), _attributes(attributes)))
@@ -243,6 +297,8 @@ class Scene:
         field is exact on every tet, as for mesh files. ``attributes``: further (N,) arrays of
         node values, as for :meth:`from_array`. Other keyword arguments as for
         :meth:`from_array`."""
+        points, tets, values = (_real_array(n, v) for n, v in
+                                (("points", points), ("tets", tets), ("values", values)))
         return cls._wrap(_core.SceneHandle.from_mesh(points, tets, values, _to_json(scene),
                                                      _folder(folder), _attributes(attributes)))
 
@@ -256,8 +312,14 @@ class Scene:
 
         ``overrides`` are merged into the scene's blocks (JSON merge patch: ``model={"tau":
         2}`` changes only τ; None removes a key); ``assignments`` are ``--set`` strings
-        (``"camera.orbit.degrees=30"``). A change of a data-bearing key (``field`` but its
-        range, ``fit``, ``bounds``) reloads; any other reuses the loaded data.
+        (``"camera.zoom=2"``). A change of a data-bearing key (``field`` but its range,
+        ``fit``, ``bounds``) reloads; any other reuses the loaded data.
+
+        >>> import numpy as np
+        >>> x, y, z = np.mgrid[-1:1:8j, -1:1:8j, -1:1:8j]
+        >>> scene = Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), image={"width": 16, "height": 16})
+        >>> scene.render("camera.zoom=2", model={"tau": 2}).scene["model"]["tau"]
+        2
         """
         rendered, loaded_warnings = self._h.render(_to_json(overrides), list(assignments))
         for w in loaded_warnings:
@@ -265,10 +327,32 @@ class Scene:
         return Properties(rendered)
 
     def __repr__(self) -> str:
-        return f"<fieldray.Scene {self._h.file()}>"
+        """The scene's file and what it holds: the field's kind, size, name, units, range.
+
+        >>> import numpy as np
+        >>> Scene.from_array(np.arange(24.0).reshape(2, 3, 4))
+        <fieldray.Scene <scene>: grid 2x3x4, values 0…23>
+        """
+        d = self._h.describe()
+        what = d["kind"] + (" " + d["size"] if d["size"] else "")
+        if d["name"]:
+            what += f" {d['name']!r}"
+        units = f" {d['units']}" if d["units"] else ""
+        return (f"<fieldray.Scene {os.path.basename(self._h.file())}: {what}, "
+                f"values {d['lo']:.4g}…{d['hi']:.4g}{units}>")
 
 
 def open_image(path: PathLike) -> Properties:
     """A property image written by ``fieldray render`` (an ``.exr``), for re-mapping its
-    colour without re-tracing (:meth:`Properties.recolor`), as ``fieldray color`` does."""
+    colour without re-tracing (:meth:`Properties.recolor`), as ``fieldray color`` does.
+
+    >>> open_image("no-such-image.exr")
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: no-such-image.exr: no such file
+    """
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError("open_image takes the path of an .exr file, not " + type(path).__name__)
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"{os.fspath(path)}: no such file")
     return Properties(_core.Rendered.read(os.fspath(path)))

@@ -1,7 +1,8 @@
 // OpenEXR files written through OpenEXR itself, in the core rather than the image module
 // (image_codec.h): a render to .exr loaded OpenImageIO's ~250 shared libraries only to hand
 // the pixels to OpenEXR, doubling the process (docs/design.md §6, "Start-up"). OpenEXR is
-// four small libraries. Reading images, and every other format, stays with OpenImageIO.
+// four small libraries. Property images (.exr) are read here too, so `fieldray color` loads
+// none of OpenImageIO; every other format stays with OpenImageIO.
 #pragma once
 
 #include <cstddef>
@@ -35,5 +36,24 @@ struct ExrLayout {
 /// Returns "" or what failed.
 std::string writeExrFile(const ExrLayout& layout, int threads, const std::string& file,
                          std::uint64_t& bytes);
+
+/// What an EXR file's header says: its size (the data window), its channels in the file's
+/// order, its string and integer attributes.
+struct ExrImage {
+  int width = 0, height = 0;
+  std::vector<std::string> channelNames;
+  std::vector<std::pair<std::string, std::string>> strings;
+  std::vector<std::pair<std::string, int>> ints;
+};
+
+/// Reads the header of `file` (its first part) into `image`; refuses more than `maxPixels`
+/// and subsampled channels. Returns "" or what failed.
+std::string readExrHeader(const std::string& file, std::size_t maxPixels, ExrImage& image);
+
+/// Reads the top `rows` rows of the named channels of `file` (any channel type, as float32),
+/// each into its plane (width × rows floats, row-major), decompressing on every core; the
+/// file's other channels are not copied anywhere. Returns "" or what failed.
+std::string readExrChannels(const std::string& file, int rows,
+                            const std::vector<std::pair<std::string, float*>>& planes);
 
 }  // namespace fieldray
