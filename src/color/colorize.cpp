@@ -148,14 +148,12 @@ double dataValue(const ChannelDesc& ch, const ValueRange& r, double x, const Leg
   const double p =
       ch.logScale && r.lo > 0 ? r.lo * std::pow(r.hi / r.lo, x) : r.lo + x * (r.hi - r.lo);
   if (!ch.attribute.empty()) return p;  // attributes are raw values (docs/design.md §1b)
-  switch (ch.property) {
-    case Property::M:
+  switch (propertyInfo(ch.property).unit) {
+    case PropertyUnit::Density:
       return units.transfer ? p : units.fieldLo + p * (units.fieldHi - units.fieldLo);
-    case Property::D:
-    case Property::C:
+    case PropertyUnit::Length:
       return p * units.worldPerFitted;
-    case Property::I:
-    case Property::A:
+    case PropertyUnit::Plain:
       break;
   }
   return p;
@@ -167,22 +165,21 @@ std::string caption(const ChannelDesc& ch, const LegendUnits& units) {
         ch.attribute.size() > 5 && ch.attribute.compare(ch.attribute.size() - 5, 5, ".mean") == 0;
     return ch.attribute + (mean ? " (light-weighted mean)" : " (at the density's peak)");
   }
-  switch (ch.property) {
-    case Property::M:
-      return units.transfer
-                 ? "M: peak density (transfer function)"
-                 : "M: peak " + (units.fieldName.empty() ? "value" : units.fieldName) + " (" +
-                       (units.fieldUnits.empty() ? "data units" : units.fieldUnits) + ")";
-    case Property::D:
-      return "D: distance of the peak (world units)";
-    case Property::C:
-      return "C: centroid distance (world units)";
-    case Property::I:
-      return "I: intensity";
-    case Property::A:
+  const PropertyInfo& p = propertyInfo(ch.property);
+  const std::string head = std::string(p.name) + ": " + p.caption;
+  switch (p.unit) {
+    case PropertyUnit::Density:
+      return units.transfer ? head + " density (transfer function)"
+                            : head + " " + (units.fieldName.empty() ? "value" : units.fieldName) +
+                                  " (" +
+                                  (units.fieldUnits.empty() ? "data units" : units.fieldUnits) +
+                                  ")";
+    case PropertyUnit::Length:
+      return head + " (world units)";
+    case PropertyUnit::Plain:
       break;
   }
-  return "A: opacity";
+  return head;
 }
 
 }  // namespace

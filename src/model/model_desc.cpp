@@ -1,23 +1,10 @@
 #include "fieldray/model/mode_desc.h"
 #include "fieldray/model/model_desc.h"
+#include "fieldray/model/properties.h"
 
 namespace fieldray {
 
-const char* propertyName(Property p) {
-  switch (p) {
-    case Property::M:
-      return "M";
-    case Property::D:
-      return "D";
-    case Property::I:
-      return "I";
-    case Property::C:
-      return "C";
-    case Property::A:
-      return "A";
-  }
-  return "?";
-}
+const char* propertyName(Property p) { return propertyInfo(p).name; }
 
 const char* modeName(Mode mode) {
   switch (mode) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fieldray/model/properties.h"
 #include "fieldray/scene/scene_parse.h"
 #include "fieldray/util/error.h"
 #include "scene_blocks.h"
@@ -37,17 +38,17 @@ void parseProperty(const JsonNode& node, ChannelDesc& ch) {
     ch.attribute = s;
     return;
   }
-  static constexpr const char* kNames[] = {"M", "D", "I", "C", "A"};
-  if (std::find(std::begin(kNames), std::end(kNames), s) == std::end(kNames))
-    node.fail("expected one of M, D, I, C, A or an attribute's \"name.peak\" or \"name.mean\", got " +
-              node.json().dump());
-  const std::string& p = s;
   ch.attribute.clear();
-  ch.property = p == "M"   ? Property::M
-                : p == "D" ? Property::D
-                : p == "I" ? Property::I
-                : p == "C" ? Property::C
-                           : Property::A;
+  std::string names;
+  for (const PropertyInfo& p : kProperties) {
+    if (s == p.name) {
+      ch.property = p.property;
+      return;
+    }
+    names += std::string(names.empty() ? "" : ", ") + p.name;
+  }
+  node.fail("expected one of " + names + " or an attribute's \"name.peak\" or \"name.mean\", got " +
+            node.json().dump());
 }
 
 void parseChannel(const JsonNode& node, ChannelDesc& ch, bool isHue, bool logScale) {

@@ -148,11 +148,10 @@ PropertyImage propertiesFromFilm(Film& film) {
   image.width = film.width();
   image.height = film.height();
   const auto properties = image.properties();
-  for (int c = 0; c < 5; ++c) *properties[c] = film.take(kPropertyChannels[c]);
+  for (std::size_t c = 0; c < kPropertyCount; ++c) *properties[c] = film.take(kPropertyChannels[c]);
   if (film.has(kSurfaceChannels[0])) {
-    std::vector<float>* surface[] = {&image.surfaceW, &image.surfaceT, &image.surfaceR,
-                                     &image.surfaceG, &image.surfaceB};
-    for (int c = 0; c < 5; ++c) *surface[c] = film.take(kSurfaceChannels[c]);
+    const auto surfaces = image.surfaces();
+    for (std::size_t c = 0; c < surfaces.size(); ++c) *surfaces[c] = film.take(kSurfaceChannels[c]);
   }
   for (const std::string& name : film.names()) {
     const std::string attribute = attributeOfPeakChannel(name);
@@ -178,8 +177,8 @@ void EmitterIntegrator::addChannels(const RenderContext& context, Film& film) co
 
 unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
                                                  const PixelTile& tile, Film& film) const {
-  float* property[5];
-  for (int c = 0; c < 5; ++c) property[c] = film[kPropertyChannels[c]].data();
+  float* property[kPropertyCount];
+  for (std::size_t c = 0; c < kPropertyCount; ++c) property[c] = film[kPropertyChannels[c]].data();
   float* surface[5] = {};
   if (context.data.drawsSurfaces)
     for (int c = 0; c < 5; ++c) surface[c] = film[kSurfaceChannels[c]].data();
@@ -194,8 +193,7 @@ unsigned long long EmitterIntegrator::renderTile(const RenderContext& context,
     AttributeValues attributes[kMaxAttributes];
     forEachPixel(context, tile, [&](std::size_t i, const WorldRay& ray) {
       const PropertySet p = tracer.trace(ray, attributeCount ? attributes : nullptr);
-      const double values[5] = {p.M, p.D, p.I, p.C, p.A};
-      for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+      for (std::size_t c = 0; c < kPropertyCount; ++c) property[c][i] = float(p.*kProperties[c].value);
       for (int k = 0; k < attributeCount; ++k) {
         attributeChannels[2 * k][i] = float(attributes[k].peak);
         attributeChannels[2 * k + 1][i] = float(attributes[k].mean);
@@ -227,14 +225,14 @@ void EmitterIntegrator::develop(const RenderContext& context, Film& film,
   addLegendMetadata(image.metadata, context.view.mode, context.view.xray, used, ranges,
                     legendUnitsOf(context.data, context.view), context.view.image.width,
                     context.view.image.height);
-  std::vector<float>* values[] = {&properties.M,        &properties.D,        &properties.I,
-                                  &properties.C,        &properties.A,        &properties.surfaceW,
-                                  &properties.surfaceT, &properties.surfaceR, &properties.surfaceG,
-                                  &properties.surfaceB};
-  const int count = properties.hasSurfaces() ? 10 : 5;
-  for (int c = 0; c < count; ++c)
-    image.channels.emplace_back(c < 5 ? kPropertyChannels[c] : kSurfaceChannels[c - 5],
-                                std::move(*values[c]));
+  const auto values = properties.properties();
+  for (std::size_t c = 0; c < kPropertyCount; ++c)
+    image.channels.emplace_back(kPropertyChannels[c], std::move(*values[c]));
+  if (properties.hasSurfaces()) {
+    const auto surfaces = properties.surfaces();
+    for (std::size_t c = 0; c < surfaces.size(); ++c)
+      image.channels.emplace_back(kSurfaceChannels[c], std::move(*surfaces[c]));
+  }
   for (AttributeChannels& a : properties.attributes) {
     image.channels.emplace_back(attributeChannel(a.name, false), std::move(a.peak));
     image.channels.emplace_back(attributeChannel(a.name, true), std::move(a.mean));
@@ -272,8 +270,8 @@ RenderedImage developPartials(const SceneData& data, const View& view,
   Film film(view.image.width, view.image.height);
   const EmitterIntegrator emitter;
   emitter.addChannels(context, film);
-  float* property[5];
-  for (int c = 0; c < 5; ++c) property[c] = film[kPropertyChannels[c]].data();
+  float* property[kPropertyCount];
+  for (std::size_t c = 0; c < kPropertyCount; ++c) property[c] = film[kPropertyChannels[c]].data();
   const std::size_t attributeCount = data.attributes.size();
   if (attributeParts.size() != parts.size() * attributeCount)
     throw std::logic_error("developPartials: one part per pixel and attribute");
@@ -283,8 +281,7 @@ RenderedImage developPartials(const SceneData& data, const View& view,
       attributeChannels.push_back(film[attributeChannel(a.name, mean)].data());
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const PropertySet p = finishPartial(parts[i], view.model.tau, view.phase.enabled());
-    const double values[5] = {p.M, p.D, p.I, p.C, p.A};
-    for (int c = 0; c < 5; ++c) property[c][i] = float(values[c]);
+    for (std::size_t c = 0; c < kPropertyCount; ++c) property[c][i] = float(p.*kProperties[c].value);
     for (std::size_t k = 0; k < attributeCount; ++k) {
       const AttributeValues a = finishAttribute(parts[i], attributeParts[i * attributeCount + k]);
       attributeChannels[2 * k][i] = float(a.peak);

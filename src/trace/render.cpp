@@ -187,7 +187,7 @@ const std::vector<float>* findChannel(const RenderedImage& image, const std::str
 PropertyImage propertiesOfImage(const RenderedImage& image, const std::string& file) {
   PropertyImage p(image.width, image.height);
   const auto property = p.properties();
-  for (int c = 0; c < 5; ++c) {
+  for (std::size_t c = 0; c < kPropertyCount; ++c) {
     const std::vector<float>* values = findChannel(image, kPropertyChannels[c]);
     if (!values)
       throw InputError(file, "mode",
@@ -196,9 +196,9 @@ PropertyImage propertiesOfImage(const RenderedImage& image, const std::string& f
     *property[c] = *values;
   }
   if (findChannel(image, kSurfaceChannels[0])) {
-    std::vector<float>* surface[5] = {&p.surfaceW, &p.surfaceT, &p.surfaceR, &p.surfaceG,
-                                      &p.surfaceB};
-    for (int c = 0; c < 5; ++c) *surface[c] = *findChannel(image, kSurfaceChannels[c]);
+    const auto surfaces = p.surfaces();
+    for (std::size_t c = 0; c < surfaces.size(); ++c)
+      *surfaces[c] = *findChannel(image, kSurfaceChannels[c]);
   }
   for (const auto& [name, values] : image.channels) {  // attributes: name.peak with name.mean
     const std::string attribute = attributeOfPeakChannel(name);

@@ -262,6 +262,15 @@ json ViewSession::info() const {
               {"maps", mapTables()}};
   const SceneDesc desc = parseScene(scene_, file_);
   // The attributes' properties (docs/design.md §1b), which may drive a colour channel too.
+  // The properties (model/properties.h): the page's menus, captions and units come from them.
+  out["properties"] = json::array();
+  for (const PropertyInfo& p : kProperties)
+    out["properties"].push_back({{"name", p.name},
+                                 {"label", p.label},
+                                 {"caption", p.caption},
+                                 {"unit", p.unit == PropertyUnit::Density  ? "density"
+                                          : p.unit == PropertyUnit::Length ? "length"
+                                                                           : "plain"}});
   out["attributes"] = json::array();
   std::vector<std::string> names;
   if (propertiesOnly())

@@ -57,17 +57,12 @@ void checkOutputPath(const std::string& path) {
 }
 
 std::vector<NamedChannel> propertyChannels(const PropertyImage& image) {
-  std::vector<NamedChannel> out = {{kPropertyChannels[0], &image.M},
-                                   {kPropertyChannels[1], &image.D},
-                                   {kPropertyChannels[2], &image.I},
-                                   {kPropertyChannels[3], &image.C},
-                                   {kPropertyChannels[4], &image.A}};
+  std::vector<NamedChannel> out;
+  const auto properties = image.properties();
+  for (std::size_t c = 0; c < kPropertyCount; ++c) out.push_back({kPropertyChannels[c], properties[c]});
   if (image.hasSurfaces()) {
-    out.push_back({kSurfaceChannels[0], &image.surfaceW});
-    out.push_back({kSurfaceChannels[1], &image.surfaceT});
-    out.push_back({kSurfaceChannels[2], &image.surfaceR});
-    out.push_back({kSurfaceChannels[3], &image.surfaceG});
-    out.push_back({kSurfaceChannels[4], &image.surfaceB});
+    const auto surfaces = image.surfaces();
+    for (std::size_t c = 0; c < surfaces.size(); ++c) out.push_back({kSurfaceChannels[c], surfaces[c]});
   }
   for (const AttributeChannels& a : image.attributes) {
     out.push_back({attributeChannel(a.name, false), &a.peak});
@@ -356,9 +351,8 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
   for (const char* name : kSurfaceChannels) haveSurfaces &= channelIndex(name) >= 0;
   if (haveSurfaces) {
     image.addSurfaceChannels();
-    std::vector<float>* surfaces[] = {&image.surfaceW, &image.surfaceT, &image.surfaceR,
-                                      &image.surfaceG, &image.surfaceB};
-    for (std::size_t c = 0; c < std::size(surfaces); ++c)
+    const auto surfaces = image.surfaces();
+    for (std::size_t c = 0; c < surfaces.size(); ++c)
       planes.emplace_back(kSurfaceChannels[c], surfaces[c]->data());
   }
   // Attributes (docs/design.md §1b): name.peak and name.mean come in pairs. A lone half (an

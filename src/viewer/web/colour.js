@@ -4,7 +4,12 @@
 // (`color`), every key spelled out by the server (view_session.cpp colorJson).
 'use strict';
 (function () {
-  const PROPS = ['M', 'D', 'I', 'C', 'A'];
+  /// The ray properties by name, as /api/info lists them (model/properties.h): label, caption
+  /// and unit ("density": ρ, shown in the field's units; "length": fitted, shown in data world
+  /// units; "plain").
+  let properties = {};
+  function useProperties(list) { properties = Object.fromEntries(list.map((p) => [p.name, p])); }
+  const unitOf = (property) => (properties[property] || {}).unit;
 
   /// The covered values (A > 0; positive ones on a log scale) of a property, sorted once per
   /// frame, so a slider that moves a percentile costs two array reads.
@@ -89,15 +94,17 @@
   /// transfer function made it ρ), D and C in data world units; fromUnits is the inverse.
   function toUnits(property, v, units) {
     if (!units) return v;
-    if (property === 'M' && !units.transfer) return units.fieldLo + v * (units.fieldHi - units.fieldLo);
-    if (property === 'D' || property === 'C') return v * units.worldPerFitted;
+    const unit = unitOf(property);
+    if (unit === 'density' && !units.transfer) return units.fieldLo + v * (units.fieldHi - units.fieldLo);
+    if (unit === 'length') return v * units.worldPerFitted;
     return v;
   }
   function fromUnits(property, v, units) {
     if (!units) return v;
-    if (property === 'M' && !units.transfer)
+    const unit = unitOf(property);
+    if (unit === 'density' && !units.transfer)
       return units.fieldHi > units.fieldLo ? (v - units.fieldLo) / (units.fieldHi - units.fieldLo) : 0;
-    if ((property === 'D' || property === 'C') && units.worldPerFitted > 0) return v / units.worldPerFitted;
+    if (unit === 'length' && units.worldPerFitted > 0) return v / units.worldPerFitted;
     return v;
   }
 
@@ -114,11 +121,15 @@
       return log ? r[0] * Math.pow(r[1] / r[0], x) : r[0] + x * (r[1] - r[0]);
     };
     const inUnits = (v) => toUnits(ch.property, v, units);
-    const captions = {
-      M: units.transfer ? 'peak density ρ (M)'
-        : `peak ${units.fieldName || 'value'} M (${units.fieldUnits || 'field units'})`,
-      D: 'depth of the peak D (data world units)', I: 'intensity I', C: 'centroid depth C (data world units)',
-      A: 'opacity A',
+    // The legend's words (colorize.cpp caption, from the same table).
+    const captionOf = (name) => {
+      const p = properties[name];
+      if (!p) return null;
+      const head = `${p.name}: ${p.caption}`;
+      if (p.unit === 'density')
+        return units.transfer ? `${head} density (transfer function)`
+          : `${head} ${units.fieldName || 'value'} (${units.fieldUnits || 'data units'})`;
+      return p.unit === 'length' ? `${head} (world units)` : head;
     };
     const constant = (c, fallback) => ('constant' in c ? c.constant : fallback);
     const colourAt = (bar) => {
@@ -140,7 +151,7 @@
       return [0.5 * (a + b), v];
     }).sort((p, q) => p[0] - q[0]);
     // An attribute's property (name.peak, name.mean) is in the attribute's raw units.
-    const caption = captions[ch.property] ||
+    const caption = captionOf(ch.property) ||
       ch.property + (ch.property.endsWith('.mean') ? ' (light-weighted mean)' : " (at the density's peak)");
     return { role, caption: caption + ' → ' + role, ticks, colourAt };
   }
@@ -185,6 +196,6 @@
     return Number(v.toPrecision(3)).toString();
   }
 
-  window.FieldrayColour = { PROPS, covered, resolveRange, normalized, shaped, hsvToRgb, mapColour, legendScale,
+  window.FieldrayColour = { useProperties, covered, resolveRange, normalized, shaped, hsvToRgb, mapColour, legendScale,
                             tickLabel, niceTicks, toUnits, fromUnits };
 })();

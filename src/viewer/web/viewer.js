@@ -530,10 +530,13 @@
     node.id = 'channel-' + role;
     node.querySelector('legend').textContent = role;
     const q = (cls) => node.querySelector('.' + cls);
-    for (const name of info.attributes || []) {  // attributes' properties, before "constant"
+    // The properties (the server's table), then the attributes' properties, then "constant".
+    const sources = [...(info.properties || []).map((p) => [p.name, p.label]),
+                     ...(info.attributes || []).map((name) => [name, name])];
+    for (const [value, label] of sources) {
       const option = document.createElement('option');
-      option.value = name;
-      option.textContent = name;
+      option.value = value;
+      option.textContent = label;
       q('source').insertBefore(option, q('source').querySelector('option[value="constant"]'));
     }
     const ch = () => color[role];
@@ -626,6 +629,7 @@
     const response = await api('/api/info');
     info = await response.json();
     if (!response.ok) throw new Error(info.error);
+    C.useProperties(info.properties || []);
     color = structuredClone(info.color);
     lookPending = color.look === 'auto';
     camera = info.camera ? structuredClone(info.camera) : null;

@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "fieldray/model/model_desc.h"
+#include "fieldray/model/properties.h"
 
 namespace fieldray {
 
-/// The channel names of the properties and of the drawn surfaces' composite, in the order
-/// the film and the .exr hold them.
-inline constexpr const char* kPropertyChannels[5] = {"M", "D", "I", "C", "A"};
+/// The channel names of the drawn surfaces' composite, in the order the film and the .exr
+/// hold them (the properties' are kPropertyChannels, model/properties.h).
 inline constexpr const char* kSurfaceChannels[5] = {"surface.W", "surface.T", "surface.R",
                                                     "surface.G", "surface.B"};
 
@@ -58,9 +57,18 @@ struct PropertyImage {
         C(M.size()),
         A(M.size()) {}
 
-  /// M, D, I, C, A in kPropertyChannels' order: the one list every loop over them uses.
-  std::array<std::vector<float>*, 5> properties() { return {&M, &D, &I, &C, &A}; }
-  std::array<const std::vector<float>*, 5> properties() const { return {&M, &D, &I, &C, &A}; }
+  /// M, D, I, C, A in kProperties' order: the one list every loop over them uses.
+  std::array<std::vector<float>*, kPropertyCount> properties() { return {&M, &D, &I, &C, &A}; }
+  std::array<const std::vector<float>*, kPropertyCount> properties() const {
+    return {&M, &D, &I, &C, &A};
+  }
+  /// The surfaces' channels in kSurfaceChannels' order.
+  std::array<std::vector<float>*, 5> surfaces() {
+    return {&surfaceW, &surfaceT, &surfaceR, &surfaceG, &surfaceB};
+  }
+  std::array<const std::vector<float>*, 5> surfaces() const {
+    return {&surfaceW, &surfaceT, &surfaceR, &surfaceG, &surfaceB};
+  }
   std::size_t pixelCount() const { return M.size(); }
   bool hasSurfaces() const { return !surfaceW.empty(); }
   void addSurfaceChannels() {
@@ -78,21 +86,7 @@ struct PropertyImage {
     }
     return nullptr;
   }
-  const std::vector<float>& channel(Property p) const {
-    switch (p) {
-      case Property::M:
-        return M;
-      case Property::D:
-        return D;
-      case Property::I:
-        return I;
-      case Property::C:
-        return C;
-      case Property::A:
-        break;
-    }
-    return A;
-  }
+  const std::vector<float>& channel(Property p) const { return *properties()[std::size_t(p)]; }
 };
 
 }  // namespace fieldray
