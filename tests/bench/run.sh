@@ -9,7 +9,8 @@
 #  4. a sparse 300-blob cloud against vdb_render (issue #11);
 #  5. convert of a 512^3 float32 volume;
 #  6. 20 renders of one loaded 256^3 field from Python against 20 CLI processes (issue #14);
-#  7. process start and small renders against `oiiotool --version` (issue #16).
+#  7. process start and small renders against `oiiotool --version` (issue #16);
+#  8. `fieldray color` of the smoke render's property image against the render (issue #41).
 # Usage: tests/bench/run.sh   (after cmake/bootstrap.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -31,6 +32,14 @@ printf '  fieldray render       %6.3f s   (vdb_render / fieldray = %.1f)\n' "$fr
 printf '  fieldray --version    %6.3f s   (process start: loading libOpenImageIO and its libraries)\n' "$load"
 printf '  render minus start    %6.3f s   (vdb_render / that = %.1f)\n\n' "$(echo "$fr - $load" | bc -l)" \
   "$(echo "$vr / ($fr - $load)" | bc -l)"
+# Issue #41: `fieldray color` re-maps the render's property image: a fraction of its time.
+col=$(best 5 "$root/build/fieldray" color "$tmp/fr.exr" -q -o "$tmp/fr-color.png")
+pngr=$(best 5 "$root/build/fieldray" render "$tmp/smoke.json" -q -o "$tmp/fr.png")
+printf 'fieldray color, smoke 512^2 property image to PNG (best of 5):\n'
+printf '  render to .exr        %6.3f s\n' "$fr"
+printf '  render to .png        %6.3f s\n' "$pngr"
+printf '  color .exr to .png    %6.3f s   (color / render to .png = %.2f)\n\n' "$col" \
+  "$(echo "$col / $pngr" | bc -l)"
 "$root/build/tests/fieldray_bench" "$data"
 
 # Issue #10: the data is loaded once for all frames of an animation and all tiles of a sweep.
@@ -96,5 +105,5 @@ printf '  fieldray --version          %6.3f s\n' "$(best 5 fr --version)"
 printf '  fieldray info sphere.vdb    %6.3f s   (opens the VDB module)\n' "$(best 5 fr info "$root/../shared/data/vdb/sphere.vdb")"
 printf '  fieldray info two-charges   %6.3f s\n' "$(best 5 fr info "$scene")"
 printf '  render two-charges 64^2 PNG %6.3f s\n' "$(best 5 fr render "$scene" "${small[@]}" -q -o "$tmp/s.png")"
-printf '  render two-charges 64^2 EXR %6.3f s   (opens the image module)\n' "$(best 5 fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
+printf '  render two-charges 64^2 EXR %6.3f s   (OpenEXR in the core: no module)\n' "$(best 5 fr render "$scene" "${small[@]}" -q -o "$tmp/s.exr")"
 printf '  render two-charges 512^2 PNG%6.3f s   (the Quick start)\n' "$(best 5 fr render "$scene" -q -o "$tmp/q.png")"
