@@ -32,7 +32,10 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 class ProgressReporter {
  public:
   ProgressReporter(bool enabled, Clock::time_point loadStart)
-      : enabled_(enabled), loadStart_(loadStart), start_(Clock::now()) {}
+      : enabled_(enabled),
+        loadStart_(loadStart),
+        start_(Clock::now()),
+        nextLine_((start_ + std::chrono::milliseconds(500)).time_since_epoch().count()) {}
   ~ProgressReporter() {
     if (shown_)
       std::fprintf(stderr, "\rfieldray: rendering 100%%, %.1f s%30s\n",
@@ -45,9 +48,9 @@ class ProgressReporter {
     const auto now = Clock::now();
     if (now.time_since_epoch().count() < nextLine_.load(std::memory_order_relaxed)) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    const int percent = int(fraction * 100);
-    if (percent == lastPercent_ || now - start_ < std::chrono::milliseconds(500)) return;
     nextLine_ = (now + std::chrono::milliseconds(100)).time_since_epoch().count();
+    const int percent = int(fraction * 100);
+    if (percent == lastPercent_) return;
     lastPercent_ = percent;
     shown_ = true;
     const double rendering = seconds(now - start_);
@@ -60,7 +63,7 @@ class ProgressReporter {
   bool enabled_, shown_ = false;
   int lastPercent_ = -1;
   Clock::time_point loadStart_, start_;
-  std::atomic<Clock::rep> nextLine_{0};
+  std::atomic<Clock::rep> nextLine_;  ///< no line before this (clock ticks)
   std::mutex mutex_;
 };
 

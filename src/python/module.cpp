@@ -56,7 +56,8 @@ struct PythonInterrupted {};
 
 /// A progress callback that, on the thread that started the render (which runs tiles too),
 /// takes the GIL at most every 20 ms and runs Python's signal handlers: Ctrl-C (a notebook's
-/// "interrupt kernel") stops the render within a tile instead of when it returns.
+/// "interrupt kernel") stops the render within a ray (the callback runs after every ray)
+/// instead of when it returns.
 ProgressFn interruptible() {
   const std::thread::id caller = std::this_thread::get_id();
   auto last =

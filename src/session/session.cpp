@@ -192,21 +192,32 @@ std::shared_ptr<const SceneData> Session::data(const SceneDesc& desc,
   return data_;
 }
 
+namespace {
+
+/// The view of desc over `data`; the framing looks report progress too, so an interrupt stops
+/// them as it stops the render.
+View framedView(const SceneData& data, const SceneDesc& desc, const ProgressFn& progress) {
+  return makeView(data, desc,
+                  [&](const View& look) { return renderOpacity(data, look, progress); });
+}
+
+}  // namespace
+
 View Session::view(const SceneDesc& desc, const ProgressFn& progress,
                    std::vector<std::string>* warnings, bool* loaded) {
   checkSceneDesc(desc);  // a description edited after parse() meets the parser's limits
-  const std::shared_ptr<const SceneData> data = this->data(desc, warnings, loaded);
-  // The framing looks report progress too: an interrupt stops them as it stops the render.
-  return makeView(*data, desc,
-                  [&](const View& look) { return renderOpacity(*data, look, progress); });
+  return framedView(*data(desc, warnings, loaded), desc, progress);
 }
 
 Rendering Session::render(const SceneDesc& desc, const ProgressFn& progress, RenderOutput output,
                           const ViewCheck& check) {
   Rendering out;
   const auto t0 = Clock::now();
-  out.view = view(desc, progress, &out.warnings, &out.loaded);
-  const std::shared_ptr<const SceneData> loaded = data(desc);  // the load view() made or reused
+  checkSceneDesc(desc);  // a description edited after parse() meets the parser's limits
+  // One fetch of the data for the view and the render: another thread's load in between must
+  // not give the render other data than its view was made of.
+  const std::shared_ptr<const SceneData> loaded = data(desc, &out.warnings, &out.loaded);
+  out.view = framedView(*loaded, desc, progress);
   const View& v = out.view;
   if (check) check(*loaded, v);
   out.warnings.insert(out.warnings.end(), v.warnings.begin(), v.warnings.end());

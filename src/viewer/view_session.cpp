@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -136,10 +137,19 @@ ViewCheck checkRequestWork(const std::string& file) {
   return [file](const SceneData& data, const View& view) { checkRequestWork(data, view, file); };
 }
 
-/// Polls `cancelled` once per tile; the render stops with RenderCancelled when it answers true.
+/// Polls `cancelled` (a system call: the client's socket) at most every 10 ms, from whichever
+/// thread's ray comes due; the render stops with RenderCancelled when it answers true.
 ProgressFn cancellation(const std::function<bool()>& cancelled) {
   if (!cancelled) return {};
-  return [cancelled](double) {
+  using Clock = std::chrono::steady_clock;
+  auto due = std::make_shared<std::atomic<Clock::rep>>(0);
+  return [cancelled, due](double) {
+    const Clock::rep now = Clock::now().time_since_epoch().count();
+    Clock::rep next = due->load(std::memory_order_relaxed);
+    if (now < next) return;
+    const Clock::rep later =
+        now + std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(10)).count();
+    if (!due->compare_exchange_strong(next, later)) return;  // another thread polls this time
     if (cancelled()) throw RenderCancelled{};  // TBB cancels the other tiles
   };
 }
@@ -235,7 +245,10 @@ json ViewSession::patchedScene(const json& patch) const {
     // The session's own override merge: the same scene `fieldray render --set` would make.
     scene = session_->withOverrides(rest);
   }
-  if (!block.is_null()) scene["color"] = block;
+  if (!block.is_null())
+    scene["color"] = block;
+  else if (patch.is_object() && patch.contains("color"))
+    scene.erase("color");  // "color": null removes the block, as a merge patch does
   if (propertiesOnly())
     recolor(saved_->properties, scene, file_, {});  // parses the colour block
   else
@@ -292,6 +305,7 @@ json ViewSession::info() const {
   const View view = session_->view(desc);  // framed as `fieldray render` frames it
   out["camera"] = placedCameraJson(view.camera);
   out["color"] = pageColor(view.color);
+  out["units"] = unitsJson(legendUnitsOf(*data, view));  // a frame's, before the first frame
   out["width"] = view.image.width;
   out["height"] = view.image.height;
   out["range"] = {view.normalization.lo, view.normalization.hi()};
@@ -378,7 +392,9 @@ std::string ViewSession::exportImage(const json& patch, const std::string& forma
     writeImages({out.string()}, p.width, p.height, colored.rgb, propertyChannels(p),
                 colored.metadata);
   } else {
-    const SceneDesc desc = session_->parse(exportScene(patch));
+    // The patched scene, not exportScene's: its absolute paths would change the data key and
+    // reload the data (the picture is the same).
+    const SceneDesc desc = session_->parse(patchedScene(patch));
     writeRendered(session_->render(desc, cancellation(cancelled), RenderOutput::Image,
                                    checkRequestWork(file_))
                       .image,

@@ -171,6 +171,19 @@ TEST_F(Hostile, ExrAttributesClaimingMoreThanTheFileAreRefusedBeforeOpenExrAlloc
   test::writeText(dir.file("sampled.exr"), bytes);
   expectRejected("color " + dir.file("sampled.exr") + " -o " + dir.file("c.png"),
                  {"sampled.exr", "sampling"});
+  // Deep data (the version's bit 0x800): OpenEXR would flatten it with sample counts from the
+  // file. And a data window of another size than a box2i's, which OpenEXR reads as one anyway.
+  bytes = test::readText(dir.file("p.exr"));
+  bytes[5] = char(bytes[5] | 0x08);
+  test::writeText(dir.file("deep.exr"), bytes);
+  expectRejected("color " + dir.file("deep.exr") + " -o " + dir.file("c.png"),
+                 {"deep.exr", "deep data"});
+  bytes = test::readText(dir.file("p.exr"));
+  const std::int32_t eight = 8;
+  std::memcpy(&bytes[w + window.size()], &eight, 4);
+  test::writeText(dir.file("short-window.exr"), bytes);
+  expectRejected("color " + dir.file("short-window.exr") + " -o " + dir.file("c.png"),
+                 {"short-window.exr", "dataWindow"});
 }
 
 TEST_F(Hostile, AWideShortExrIsReadWithoutAScanlineChunkBuffer) {

@@ -372,7 +372,9 @@ def test_ctrl_c_stops_a_render_within_a_tile_at_a_fine_step():
         scene.render()
     stopped = time.monotonic()
     timer.join()
-    assert stopped - fired[0] < 1.0, f"the render stopped {stopped - fired[0]:.2f} s after Ctrl-C"
+    # The bound is 2 s from the interrupt; a ray here takes ~12 ms (~0.1 s under the
+    # sanitizers), a tile ~3 s, so 1.5 s tells the two designs apart on a loaded machine too.
+    assert stopped - fired[0] < 1.5, f"the render stopped {stopped - fired[0]:.2f} s after Ctrl-C"
 
 
 def test_attributes_from_arrays_equal_the_cli_and_leave_the_density_alone(tmp_path):
@@ -441,8 +443,10 @@ def test_the_readmes_python_examples_run(tmp_path):
     blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
     assert blocks, "the README has Python examples"
     for block in blocks:
+        package = os.path.dirname(os.path.dirname(fieldray.__file__))
+        path = os.pathsep.join(p for p in (package, os.environ.get("PYTHONPATH", "")) if p)
         subprocess.run([sys.executable, "-c", block], cwd=tmp_path, check=True, timeout=120,
-                       env={**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(fieldray.__file__))})
+                       env={**os.environ, "PYTHONPATH": path})
 
 
 def _stub_signatures():

@@ -97,7 +97,8 @@ class Session {
             std::vector<std::string>* warnings = nullptr, bool* loaded = nullptr);
 
   /// One image of `desc`: its data loaded or reused, its view made (and shown to `check`),
-  /// rendered. `progress` is called per tile (it may throw to stop the render).
+  /// rendered. `progress` is called after every ray from every worker (it may throw to stop
+  /// the render, and must be cheap: a clock read, an atomic).
   Rendering render(const SceneDesc& desc, const ProgressFn& progress = {},
                    RenderOutput output = RenderOutput::Image, const ViewCheck& check = {});
 

@@ -10,13 +10,13 @@
 #include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <exception>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 namespace fieldray {
 
@@ -59,73 +59,79 @@ std::string writeExrFile(const ExrLayout& layout, int threads, const std::string
   return "";
 }
 
-namespace {
-
-/// OpenEXR's input over a stream of `file`, decompressing on its pool of every core (a 512²
-/// property image's blocks were a third of `fieldray color` on one thread).
-struct ExrInput {
+/// OpenEXR's input over a stream of the file, decompressing on its pool (a 512² property
+/// image's blocks were a third of `fieldray color` on one thread).
+struct ExrReader::Open {
   std::ifstream is;
   std::unique_ptr<Imf::StdIFStream> stream;
   std::unique_ptr<Imf::InputFile> in;
-  explicit ExrInput(const std::string& file) : is(file, std::ios::binary) {
-    if (!is) throw std::runtime_error("cannot open the file");
-    stream = std::make_unique<Imf::StdIFStream>(is, file.c_str());
-    const int workers = int(std::max(1u, std::thread::hardware_concurrency()));
-    if (Imf::globalThreadCount() < workers) Imf::setGlobalThreadCount(workers);
-    in = std::make_unique<Imf::InputFile>(*stream, workers);
-  }
 };
 
-}  // namespace
+ExrReader::ExrReader() = default;
+ExrReader::~ExrReader() = default;
 
-std::string readExrHeader(const std::string& file, std::size_t maxPixels, ExrImage& image) {
+bool ExrReader::isExr(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::int32_t magic = 0;
+  in.read(reinterpret_cast<char*>(&magic), 4);
+  return in && magic == 20000630;
+}
+
+std::string ExrReader::open(const std::string& file, std::size_t maxPixels) {
   try {
-    ExrInput input(file);
-    const Imf::Header& header = input.in->header();
+    open_ = std::make_unique<Open>();
+    open_->is.open(file, std::ios::binary);
+    if (!open_->is) return "cannot open the file";
+    open_->stream = std::make_unique<Imf::StdIFStream>(open_->is, file.c_str());
+    // As many threads as TBB may use (`--threads`), as the writer's compression does.
+    const int workers = int(tbb::global_control::active_value(
+        tbb::global_control::max_allowed_parallelism));
+    if (workers > 1 && Imf::globalThreadCount() != workers) Imf::setGlobalThreadCount(workers);
+    open_->in = std::make_unique<Imf::InputFile>(*open_->stream, std::max(1, workers));
+    const Imf::Header& header = open_->in->header();
     const Imath::Box2i window = header.dataWindow();
     const long long w = (long long)window.max.x - window.min.x + 1;
     const long long h = (long long)window.max.y - window.min.y + 1;
     if (w < 1 || h < 1 || double(w) * double(h) > double(maxPixels))
       return "a data window of " + std::to_string(w) + " x " + std::to_string(h) + " pixels";
-    image = ExrImage{};
-    image.width = int(w), image.height = int(h);
+    header_ = ExrImage{};
+    header_.width = int(w), header_.height = int(h);
     for (auto c = header.channels().begin(); c != header.channels().end(); ++c) {
       if (c.channel().xSampling != 1 || c.channel().ySampling != 1)
         return std::string("channel ") + c.name() + " is subsampled";
-      image.channelNames.push_back(c.name());
+      header_.channelNames.push_back(c.name());
     }
     for (auto a = header.begin(); a != header.end(); ++a) {
       if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()))
-        image.strings.emplace_back(a.name(), text->value());
+        header_.strings.emplace_back(a.name(), text->value());
       else if (const auto* number = dynamic_cast<const Imf::IntAttribute*>(&a.attribute()))
-        image.ints.emplace_back(a.name(), number->value());
+        header_.ints.emplace_back(a.name(), number->value());
     }
   } catch (const std::exception& e) {
+    open_.reset();
     return std::string("cannot read the EXR file: ") + e.what();
   }
   return "";
 }
 
-std::string readExrChannels(const std::string& file, int rows,
-                            const std::vector<std::pair<std::string, float*>>& planes) {
+std::string ExrReader::readChannels(int rows,
+                                    const std::vector<std::pair<std::string, float*>>& planes) {
+  if (!open_ || !open_->in) return "no EXR file open";
   try {
-    ExrInput input(file);
-    const Imath::Box2i window = input.in->header().dataWindow();
-    const std::size_t width = std::size_t(window.max.x - window.min.x + 1);
-    if (rows < 1 || rows > window.max.y - window.min.y + 1)
-      return "asked for " + std::to_string(rows) + " rows";
+    const Imath::Box2i window = open_->in->header().dataWindow();
+    if (rows < 1 || rows > header_.height) return "asked for " + std::to_string(rows) + " rows";
     // Each plane's base is placed so that the data window's corner lands at plane[0].
     Imf::FrameBuffer frame;
-    const std::size_t x = sizeof(float), y = x * width;
+    const std::size_t x = sizeof(float), y = x * std::size_t(header_.width);
     for (const auto& [name, plane] : planes) {
-      if (!input.in->header().channels().findChannel(name))
-        return "no channel " + name;
-      char* base = reinterpret_cast<char*>(plane) - std::ptrdiff_t(window.min.x) * std::ptrdiff_t(x) -
+      if (!open_->in->header().channels().findChannel(name)) return "no channel " + name;
+      char* base = reinterpret_cast<char*>(plane) -
+                   std::ptrdiff_t(window.min.x) * std::ptrdiff_t(x) -
                    std::ptrdiff_t(window.min.y) * std::ptrdiff_t(y);
       frame.insert(name, Imf::Slice(Imf::FLOAT, base, x, y));
     }
-    input.in->setFrameBuffer(frame);
-    input.in->readPixels(window.min.y, window.min.y + rows - 1);
+    open_->in->setFrameBuffer(frame);
+    open_->in->readPixels(window.min.y, window.min.y + rows - 1);
   } catch (const std::exception& e) {
     return std::string("cannot read the EXR file: ") + e.what();
   }

@@ -206,15 +206,8 @@ namespace {
 /// took 2.3 GB, found by fuzzing) and its line-offset table by the data window's height.
 /// Written by hand: neither library offers a validating header read. Layout (OpenEXR file
 /// format): magic, version, then (name\0 type\0 int32 size, value)… ending in an empty name;
-/// a multi-part file repeats headers until an empty one.
-/// The file starts with OpenEXR's magic number.
-bool isExrFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::int32_t magic = 0;
-  in.read(reinterpret_cast<char*>(&magic), 4);
-  return in && magic == 20000630;
-}
-
+/// a multi-part file repeats headers until an empty one. Deep data is refused: OpenEXR would
+/// flatten it, with per-pixel sample counts taken from the file.
 void checkExrHeader(const std::string& path, std::size_t maxPixels) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
@@ -239,6 +232,7 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
   std::memcpy(&magic, start.data(), 4);
   std::memcpy(&version, start.data() + 4, 4);
   if (magic != 20000630) return;  // not OpenEXR: OpenImageIO says what it is
+  if (version & 0x800) fail("deep data (fieldray writes flat images only)");
   const bool multipart = version & 0x1000;
   std::size_t at = 8;
   auto text = [&](const char* what) {
@@ -264,6 +258,16 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
       if (size < 0 || std::size_t(size) > fileSize - at)
         fail("attribute \"" + name + "\" claims " + std::to_string(size) +
              " bytes, more than the file holds");
+      // The attributes that size OpenEXR's buffers must have their own type and size: one of
+      // another shape would be skipped here and read by OpenEXR all the same.
+      const bool box = name == "dataWindow" || name == "displayWindow";
+      if ((box && (type != "box2i" || size != 16)) || (name == "channels" && type != "chlist") ||
+          (name == "tiles" && (type != "tiledesc" || size != 9)))
+        fail("attribute \"" + name + "\" of type \"" + type + "\" and " + std::to_string(size) +
+             " bytes");
+      if (name == "type" && type == "string" &&
+          readAt(at, std::size_t(size)).rfind("deep", 0) == 0)
+        fail("deep data (fieldray writes flat images only)");
       if (name == "channels" && type == "chlist") {
         // Each: name\0, int32 pixel type, uint8 linear, 3 reserved, int32 x and y sampling;
         // then \0. OpenEXR sizes its line buffers from these unchecked (a 371-byte file with
@@ -309,16 +313,17 @@ void checkExrHeader(const std::string& path, std::size_t maxPixels) {
 
 PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata) {
   checkExrHeader(path, kMaxPropertyImagePixels);
-  // An EXR through the core's OpenEXR (exr_file.h): its header first, then only the channels
-  // kept, each straight into its plane. Another format through OpenImageIO, which reads it
-  // whole and interleaved, and says what it is.
-  const bool exr = isExrFile(path);
+  // An EXR through the core's OpenEXR (exr_file.h), opened once: its header first, then only
+  // the channels kept, each straight into its plane. Another format through OpenImageIO,
+  // which reads it whole and interleaved, and says what it is.
+  ExrReader reader;
+  const bool exr = reader.isExr(path);
   CodecImage spec;
   std::vector<float> pixels;  // OpenImageIO's
   if (exr) {
-    ExrImage header;
-    const std::string error = readExrHeader(path, kMaxPropertyImagePixels, header);
-    if (!error.empty()) throw InputError(path, "", oneLine(error));
+    if (const std::string error = reader.open(path, kMaxPropertyImagePixels); !error.empty())
+      throw InputError(path, "", oneLine(error));
+    ExrImage header = reader.header();
     spec.width = header.width, spec.height = header.height;
     spec.channels = int(header.channelNames.size());
     spec.channelNames = std::move(header.channelNames);
@@ -379,7 +384,7 @@ PropertyImage readPropertyImage(const std::string& path, ImageMetadata& metadata
     planes.emplace_back(attributeChannel(a.name, true), a.mean.data());
   }
   if (exr) {
-    if (const std::string error = readExrChannels(path, image.height, planes); !error.empty())
+    if (const std::string error = reader.readChannels(image.height, planes); !error.empty())
       throw InputError(path, "", oneLine(error));
   } else {
     for (const auto& [name, plane] : planes) {

@@ -217,7 +217,7 @@ class Properties:
         >>> x, y, z = np.mgrid[-1:1:8j, -1:1:8j, -1:1:8j]
         >>> blob = Scene.from_array(np.exp(-4 * (x*x + y*y + z*z)), image={"width": 16, "height": 16})
         >>> blob.render()  # doctest: +ELLIPSIS
-        <fieldray.Properties emitter 16x16: M ...…1, D ..., I ..., C ..., A ...>
+        <fieldray.Properties emitter 16x16: M ..., D ..., I ..., C ..., A ...>
         """
         def span(name: str) -> str:
             values = self[name]

@@ -382,8 +382,8 @@
     const started = performance.now();
     uploadMap();
     const mode = frame.header.channels.includes('R') ? 2 : frame.header.mode === 'xray' ? 1 : 0;
-    // Threshold and slice frames come shaded (R, G, B) and x-ray frames grey from A: no
-    // property channel to range (those frames have none of M … C).
+    // Threshold and slice frames come shaded (R, G, B), without M … C to range; x-ray frames
+    // are drawn grey from A alone.
     const range = (ch) => (mode === 0 ? C.resolveRange(ch, frame) : [0, 1]);
     const ranges = { hue: range(color.hue), saturation: range(color.saturation), value: range(color.value) };
     const chans = [color.hue, color.saturation, color.value], rs = [ranges.hue, ranges.saturation, ranges.value];

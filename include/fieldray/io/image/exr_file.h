@@ -5,6 +5,8 @@
 // none of OpenImageIO; every other format stays with OpenImageIO.
 #pragma once
 
+#include <memory>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -46,14 +48,29 @@ struct ExrImage {
   std::vector<std::pair<std::string, int>> ints;
 };
 
-/// Reads the header of `file` (its first part) into `image`; refuses more than `maxPixels`
-/// and subsampled channels. Returns "" or what failed.
-std::string readExrHeader(const std::string& file, std::size_t maxPixels, ExrImage& image);
+/// One EXR file open for reading: its header, then the channels wanted. One open for both,
+/// so that the pixels are those of the header checked (a file renamed over it between two
+/// opens could be wider than the planes).
+class ExrReader {
+ public:
+  ExrReader();
+  ~ExrReader();
+  /// The file starts with OpenEXR's magic number.
+  static bool isExr(const std::string& file);
+  /// Opens `file` (its first part) and reads its header; refuses more than `maxPixels` and
+  /// subsampled channels. Returns "" or what failed.
+  std::string open(const std::string& file, std::size_t maxPixels);
+  const ExrImage& header() const { return header_; }
+  /// Reads the top `rows` rows of the named channels (any channel type, as float32), each
+  /// into its plane (header().width × rows floats, row-major), decompressing on as many
+  /// threads as TBB may use; the file's other channels are not copied. Returns "" or what
+  /// failed.
+  std::string readChannels(int rows, const std::vector<std::pair<std::string, float*>>& planes);
 
-/// Reads the top `rows` rows of the named channels of `file` (any channel type, as float32),
-/// each into its plane (width × rows floats, row-major), decompressing on every core; the
-/// file's other channels are not copied anywhere. Returns "" or what failed.
-std::string readExrChannels(const std::string& file, int rows,
-                            const std::vector<std::pair<std::string, float*>>& planes);
+ private:
+  struct Open;
+  std::unique_ptr<Open> open_;
+  ExrImage header_;
+};
 
 }  // namespace fieldray
