@@ -89,6 +89,10 @@ for fmt in ("ascii", "base64", "zlib"):
     vtu += data_array("offsets", "Int64", [4, 8], fmt) + data_array("types", "UInt8", [10, 10], fmt) + "</Cells>\n"
     vtu += "<PointData>" + data_array("v", "Float64", [0, 1, 2, 3, 4], fmt) + "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n"
     put("vtu", fmt + ".vtu", vtu)
+# Found by fuzz_vtu under UBSan: a cell offset of 8.9e27 before a decrease was converted to
+# int64 before the offsets were checked.
+put("vtu", "huge-offset.vtu", base64.b64decode(
+    "dHlwZT0iVW5zdHJ1Y3R1cmVkR3JpZCIgdmVyc2lvbj0iMC4xIiBieXRlX29yZGWkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKQ8P3htbCB2ZXJzaW9uPSIxLjAiPz4KPFZUS0ZpbGUgdHlwZT0iVW5zdHJ1Y3R1cmVkR3JpZCIgdmVyc2lvbj0iMC4xIiBieXRlX29yZGWkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkpKSkcj0iTGl0dGxlRW5kaWFuIiBoZWFkZXJfdHlwZT0iVUludDMyIj4KPFVuc3RydWN0dXJlZEdyaWQ+CjxQaWVjZSBOdW1iZXJPZlBvaW50cz0iNCIgTnVtYmVyT2ZDZWxscz0iMiI+CjxQb2ludHM+PERhdGFBcnJheSB0eXBlPSJGbG9hdDY0IiBOYW1lPSJ3UG9pbnRzIiBOdW1iZXJPZkNvbXBvbmVudHM9IjMiIGZvcm1hdD0iYXNjaWkiPjAgMCAwIDEgMCAwIDAgMSAwIDAgMCAxIDEgMSAxPC9EYXRhQXJyYXk+CjwvUG9pbnRzPgo8Q2VsbHM+PERhdGFBcnJheSB0eXBlPSJJbnQ2NCIgTmFtZT0iY29ubmVjdGl2aXR5IiBOdW1iZXJPZkNvbXBvbmVudHM9IjEiIGZvcm1hdD0iYXNjaWkiPjAgMSAyIDMgMSAyIDMgNDwvRGF0YUFycmF5Pgo8RGF0YUFycmF5IHR5cGU9IkludDY0IiBOYW1lPSJvZmZzZXRzIiBOdW1iZXJPZkNvbXBvbmVudHM9IjEiIGZvcm1hdC52dHU9ImFzY2lpIj44ODg4ODg4ODg4ODg4ODg4ODg4ODg4ODg4ODg0IDg8L0RhdGFBcnJheT4KPERhdGFBcnJheSB0eXBlPSJVSW50OCIgTmFtZT0idHlwZXMiIE51bWJlck9mQ29tcG9uZW50cz0iMSIgZm9ybWF0PSJhc2NpaSI+MTAgMTA8L0RhdGFBcnJheT4KPC9DZWxscz4KPFBvaW50RGF0YT48RGF0YUFycmF5IHR5cGU9IkZsb2F0NjQiIE5hbWU9InYiIE51bWZDb21wb25lbnRzPSIxIiBmb3JtYXQ9ImFzY2lpIj4wIDEgMiAzIDQ8L0RhdGFBcnJheT4KPC9Qb2ludERhdGE+CjwvUGllY2U+CjwvVW5zdHJ1Y3R1cmVkR3JpZD4KPC9WVEtGaWxlPgo="))
 
 # Gmsh 2.2 and 4.1, ASCII.
 nodes22 = "\n".join("%d %g %g %g" % ((i + 1,) + p) for i, p in enumerate(points))

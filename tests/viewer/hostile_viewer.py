@@ -174,10 +174,12 @@ try:
     # Exports in parallel: one at a time, the others told to come back (429, Retry-After).
     import threading
     results = []
-    medium = patch_body('{"image":{"width":700,"height":700},"model":{"step":0.1}}')
+    # Long enough to overlap the other five (started 50 ms apart), short enough under the
+    # sanitizers on a loaded machine (700² at step 0.1 once passed its 60 s timeout there).
+    medium = patch_body('{"image":{"width":500,"height":500},"model":{"step":0.15}}')
 
     def export_one():
-        results.append(request(v, "POST", "/api/export?format=exr", medium, timeout=60)[0])
+        results.append(request(v, "POST", "/api/export?format=exr", medium, timeout=180)[0])
 
     threads = [threading.Thread(target=export_one) for _ in range(6)]
     for t in threads:
@@ -187,7 +189,7 @@ try:
         t.join()
     check(results.count(200) >= 1 and results.count(429) >= 1 and
           results.count(200) + results.count(429) == 6,
-          f"six exports at once: one runs, the others get 429 ({sorted(results)})")
+          f"six exports at once: one runs, the others get 429 ({sorted(results, key=str)})")
     status, _ = request(v, "POST", "/api/export?format=png", patch_body('{"image":{"width":32,"height":32}}'))
     check(status == 200, f"after them an export is served again ({status})")
     status, _ = request(v, "POST", "/api/render", patch_body('{"image":{"width":32,"height":32}}'))

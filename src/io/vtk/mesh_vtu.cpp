@@ -46,7 +46,11 @@ UnstructuredCells readVtu(const std::string& file, const std::string& jsonPath) 
     }
     double previous = 0;
     for (long long c = 0; c < nCells; ++c) {
-      if (ends[c] < previous) doc.fail("cell offsets decrease at cell " + std::to_string(c));
+      // Checked before the conversion below: a value past int64's range (found by fuzzing)
+      // or NaN must be refused, not converted. Rising, and within the connectivity.
+      if (!(ends[c] >= previous)) doc.fail("cell offsets decrease at cell " + std::to_string(c));
+      if (!(ends[c] <= connLength))
+        doc.fail("cell " + std::to_string(c) + "'s offset is past the connectivity's end");
       previous = ends[c];
       if (!(kinds[c] >= 0 && kinds[c] <= 255 && kinds[c] == std::floor(kinds[c])))
         doc.fail("cell " + std::to_string(c) + " has type " + std::to_string(kinds[c]) +
